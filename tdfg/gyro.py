@@ -1,0 +1,222 @@
+"""Gyro description: what a tuned, flexure-mounted gyro is made of, read from TOML and validated.
+
+All values are SI, angles in radians; each field carries its unit in its name. Derived
+quantities (tuned speed, angular momentum, ...) live in :mod:`tdfg.theory`, not here.
+
+A description is refused with :class:`GyroError`, whose message names the key and the reason.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+
+class GyroError(ValueError):
+    """An invalid gyro description; the message names the offending key and why."""
+
+
+@dataclass(frozen=True)
+class Rotor:
+    mass_kg: float
+    polar_inertia_kg_m2: float  # C_r
+    transverse_inertia_kg_m2: float  # A_r
+    # Rotor centre of mass above the centre of support, along the spin axis (seed 4.2-3, delta_z).
+    com_offset_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Gimbal:
+    """Every gimbal is identical; gimbal i's inner (shaft-side) hinge lies at hinge_angles_rad[i]
+    from the shaft x axis, its outer (rotor-side) hinge 90 degrees further on."""
+
+    count: int
+    mass_kg: float
+    inner_axis_inertia_kg_m2: float  # A_g, about the shaft-side hinge
+    outer_axis_inertia_kg_m2: float  # B_g, about the rotor-side hinge
+    polar_inertia_kg_m2: float  # C_g
+    hinge_angles_rad: tuple[float, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.hinge_angles_rad and isinstance(self.count, int) and self.count >= 1:
+            object.__setattr__(self, "hinge_angles_rad", default_hinge_angles_rad(self.count))
+
+
+@dataclass(frozen=True)
+class Flexure:
+    inner_stiffness_n_m_per_rad: float  # each shaft-gimbal hinge
+    outer_stiffness_n_m_per_rad: float  # each gimbal-rotor hinge
+    inner_damping_n_m_s_per_rad: float = 0.0
+    outer_damping_n_m_s_per_rad: float = 0.0
+
+
+@dataclass(frozen=True)
+class Motor:
+    spin_rate_rad_s: float
+    speed_loop_bandwidth_hz: float = 10.0
+    shaft_polar_inertia_kg_m2: float = 2.0e-6
+    shaft_mass_kg: float = 0.01
+
+
+@dataclass(frozen=True)
+class Gyro:
+    name: str
+    rotor: Rotor
+    gimbal: Gimbal
+    flexure: Flexure
+    motor: Motor
+    source: str = field(default="", compare=False)
+
+    def with_gimbal_count(self, count: int) -> "Gyro":
+        """The same gyro with `count` gimbals at the default (2N-cancelling) spacing."""
+        gimbal = dataclasses.replace(self.gimbal, count=count, hinge_angles_rad=())
+        return validate(dataclasses.replace(self, gimbal=gimbal))
+
+    def replace(self, **sections: Any) -> "Gyro":
+        """Copy with some fields of sections replaced: ``gyro.replace(motor={"spin_rate_rad_s": 600})``."""
+        new = {}
+        for key, changes in sections.items():
+            new[key] = dataclasses.replace(getattr(self, key), **changes) if isinstance(changes, dict) else changes
+        return validate(dataclasses.replace(self, **new))
+
+
+def default_hinge_angles_rad(count: int) -> tuple[float, ...]:
+    """Gimbal i at i*pi/n: sum_i exp(2j psi_i) = 0 for n >= 2, so the twice-spin-frequency
+    terms cancel in linear theory (equations.md B, 'n gimbals')."""
+    return tuple(i * math.pi / count for i in range(count))
+
+
+_SECTIONS: dict[str, type] = {"rotor": Rotor, "gimbal": Gimbal, "flexure": Flexure, "motor": Motor}
+PRESETS = ("sdg1",)
+
+
+def _fields(cls: type) -> dict[str, dataclasses.Field]:
+    return {f.name: f for f in dataclasses.fields(cls)}
+
+
+def _required(f: dataclasses.Field) -> bool:
+    return f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+
+
+def _number(key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise GyroError(f"{key}: expected a number, got {type(value).__name__} {value!r}")
+    if not math.isfinite(value):
+        raise GyroError(f"{key}: must be finite, got {value!r}")
+    return float(value)
+
+
+def _section(name: str, cls: type, table: Any) -> Any:
+    if not isinstance(table, dict):
+        raise GyroError(f"[{name}]: expected a table, got {type(table).__name__}")
+    fields = _fields(cls)
+    unknown = sorted(set(table) - set(fields))
+    if unknown:
+        raise GyroError(f"{name}.{unknown[0]}: unknown key (known: {', '.join(fields)})")
+    missing = [k for k, f in fields.items() if _required(f) and k not in table]
+    if missing:
+        raise GyroError(f"{name}.{missing[0]}: required key is missing")
+    values: dict[str, Any] = {}
+    for key, value in table.items():
+        full = f"{name}.{key}"
+        if key == "count":
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise GyroError(f"{full}: expected an integer, got {type(value).__name__} {value!r}")
+            values[key] = value
+        elif key == "hinge_angles_rad":
+            if not isinstance(value, list):
+                raise GyroError(f"{full}: expected a list of angles in radians")
+            values[key] = tuple(_number(f"{full}[{i}]", v) for i, v in enumerate(value))
+        else:
+            values[key] = _number(full, value)
+    return cls(**values)
+
+
+def from_dict(data: dict[str, Any], source: str = "") -> Gyro:
+    """Build and validate a gyro from a parsed TOML document."""
+    allowed = {"name", *_SECTIONS}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise GyroError(f"{unknown[0]}: unknown key (known: {', '.join(sorted(allowed))})")
+    name = data.get("name")
+    if not isinstance(name, str) or not name:
+        raise GyroError("name: required, a non-empty string")
+    sections = {}
+    for key, cls in _SECTIONS.items():
+        if key not in data:
+            raise GyroError(f"[{key}]: required table is missing")
+        sections[key] = _section(key, cls, data[key])
+    return validate(Gyro(name=name, source=source, **sections))
+
+
+def validate(gyro: Gyro) -> Gyro:
+    """Refuse physically impossible or untunable gyros. Returns the gyro unchanged."""
+    r, g, f, m = gyro.rotor, gyro.gimbal, gyro.flexure, gyro.motor
+    positive = {
+        "rotor.mass_kg": r.mass_kg,
+        "rotor.polar_inertia_kg_m2": r.polar_inertia_kg_m2,
+        "rotor.transverse_inertia_kg_m2": r.transverse_inertia_kg_m2,
+        "gimbal.mass_kg": g.mass_kg,
+        "gimbal.inner_axis_inertia_kg_m2": g.inner_axis_inertia_kg_m2,
+        "gimbal.outer_axis_inertia_kg_m2": g.outer_axis_inertia_kg_m2,
+        "gimbal.polar_inertia_kg_m2": g.polar_inertia_kg_m2,
+        "motor.spin_rate_rad_s": m.spin_rate_rad_s,
+        "motor.speed_loop_bandwidth_hz": m.speed_loop_bandwidth_hz,
+        "motor.shaft_polar_inertia_kg_m2": m.shaft_polar_inertia_kg_m2,
+        "motor.shaft_mass_kg": m.shaft_mass_kg,
+    }
+    for key, value in positive.items():
+        if not value > 0.0:
+            raise GyroError(f"{key}: must be positive, got {value!r}")
+    if not isinstance(g.count, int) or g.count < 1:
+        raise GyroError(f"gimbal.count: must be an integer >= 1, got {g.count!r}")
+    for key in ("inner_stiffness_n_m_per_rad", "outer_stiffness_n_m_per_rad",
+                "inner_damping_n_m_s_per_rad", "outer_damping_n_m_s_per_rad"):
+        if getattr(f, key) < 0.0:
+            raise GyroError(f"flexure.{key}: must not be negative, got {getattr(f, key)!r}")
+    # A rigid body's principal moments obey the triangle inequality (MuJoCo refuses others).
+    a, c = r.transverse_inertia_kg_m2, r.polar_inertia_kg_m2
+    if c > 2.0 * a * (1.0 + 1e-12):
+        raise GyroError(
+            f"rotor.polar_inertia_kg_m2: {c!r} exceeds 2 x transverse_inertia_kg_m2 = {2 * a!r}; "
+            "no rigid body has C > 2A (triangle inequality)")
+    ag, bg, cg = g.inner_axis_inertia_kg_m2, g.outer_axis_inertia_kg_m2, g.polar_inertia_kg_m2
+    for key, big, s1, s2 in (("inner_axis_inertia_kg_m2", ag, bg, cg),
+                             ("outer_axis_inertia_kg_m2", bg, ag, cg),
+                             ("polar_inertia_kg_m2", cg, ag, bg)):
+        if big > (s1 + s2) * (1.0 + 1e-12):
+            raise GyroError(f"gimbal.{key}: {big!r} exceeds the sum of the other two principal "
+                            f"moments ({s1 + s2!r}); violates the triangle inequality")
+    if not (ag + bg - cg) > 1e-9 * (ag + bg + cg):
+        raise GyroError("gimbal: A_g + B_g - C_g = 0 (a flat gimbal, all mass in the spin plane) "
+                        "gives no dynamic tuning effect; the gimbal cannot tune")
+    if len(g.hinge_angles_rad) != g.count:
+        raise GyroError(f"gimbal.hinge_angles_rad: {len(g.hinge_angles_rad)} angles for "
+                        f"gimbal.count = {g.count}")
+    if f.inner_stiffness_n_m_per_rad + f.outer_stiffness_n_m_per_rad <= 0.0:
+        raise GyroError("flexure: inner and outer stiffness are both zero; nothing to tune")
+    return gyro
+
+
+def load(spec: str | Path) -> Gyro:
+    """A gyro from a preset name (see PRESETS) or a TOML file path."""
+    text: str
+    if isinstance(spec, str) and spec in PRESETS:
+        text = resources.files("tdfg.presets").joinpath(f"{spec}.toml").read_text()
+        source = f"preset:{spec}"
+    else:
+        path = Path(spec)
+        if not path.is_file():
+            raise GyroError(f"gyro {str(spec)!r}: neither a preset ({', '.join(PRESETS)}) nor a file")
+        text = path.read_text()
+        source = str(path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise GyroError(f"{source}: malformed TOML: {exc}") from None
+    return from_dict(data, source=source)

@@ -1,0 +1,53 @@
+"""Measurement: estimators that turn simulated time series into the numbers theory predicts.
+
+Every estimator documents what it assumes about the signal; none uses the closed form it is
+compared with.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def boxcar(x: np.ndarray, width: int) -> np.ndarray:
+    """Moving average over `width` samples (valid part only)."""
+    c = np.cumsum(np.concatenate([[0], x]))
+    return (c[width:] - c[:-width]) / width
+
+
+def phase_rate(t: np.ndarray, z: np.ndarray) -> tuple[float, float]:
+    """Least-squares slope of the unwrapped phase of complex z(t): (rate rad/s, slope std error).
+
+    Assumes one rotating component dominates z (|other components| < |dominant|)."""
+    ph = np.unwrap(np.angle(z))
+    a = np.vstack([t - t.mean(), np.ones_like(t)]).T
+    coef, res, *_ = np.linalg.lstsq(a, ph, rcond=None)
+    resid = ph - a @ coef
+    se = float(np.sqrt(resid @ resid / max(len(t) - 2, 1) / np.sum((t - t.mean()) ** 2)))
+    return float(coef[0]), se
+
+
+def precession_rate(t: np.ndarray, theta: np.ndarray, spin_rate_rad_s: float) -> tuple[float, float]:
+    """Precession rate of the slow tilt component (rad/s, positive counter-clockwise about +z).
+
+    The tilt is averaged over one period of the twice-spin-frequency wobble (pi/N), which removes
+    the 2N component exactly and attenuates nutation, then the slope of its phase is fitted."""
+    dt = t[1] - t[0]
+    width = max(1, int(round(np.pi / spin_rate_rad_s / dt)))
+    slow = boxcar(theta, width)
+    ts = boxcar(t, width)
+    return phase_rate(ts, slow)
+
+
+def nutation_rate(t: np.ndarray, theta: np.ndarray) -> tuple[float, float]:
+    """Nutation frequency (rad/s): the phase slope of the tilt rate, where the fast nutation
+    dominates a near-tuned rotor (its rate amplitude is nutation/precession times larger)."""
+    rate = np.gradient(theta, t)
+    return phase_rate(t[2:-2], rate[2:-2])
+
+
+def fit_components(t: np.ndarray, z: np.ndarray, freqs_rad_s: np.ndarray) -> np.ndarray:
+    """Complex amplitudes c_k of z(t) = sum_k c_k exp(i w_k t) + residual, least squares."""
+    basis = np.exp(1j * np.outer(t, freqs_rad_s))
+    coef, *_ = np.linalg.lstsq(basis, z, rcond=None)
+    return coef

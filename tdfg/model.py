@@ -1,0 +1,256 @@
+"""Multibody model: a gyro description turned into an MjSpec (and MJCF) with explicit bodies.
+
+Tree: world -> platform -> case -> shaft (spin hinge, velocity-servo motor) -> n gimbals on inner
+flexure hinges -> rotor on the outer flexure hinge of gimbal 0. For n >= 2, gimbal i >= 1 carries
+a rotor segment on its own outer hinge, welded to the rotor: the rotor's mass and inertia are
+shared equally among the n segments, so that every loop closure carries a real part of the rotor
+and no massless link exists. The welds are MuJoCo soft equality constraints; their stiffness is
+set from the time step (``closure_timeconst_steps``) and verified in tests and benchmarks.
+
+All hinges pass through the centre of support (the case origin); case z is the motor shaft.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from tdfg.gyro import Gyro
+
+PLATFORMS = ("fixed", "free")
+INTEGRATORS = {"RK4": mujoco.mjtIntegrator.mjINT_RK4, "Euler": mujoco.mjtIntegrator.mjINT_EULER,
+               "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
+               "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
+
+
+class ModelError(ValueError):
+    """Model options that cannot give correct physics; the message names the option."""
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """How the gyro is put into MuJoCo. Defaults are justified in benchmarks/README.md."""
+
+    timestep_s: float = 1.0e-5
+    integrator: str = "RK4"
+    # Weld closures: solref time constant in time steps (MuJoCo's minimum safe value is 2),
+    # damping ratio, and a constant impedance d (solimp dmin = dmax = d).
+    closure_timeconst_steps: float = 2.0
+    closure_dampratio: float = 1.0
+    closure_impedance: float = 0.95
+    # Fraction of the rotor's mass properties carried by each welded segment (None: 1/n each);
+    # small, so that the weld transmits the outer flexure torque rather than rotor inertia.
+    closure_segment_share: float | None = 1.0e-4
+    platform: str = "fixed"
+    platform_mass_kg: float = 0.5
+    platform_inertia_kg_m2: tuple[float, float, float] = (5e-4, 5e-4, 5e-4)
+    case_mass_kg: float = 0.1
+    case_inertia_kg_m2: tuple[float, float, float] = (5e-5, 5e-5, 5e-5)
+    gravity_m_s2: tuple[float, float, float] = (0.0, 0.0, -9.81)
+    extra: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        if not self.timestep_s > 0:
+            raise ModelError(f"timestep_s: must be positive, got {self.timestep_s!r}")
+        if self.integrator not in INTEGRATORS:
+            raise ModelError(f"integrator: {self.integrator!r} unknown (known: {', '.join(INTEGRATORS)})")
+        if self.platform not in PLATFORMS:
+            raise ModelError(f"platform: {self.platform!r} unknown (known: {', '.join(PLATFORMS)})")
+        if self.closure_timeconst_steps < 2.0:
+            raise ModelError("closure_timeconst_steps: below 2 MuJoCo clamps the constraint "
+                             f"(refsafe); got {self.closure_timeconst_steps!r}")
+        if not 0.0 < self.closure_impedance < 1.0:
+            raise ModelError(f"closure_impedance: must lie in (0, 1), got {self.closure_impedance!r}")
+
+
+def _zrot_quat(angle_rad: float) -> list[float]:
+    return [math.cos(angle_rad / 2), 0.0, 0.0, math.sin(angle_rad / 2)]
+
+
+def _inertial(body: mujoco.MjsBody, mass: float, diag: tuple[float, float, float],
+              ipos: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> None:
+    body.explicitinertial = True
+    body.mass = mass
+    body.inertia = list(diag)
+    body.ipos = list(ipos)
+
+
+def _visual(body: mujoco.MjsBody, kind: mujoco.mjtGeom, size: list[float], rgba: list[float],
+            pos: tuple[float, float, float] = (0.0, 0.0, 0.0), quat: list[float] | None = None,
+            name: str = "") -> None:
+    geom = body.add_geom(type=kind, size=size, rgba=rgba, pos=list(pos), contype=0, conaffinity=0,
+                         group=1, mass=0.0)
+    if quat is not None:
+        geom.quat = quat
+    if name:
+        geom.name = name
+
+
+def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjSpec:
+    """The gyro as an MjSpec. Names: bodies platform, case, shaft, gimbal{i}, rotor, rotor_seg{i};
+    joints platform (free, optional), spin, gimbal{i}_inner, gimbal{i}_outer; actuator spin_motor;
+    equality rotor_weld{i}."""
+    r, gm, fx, mo = gyro.rotor, gyro.gimbal, gyro.flexure, gyro.motor
+    n = gm.count
+    spec = mujoco.MjSpec()
+    spec.modelname = f"tdfg_{gyro.name}_{n}gimbal"
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_FALSE
+    opt = spec.option
+    opt.timestep = options.timestep_s
+    opt.integrator = INTEGRATORS[options.integrator]
+    opt.gravity = list(options.gravity_m_s2)
+    opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+    spec.stat.extent = 0.06
+    spec.stat.center = [0.0, 0.0, 0.0]
+
+    ring = 0.008  # display radius of the gimbals (m)
+    disc = 0.018  # display radius of the rotor (m)
+    grey, steel, gold, blue = [0.6, 0.6, 0.65, 0.25], [0.7, 0.7, 0.75, 1], [0.85, 0.65, 0.2, 1], [0.2, 0.4, 0.8, 1]
+
+    platform = spec.worldbody.add_body(name="platform")
+    if options.platform == "free":
+        platform.add_freejoint(name="platform")
+    _inertial(platform, options.platform_mass_kg, options.platform_inertia_kg_m2)
+    _visual(platform, mujoco.mjtGeom.mjGEOM_BOX, [0.04, 0.04, 0.003], [0.3, 0.3, 0.3, 1],
+            pos=(0, 0, -0.033))
+
+    case = platform.add_body(name="case")
+    _inertial(case, options.case_mass_kg, options.case_inertia_kg_m2)
+    _visual(case, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.026, 0.03], grey, name="case_shell")
+    case.add_site(name="case_origin", size=[0.001, 0.001, 0.001])
+
+    shaft = case.add_body(name="shaft")
+    spin = shaft.add_joint(name="spin", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+    _inertial(shaft, mo.shaft_mass_kg, (mo.shaft_polar_inertia_kg_m2,) * 3)
+    _visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.012], steel, pos=(0, 0, -0.014))
+
+    seg_share = 1.0 / n if options.closure_segment_share is None else options.closure_segment_share
+    rotor_ipos = (0.0, 0.0, r.com_offset_m)
+    for i, psi in enumerate(gm.hinge_angles_rad):
+        gimbal = shaft.add_body(name=f"gimbal{i}", quat=_zrot_quat(psi))
+        inner = gimbal.add_joint(name=f"gimbal{i}_inner", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
+        inner.stiffness = [fx.inner_stiffness_n_m_per_rad, 0.0, 0.0]
+        inner.damping = [fx.inner_damping_n_m_s_per_rad, 0.0, 0.0]
+        _inertial(gimbal, gm.mass_kg, (gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2,
+                                        gm.polar_inertia_kg_m2))
+        # display: a ring segment pair on the inner axis and on the outer axis
+        _visual(gimbal, mujoco.mjtGeom.mjGEOM_CAPSULE, [0.0006, ring], blue,
+                quat=[math.sqrt(0.5), 0, math.sqrt(0.5), 0])
+        _visual(gimbal, mujoco.mjtGeom.mjGEOM_CAPSULE, [0.0006, ring * 0.9], blue,
+                quat=[math.sqrt(0.5), math.sqrt(0.5), 0, 0])
+        # rotor (i = 0) or rotor segment, in the rotor frame (= case frame at zero deflection)
+        seg = gimbal.add_body(name="rotor" if i == 0 else f"rotor_seg{i}", quat=_zrot_quat(-psi))
+        outer = seg.add_joint(name=f"gimbal{i}_outer", type=mujoco.mjtJoint.mjJNT_HINGE,
+                              axis=[-math.sin(psi), math.cos(psi), 0.0])
+        outer.stiffness = [fx.outer_stiffness_n_m_per_rad, 0.0, 0.0]
+        outer.damping = [fx.outer_damping_n_m_s_per_rad, 0.0, 0.0]
+        share = 1.0 - (n - 1) * seg_share if i == 0 else seg_share
+        _inertial(seg, r.mass_kg * share, (r.transverse_inertia_kg_m2 * share,
+                  r.transverse_inertia_kg_m2 * share, r.polar_inertia_kg_m2 * share), rotor_ipos)
+        if i == 0:
+            _visual(seg, mujoco.mjtGeom.mjGEOM_CYLINDER, [disc, 0.004], gold, name="rotor_disc")
+            _visual(seg, mujoco.mjtGeom.mjGEOM_BOX, [disc * 0.95, 0.0015, 0.0042], [0.3, 0.2, 0.1, 1],
+                    name="rotor_mark")
+            seg.add_site(name="rotor_origin", size=[0.001, 0.001, 0.001])
+        else:
+            spec.add_equality(
+                name=f"rotor_weld{i}", type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                name1="rotor", name2=f"rotor_seg{i}",
+                # anchor (3), relative position (3), relative quaternion (4), torquescale: identity
+                data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
+                solref=[options.closure_timeconst_steps * options.timestep_s, options.closure_dampratio],
+                solimp=[options.closure_impedance, options.closure_impedance, 0.001, 0.5, 2.0])
+
+    # Spin motor: a proportional speed loop, torque = kv (w_ref - w) with kv = 2 pi f_bw I_spin
+    # (first-order loop of bandwidth f_bw on the spinning assembly's polar inertia).
+    kv = 2 * math.pi * mo.speed_loop_bandwidth_hz * spin_inertia_kg_m2(gyro)
+    act = spec.add_actuator(name="spin_motor", target="spin", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    act.set_to_velocity(kv=kv)
+    return spec
+
+
+def spin_inertia_kg_m2(gyro: Gyro) -> float:
+    """Polar inertia of everything the spin hinge turns: shaft + gimbals + rotor."""
+    return (gyro.motor.shaft_polar_inertia_kg_m2 + gyro.gimbal.count * gyro.gimbal.polar_inertia_kg_m2
+            + gyro.rotor.polar_inertia_kg_m2)
+
+
+def build_model(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjModel:
+    return build_spec(gyro, options).compile()
+
+
+SCENE_XML = """<mujoco model="tdfg scene">
+  <!-- Presentation only: the gyro model file carries the physics. -->
+  <include file="{model}"/>
+  <visual>
+    <global azimuth="120" elevation="-25"/>
+    <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/>
+  </visual>
+  <worldbody>
+    <light pos="0 -0.3 0.4" dir="0 0.6 -0.8"/>
+    <camera name="oblique" pos="0.12 -0.12 0.1" xyaxes="0.707 0.707 0 -0.4 0.4 0.82"/>
+  </worldbody>
+</mujoco>
+"""
+
+
+def mjcf_files(gyro: Gyro, options: ModelOptions = ModelOptions()) -> dict[str, str]:
+    """The committed MJCF set: the gyro with 1 and 3 gimbals, and a scene including the latter."""
+    files = {}
+    for n in (1, 3):
+        files[f"{gyro.name}_{n}gimbal.xml"] = build_spec(gyro.with_gimbal_count(n), options).to_xml()
+    files["scene.xml"] = SCENE_XML.format(model=f"{gyro.name}_3gimbal.xml")
+    return files
+
+
+def write_mjcf(directory: Path, gyro: Gyro, options: ModelOptions = ModelOptions()) -> list[Path]:
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, text in mjcf_files(gyro, options).items():
+        path = directory / name
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
+        paths.append(path)
+    return paths
+
+
+@dataclass(frozen=True)
+class Handles:
+    """Ids and addresses resolved once for a compiled model."""
+
+    case_body: int
+    rotor_body: int
+    spin_qpos: int
+    spin_dof: int
+    inner_qpos: np.ndarray
+    inner_dof: np.ndarray
+    outer_qpos: np.ndarray
+    outer_dof: np.ndarray
+    spin_actuator: int
+    platform_qpos: int  # -1 if fixed
+    platform_dof: int
+
+    @classmethod
+    def of(cls, m: mujoco.MjModel) -> "Handles":
+        n = sum(1 for j in range(m.njnt) if m.joint(j).name.endswith("_inner"))
+        jq = lambda name: int(m.jnt_qposadr[m.joint(name).id])  # noqa: E731
+        jd = lambda name: int(m.jnt_dofadr[m.joint(name).id])  # noqa: E731
+        try:
+            pj = m.joint("platform").id
+            pq, pd = int(m.jnt_qposadr[pj]), int(m.jnt_dofadr[pj])
+        except KeyError:
+            pq = pd = -1
+        return cls(
+            case_body=m.body("case").id, rotor_body=m.body("rotor").id,
+            spin_qpos=jq("spin"), spin_dof=jd("spin"),
+            inner_qpos=np.array([jq(f"gimbal{i}_inner") for i in range(n)]),
+            inner_dof=np.array([jd(f"gimbal{i}_inner") for i in range(n)]),
+            outer_qpos=np.array([jq(f"gimbal{i}_outer") for i in range(n)]),
+            outer_dof=np.array([jd(f"gimbal{i}_outer") for i in range(n)]),
+            spin_actuator=m.actuator("spin_motor").id, platform_qpos=pq, platform_dof=pd)

@@ -1,0 +1,132 @@
+"""Simulation: a compiled gyro model, its state set by meaning, and a guarded step loop.
+
+The case-frame rotor tilt (theta_x, theta_y) is what a pickoff reads: the rotor spin axis z_r in
+case axes is (sin theta_y, -sin theta_x cos theta_y, ...) for small tilts, so
+theta_x = atan2(-z_y, z_z), theta_y = atan2(z_x, z_z) (seed 2.1-1, small-angle frame relation).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from tdfg import theory
+from tdfg.gyro import Gyro
+from tdfg.model import Handles, ModelOptions, build_model
+
+#: Fewest time steps allowed per period of the fastest motion (2N wobble, nutation, hinge modes).
+MIN_STEPS_PER_PERIOD = 100
+
+
+class SimulationError(RuntimeError):
+    """Refused or diverged run; the message says why (and, on divergence, when and in what state)."""
+
+
+def fastest_rate_rad_s(gyro: Gyro, spin_rate_rad_s: float) -> float:
+    """Fastest angular frequency the step must resolve: case-frame 2N wobble, nutation H/I,
+    shaft-frame nutation H/I + N, and a gimbal swinging alone on its hinges."""
+    nut = theory.nutation_rate_rad_s(gyro, spin_rate_rad_s)
+    f, gm = gyro.flexure, gyro.gimbal
+    hinge = math.sqrt(max(f.inner_stiffness_n_m_per_rad, f.outer_stiffness_n_m_per_rad)
+                      / min(gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2))
+    return max(2 * abs(spin_rate_rad_s), nut + abs(spin_rate_rad_s), hinge)
+
+
+def check_timestep(gyro: Gyro, timestep_s: float, spin_rate_rad_s: float) -> None:
+    """Refuse a time step too coarse for the spin and nutation frequencies."""
+    w = fastest_rate_rad_s(gyro, spin_rate_rad_s)
+    limit = 2 * math.pi / (MIN_STEPS_PER_PERIOD * w)
+    if timestep_s > limit:
+        raise SimulationError(
+            f"timestep_s = {timestep_s:g} s is too coarse: the fastest motion ({w:.0f} rad/s, spin "
+            f"{spin_rate_rad_s:.0f} rad/s) needs at least {MIN_STEPS_PER_PERIOD} steps per period, "
+            f"i.e. timestep_s <= {limit:.3g} s")
+
+
+class Simulation:
+    """One gyro in MuJoCo. Angles in radians, rates in rad/s, case axes unless said otherwise."""
+
+    def __init__(self, gyro: Gyro, options: ModelOptions = ModelOptions()):
+        self.gyro = gyro
+        self.options = options
+        self.model = build_model(gyro, options)
+        self.data = mujoco.MjData(self.model)
+        self.h = Handles.of(self.model)
+        self._u = np.array([[math.cos(p), math.sin(p)] for p in gyro.gimbal.hinge_angles_rad])
+        self._v = np.array([[-math.sin(p), math.cos(p)] for p in gyro.gimbal.hinge_angles_rad])
+
+    # ------------------------------------------------------------------ state by meaning
+    def reset(self, spin_rate_rad_s: float | None = None, tilt_rad: complex = 0.0,
+              tilt_rate_rad_s: complex = 0.0, motor: bool = True) -> None:
+        """Case at rest, shaft at angle 0 spinning at spin_rate, rotor tilted by theta_x + i theta_y
+        with case-frame tilt rate given; gimbal angles follow from the tilt to first order
+        (alpha_i = phi . u_i, beta_i = phi . v_i, docs/theory.md). motor=False leaves the shaft free."""
+        n = self.gyro.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+        check_timestep(self.gyro, self.model.opt.timestep, n)
+        m, d, h = self.model, self.data, self.h
+        mujoco.mj_resetData(m, d)
+        phi = np.array([complex(tilt_rad).real, complex(tilt_rad).imag])
+        zdot = complex(tilt_rate_rad_s) - 1j * n * complex(tilt_rad)
+        phidot = np.array([zdot.real, zdot.imag])
+        d.qpos[h.inner_qpos] = self._u @ phi
+        d.qpos[h.outer_qpos] = self._v @ phi
+        d.qvel[h.inner_dof] = self._u @ phidot
+        d.qvel[h.outer_dof] = self._v @ phidot
+        d.qvel[h.spin_dof] = n
+        d.ctrl[h.spin_actuator] = n
+        if motor:
+            m.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+        else:
+            m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+        mujoco.mj_forward(m, d)
+
+    def rotor_tilt(self) -> complex:
+        """theta_x + i theta_y of the rotor spin axis relative to the case (rad)."""
+        d = self.data
+        rc = d.xmat[self.h.case_body].reshape(3, 3)
+        rr = d.xmat[self.h.rotor_body].reshape(3, 3)
+        z = rc.T @ rr[:, 2]
+        return complex(math.atan2(-z[1], z[2]), math.atan2(z[0], z[2]))
+
+    def spin_rate(self) -> float:
+        return float(self.data.qvel[self.h.spin_dof])
+
+    def energy_j(self) -> float:
+        """Kinetic + potential (flexure springs, gravity) energy, J."""
+        return float(self.data.energy[0] + self.data.energy[1])
+
+    def angular_momentum_n_m_s(self) -> np.ndarray:
+        """Total angular momentum of everything below the world about the system centre of mass."""
+        mujoco.mj_subtreeVel(self.model, self.data)
+        return self.data.subtree_angmom[self.model.body("platform").id].copy()
+
+    # ------------------------------------------------------------------ stepping
+    def record_tilt(self, duration_s: float, sample_every: int = 10) -> tuple[np.ndarray, np.ndarray]:
+        """Step for duration_s, sampling the tilt every `sample_every` steps.
+        Returns (t (k,), theta (k,) complex)."""
+        m, d = self.model, self.data
+        nsamp = int(round(duration_s / (m.opt.timestep * sample_every)))
+        t = np.empty(nsamp + 1)
+        th = np.empty(nsamp + 1, dtype=complex)
+        t[0], th[0] = d.time, self.rotor_tilt()
+        for k in range(1, nsamp + 1):
+            mujoco.mj_step(m, d, nstep=sample_every)
+            t[k], th[k] = d.time, self.rotor_tilt()
+            if not (abs(th[k].real) < 0.5 and abs(th[k].imag) < 0.5):
+                self._diverged()
+        self._check_warnings()
+        return t, th
+
+    def _diverged(self) -> None:
+        d = self.data
+        raise SimulationError(f"simulation diverged at t = {d.time:.6f} s: rotor tilt "
+                              f"{self.rotor_tilt()}, spin {self.spin_rate():.3f} rad/s, "
+                              f"qpos {np.array2string(d.qpos, precision=4)}")
+
+    def _check_warnings(self) -> None:
+        w = self.data.warning
+        bad = [mujoco.mjtWarning(i).name for i in range(len(w)) if w[i].number > 0]
+        if bad or not np.all(np.isfinite(self.data.qacc)):
+            raise SimulationError(f"MuJoCo warned at t = {self.data.time:.6f} s: {', '.join(bad) or 'NaN'}")

@@ -1,0 +1,222 @@
+"""Closed-form gyro dynamics: the quantities a test or a report compares the simulation with.
+
+Two levels of theory:
+
+* the *averaged* model of equations.md B (spin-averaged inertias, seed 2.2-6/2.2-7 generalised to
+  n gimbals): I, H, J, K, H_c, precession -K/H, nutation H/I;
+* the exact *linear* model in the shaft frame (docs/theory.md), which is time-invariant for any
+  gimbal count and spacing. It reproduces the averaged model for 2N-cancelling spacings and gives
+  the single-gimbal exact tuning (a b + h (a + b) = 0) and its twice-spin-frequency wobble.
+
+Notation: N spin rate (rad/s) about +z; case-frame tilt theta = theta_x + i theta_y; the shaft
+frame turns by N t relative to the case, so theta = exp(i N t) phi (phi: shaft-frame tilt).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from tdfg.gyro import Gyro
+
+
+# --------------------------------------------------------------------------- averaged model (eq. B)
+
+def transverse_inertia_kg_m2(g: Gyro) -> float:
+    """I = A_r + sum A_i / 2 (equations.md B): inertia multiplying theta-double-dot."""
+    return g.rotor.transverse_inertia_kg_m2 + g.gimbal.count * g.gimbal.inner_axis_inertia_kg_m2 / 2
+
+
+def momentum_inertia_kg_m2(g: Gyro) -> float:
+    """C_r + sum A_i: H / N (equations.md B)."""
+    return g.rotor.polar_inertia_kg_m2 + g.gimbal.count * g.gimbal.inner_axis_inertia_kg_m2
+
+
+def angular_momentum_n_m_s(g: Gyro, spin_rate_rad_s: float | None = None) -> float:
+    """H = (C_r + sum A_i) N, the coefficient of theta-dot (equations.md B; seed H = C w_s, 3.1)."""
+    n = g.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    return momentum_inertia_kg_m2(g) * n
+
+
+def scale_factor_n_m_s(g: Gyro, spin_rate_rad_s: float | None = None) -> float:
+    """H_c = (C_r + sum (A_i - B_i + C_i)/2) N = H - J N: torque per unit case rate (equations.md B)."""
+    n = g.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    gm = g.gimbal
+    return (g.rotor.polar_inertia_kg_m2 + gm.count * (gm.inner_axis_inertia_kg_m2
+            - gm.outer_axis_inertia_kg_m2 + gm.polar_inertia_kg_m2) / 2) * n
+
+
+def tuning_inertia_kg_m2(g: Gyro) -> float:
+    """J = sum (A_i + B_i - C_i) / 2 (equations.md B; the seed's a - c/2 of 2.2-6 when A = B)."""
+    gm = g.gimbal
+    return gm.count * (gm.inner_axis_inertia_kg_m2 + gm.outer_axis_inertia_kg_m2 - gm.polar_inertia_kg_m2) / 2
+
+
+def mean_stiffness_n_m_per_rad(g: Gyro) -> float:
+    """k = sum (k_in + k_out) / 2, the spin-averaged flexure rate (the seed's k of 2.2-6)."""
+    f = g.flexure
+    return g.gimbal.count * (f.inner_stiffness_n_m_per_rad + f.outer_stiffness_n_m_per_rad) / 2
+
+
+def spring_rate_n_m_per_rad(g: Gyro, spin_rate_rad_s: float | None = None) -> float:
+    """Effective restraint K = k - J N^2 (seed 2.2-6, equations.md B)."""
+    n = g.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    return mean_stiffness_n_m_per_rad(g) - tuning_inertia_kg_m2(g) * n * n
+
+
+def tuned_speed_averaged_rad_s(g: Gyro) -> float:
+    """w_t = sqrt(k / J) (seed 2.2-7 / 4.3-3; equations.md B)."""
+    return math.sqrt(mean_stiffness_n_m_per_rad(g) / tuning_inertia_kg_m2(g))
+
+
+def precession_rate_rad_s(g: Gyro, spin_rate_rad_s: float | None = None) -> float:
+    """Slow (precession) root of I s^2 - H s - K = 0 in the case frame: s = (H - sqrt(H^2 + 4IK)) / 2I,
+    = -K/H to first order (equations.md B, 'free modes'). Valid for 2N-cancelling spacings."""
+    n = g.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    i, h, k = transverse_inertia_kg_m2(g), angular_momentum_n_m_s(g, n), spring_rate_n_m_per_rad(g, n)
+    return (h - math.sqrt(max(h * h + 4 * i * k, 0.0))) / (2 * i)
+
+
+def nutation_rate_rad_s(g: Gyro, spin_rate_rad_s: float | None = None) -> float:
+    """Fast root of I s^2 - H s - K = 0: (H + sqrt(H^2 + 4IK)) / 2I = H/I at tune (equations.md B)."""
+    n = g.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    i, h, k = transverse_inertia_kg_m2(g), angular_momentum_n_m_s(g, n), spring_rate_n_m_per_rad(g, n)
+    return (h + math.sqrt(max(h * h + 4 * i * k, 0.0))) / (2 * i)
+
+
+# ------------------------------------------------------------------ exact linear model, shaft frame
+
+@dataclass(frozen=True)
+class ShaftFrameModel:
+    """M phi'' + (G + D) phi' + K phi = Q in shaft-frame tilt coordinates phi (2-vectors), for a
+    case at rest and spin N. Derived from the Lagrangian in docs/theory.md."""
+
+    mass: np.ndarray  # (2, 2) kg m^2
+    gyroscopic: np.ndarray  # (2, 2) N m s, skew
+    damping: np.ndarray  # (2, 2) N m s
+    stiffness: np.ndarray  # (2, 2) N m
+    spin_rate_rad_s: float
+
+    def state_matrix(self) -> np.ndarray:
+        """(4, 4) first-order matrix for x = (phi, phi')."""
+        minv = np.linalg.inv(self.mass)
+        a = np.zeros((4, 4))
+        a[:2, 2:] = np.eye(2)
+        a[2:, :2] = -minv @ self.stiffness
+        a[2:, 2:] = -minv @ (self.gyroscopic + self.damping)
+        return a
+
+
+def shaft_frame_model(g: Gyro, spin_rate_rad_s: float | None = None) -> ShaftFrameModel:
+    """Exact linear rotor + gimbal dynamics in the shaft frame (docs/theory.md, eqs. T-1...T-4)."""
+    n = g.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    r, gm, f = g.rotor, g.gimbal, g.flexure
+    ar, cr = r.transverse_inertia_kg_m2, r.polar_inertia_kg_m2
+    mass = ar * np.eye(2)
+    stiff = (cr - ar) * n * n * np.eye(2)
+    damp = np.zeros((2, 2))
+    for psi in gm.hinge_angles_rad:
+        u = np.array([math.cos(psi), math.sin(psi)])
+        v = np.array([-math.sin(psi), math.cos(psi)])
+        uu, vv = np.outer(u, u), np.outer(v, v)
+        mass += gm.inner_axis_inertia_kg_m2 * uu
+        stiff += (f.inner_stiffness_n_m_per_rad
+                  + (gm.polar_inertia_kg_m2 - gm.outer_axis_inertia_kg_m2) * n * n) * uu
+        stiff += f.outer_stiffness_n_m_per_rad * vv
+        damp += f.inner_damping_n_m_s_per_rad * uu + f.outer_damping_n_m_s_per_rad * vv
+    gyro_m = (cr - 2 * ar) * n * np.array([[0.0, 1.0], [-1.0, 0.0]])
+    return ShaftFrameModel(mass, gyro_m, damp, stiff, n)
+
+
+@dataclass(frozen=True)
+class CaseFrameComponent:
+    """One term c exp(s t) of the case-frame tilt theta_x + i theta_y; s = rate + i frequency."""
+
+    frequency_rad_s: float
+    decay_rate_per_s: float
+    amplitude_rad: complex
+
+
+def case_frame_modes(model: ShaftFrameModel) -> list[tuple[complex, np.ndarray]]:
+    """Eigenvalues lambda (shaft frame) and eigenvectors of the state matrix."""
+    lam, vec = np.linalg.eig(model.state_matrix())
+    return list(zip(lam, vec.T))
+
+
+def linear_response(model: ShaftFrameModel, theta0_rad: complex,
+                    theta_rate0_rad_s: complex = 0.0) -> list[CaseFrameComponent]:
+    """Free response from a case-frame tilt theta0 and tilt rate, as four case-frame components.
+
+    theta(t) = exp(i N t) (phi1 + i phi2)(t); at t = 0 phi = theta, phi' = theta' - i N theta."""
+    n = model.spin_rate_rad_s
+    z_dot = theta_rate0_rad_s - 1j * n * theta0_rad
+    x0 = np.array([theta0_rad.real if isinstance(theta0_rad, complex) else theta0_rad,
+                   complex(theta0_rad).imag, z_dot.real, z_dot.imag], dtype=complex)
+    lam, vec = np.linalg.eig(model.state_matrix())
+    coef = np.linalg.solve(vec, x0)
+    out = []
+    for k in range(4):
+        amp = coef[k] * (vec[0, k] + 1j * vec[1, k])
+        out.append(CaseFrameComponent(float(lam[k].imag + n), float(lam[k].real), complex(amp)))
+    return sorted(out, key=lambda c: c.frequency_rad_s)
+
+
+def precession_mode(model: ShaftFrameModel) -> tuple[float, float]:
+    """(case-frame precession rate rad/s, twice-spin wobble ratio |c-/c+|) of the slow mode.
+
+    Each eigenpair (lambda, v) puts w+ = v1 + i v2 on exp(lambda t) in z = phi1 + i phi2 and, with
+    its conjugate, w- = conj(v1) + i conj(v2) on exp(-conj(lambda) t). The eigenvalue whose w+
+    dominates and whose case-frame frequency Im(lambda) + N is smallest is the precession mode;
+    its w- term turns at N - Im(lambda), near 2N, in the case frame (docs/theory.md, T-5).
+    Ill-defined when C_r = 2 A_r for one gimbal (seed 2.3-6): both modes are then linear."""
+    n = model.spin_rate_rad_s
+    lam, vec = np.linalg.eig(model.state_matrix())
+    wp = np.abs(vec[0] + 1j * vec[1])
+    wm = np.abs(np.conj(vec[0]) + 1j * np.conj(vec[1]))
+    primary = np.flatnonzero(wp >= wm)
+    k = int(primary[np.argmin(np.abs(lam[primary].imag + n))])
+    return float(lam[k].imag + n), float(wm[k] / wp[k])
+
+
+def tuning_determinant(g: Gyro, spin_rate_rad_s: float) -> float:
+    """det(K - N^2 M - i N G) of the undamped shaft-frame model: zero when a mode sits exactly at
+    shaft-frame frequency N, i.e. a tilt fixed in the case frame needs no restoring torque
+    (docs/theory.md, T-6). Real because M, K are symmetric and G skew."""
+    md = shaft_frame_model(g, spin_rate_rad_s)
+    n = spin_rate_rad_s
+    return float(np.linalg.det(md.stiffness - n * n * md.mass - 1j * n * md.gyroscopic).real)
+
+
+def tuned_speed_exact_rad_s(g: Gyro) -> float:
+    """Spin rate nearest the averaged tuned speed where the exact linear tuning determinant
+    vanishes (docs/theory.md, T-6); equals the averaged one for 2N-cancelling spacings."""
+    w0 = tuned_speed_averaged_rad_s(g)
+    grid = w0 * np.linspace(0.5, 1.5, 401)
+    val = np.array([tuning_determinant(g, w) for w in grid])
+    roots = [brentq(lambda w: tuning_determinant(g, w), grid[i], grid[i + 1], xtol=1e-13 * w0)
+             for i in np.flatnonzero(np.sign(val[:-1]) * np.sign(val[1:]) < 0)]
+    if not roots:
+        raise ValueError(f"{g.name}: no tuned speed within 50 % of {w0:.1f} rad/s")
+    return float(min(roots, key=lambda w: abs(w - w0)))
+
+
+def tuned_speed_single_gimbal_rad_s(g: Gyro) -> float:
+    """Single-gimbal exact tuning a b + h (a + b) = 0 (equations.md B) with a = k_in - s N^2,
+    b = k_out, h = q N^2, s = A_g + B_g - C_g, q = C_r - 2 A_r: a quadratic in N^2."""
+    gm, f, r = g.gimbal, g.flexure, g.rotor
+    s = gm.inner_axis_inertia_kg_m2 + gm.outer_axis_inertia_kg_m2 - gm.polar_inertia_kg_m2
+    q = r.polar_inertia_kg_m2 - 2 * r.transverse_inertia_kg_m2
+    ki, ko = f.inner_stiffness_n_m_per_rad, f.outer_stiffness_n_m_per_rad
+    # -q s x^2 + (q (ki + ko) - s ko) x + ki ko = 0, x = N^2
+    c2, c1, c0 = -q * s, q * (ki + ko) - s * ko, ki * ko
+    w0sq = tuned_speed_averaged_rad_s(g) ** 2
+    if abs(c2) < 1e-300:
+        roots = np.array([-c0 / c1])
+    else:
+        roots = np.roots([c2, c1, c0])
+    roots = roots[np.isreal(roots)].real
+    roots = roots[roots > 0]
+    return float(math.sqrt(roots[np.argmin(np.abs(roots - w0sq))]))

@@ -1,0 +1,43 @@
+<mujoco model="tdfg_sdg1_1gimbal">
+  <compiler angle="radian" inertiafromgeom="false"/>
+
+  <option timestep="1e-05" integrator="RK4">
+    <flag contact="disable" energy="enable"/>
+  </option>
+
+  <statistic extent="0.06" center="0 0 0"/>
+
+  <worldbody>
+    <body name="platform">
+      <inertial pos="0 0 0" mass="0.5" diaginertia="0.0005 0.0005 0.0005"/>
+      <geom size="0.04 0.04 0.003" pos="0 0 -0.033" type="box" contype="0" conaffinity="0" group="1" rgba="0.3 0.3 0.3 1" mass="0"/>
+      <body name="case">
+        <inertial pos="0 0 0" mass="0.1" diaginertia="5e-05 5e-05 5e-05"/>
+        <geom name="case_shell" size="0.026 0.03" type="cylinder" contype="0" conaffinity="0" group="1" rgba="0.6 0.6 0.65 0.25" mass="0"/>
+        <site name="case_origin" size="0.001"/>
+        <body name="shaft">
+          <inertial pos="0 0 0" mass="0.01" diaginertia="2e-06 2e-06 2e-06"/>
+          <joint name="spin"/>
+          <geom size="0.0015 0.012" pos="0 0 -0.014" type="cylinder" contype="0" conaffinity="0" group="1" rgba="0.7 0.7 0.75 1" mass="0"/>
+          <body name="gimbal0">
+            <inertial pos="0 0 0" mass="0.008" diaginertia="2.8e-07 2.8e-07 5.12e-07"/>
+            <joint name="gimbal0_inner" stiffness="0.00946522" axis="1 0 0"/>
+            <geom size="0.0006 0.008" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
+            <geom size="0.0006 0.0072" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
+            <body name="rotor">
+              <inertial pos="0 0 0" mass="0.25" diaginertia="7.04e-05 7.04e-05 0.00014076"/>
+              <joint name="gimbal0_outer" stiffness="0.00946522" axis="0 1 0"/>
+              <geom name="rotor_disc" size="0.018 0.004" type="cylinder" contype="0" conaffinity="0" group="1" rgba="0.85 0.65 0.2 1" mass="0"/>
+              <geom name="rotor_mark" size="0.0171 0.0015 0.0042" type="box" contype="0" conaffinity="0" group="1" rgba="0.3 0.2 0.1 1" mass="0"/>
+              <site name="rotor_origin" size="0.001"/>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <actuator>
+    <general name="spin_motor" joint="spin" input="vel" biastype="affine" gainprm="0.00900205" biasprm="0 0 -0.00900205"/>
+  </actuator>
+</mujoco>

@@ -1,0 +1,85 @@
+"""The tuning experiment: free-rotor precession over a spin-speed sweep, and the tuned speed it implies.
+
+The case is held still and the rotor released with a small tilt; its slow precession rate p(N)
+is measured (tdfg.measure.precession_rate). Theory says p = -K/H with K = k - J N^2 and
+H proportional to N (seed 2.2-6, equations.md B), so p N is linear in N^2 and vanishes at the
+tuned speed: the simulated tuned speed is the root of a least-squares line through (N^2, p N).
+No closed form enters the simulated figure; the analytic ones are printed beside it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from tdfg import measure, theory
+from tdfg.gyro import Gyro
+from tdfg.model import ModelOptions
+from tdfg.progress import Progress
+from tdfg.sim import Simulation
+
+DEFAULT_FRACTIONS = (0.9, 0.95, 1.0, 1.05, 1.1)
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    gyro: str
+    gimbals: int
+    timestep_s: float
+    spin_rates_rad_s: list[float]
+    precession_simulated_rad_s: list[float]
+    precession_analytic_rad_s: list[float]
+    tuned_speed_simulated_rad_s: float
+    tuned_speed_analytic_rad_s: float  # exact linear theory (= averaged for n >= 2)
+    tuned_speed_averaged_rad_s: float  # sqrt(k / J), seed 2.2-7
+
+    @property
+    def tuned_speed_error(self) -> float:
+        return self.tuned_speed_simulated_rad_s / self.tuned_speed_analytic_rad_s - 1.0
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["tuned_speed_relative_error"] = self.tuned_speed_error
+        return d
+
+
+def tuned_speed_from_sweep(spin_rates_rad_s: np.ndarray, precession_rad_s: np.ndarray) -> float:
+    """Root of the least-squares line p N = c0 + c1 N^2 (equations.md B: p = -(k - J N^2)/H, H ~ N)."""
+    x = np.asarray(spin_rates_rad_s) ** 2
+    y = np.asarray(precession_rad_s) * np.asarray(spin_rates_rad_s)
+    c1, c0 = np.polyfit(x, y, 1)
+    if not c1 > 0:
+        raise ValueError("precession rate does not rise through zero with spin speed: no tuned speed")
+    return math.sqrt(-c0 / c1)
+
+
+def precession_analytic(gyro: Gyro, spin_rate_rad_s: float) -> float:
+    """Exact linear precession rate (shaft-frame model); the averaged -K/H for n >= 2."""
+    return theory.precession_mode(theory.shaft_frame_model(gyro, spin_rate_rad_s))[0]
+
+
+def tune_sweep(gyro: Gyro, options: ModelOptions = ModelOptions(), fractions=DEFAULT_FRACTIONS,
+               duration_s: float = 0.2, tilt_rad: float = 1e-4, progress: bool | None = None) -> TuneResult:
+    """Simulate the free precession at spin rates `fractions` x the analytic tuned speed.
+
+    tilt_rad stays small: a tilted free rotor also precesses at about N theta^2 / 4 (nonlinear,
+    equations.md B), 1.6e-6 rad/s at 1e-4 rad for the SDG-1, far below what tuning resolves."""
+    w_exact = theory.tuned_speed_exact_rad_s(gyro)
+    sim = Simulation(gyro, options)
+    rates = [w_exact * f for f in fractions]
+    bar = Progress(len(rates), f"tune {gyro.name} n={gyro.gimbal.count}", enabled=progress)
+    p_sim = []
+    for n in rates:
+        sim.reset(n, tilt_rad)
+        t, th = sim.record_tilt(duration_s)
+        p_sim.append(measure.precession_rate(t, th, n)[0])
+        bar.advance()
+    return TuneResult(
+        gyro=gyro.name, gimbals=gyro.gimbal.count, timestep_s=options.timestep_s,
+        spin_rates_rad_s=rates, precession_simulated_rad_s=p_sim,
+        precession_analytic_rad_s=[precession_analytic(gyro, n) for n in rates],
+        tuned_speed_simulated_rad_s=tuned_speed_from_sweep(np.array(rates), np.array(p_sim)),
+        tuned_speed_analytic_rad_s=w_exact,
+        tuned_speed_averaged_rad_s=theory.tuned_speed_averaged_rad_s(gyro))

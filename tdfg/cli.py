@@ -38,6 +38,8 @@ def cmd_tune(args: argparse.Namespace) -> int:
     print(f"tuned speed, averaged sqrt(k/J):      {res.tuned_speed_averaged_rad_s:.4f} rad/s")
     print(f"tuned speed, simulated:               {res.tuned_speed_simulated_rad_s:.4f} rad/s "
           f"({100 * res.tuned_speed_error:+.5f} %)")
+    if res.warning:
+        print(f"warning: {res.warning}")
     return 0
 
 

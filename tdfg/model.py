@@ -2,10 +2,11 @@
 
 Tree: world -> platform -> case -> shaft (spin hinge, velocity-servo motor) -> n gimbals on inner
 flexure hinges -> rotor on the outer flexure hinge of gimbal 0. For n >= 2, gimbal i >= 1 carries
-a rotor segment on its own outer hinge, welded to the rotor: the rotor's mass and inertia are
-shared equally among the n segments, so that every loop closure carries a real part of the rotor
-and no massless link exists. The welds are MuJoCo soft equality constraints; their stiffness is
-set from the time step (``closure_timeconst_steps``) and verified in tests and benchmarks.
+a rotor segment on its own outer hinge, welded to the rotor. The segments carry a small share of
+the rotor's mass properties (segment_share), the rotor the rest, so that the assembly has
+exactly the rotor's mass and inertia. The welds are MuJoCo soft equality constraints; their
+stiffness is set from the time step (``closure_timeconst_steps``) and verified in tests and
+benchmarks.
 
 All hinges pass through the centre of support (the case origin); case z is the motor shaft.
 """
@@ -42,9 +43,9 @@ class ModelOptions:
     closure_timeconst_steps: float = 2.0
     closure_dampratio: float = 1.0
     closure_impedance: float = 0.95
-    # Fraction of the rotor's mass properties carried by each welded segment (None: 1/n each);
-    # small, so that the weld transmits the outer flexure torque rather than rotor inertia.
-    closure_segment_share: float | None = 1.0e-4
+    # Fraction of the rotor's mass properties carried by each welded segment; None: the balanced
+    # value of segment_share() (benchmarks/README.md, "Loop closures").
+    closure_segment_share: float | None = None
     platform: str = "fixed"
     platform_mass_kg: float = 0.5
     platform_inertia_kg_m2: tuple[float, float, float] = (5e-4, 5e-4, 5e-4)
@@ -129,7 +130,7 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
     _inertial(shaft, mo.shaft_mass_kg, (mo.shaft_polar_inertia_kg_m2,) * 3)
     _visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.012], steel, pos=(0, 0, -0.014))
 
-    seg_share = 1.0 / n if options.closure_segment_share is None else options.closure_segment_share
+    seg_share = segment_share(options, n)
     rotor_ipos = (0.0, 0.0, r.com_offset_m)
     for i, psi in enumerate(gm.hinge_angles_rad):
         gimbal = shaft.add_body(name=f"gimbal{i}", quat=_zrot_quat(psi))
@@ -172,6 +173,21 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
     act = spec.add_actuator(name="spin_motor", target="spin", trntype=mujoco.mjtTrn.mjTRN_JOINT)
     act.set_to_velocity(kv=kv)
     return spec
+
+
+def segment_share(options: ModelOptions, gimbals: int) -> float:
+    """Share of the rotor carried by each welded segment.
+
+    Measured (benchmarks/convergence.py): a weld of time constant tc and impedance d adds an error
+    of opposite signs from two sources, one growing as share * d / ((1 - d) tc^2) (the weld's
+    stiffness acting on the segment's inertia), one as (1 - d) tc^2 / (d * share) (the fraction
+    1 - d of the outer flexure torque the weld lets through, on the segment alone). They balance at
+    share ~ tc^2 (1 - d) / d: 1e-4 at dt = 1e-5 s, tc = 2 dt, d = 0.95, scaled from there."""
+    if options.closure_segment_share is not None:
+        return options.closure_segment_share
+    d = options.closure_impedance
+    tc = options.closure_timeconst_steps * options.timestep_s
+    return min(1.0 / gimbals, 1.0e-4 * (tc / 2.0e-5) ** 2 * ((1 - d) / d) / (0.05 / 0.95))
 
 
 def spin_inertia_kg_m2(gyro: Gyro) -> float:

@@ -181,6 +181,20 @@ def precession_mode(model: ShaftFrameModel) -> tuple[float, float]:
     return float(lam[k].imag + n), float(wm[k] / wp[k])
 
 
+def degenerate_modes(model: ShaftFrameModel, fraction: float = 0.01) -> bool:
+    """True when the precession and nutation modes both sit within `fraction` of shaft-frame
+    frequency N: a single gimbal with C_r = 2 A_r (seed 2.3-6). A released rotor then shows two slow
+    components and no single precession rate (docs/theory.md, T-6). Isotropic models (T-4) keep
+    their modes apart by polarisation and are never degenerate."""
+    n = model.spin_rate_rad_s
+    iso = all(np.allclose(x, np.trace(x) / 2 * np.eye(2), rtol=0, atol=1e-9 * np.abs(x).max())
+              for x in (model.mass, model.stiffness))
+    if iso:
+        return False
+    lam = np.linalg.eigvals(model.state_matrix())
+    return int(np.sum(np.abs(np.abs(lam.imag) - n) < fraction * n)) > 2
+
+
 def tuning_determinant(g: Gyro, spin_rate_rad_s: float) -> float:
     """det(K - N^2 M - i N G) of the undamped shaft-frame model: zero when a mode sits exactly at
     shaft-frame frequency N, i.e. a tilt fixed in the case frame needs no restoring torque

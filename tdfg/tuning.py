@@ -34,6 +34,7 @@ class TuneResult:
     tuned_speed_simulated_rad_s: float
     tuned_speed_analytic_rad_s: float  # exact linear theory (= averaged for n >= 2)
     tuned_speed_averaged_rad_s: float  # sqrt(k / J), seed 2.2-7
+    warning: str = ""
 
     @property
     def tuned_speed_error(self) -> float:
@@ -82,4 +83,13 @@ def tune_sweep(gyro: Gyro, options: ModelOptions = ModelOptions(), fractions=DEF
         precession_analytic_rad_s=[precession_analytic(gyro, n) for n in rates],
         tuned_speed_simulated_rad_s=tuned_speed_from_sweep(np.array(rates), np.array(p_sim)),
         tuned_speed_analytic_rad_s=w_exact,
-        tuned_speed_averaged_rad_s=theory.tuned_speed_averaged_rad_s(gyro))
+        tuned_speed_averaged_rad_s=theory.tuned_speed_averaged_rad_s(gyro),
+        warning=_degeneracy_warning(gyro, w_exact))
+
+
+def _degeneracy_warning(gyro: Gyro, spin_rate_rad_s: float) -> str:
+    if not theory.degenerate_modes(theory.shaft_frame_model(gyro, spin_rate_rad_s)):
+        return ""
+    return ("one gimbal with C_r ~ 2 A_r: precession and nutation modes coincide near the spin "
+            "frequency (seed 2.3-6), so the free rotor shows two slow components and the tuned "
+            "speed is not well defined; the simulated figure is their blend. Use 2 or more gimbals.")

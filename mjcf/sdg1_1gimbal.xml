@@ -40,4 +40,9 @@
   <actuator>
     <general name="spin_motor" joint="spin" input="vel" biastype="affine" gainprm="0.00900205" biasprm="0 0 -0.00900205"/>
   </actuator>
+
+  <sensor>
+    <gyro site="case_origin" name="case_gyro"/>
+    <accelerometer site="case_origin" name="case_accel"/>
+  </sensor>
 </mujoco>

@@ -65,4 +65,9 @@
   <actuator>
     <general name="spin_motor" joint="spin" input="vel" biastype="affine" gainprm="0.00906639" biasprm="0 0 -0.00906639"/>
   </actuator>
+
+  <sensor>
+    <gyro site="case_origin" name="case_gyro"/>
+    <accelerometer site="case_origin" name="case_accel"/>
+  </sensor>
 </mujoco>

@@ -51,3 +51,56 @@ def fit_components(t: np.ndarray, z: np.ndarray, freqs_rad_s: np.ndarray) -> np.
     basis = np.exp(1j * np.outer(t, freqs_rad_s))
     coef, *_ = np.linalg.lstsq(basis, z, rcond=None)
     return coef
+
+
+class DriftStatistics:
+    """Streaming gyro-output statistics over equal intervals: constant memory for any run length.
+
+    Each interval contributes the indicated angle increment (2,) and the true case rotation over
+    the same interval (3,, case axes). drift = indicated - true on the two input axes."""
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.time_s = 0.0
+        self.indicated_rad = np.zeros(2)
+        self.true_rad = np.zeros(3)
+        self.error_sq = np.zeros(2)
+        self.max_abs_error_rad = np.zeros(2)
+        self.specific_force_sum = np.zeros(3)
+
+    def add(self, dt_s: float, indicated_rad: np.ndarray, true_rad: np.ndarray,
+            specific_force_m_s2: np.ndarray) -> None:
+        self.n += 1
+        self.time_s += dt_s
+        self.indicated_rad += indicated_rad
+        self.true_rad += true_rad
+        err = indicated_rad - true_rad[:2]
+        self.error_sq += err * err / dt_s
+        self.specific_force_sum += specific_force_m_s2
+
+    @property
+    def angle_error_rad(self) -> np.ndarray:
+        """Integrated angle error (indicated - true), x and y, rad."""
+        return self.indicated_rad - self.true_rad[:2]
+
+    @property
+    def mean_drift_rad_s(self) -> np.ndarray:
+        return self.angle_error_rad / self.time_s
+
+    @property
+    def mean_true_rate_rad_s(self) -> np.ndarray:
+        return self.true_rad / self.time_s
+
+    @property
+    def mean_indicated_rate_rad_s(self) -> np.ndarray:
+        return self.indicated_rad / self.time_s
+
+    @property
+    def scale_factor_error(self) -> np.ndarray:
+        """indicated / true - 1 per input axis (nan where the true angle is zero)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(self.true_rad[:2] != 0, self.indicated_rad / self.true_rad[:2] - 1.0, np.nan)
+
+    @property
+    def mean_specific_force_m_s2(self) -> np.ndarray:
+        return self.specific_force_sum / max(self.n, 1)

@@ -22,7 +22,7 @@ import numpy as np
 
 from tdfg.gyro import Gyro
 
-PLATFORMS = ("fixed", "free")
+PLATFORMS = ("fixed", "free", "driven")
 INTEGRATORS = {"RK4": mujoco.mjtIntegrator.mjINT_RK4, "Euler": mujoco.mjtIntegrator.mjINT_EULER,
                "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
@@ -47,8 +47,13 @@ class ModelOptions:
     # value of segment_share() (benchmarks/README.md, "Loop closures").
     closure_segment_share: float | None = None
     platform: str = "fixed"
+    # "fixed": welded to the world; "free": a free joint (momentum checks); "driven": three slides
+    # (world x, y, z) and a ball joint, pushed by computed forces to follow a commanded motion.
     platform_mass_kg: float = 0.5
     platform_inertia_kg_m2: tuple[float, float, float] = (5e-4, 5e-4, 5e-4)
+    # A driven platform is heavy, so that the gyro's reactions barely disturb the motion.
+    driven_mass_kg: float = 20.0
+    driven_inertia_kg_m2: float = 1.0
     case_mass_kg: float = 0.1
     case_inertia_kg_m2: tuple[float, float, float] = (5e-5, 5e-5, 5e-5)
     gravity_m_s2: tuple[float, float, float] = (0.0, 0.0, -9.81)
@@ -113,10 +118,20 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
     disc = 0.018  # display radius of the rotor (m)
     grey, steel, gold, blue = [0.6, 0.6, 0.65, 0.25], [0.7, 0.7, 0.75, 1], [0.85, 0.65, 0.2, 1], [0.2, 0.4, 0.8, 1]
 
-    platform = spec.worldbody.add_body(name="platform")
-    if options.platform == "free":
-        platform.add_freejoint(name="platform")
-    _inertial(platform, options.platform_mass_kg, options.platform_inertia_kg_m2)
+    if options.platform == "driven":
+        carriage = spec.worldbody.add_body(name="carriage")
+        for k, axis in enumerate(("x", "y", "z")):
+            carriage.add_joint(name=f"platform_{axis}", type=mujoco.mjtJoint.mjJNT_SLIDE,
+                               axis=[float(k == 0), float(k == 1), float(k == 2)])
+        _inertial(carriage, options.driven_mass_kg / 2, (options.driven_inertia_kg_m2,) * 3)
+        platform = carriage.add_body(name="platform")
+        platform.add_joint(name="platform_ball", type=mujoco.mjtJoint.mjJNT_BALL)
+        _inertial(platform, options.driven_mass_kg / 2, (options.driven_inertia_kg_m2,) * 3)
+    else:
+        platform = spec.worldbody.add_body(name="platform")
+        if options.platform == "free":
+            platform.add_freejoint(name="platform")
+        _inertial(platform, options.platform_mass_kg, options.platform_inertia_kg_m2)
     _visual(platform, mujoco.mjtGeom.mjGEOM_BOX, [0.04, 0.04, 0.003], [0.3, 0.3, 0.3, 1],
             pos=(0, 0, -0.033))
 
@@ -124,6 +139,11 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
     _inertial(case, options.case_mass_kg, options.case_inertia_kg_m2)
     _visual(case, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.026, 0.03], grey, name="case_shell")
     case.add_site(name="case_origin", size=[0.001, 0.001, 0.001])
+    # truth instruments on the case: angular rate and specific force, case axes
+    spec.add_sensor(name="case_gyro", type=mujoco.mjtSensor.mjSENS_GYRO, objtype=mujoco.mjtObj.mjOBJ_SITE,
+                    objname="case_origin")
+    spec.add_sensor(name="case_accel", type=mujoco.mjtSensor.mjSENS_ACCELEROMETER,
+                    objtype=mujoco.mjtObj.mjOBJ_SITE, objname="case_origin")
 
     shaft = case.add_body(name="shaft")
     spin = shaft.add_joint(name="spin", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])

@@ -1,0 +1,247 @@
+"""Closed-loop strapdown operation: the gyro on a moving case, rebalanced, read out as rates.
+
+Per control period T (the loop's sample period, a whole number of physics steps):
+  1. the pickoff reads theta (case axes) at the sample instant;
+  2. the discrete controller (tdfg.loop) computes M[k]; M[k - d] is applied over [t_k, t_k + T):
+     torque -M_act on the rotor and +M_act on the case (equal and opposite), with
+     M_act = M (1 +- a/2) for M >< 0 (scale-factor asymmetry a) and saturation;
+  3. the indicated angle increment is M[k - d] T / H_c rotated as seed 3.3-3:
+     dtheta_x = My T / H_c, dtheta_y = -Mx T / H_c (H_c: equations.md B);
+  4. the platform driver sets the joint forces that make the case follow the commanded motion;
+  5. truth: the case rotation over the interval, log(R_k^T R_k+1) in case axes, read from the
+     simulated case attitude, and the specific force from a case accelerometer.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from tdfg import theory
+from tdfg.gyro import Gyro
+from tdfg.loop import LoopDesign, LoopError, check_stability, discretise
+from tdfg.measure import DriftStatistics
+from tdfg.model import ModelOptions
+from tdfg.motion import Motion
+from tdfg.progress import Progress
+from tdfg.sim import Simulation, SimulationError
+
+DIVERGED_TILT_RAD = 0.05  # a rebalanced rotor sits at milliradians; this is lost control
+
+
+@dataclass
+class Recording:
+    """Decimated time series (one row per output sample), for plots, tests and replays."""
+
+    time_s: list = field(default_factory=list)
+    indicated_rate_rad_s: list = field(default_factory=list)  # (2,) mean over the output interval
+    true_rate_rad_s: list = field(default_factory=list)  # (3,)
+    tilt_rad: list = field(default_factory=list)  # (2,) at the sample instant
+    torque_n_m: list = field(default_factory=list)  # (2,) M applied
+    spin_rate_rad_s: list = field(default_factory=list)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True)
+class RunResult:
+    gyro: str
+    loop: str
+    motion: str
+    duration_s: float
+    settle_s: float
+    stats: DriftStatistics
+    recording: Recording | None
+
+    def to_dict(self) -> dict:
+        s = self.stats
+        deg_hr = 180 / math.pi * 3600
+        return {
+            "gyro": self.gyro, "loop": self.loop, "motion": self.motion,
+            "duration_s": self.duration_s, "settle_s": self.settle_s,
+            "drift_deg_per_hr": (s.mean_drift_rad_s * deg_hr).tolist(),
+            "drift_rad_s": s.mean_drift_rad_s.tolist(),
+            "scale_factor_error": [None if not np.isfinite(v) else float(v) for v in s.scale_factor_error],
+            "angle_error_rad": s.angle_error_rad.tolist(),
+            "mean_true_rate_rad_s": s.mean_true_rate_rad_s.tolist(),
+            "mean_indicated_rate_rad_s": s.mean_indicated_rate_rad_s.tolist(),
+            "mean_specific_force_m_s2": s.mean_specific_force_m_s2.tolist(),
+        }
+
+
+class ClosedLoop:
+    """A gyro on a platform ("driven", "free" or "fixed"), under its rebalance loop."""
+
+    def __init__(self, gyro: Gyro, loop: LoopDesign, options: ModelOptions = ModelOptions(platform="driven"),
+                 output_rate_hz: float = 1000.0):
+        self.gyro, self.loop, self.options = gyro, loop, options
+        self.poles = check_stability(gyro, loop)
+        steps = loop.sample_period_s / options.timestep_s
+        self.control_every = int(round(steps))
+        if self.control_every < 1 or abs(steps - self.control_every) > 1e-9 * steps:
+            raise LoopError(f"sample_rate_hz: the loop period {loop.sample_period_s:g} s must be a whole "
+                            f"number of physics steps ({options.timestep_s:g} s)")
+        per_out = loop.sample_rate_hz / output_rate_hz
+        self.output_every = int(round(per_out))
+        if self.output_every < 1 or abs(per_out - self.output_every) > 1e-9 * per_out:
+            raise LoopError(f"output_rate_hz: {output_rate_hz:g} Hz must divide the loop rate "
+                            f"{loop.sample_rate_hz:g} Hz")
+        self.sim = Simulation(gyro, options)
+        self.discrete = discretise(loop)
+        self.scale_factor_n_m_s = theory.scale_factor_n_m_s(gyro)
+        m = self.sim.model
+        self._rotor, self._case = m.body("rotor").id, m.body("case").id
+        self._accel_adr = int(m.sensor_adr[m.sensor("case_accel").id])
+        if options.platform == "driven":
+            self._ball_q = int(m.jnt_qposadr[m.joint("platform_ball").id])
+            self._ball_v = int(m.jnt_dofadr[m.joint("platform_ball").id])
+            self._slide_v = int(m.jnt_dofadr[m.joint("platform_x").id])
+
+    # ----------------------------------------------------------------- set-up
+    def _reset(self, motion: Motion, spin_rate_rad_s: float) -> None:
+        sim = self.sim
+        sim.reset(spin_rate_rad_s)
+        m, d = sim.model, sim.data
+        if self.options.platform == "driven":
+            d.qpos[self._ball_q:self._ball_q + 4] = motion.initial_quat()
+            d.qvel[self._ball_v:self._ball_v + 3] = motion.angular_rate(np.array([0.0]))[0]
+            d.qvel[self._slide_v:self._slide_v + 3] = motion.linear_velocity(np.array([0.0]))[0]
+            mujoco.mj_forward(m, d)
+            full = np.zeros((m.nv, m.nv))
+            mujoco.mj_fullM(m, d, full)
+            self._m_ang = full[self._ball_v:self._ball_v + 3, self._ball_v:self._ball_v + 3].copy()
+            self._m_lin = full[self._slide_v:self._slide_v + 3, self._slide_v:self._slide_v + 3].copy()
+        elif not isinstance(motion, Motion) or motion.max_frequency_rad_s() > 0 or np.any(
+                motion.angular_rate(np.array([0.0]))):
+            raise LoopError(f"platform {self.options.platform!r} cannot follow a motion; use 'driven'")
+        # the motion must be resolved by the loop's sampling
+        w = motion.max_frequency_rad_s()
+        if w * self.loop.sample_period_s > 0.5:
+            raise LoopError(f"motion at {w / (2 * math.pi):.1f} Hz is too fast for the loop's "
+                            f"{self.loop.sample_rate_hz:g} Hz sampling (need < {1 / (4 * math.pi):.2f} x)")
+
+    # ----------------------------------------------------------------- the run
+    def run(self, motion: Motion, duration_s: float, settle_s: float = 0.05,
+            spin_rate_rad_s: float | None = None, record: bool = False, progress: bool | None = None,
+            driver_bandwidth_hz: float = 50.0) -> RunResult:
+        """Simulate settle_s + duration_s; statistics cover the last duration_s only."""
+        if not duration_s > 0 or settle_s < 0:
+            raise LoopError(f"duration_s must be positive and settle_s non-negative "
+                            f"(got {duration_s!r}, {settle_s!r})")
+        n_spin = self.gyro.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+        self._reset(motion, n_spin)
+        sim, m, d = self.sim, self.sim.model, self.sim.data
+        loop, T = self.loop, self.loop.sample_period_s
+        ns = self.discrete.nstate
+        step = self.discrete.step
+        xs = np.zeros(ns + 2)  # controller state followed by the input theta
+        delay = [np.zeros(2) for _ in range(loop.delay_samples)]
+        half_a = loop.scale_factor_asymmetry / 2
+        sat = loop.saturation_n_m
+        inv_hc = 1.0 / self.scale_factor_n_m_s
+        rotor_xfrc = d.xfrc_applied[self._rotor]
+        case_xfrc = d.xfrc_applied[self._case]
+        xmat_case, xmat_rotor = d.xmat[self._case], d.xmat[self._rotor]
+        xquat_case = d.xquat[self._case]
+        sens = d.sensordata
+        acc = self._accel_adr
+        driven = self.options.platform == "driven"
+        wc = 2 * math.pi * driver_bandwidth_hz
+        if driven:
+            bv, sv = self._ball_v, self._slide_v
+            qvel, qfrc, bias = d.qvel, d.qfrc_applied, d.qfrc_bias
+            m_ang, m_lin = self._m_ang, self._m_lin
+
+        n_settle = int(round(settle_s / T))
+        n_total = n_settle + int(round(duration_s / T))
+        stats = DriftStatistics()
+        rec = Recording() if record else None
+        out_ind = np.zeros(2)
+        out_true = np.zeros(3)
+        q_prev = xquat_case.copy()
+        q_rel = np.zeros(4)
+        q_conj = np.zeros(4)
+        rot = np.zeros(3)
+        chunk = 2000
+        bar = Progress(n_total, f"run {self.gyro.name} {loop.name}", enabled=progress)
+        for k0 in range(0, n_total, chunk):
+            kk = np.arange(k0, min(k0 + chunk, n_total))
+            if driven:
+                t_mid = (kk + 0.5) * T
+                w_des = motion.angular_rate(kk * T + T)
+                a_ang = motion.angular_accel(t_mid) @ m_ang.T
+                v_des = motion.linear_velocity(kk * T + T)
+                a_lin = motion.linear_accel(t_mid) @ m_lin.T
+            for j, k in enumerate(kk):
+                # 1. pickoff
+                r = xmat_case
+                zr = (xmat_rotor[2], xmat_rotor[5], xmat_rotor[8])
+                zx = r[0] * zr[0] + r[3] * zr[1] + r[6] * zr[2]
+                zy = r[1] * zr[0] + r[4] * zr[1] + r[7] * zr[2]
+                zz = r[2] * zr[0] + r[5] * zr[1] + r[8] * zr[2]
+                th_x, th_y = math.atan2(-zy, zz), math.atan2(zx, zz)
+                if not (abs(th_x) < DIVERGED_TILT_RAD and abs(th_y) < DIVERGED_TILT_RAD):
+                    self._diverged(th_x, th_y)
+                # 2. controller, delay, torquer
+                xs[ns] = th_x
+                xs[ns + 1] = th_y
+                nxt = step @ xs
+                xs[:ns] = nxt[:ns]
+                if delay:
+                    delay.append(nxt[ns:])
+                    mx, my = delay.pop(0)
+                else:
+                    mx, my = nxt[ns], nxt[ns + 1]
+                ax = mx * (1.0 + half_a if mx > 0 else 1.0 - half_a)
+                ay = my * (1.0 + half_a if my > 0 else 1.0 - half_a)
+                ax = min(max(ax, -sat), sat)
+                ay = min(max(ay, -sat), sat)
+                # torque on the rotor -M_act (case axes) -> world; the case takes the reaction
+                tx, ty = -ax, -ay
+                wx_ = r[0] * tx + r[1] * ty
+                wy_ = r[3] * tx + r[4] * ty
+                wz_ = r[6] * tx + r[7] * ty
+                rotor_xfrc[3], rotor_xfrc[4], rotor_xfrc[5] = wx_, wy_, wz_
+                case_xfrc[3], case_xfrc[4], case_xfrc[5] = -wx_, -wy_, -wz_
+                # 4. platform driver: computed force with velocity feedback, held over the period
+                if driven:
+                    qfrc[bv:bv + 3] = a_ang[j] + bias[bv:bv + 3] + wc * (m_ang @ (w_des[j] - qvel[bv:bv + 3]))
+                    qfrc[sv:sv + 3] = a_lin[j] + bias[sv:sv + 3] + wc * (m_lin @ (v_des[j] - qvel[sv:sv + 3]))
+                # physics
+                mujoco.mj_step(m, d, nstep=self.control_every)
+                mujoco.mj_kinematics(m, d)
+                # 5. truth over the interval, 3. indicated increment
+                mujoco.mju_negQuat(q_conj, q_prev)
+                mujoco.mju_mulQuat(q_rel, q_conj, xquat_case)
+                mujoco.mju_quat2Vel(rot, q_rel, 1.0)
+                q_prev[:] = xquat_case
+                out_ind[0] += my * inv_hc * T
+                out_ind[1] -= mx * inv_hc * T
+                out_true += rot
+                if (k + 1) % self.output_every == 0:
+                    if k >= n_settle:
+                        stats.add(T * self.output_every, out_ind, out_true, sens[acc:acc + 3])
+                    if rec is not None:
+                        dt_out = T * self.output_every
+                        rec.time_s.append(d.time)
+                        rec.indicated_rate_rad_s.append(out_ind / dt_out)
+                        rec.true_rate_rad_s.append(out_true / dt_out)
+                        rec.tilt_rad.append((th_x, th_y))
+                        rec.torque_n_m.append((mx, my))
+                        rec.spin_rate_rad_s.append(d.qvel[sim.h.spin_dof])
+                    out_ind = np.zeros(2)
+                    out_true = np.zeros(3)
+            bar.advance(len(kk))
+        sim._check_warnings()
+        return RunResult(self.gyro.name, loop.name, motion.describe(), duration_s, settle_s, stats, rec)
+
+    def _diverged(self, th_x: float, th_y: float) -> None:
+        d = self.sim.data
+        raise SimulationError(
+            f"simulation diverged at t = {d.time:.6f} s: rotor tilt ({th_x:.4g}, {th_y:.4g}) rad exceeds "
+            f"{DIVERGED_TILT_RAD} rad, spin {d.qvel[self.sim.h.spin_dof]:.3f} rad/s, "
+            f"qpos {np.array2string(d.qpos, precision=4)}, qvel {np.array2string(d.qvel, precision=4)}")

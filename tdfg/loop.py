@@ -1,0 +1,228 @@
+"""Rebalance loop: design, discretisation, and the stability check made before any run.
+
+Torquer law (seed 3.2-6): [Mx; My] = [Fc Fd; -Fd Fc] [theta_x; theta_y], with M the seed's
+rebalance torque (the torque on the rotor is -M; the seed's equations 3.1-5/3.1-6 carry -M).
+Fd is the direct path, Fc the same-axis path that damps nutation: pure cross-axis feedback drives
+nutation unstable at about kd/H (mujoco-notes.md), so Fc(s) = c s / (1 + s/w_f) with c/I > kd/H.
+
+Continuous transfer functions are given as polynomial coefficients (highest power first, SI:
+N m/rad and seconds), realised in state space and discretised exactly for a zero-order-held input
+at the loop's sample rate; the output is held too and applied `delay_samples` periods late.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from tdfg import theory
+from tdfg.gyro import Gyro
+
+
+class LoopError(ValueError):
+    """Invalid or unsafe loop design; the message names the parameter, or the offending pole."""
+
+
+@dataclass(frozen=True)
+class LoopDesign:
+    name: str
+    fd_num: tuple[float, ...]
+    fd_den: tuple[float, ...]
+    fc_num: tuple[float, ...]
+    fc_den: tuple[float, ...]
+    sample_rate_hz: float = 5000.0
+    delay_samples: int = 0
+    scale_factor_asymmetry: float = 0.0  # (SF+ - SF-)/SF: torque x (1 +- a/2) for M >< 0
+    saturation_n_m: float = math.inf
+    min_damping_ratio: float = 0.05
+
+    def __post_init__(self):
+        for key in ("fd_num", "fd_den", "fc_num", "fc_den"):
+            v = getattr(self, key)
+            if len(v) == 0 or not all(math.isfinite(x) for x in v):
+                raise LoopError(f"{key}: expected finite polynomial coefficients, got {v!r}")
+        for num, den in (("fd_num", "fd_den"), ("fc_num", "fc_den")):
+            if len(getattr(self, num)) > len(getattr(self, den)):
+                raise LoopError(f"{num}: improper transfer function (numerator order above {den}'s); "
+                                "a realizable network needs deg num <= deg den")
+            if getattr(self, den)[0] == 0:
+                raise LoopError(f"{den}: leading coefficient must be non-zero")
+        if not self.sample_rate_hz > 0:
+            raise LoopError(f"sample_rate_hz: must be positive, got {self.sample_rate_hz!r}")
+        if not (isinstance(self.delay_samples, int) and self.delay_samples >= 0):
+            raise LoopError(f"delay_samples: must be a whole number >= 0, got {self.delay_samples!r}")
+        if not (0.0 <= abs(self.scale_factor_asymmetry) < 0.1):
+            raise LoopError(f"scale_factor_asymmetry: must be below 0.1 in magnitude, got "
+                            f"{self.scale_factor_asymmetry!r}")
+        if not self.saturation_n_m > 0:
+            raise LoopError(f"saturation_n_m: must be positive, got {self.saturation_n_m!r}")
+
+    @property
+    def sample_period_s(self) -> float:
+        return 1.0 / self.sample_rate_hz
+
+    def fd(self, s: np.ndarray) -> np.ndarray:
+        return np.polyval(self.fd_num, s) / np.polyval(self.fd_den, s)
+
+    def fc(self, s: np.ndarray) -> np.ndarray:
+        return np.polyval(self.fc_num, s) / np.polyval(self.fc_den, s)
+
+
+def preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
+    """The report's 25 Hz and 50 Hz loops (Tables 5.2-2, 5.2-3) for this gyro.
+
+    Fd(s) = kd / (1 + s/w_f), kd = H_c w_b: closed-loop precession pole at -kd/H, bandwidth w_b.
+    Fc(s) = c s / (1 + s/w_f), c = 3 I w_b: nutation damped at c/I - kd/H = 2 w_b (mujoco-notes.md).
+    w_f = 2 pi 1 kHz, above nutation (~200 Hz for the SDG-1). The report gives bandwidths only;
+    these networks are this project's realisation of them."""
+    bw = {"25hz": 25.0, "50hz": 50.0}
+    if name not in bw:
+        raise LoopError(f"loop {name!r}: unknown preset (known: {', '.join(bw)})")
+    wb = 2 * math.pi * bw[name]
+    wf = 2 * math.pi * 1000.0
+    kd = theory.scale_factor_n_m_s(gyro) * wb
+    c = 3.0 * theory.transverse_inertia_kg_m2(gyro) * wb
+    return LoopDesign(name=name, fd_num=(kd,), fd_den=(1.0 / wf, 1.0), fc_num=(c, 0.0),
+                      fc_den=(1.0 / wf, 1.0), **overrides)
+
+
+@dataclass(frozen=True)
+class DiscreteLoop:
+    """Both axes' controller as one discrete system: [s'; M] = step @ [s; theta]."""
+
+    step: np.ndarray  # (ns + 2, ns + 2)
+    nstate: int
+
+    def transfer(self, z: complex) -> np.ndarray:
+        """2x2 discrete transfer matrix theta -> M at z."""
+        ns = self.nstate
+        a, b = self.step[:ns, :ns], self.step[:ns, ns:]
+        c, d = self.step[ns:, :ns], self.step[ns:, ns:]
+        if ns == 0:
+            return d.astype(complex)
+        return c @ np.linalg.solve(z * np.eye(ns) - a, b) + d
+
+
+def _ss(num, den):
+    with warnings.catch_warnings():  # a zero numerator (an absent path) is legitimate here
+        warnings.simplefilter("ignore", signal.BadCoefficients)
+        return signal.tf2ss(np.asarray(num, float), np.asarray(den, float))
+
+
+def discretise(loop: LoopDesign) -> DiscreteLoop:
+    """Exact ZOH discretisation of Mx = Fc th_x + Fd th_y, My = -Fd th_x + Fc th_y."""
+    blocks = []
+    for num, den in ((loop.fd_num, loop.fd_den), (loop.fc_num, loop.fc_den)):
+        a, b, c, d = _ss(num, den)
+        ad, bd, cd, dd, _ = signal.cont2discrete((a, b, c, d), loop.sample_period_s, method="zoh")
+        blocks.append((ad, bd, cd, dd))
+    # four SISO blocks: Fd on theta_y, Fd on theta_x, Fc on theta_x, Fc on theta_y
+    routes = [(0, 1, 0, 1.0), (0, 0, 1, -1.0), (1, 0, 0, 1.0), (1, 1, 1, 1.0)]  # (block, input, output, sign)
+    ns = sum(blocks[b][0].shape[0] for b, *_ in routes)
+    step = np.zeros((ns + 2, ns + 2))
+    k = 0
+    for bidx, inp, out, sign in routes:
+        ad, bd, cd, dd = blocks[bidx]
+        n = ad.shape[0]
+        step[k:k + n, k:k + n] = ad
+        step[k:k + n, ns + inp] = bd[:, 0]
+        step[ns + out, k:k + n] += sign * cd[0]
+        step[ns + out, ns + inp] += sign * dd[0, 0]
+        k += n
+    return DiscreteLoop(step=step, nstate=ns)
+
+
+def _plant_matrices(gyro: Gyro, spin_rate_rad_s: float):
+    """Averaged case-frame rotor model (equations.md B, docs/theory.md T-4), real form:
+    I th'' + D th' + H R th' + K th + lam R th = T_rotor - I W' + H_c J W,
+    R = [[0, 1], [-1, 0]], J = [[0, -1], [1, 0]]."""
+    i = theory.transverse_inertia_kg_m2(gyro)
+    h = theory.angular_momentum_n_m_s(gyro, spin_rate_rad_s)
+    hc = theory.scale_factor_n_m_s(gyro, spin_rate_rad_s)
+    k = theory.spring_rate_n_m_per_rad(gyro, spin_rate_rad_s)
+    f, n = gyro.flexure, gyro.gimbal.count
+    ds = n * (f.inner_damping_n_m_s_per_rad + f.outer_damping_n_m_s_per_rad) / 2
+    return i, h, hc, k, ds, ds * spin_rate_rad_s
+
+
+R2 = np.array([[0.0, 1.0], [-1.0, 0.0]])
+J2 = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+
+def loop_transfer(loop: LoopDesign, s: complex) -> np.ndarray:
+    """Effective continuous 2x2 theta -> M transfer of the sampled loop at s = j w:
+    D(e^{sT}) (1 - e^{-sT})/(sT) e^{-s d T}, the fundamental of the sampled-data loop (ZOH output)."""
+    dl = discretise(loop)
+    t = loop.sample_period_s
+    zoh = (1 - np.exp(-s * t)) / (s * t) if s != 0 else 1.0
+    return dl.transfer(np.exp(s * t)) * zoh * np.exp(-s * loop.delay_samples * t)
+
+
+def closed_loop_response(gyro: Gyro, loop: LoopDesign, frequency_hz: float,
+                         spin_rate_rad_s: float | None = None) -> np.ndarray:
+    """2x2 complex gain from true case rate (x, y) to indicated rate at frequency_hz (seed 3.2-8,
+    3.3-7 in matrix form): G = R F (A + F)^-1 (H_c J - I s) / H_c, A = (I s^2 + D s + K) 1 + (H s + lam) R."""
+    n = gyro.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    i, h, hc, k, d, lam = _plant_matrices(gyro, n)
+    s = 2j * math.pi * frequency_hz
+    a = (i * s * s + d * s + k) * np.eye(2) + (h * s + lam) * R2
+    f = loop_transfer(loop, s)
+    return R2 @ f @ np.linalg.solve(a + f, hc * J2 - i * s * np.eye(2)) / hc
+
+
+def closed_loop_poles(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None) -> np.ndarray:
+    """Continuous-equivalent poles s = ln(z)/T of the sampled closed loop: the averaged rotor model
+    discretised by ZOH at the loop rate, the discrete controller, and the delay line."""
+    n = gyro.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+    i, h, hc, k, d, lam = _plant_matrices(gyro, n)
+    # plant: x = (th, th'), input T_rotor (2), output th
+    ac = np.zeros((4, 4))
+    ac[:2, 2:] = np.eye(2)
+    ac[2:, :2] = -(k * np.eye(2) + lam * R2) / i
+    ac[2:, 2:] = -(d * np.eye(2) + h * R2) / i
+    bc = np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+    t = loop.sample_period_s
+    ap, bp, *_ = signal.cont2discrete((ac, bc, np.eye(4), np.zeros((4, 2))), t, method="zoh")
+    dl = discretise(loop)
+    ns, d = dl.nstate, loop.delay_samples
+    a_c, b_c = dl.step[:ns, :ns], dl.step[:ns, ns:]
+    c_c, d_c = dl.step[ns:, :ns], dl.step[ns:, ns:]
+    # state: plant (4), controller (ns), delay line M[k-1] ... M[k-d] (2d).
+    # At sample k: M[k] = D th[k] + C s[k]; applied u[k] = M[k-d]; x[k+1] = Ap x - Bp u (torque -M).
+    nt = 4 + ns + 2 * d
+    big = np.zeros((nt, nt))
+    m_row = np.zeros((2, nt))
+    m_row[:, :2] = d_c
+    m_row[:, 4:4 + ns] = c_c
+    u_row = m_row if d == 0 else np.eye(nt)[4 + ns + 2 * (d - 1):4 + ns + 2 * d]
+    big[:4, :4] = ap
+    big[:4] -= bp @ u_row
+    big[4:4 + ns, :2] = b_c
+    big[4:4 + ns, 4:4 + ns] = a_c
+    if d > 0:
+        big[4 + ns:4 + ns + 2] = m_row
+        for j in range(1, d):
+            r = 4 + ns + 2 * j
+            big[r:r + 2, r - 2:r] = np.eye(2)
+    z = np.linalg.eigvals(big)
+    z = z[np.abs(z) > 1e-12]
+    return np.log(z.astype(complex)) / t
+
+
+def check_stability(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None) -> np.ndarray:
+    """Refuse an unstable or under-damped loop before any run; returns the poles (rad/s)."""
+    poles = closed_loop_poles(gyro, loop, spin_rate_rad_s)
+    for p in poles:
+        if p.real >= 0:
+            raise LoopError(f"loop {loop.name!r} is unstable: closed-loop pole at s = {p.real:.4g} "
+                            f"{p.imag:+.4g}j rad/s ({abs(p.imag) / (2 * math.pi):.1f} Hz)")
+    for p in poles:
+        if abs(p) > 1e-9 and -p.real / abs(p) < loop.min_damping_ratio:
+            raise LoopError(f"loop {loop.name!r} is under-damped: closed-loop pole at s = {p.real:.4g} "
+                            f"{p.imag:+.4g}j rad/s has damping ratio {-p.real / abs(p):.3f} "
+                            f"< min_damping_ratio {loop.min_damping_ratio}")
+    return poles

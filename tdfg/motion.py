@@ -1,0 +1,324 @@
+"""Case motion: what the platform is commanded to do, in case axes and SI units.
+
+A motion gives, at any time, the commanded case angular rate and angular acceleration (case axes,
+rad/s and rad/s^2) and the commanded linear acceleration and velocity of the case origin
+(world axes, m/s^2 and m/s), plus the initial attitude. Motions add (``a + b``). The platform
+driver (tdfg.closedloop) follows them through real joints; the *truth* a gyro is judged against
+is read back from the simulated case, never taken from here.
+
+Every quantity is vectorised over time: arrays of shape (k,) in, (k, 3) out.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+class MotionError(ValueError):
+    """Invalid motion; the message names the parameter and the reason."""
+
+
+def _vec3(name: str, v) -> np.ndarray:
+    a = np.asarray(v, dtype=float)
+    if a.shape != (3,) or not np.all(np.isfinite(a)):
+        raise MotionError(f"{name}: expected three finite numbers, got {v!r}")
+    return a
+
+
+def _axis(name: str, axis) -> int:
+    if isinstance(axis, str):
+        if axis not in "xyz" or len(axis) != 1:
+            raise MotionError(f"{name}: axis must be x, y or z, got {axis!r}")
+        return "xyz".index(axis)
+    if axis not in (0, 1, 2):
+        raise MotionError(f"{name}: axis must be 0, 1 or 2, got {axis!r}")
+    return int(axis)
+
+
+@dataclass(frozen=True)
+class Motion:
+    """Base: no motion. Subclasses override the kinematics they contribute."""
+
+    def angular_rate(self, t: np.ndarray) -> np.ndarray:
+        return np.zeros((np.size(t), 3))
+
+    def angular_accel(self, t: np.ndarray) -> np.ndarray:
+        return np.zeros((np.size(t), 3))
+
+    def linear_accel(self, t: np.ndarray) -> np.ndarray:
+        return np.zeros((np.size(t), 3))
+
+    def linear_velocity(self, t: np.ndarray) -> np.ndarray:
+        return np.zeros((np.size(t), 3))
+
+    def initial_quat(self) -> np.ndarray:
+        """Initial case attitude, MuJoCo order (w, x, y, z)."""
+        return np.array([1.0, 0.0, 0.0, 0.0])
+
+    def max_frequency_rad_s(self) -> float:
+        return 0.0
+
+    def __add__(self, other: "Motion") -> "Motion":
+        return Combined((self, other))
+
+    def describe(self) -> str:
+        return "at rest"
+
+
+@dataclass(frozen=True)
+class Combined(Motion):
+    parts: tuple[Motion, ...] = ()
+
+    def __post_init__(self) -> None:
+        quats = [p.initial_quat() for p in self.parts if not np.allclose(p.initial_quat(), [1, 0, 0, 0])]
+        if len(quats) > 1:
+            raise MotionError("motion: at most one part may set the initial attitude (coning)")
+
+    def angular_rate(self, t):
+        return sum((p.angular_rate(t) for p in self.parts), start=np.zeros((np.size(t), 3)))
+
+    def angular_accel(self, t):
+        return sum((p.angular_accel(t) for p in self.parts), start=np.zeros((np.size(t), 3)))
+
+    def linear_accel(self, t):
+        return sum((p.linear_accel(t) for p in self.parts), start=np.zeros((np.size(t), 3)))
+
+    def linear_velocity(self, t):
+        return sum((p.linear_velocity(t) for p in self.parts), start=np.zeros((np.size(t), 3)))
+
+    def initial_quat(self):
+        for p in self.parts:
+            q = p.initial_quat()
+            if not np.allclose(q, [1, 0, 0, 0]):
+                return q
+        return np.array([1.0, 0.0, 0.0, 0.0])
+
+    def max_frequency_rad_s(self):
+        return max((p.max_frequency_rad_s() for p in self.parts), default=0.0)
+
+    def __add__(self, other):
+        return Combined(self.parts + (other,))
+
+    def describe(self):
+        return " + ".join(p.describe() for p in self.parts)
+
+
+@dataclass(frozen=True)
+class ConstantRate(Motion):
+    """Constant case angular rate (case axes), rad/s."""
+
+    rate_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "rate_rad_s", tuple(_vec3("rate_rad_s", self.rate_rad_s)))
+
+    def angular_rate(self, t):
+        return np.tile(np.asarray(self.rate_rad_s), (np.size(t), 1))
+
+    def describe(self):
+        return "constant rate [{:g}, {:g}, {:g}] rad/s".format(*self.rate_rad_s)
+
+
+@dataclass(frozen=True)
+class AngularSine(Motion):
+    """Case rate about one case axis: amplitude sin(2 pi f t + phase), rad/s."""
+
+    axis: int | str = 0
+    amplitude_rad_s: float = 0.0
+    frequency_hz: float = 1.0
+    phase_rad: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "axis", _axis("axis", self.axis))
+        if not (math.isfinite(self.frequency_hz) and self.frequency_hz > 0):
+            raise MotionError(f"frequency_hz: must be positive, got {self.frequency_hz!r}")
+        if not math.isfinite(self.amplitude_rad_s):
+            raise MotionError(f"amplitude_rad_s: must be finite, got {self.amplitude_rad_s!r}")
+
+    def _w(self):
+        return 2 * math.pi * self.frequency_hz
+
+    def angular_rate(self, t):
+        out = np.zeros((np.size(t), 3))
+        out[:, self.axis] = self.amplitude_rad_s * np.sin(self._w() * np.asarray(t) + self.phase_rad)
+        return out
+
+    def angular_accel(self, t):
+        out = np.zeros((np.size(t), 3))
+        out[:, self.axis] = self.amplitude_rad_s * self._w() * np.cos(self._w() * np.asarray(t) + self.phase_rad)
+        return out
+
+    def max_frequency_rad_s(self):
+        return self._w()
+
+    def describe(self):
+        return (f"rate {self.amplitude_rad_s:g} rad/s sin(2pi {self.frequency_hz:g} Hz t + "
+                f"{self.phase_rad:g}) about {'xyz'[self.axis]}")
+
+
+@dataclass(frozen=True)
+class LinearSine(Motion):
+    """Case translation along one world axis: displacement amplitude sin(2 pi f t + phase), m.
+    The case starts at its mean position with the matching velocity."""
+
+    axis: int | str = 0
+    amplitude_m: float = 0.0
+    frequency_hz: float = 1.0
+    phase_rad: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "axis", _axis("axis", self.axis))
+        if not (math.isfinite(self.frequency_hz) and self.frequency_hz > 0):
+            raise MotionError(f"frequency_hz: must be positive, got {self.frequency_hz!r}")
+        if not math.isfinite(self.amplitude_m):
+            raise MotionError(f"amplitude_m: must be finite, got {self.amplitude_m!r}")
+
+    def _w(self):
+        return 2 * math.pi * self.frequency_hz
+
+    def linear_velocity(self, t):
+        out = np.zeros((np.size(t), 3))
+        out[:, self.axis] = self.amplitude_m * self._w() * np.cos(self._w() * np.asarray(t) + self.phase_rad)
+        return out
+
+    def linear_accel(self, t):
+        out = np.zeros((np.size(t), 3))
+        out[:, self.axis] = -self.amplitude_m * self._w() ** 2 * np.sin(self._w() * np.asarray(t) + self.phase_rad)
+        return out
+
+    def max_frequency_rad_s(self):
+        return self._w()
+
+    def describe(self):
+        return f"displacement {self.amplitude_m:g} m sin(2pi {self.frequency_hz:g} Hz t) along {'xyz'[self.axis]}"
+
+
+@dataclass(frozen=True)
+class Coning(Motion):
+    """Classical coning of half-angle alpha at rate Omega (equations.md C):
+    q(t) = [cos(a/2), 0, sin(a/2) cos Wt, sin(a/2) sin Wt]; body rate
+    w = [-2 W sin^2(a/2), -W sin a sin Wt, W sin a cos Wt] (x is the cone axis in the case)."""
+
+    half_angle_rad: float = 0.0
+    rate_rad_s: float = 0.0
+
+    def __post_init__(self):
+        if not (0.0 <= self.half_angle_rad < math.pi / 2):
+            raise MotionError(f"half_angle_rad: must lie in [0, pi/2), got {self.half_angle_rad!r}")
+        if not math.isfinite(self.rate_rad_s):
+            raise MotionError(f"rate_rad_s: must be finite, got {self.rate_rad_s!r}")
+
+    def angular_rate(self, t):
+        a, w = self.half_angle_rad, self.rate_rad_s
+        t = np.asarray(t)
+        out = np.empty((np.size(t), 3))
+        out[:, 0] = -2 * w * math.sin(a / 2) ** 2
+        out[:, 1] = -w * math.sin(a) * np.sin(w * t)
+        out[:, 2] = w * math.sin(a) * np.cos(w * t)
+        return out
+
+    def angular_accel(self, t):
+        a, w = self.half_angle_rad, self.rate_rad_s
+        t = np.asarray(t)
+        out = np.zeros((np.size(t), 3))
+        out[:, 1] = -w * w * math.sin(a) * np.cos(w * t)
+        out[:, 2] = -w * w * math.sin(a) * np.sin(w * t)
+        return out
+
+    def initial_quat(self):
+        a = self.half_angle_rad
+        return np.array([math.cos(a / 2), 0.0, math.sin(a / 2), 0.0])
+
+    def max_frequency_rad_s(self):
+        return abs(self.rate_rad_s)
+
+    def describe(self):
+        return f"coning half-angle {self.half_angle_rad:g} rad at {self.rate_rad_s:g} rad/s"
+
+
+def sculling(angle_amplitude_rad: float, displacement_amplitude_m: float, frequency_hz: float,
+             rotation_axis: str = "x", translation_axis: str = "y") -> Motion:
+    """Angular oscillation about one axis, angle a_e sin(wt), with a translation along another,
+    displacement a_p sin(wt), in the sculling phase (equations.md C)."""
+    w = 2 * math.pi * frequency_hz
+    return AngularSine(rotation_axis, angle_amplitude_rad * w, frequency_hz, math.pi / 2) + LinearSine(
+        translation_axis, displacement_amplitude_m, frequency_hz, 0.0)
+
+
+@dataclass(frozen=True)
+class Sampled(Motion):
+    """Any 6-DOF history: case angular rate (case axes) and linear acceleration (world axes) at
+    sample times, linearly interpolated; held at the ends. Linear velocity is their integral,
+    starting from `initial_velocity_m_s`."""
+
+    time_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    rate_rad_s: np.ndarray = field(default_factory=lambda: np.zeros((2, 3)))
+    accel_m_s2: np.ndarray = field(default_factory=lambda: np.zeros((2, 3)))
+    initial_velocity_m_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        t = np.asarray(self.time_s, dtype=float)
+        w = np.asarray(self.rate_rad_s, dtype=float)
+        a = np.asarray(self.accel_m_s2, dtype=float)
+        if t.ndim != 1 or len(t) < 2 or not np.all(np.diff(t) > 0):
+            raise MotionError("time_s: need at least two strictly increasing sample times")
+        for name, x in (("rate_rad_s", w), ("accel_m_s2", a)):
+            if x.shape != (len(t), 3) or not np.all(np.isfinite(x)):
+                raise MotionError(f"{name}: expected shape ({len(t)}, 3) of finite numbers, got {x.shape}")
+        vel = np.concatenate([[np.zeros(3)], np.cumsum(0.5 * (a[1:] + a[:-1]) * np.diff(t)[:, None], axis=0)])
+        object.__setattr__(self, "time_s", t)
+        object.__setattr__(self, "rate_rad_s", w)
+        object.__setattr__(self, "accel_m_s2", a)
+        object.__setattr__(self, "_vel", vel + np.asarray(self.initial_velocity_m_s))
+
+    def _interp(self, t, y):
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return np.stack([np.interp(t, self.time_s, y[:, k]) for k in range(3)], axis=1)
+
+    def angular_rate(self, t):
+        return self._interp(t, self.rate_rad_s)
+
+    def angular_accel(self, t):
+        slope = np.diff(self.rate_rad_s, axis=0) / np.diff(self.time_s)[:, None]
+        idx = np.clip(np.searchsorted(self.time_s, np.atleast_1d(t), side="right") - 1, 0, len(slope) - 1)
+        inside = (np.atleast_1d(t) >= self.time_s[0]) & (np.atleast_1d(t) < self.time_s[-1])
+        return slope[idx] * inside[:, None]
+
+    def linear_accel(self, t):
+        return self._interp(t, self.accel_m_s2)
+
+    def linear_velocity(self, t):
+        return self._interp(t, self._vel)
+
+    def max_frequency_rad_s(self):
+        return math.pi / float(np.min(np.diff(self.time_s)))
+
+    def describe(self):
+        return f"sampled history, {len(self.time_s)} samples over {self.time_s[-1] - self.time_s[0]:g} s"
+
+
+def parse_sine(text: str, kind: str) -> Motion:
+    """CLI syntax AXIS:AMPLITUDE:FREQ_HZ[:PHASE_RAD] (rad/s for angular, m for linear)."""
+    parts = text.split(":")
+    if len(parts) not in (3, 4):
+        raise MotionError(f"--{kind} {text!r}: expected AXIS:AMPLITUDE:FREQ_HZ[:PHASE_RAD]")
+    try:
+        amp, freq = float(parts[1]), float(parts[2])
+        phase = float(parts[3]) if len(parts) == 4 else 0.0
+    except ValueError:
+        raise MotionError(f"--{kind} {text!r}: amplitude, frequency and phase must be numbers") from None
+    cls = AngularSine if kind == "sine" else LinearSine
+    return cls(parts[0], amp, freq, phase)
+
+
+def parse_coning(text: str) -> Motion:
+    """CLI syntax HALF_ANGLE_RAD:RATE_RAD_S."""
+    parts = text.split(":")
+    try:
+        a, w = (float(p) for p in parts)
+    except ValueError:
+        raise MotionError(f"--coning {text!r}: expected HALF_ANGLE_RAD:RATE_RAD_S") from None
+    return Coning(a, w)

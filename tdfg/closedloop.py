@@ -25,7 +25,7 @@ from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign, LoopError, check_stability, discretise
 from tdfg.measure import DriftStatistics
 from tdfg.model import ModelOptions
-from tdfg.motion import Motion
+from tdfg.motion import ConstantRate, Motion
 from tdfg.progress import Progress
 from tdfg.sim import Simulation, SimulationError
 
@@ -115,9 +115,15 @@ class ClosedLoop:
             mujoco.mj_fullM(m, d, full)
             self._m_ang = full[self._ball_v:self._ball_v + 3, self._ball_v:self._ball_v + 3].copy()
             self._m_lin = full[self._slide_v:self._slide_v + 3, self._slide_v:self._slide_v + 3].copy()
-        elif not isinstance(motion, Motion) or motion.max_frequency_rad_s() > 0 or np.any(
-                motion.angular_rate(np.array([0.0]))):
-            raise LoopError(f"platform {self.options.platform!r} cannot follow a motion; use 'driven'")
+        elif self.options.platform == "free" and isinstance(motion, (ConstantRate, Motion)) and (
+                type(motion) in (ConstantRate, Motion)):
+            # a free platform is released at the motion's rate and then left alone
+            pv = int(m.jnt_dofadr[m.joint("platform").id])
+            d.qvel[pv + 3:pv + 6] = motion.angular_rate(np.array([0.0]))[0]
+            mujoco.mj_forward(m, d)
+        elif type(motion) is not Motion:
+            raise LoopError(f"platform {self.options.platform!r} cannot follow {motion.describe()}; "
+                            "use platform 'driven' (a 'free' platform takes a constant initial rate)")
         # the motion must be resolved by the loop's sampling
         w = motion.max_frequency_rad_s()
         if w * self.loop.sample_period_s > 0.5:

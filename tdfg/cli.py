@@ -9,6 +9,8 @@ import sys
 from tdfg import gyro as gyro_mod
 from tdfg.gyro import GyroError
 from tdfg.model import ModelError, ModelOptions
+from tdfg.loop import LoopError
+from tdfg.motion import MotionError
 from tdfg.sim import SimulationError
 
 
@@ -43,6 +45,59 @@ def cmd_tune(args: argparse.Namespace) -> int:
     return 0
 
 
+def _motion(args: argparse.Namespace):
+    from tdfg import motion as mo
+
+    parts = []
+    if args.rate is not None:
+        parts.append(mo.ConstantRate(tuple(args.rate)))
+    parts += [mo.parse_sine(t, "sine") for t in args.sine]
+    parts += [mo.parse_sine(t, "vibration") for t in args.vibration]
+    if args.coning:
+        parts.append(mo.parse_coning(args.coning))
+    if not parts:
+        return mo.Motion()
+    out = parts[0]
+    for p in parts[1:]:
+        out = out + p
+    return out
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    import math
+    import time
+
+    from tdfg import loop as loop_mod
+    from tdfg.closedloop import ClosedLoop
+
+    g = _load_gyro(args.gyro, args.gimbals)
+    overrides = {k: v for k, v in (("scale_factor_asymmetry", args.asymmetry),
+                                   ("sample_rate_hz", args.sample_rate),
+                                   ("delay_samples", args.delay)) if v is not None}
+    loop = loop_mod.load(args.loop, g, **overrides)
+    motion = _motion(args)
+    cl = ClosedLoop(g, loop, ModelOptions(platform="driven", timestep_s=args.timestep),
+                    output_rate_hz=args.output_rate)
+    t0 = time.monotonic()
+    res = cl.run(motion, args.duration, settle_s=args.settle)
+    wall = time.monotonic() - t0
+    out = res.to_dict()
+    out["wall_time_s"] = wall
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"{g.name}: {g.gimbal.count} gimbal(s), loop {loop.name} at {loop.sample_rate_hz:g} Hz, "
+          f"motion: {res.motion}")
+    print(f"{res.duration_s:g} s measured after {res.settle_s:.3g} s settling ({wall:.1f} s wall)")
+    print(f"{'axis':>4} {'true rate rad/s':>16} {'indicated rad/s':>16} {'drift deg/hr':>14} {'SF error':>11}")
+    for k, ax in enumerate("xy"):
+        sf = out["scale_factor_error"][k]
+        print(f"{ax:>4} {out['mean_true_rate_rad_s'][k]:16.9f} {out['mean_indicated_rate_rad_s'][k]:16.9f} "
+              f"{out['drift_deg_per_hr'][k]:14.6f} {'-' if sf is None else f'{sf:11.3e}':>11}")
+    print(f"   z {out['mean_true_rate_rad_s'][2]:16.9f}   (spin axis: no output)")
+    return 0
+
+
 def cmd_mjcf(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -65,6 +120,30 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"physics time step in s (default {ModelOptions.timestep_s:g})")
     t.add_argument("--json", action="store_true", help="print one JSON object")
     t.set_defaults(func=cmd_tune)
+    r = sub.add_parser(
+        "run", help="closed-loop strapdown run on a moving case: drift and scale factor",
+        description="Run the rebalanced gyro on a driven platform. Motions add up: "
+        "--rate WX WY WZ (rad/s, case axes); --sine AXIS:AMP_RAD_S:FREQ_HZ[:PHASE_RAD] (angular rate "
+        "sinusoid, repeatable); --vibration AXIS:AMP_M:FREQ_HZ[:PHASE_RAD] (linear displacement, "
+        "world axes, repeatable); --coning HALF_ANGLE_RAD:RATE_RAD_S. Example: "
+        "tdfg run --rate 0 0 0.1 --sine x:0.05:20 --duration 1")
+    r.add_argument("--gyro", default="sdg1", help="preset or TOML file (default sdg1)")
+    r.add_argument("--gimbals", type=int, default=None)
+    r.add_argument("--loop", default="25hz", help="25hz, 50hz or a loop TOML file (default 25hz)")
+    r.add_argument("--rate", type=float, nargs=3, metavar=("WX", "WY", "WZ"), default=None)
+    r.add_argument("--sine", action="append", default=[], metavar="AXIS:AMP:FREQ[:PHASE]")
+    r.add_argument("--vibration", action="append", default=[], metavar="AXIS:AMP_M:FREQ[:PHASE]")
+    r.add_argument("--coning", default=None, metavar="HALF_ANGLE:RATE")
+    r.add_argument("--duration", type=float, default=1.0, help="measured seconds (default 1)")
+    r.add_argument("--settle", type=float, default=None,
+                   help="seconds before measuring (default: 12 slowest loop time constants)")
+    r.add_argument("--asymmetry", type=float, default=None, help="torquer scale-factor asymmetry")
+    r.add_argument("--sample-rate", type=float, default=None, help="loop sample rate, Hz")
+    r.add_argument("--delay", type=int, default=None, help="loop delay, whole samples")
+    r.add_argument("--output-rate", type=float, default=1000.0, help="output rate, Hz (default 1000)")
+    r.add_argument("--timestep", type=float, default=ModelOptions.timestep_s)
+    r.add_argument("--json", action="store_true")
+    r.set_defaults(func=cmd_run)
     x = sub.add_parser("mjcf", help="write the MJCF models (1 and 3 gimbals) and a viewer scene")
     x.add_argument("directory", nargs="?", default="mjcf")
     x.add_argument("--gyro", default="sdg1")
@@ -76,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (GyroError, ModelError, SimulationError) as exc:
+    except (GyroError, ModelError, SimulationError, LoopError, MotionError) as exc:
         print(f"tdfg: error: {exc}", file=sys.stderr)
         return 2
 

@@ -131,10 +131,17 @@ class ClosedLoop:
                             f"{self.loop.sample_rate_hz:g} Hz sampling (need < {1 / (4 * math.pi):.2f} x)")
 
     # ----------------------------------------------------------------- the run
-    def run(self, motion: Motion, duration_s: float, settle_s: float = 0.05,
+    @property
+    def default_settle_s(self) -> float:
+        """12 time constants of the slowest closed-loop pole: its transient is then below 1e-5."""
+        return 12.0 / float(np.min(np.abs(self.poles.real)))
+
+    def run(self, motion: Motion, duration_s: float, settle_s: float | None = None,
             spin_rate_rad_s: float | None = None, record: bool = False, progress: bool | None = None,
             driver_bandwidth_hz: float = 50.0) -> RunResult:
         """Simulate settle_s + duration_s; statistics cover the last duration_s only."""
+        if settle_s is None:
+            settle_s = self.default_settle_s
         if not duration_s > 0 or settle_s < 0:
             raise LoopError(f"duration_s must be positive and settle_s non-negative "
                             f"(got {duration_s!r}, {settle_s!r})")

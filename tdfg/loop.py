@@ -90,6 +90,37 @@ def preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
                       fc_den=(1.0 / wf, 1.0), **overrides)
 
 
+def load(spec: str, gyro: Gyro, **overrides) -> LoopDesign:
+    """A preset name (25hz, 50hz) or a TOML file with the LoopDesign fields (name optional)."""
+    import dataclasses
+    import tomllib
+    from pathlib import Path
+
+    if spec in ("25hz", "50hz"):
+        return preset(spec, gyro, **overrides)
+    path = Path(spec)
+    if not path.is_file():
+        raise LoopError(f"loop {spec!r}: neither a preset (25hz, 50hz) nor a file")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise LoopError(f"{path}: malformed TOML: {exc}") from None
+    fields = {f.name: f for f in dataclasses.fields(LoopDesign)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise LoopError(f"{unknown[0]}: unknown key (known: {', '.join(fields)})")
+    for key in ("fd_num", "fd_den", "fc_num", "fc_den"):
+        if key not in data:
+            raise LoopError(f"{key}: required key is missing")
+        if not isinstance(data[key], list) or not all(
+                isinstance(x, (int, float)) and not isinstance(x, bool) for x in data[key]):
+            raise LoopError(f"{key}: expected a list of numbers")
+        data[key] = tuple(float(x) for x in data[key])
+    data.setdefault("name", path.stem)
+    data.update(overrides)
+    return LoopDesign(**data)
+
+
 @dataclass(frozen=True)
 class DiscreteLoop:
     """Both axes' controller as one discrete system: [s'; M] = step @ [s; theta]."""

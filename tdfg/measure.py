@@ -97,9 +97,11 @@ class DriftStatistics:
 
     @property
     def scale_factor_error(self) -> np.ndarray:
-        """indicated / true - 1 per input axis (nan where the true angle is zero)."""
+        """indicated / true - 1 per input axis; nan where the mean true rate is below 1e-6 rad/s
+        (0.2 deg/hr), where a scale factor means nothing."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(self.true_rad[:2] != 0, self.indicated_rad / self.true_rad[:2] - 1.0, np.nan)
+            ok = np.abs(self.true_rad[:2]) > 1e-6 * self.time_s
+            return np.where(ok, self.indicated_rad / self.true_rad[:2] - 1.0, np.nan)
 
     @property
     def mean_specific_force_m_s2(self) -> np.ndarray:

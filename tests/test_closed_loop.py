@@ -1,0 +1,152 @@
+"""Closed-loop strapdown operation against closed forms (seed Ch. 3; equations.md B)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tdfg import loop as loop_mod
+from tdfg import theory
+from tdfg.closedloop import ClosedLoop
+from tdfg.loop import LoopDesign, LoopError
+from tdfg.model import ModelOptions
+from tdfg.motion import AngularSine, ConstantRate, Motion, Sampled
+from tdfg.sim import SimulationError
+
+
+@pytest.fixture(scope="module")
+def loop25(sdg1):
+    return loop_mod.preset("25hz", sdg1)
+
+
+@pytest.fixture(scope="module")
+def driven(sdg1, loop25):
+    return ClosedLoop(sdg1, loop25, output_rate_hz=5000.0)
+
+
+@pytest.mark.parametrize("rate", [(0.1, 0, 0), (0, 0.1, 0), (0.07, -0.05, 0), (-0.0707, -0.0707, 0)])
+def test_constant_rate_scale_factor(driven, rate):
+    """Omega_hat = (My, -Mx)/H_c (seed 3.3-3) with H_c = (C_r + sum(A - B + C)/2) N (B):
+    scale-factor error below 1e-5. The transient left after the default settling is e^-12 of the
+    steady deflection, 1e-7 of the rate over 0.1 s. Rates stay near 0.1 rad/s: the multibody adds an
+    error growing as the square of the steady deflection (2e-5 at 0.25 rad/s in the 25 Hz loop,
+    a quarter of that in the 50 Hz loop) that the linear theory does not have."""
+    res = driven.run(ConstantRate(rate), duration_s=0.1)
+    sf = res.stats.scale_factor_error
+    for k in range(2):
+        if rate[k] != 0:
+            assert abs(sf[k]) < 1e-5, (rate, sf)
+    # the truth is the simulated case, not the command: the heavy platform still lags a little
+    assert np.allclose(res.stats.mean_true_rate_rad_s, rate, rtol=2e-3, atol=1e-6)
+
+
+def test_spin_axis_rate_gives_no_output(driven):
+    res = driven.run(ConstantRate((0.0, 0.0, 0.1)), duration_s=0.1)
+    assert np.all(np.abs(res.stats.mean_indicated_rate_rad_s) < 1e-9)
+    assert res.stats.mean_true_rate_rad_s[2] == pytest.approx(0.1, rel=2e-3)
+
+
+def _fit(t, y, w):
+    basis = np.stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)], axis=1)
+    c, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return c[0] - 1j * c[1]
+
+
+@pytest.mark.parametrize("freq", [5.0, 10.0, 20.0, 35.0, 50.0])
+def test_frequency_response(sdg1, loop25, driven, freq):
+    """Gain within 1 % and phase within 1 deg of the analytic sampled closed loop
+    (seed 3.2-8 / 3.3-7 in matrix form, tdfg.loop.closed_loop_response), up to twice the bandwidth."""
+    res = driven.run(AngularSine("x", 0.05, freq), duration_s=max(0.1, 2 / freq), record=True)
+    a = res.recording.arrays()
+    t = a["time_s"] - 0.5 / 5000.0  # interval mid-points; both series are interval means
+    keep = t > res.settle_s
+    w = 2 * math.pi * freq
+    true_x = _fit(t[keep], a["true_rate_rad_s"][keep, 0], w)
+    for k in range(2):
+        g_sim = _fit(t[keep], a["indicated_rate_rad_s"][keep, k], w) / true_x
+        g_th = loop_mod.closed_loop_response(sdg1, loop25, freq)[k, 0]
+        if k == 0:  # the direct axis: the gain and phase a user quotes
+            assert abs(g_sim) == pytest.approx(abs(g_th), rel=1e-2)
+            assert abs(math.degrees(np.angle(g_sim / g_th))) < 1.0
+        else:  # cross axis, relative to the direct gain
+            assert abs(g_sim - g_th) < 1e-2 * abs(loop_mod.closed_loop_response(sdg1, loop25, freq)[0, 0])
+
+
+def test_angular_acceleration_sensitivity(sdg1, driven):
+    """A ramp of case rate about x (constant acceleration alpha) leaves, once the loop has settled,
+    a constant cross-axis error (I / H_c) alpha on y (seed 3.3-7, 4.1.4; equations.md C) and the
+    loop lag -(H / kd) alpha on x. Exact for a ramp: higher terms of the loop vanish on it."""
+    alpha = 0.2  # rad/s^2; the rate reaches 0.04 rad/s, where nonlinear terms are below 1e-3
+    ramp = Sampled(np.array([0.0, 1.0]), np.array([[0.0, 0, 0], [alpha, 0, 0]]), np.zeros((2, 3)))
+    res = driven.run(ramp, duration_s=0.1)
+    drift = res.stats.mean_drift_rad_s
+    expected = theory.transverse_inertia_kg_m2(sdg1) / theory.scale_factor_n_m_s(sdg1)
+    assert drift[1] / alpha == pytest.approx(expected, rel=2e-2)
+    kd = driven.loop.fd_num[0]
+    assert drift[0] / alpha == pytest.approx(-theory.angular_momentum_n_m_s(sdg1) / kd, rel=2e-2)
+
+
+def test_torquer_reactions_are_internal(sdg1, loop25):
+    """Platform free to rotate, no gravity: platform + gyro angular momentum is conserved while
+    the loop rebalances a real rate."""
+    opts = ModelOptions(platform="free", gravity_m_s2=(0.0, 0.0, 0.0), platform_inertia_kg_m2=(0.05,) * 3)
+    cl = ClosedLoop(sdg1, loop25, opts)
+    rate = ConstantRate((0.3, -0.2, 0.1))
+    cl._reset(rate, sdg1.motor.spin_rate_rad_s)
+    l0 = cl.sim.angular_momentum_n_m_s()
+    res = cl.run(rate, duration_s=0.1, settle_s=0.0)
+    l1 = cl.sim.angular_momentum_n_m_s()
+    assert np.linalg.norm(l1 - l0) / np.linalg.norm(l0) < 1e-8
+    assert np.linalg.norm(res.stats.mean_indicated_rate_rad_s) > 0.1  # the torquer was working
+
+
+def test_torquer_asymmetry_rectifies(sdg1):
+    """Torque M (1 +- a/2) for M >< 0 under Omega_x = W sin(w t). The loop holds the mean actual
+    torque at zero, so the mean command is -(a/2) <|M|> and the x output drifts by
+    -(a/2)(2/pi) |G_xx(jw)| W (G: the closed loop). Differential: a = 50e-6 minus a = 0."""
+    a, w_amp, freq = 50e-6, 0.5, 4.0
+    drift = {}
+    for asym in (0.0, a):
+        cl = ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=asym))
+        drift[asym] = cl.run(AngularSine("x", w_amp, freq), duration_s=0.5).stats.mean_drift_rad_s
+    g = loop_mod.closed_loop_response(sdg1, loop_mod.preset("25hz", sdg1), freq)
+    predicted = -(a / math.pi) * abs(g[0, 0]) * w_amp
+    assert drift[a][0] - drift[0.0][0] == pytest.approx(predicted, rel=0.05)
+
+
+def test_unstable_and_underdamped_loops_are_refused(sdg1, loop25):
+    kd = loop25.fd_num[0]
+    pure_cross = LoopDesign("pure", (kd,), (1.0,), (0.0,), (1.0,))
+    with pytest.raises(LoopError, match=r"unstable: closed-loop pole at s = .*Hz"):
+        ClosedLoop(sdg1, pure_cross)
+    with pytest.raises(LoopError, match="unstable"):
+        ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, delay_samples=5))
+    with pytest.raises(LoopError, match="under-damped"):
+        ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, min_damping_ratio=0.6))
+    with pytest.raises(LoopError, match="improper"):
+        LoopDesign("d", (1.0, 0.0), (1.0,), (0.0,), (1.0,))
+    with pytest.raises(LoopError, match="whole number of physics steps"):
+        ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, sample_rate_hz=3333.0))
+    with pytest.raises(LoopError, match="unknown preset"):
+        loop_mod.preset("100hz", sdg1)
+
+
+def test_divergence_stops_with_time_and_state(sdg1, loop25):
+    """A light free case is outside the loop's design model and goes unstable: the run stops."""
+    cl = ClosedLoop(sdg1, loop25, ModelOptions(platform="free", gravity_m_s2=(0.0, 0.0, 0.0)))
+    with pytest.raises(SimulationError, match=r"diverged at t = [0-9.]+ s: rotor tilt .* qpos"):
+        cl.run(ConstantRate((0.3, -0.2, 0.1)), duration_s=0.3, settle_s=0.0)
+
+
+def test_fixed_platform_refuses_motion(sdg1, loop25):
+    cl = ClosedLoop(sdg1, loop25, ModelOptions(platform="fixed"))
+    with pytest.raises(LoopError, match="driven"):
+        cl.run(AngularSine("x", 0.1, 5.0), duration_s=0.01)
+    assert cl.run(Motion(), duration_s=0.01, settle_s=0.0).stats.n > 0
+
+
+def test_same_input_same_result_bit_for_bit(sdg1, loop25):
+    runs = [ClosedLoop(sdg1, loop25).run(AngularSine("y", 0.05, 20.0), duration_s=0.02, settle_s=0.0)
+            for _ in range(2)]
+    assert runs[0].stats.indicated_rad.tobytes() == runs[1].stats.indicated_rad.tobytes()
+    assert runs[0].stats.true_rad.tobytes() == runs[1].stats.true_rad.tobytes()

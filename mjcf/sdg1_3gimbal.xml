@@ -25,7 +25,7 @@
             <geom size="0.0006 0.008" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
             <geom size="0.0006 0.0072" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
             <body name="rotor">
-              <inertial pos="0 0 0" mass="0.24995" diaginertia="7.03859e-05 7.03859e-05 0.000140732"/>
+              <inertial pos="0 0 0" mass="0.0833333" diaginertia="2.34667e-05 2.34667e-05 4.692e-05"/>
               <joint name="gimbal0_outer" stiffness="0.00946522" axis="0 1 0"/>
               <geom name="rotor_disc" size="0.018 0.004" type="cylinder" contype="0" conaffinity="0" group="1" rgba="0.85 0.65 0.2 1" mass="0"/>
               <geom name="rotor_mark" size="0.0171 0.0015 0.0042" type="box" contype="0" conaffinity="0" group="1" rgba="0.3 0.2 0.1 1" mass="0"/>
@@ -38,8 +38,9 @@
             <geom size="0.0006 0.008" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
             <geom size="0.0006 0.0072" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
             <body name="rotor_seg1" quat="0.866025 0 0 -0.5">
-              <inertial pos="0 0 0" mass="2.5e-05" diaginertia="7.04e-09 7.04e-09 1.4076e-08"/>
+              <inertial pos="0 0 0" mass="0.0833333" diaginertia="2.34667e-05 2.34667e-05 4.692e-05"/>
               <joint name="gimbal1_outer" stiffness="0.00946522" axis="-0.866025 0.5 0"/>
+              <joint name="rotor_seg1_twist"/>
             </body>
           </body>
           <body name="gimbal2" quat="0.5 0 0 0.866025">
@@ -48,8 +49,9 @@
             <geom size="0.0006 0.008" quat="0.707107 0 0.707107 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
             <geom size="0.0006 0.0072" quat="0.707107 0.707107 0 0" type="capsule" contype="0" conaffinity="0" group="1" rgba="0.2 0.4 0.8 1" mass="0"/>
             <body name="rotor_seg2" quat="0.5 0 0 -0.866025">
-              <inertial pos="0 0 0" mass="2.5e-05" diaginertia="7.04e-09 7.04e-09 1.4076e-08"/>
+              <inertial pos="0 0 0" mass="0.0833333" diaginertia="2.34667e-05 2.34667e-05 4.692e-05"/>
               <joint name="gimbal2_outer" stiffness="0.00946522" axis="-0.866025 -0.5 0"/>
+              <joint name="rotor_seg2_twist"/>
             </body>
           </body>
         </body>

@@ -42,6 +42,7 @@ class Recording:
     tilt_rad: list = field(default_factory=list)  # (2,) at the sample instant
     torque_n_m: list = field(default_factory=list)  # (2,) M applied
     spin_rate_rad_s: list = field(default_factory=list)
+    qpos: list = field(default_factory=list)  # full MuJoCo qpos at the sample instant (replays)
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
@@ -246,6 +247,7 @@ class ClosedLoop:
                         rec.tilt_rad.append((th_x, th_y))
                         rec.torque_n_m.append((mx, my))
                         rec.spin_rate_rad_s.append(d.qvel[sim.h.spin_dof])
+                        rec.qpos.append(d.qpos.copy())
                     out_ind = np.zeros(2)
                     out_true = np.zeros(3)
             bar.advance(len(kk))

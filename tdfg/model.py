@@ -2,11 +2,12 @@
 
 Tree: world -> platform -> case -> shaft (spin hinge, velocity-servo motor) -> n gimbals on inner
 flexure hinges -> rotor on the outer flexure hinge of gimbal 0. For n >= 2, gimbal i >= 1 carries
-a rotor segment on its own outer hinge, welded to the rotor. The segments carry a small share of
-the rotor's mass properties (segment_share), the rotor the rest, so that the assembly has
-exactly the rotor's mass and inertia. The welds are MuJoCo soft equality constraints; their
-stiffness is set from the time step (``closure_timeconst_steps``) and verified in tests and
-benchmarks.
+a rotor segment on its own outer hinge, welded to the rotor; each segment carries 1/n of the
+rotor's mass properties, so that the welded assembly is exactly the rotor. Each segment also turns
+freely about the spin axis relative to its gimbal (a twist release): parallel Hooke joints
+disagree at second order about that axis, and a weld that forbade the twist would turn the
+disagreement into spurious torques. The welds are MuJoCo soft equality constraints with time
+constant ``closure_timeconst_steps`` x dt; their accuracy is measured in benchmarks/convergence.py.
 
 All hinges pass through the centre of support (the case origin); case z is the motor shaft.
 """
@@ -43,9 +44,12 @@ class ModelOptions:
     closure_timeconst_steps: float = 2.0
     closure_dampratio: float = 1.0
     closure_impedance: float = 0.95
-    # Fraction of the rotor's mass properties carried by each welded segment; None: the balanced
-    # value of segment_share() (benchmarks/README.md, "Loop closures").
+    # Fraction of the rotor's mass properties carried by each welded segment; None: 1/n each.
     closure_segment_share: float | None = None
+    # A free twist hinge (about the rotor's spin axis) on every welded segment. Two Hooke joints in
+    # parallel disagree at second order in the tilt about the spin axis (alpha beta / 2 each,
+    # docs/theory.md T-1); a weld that forbids the twist turns that into spurious torques.
+    closure_twist_release: bool = True
     platform: str = "fixed"
     # "fixed": welded to the world; "free": a free joint (momentum checks); "driven": three slides
     # (world x, y, z) and a ball joint, pushed by computed forces to follow a commanded motion.
@@ -170,6 +174,8 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
                               axis=[-math.sin(psi), math.cos(psi), 0.0])
         outer.stiffness = [fx.outer_stiffness_n_m_per_rad, 0.0, 0.0]
         outer.damping = [fx.outer_damping_n_m_s_per_rad, 0.0, 0.0]
+        if i > 0 and options.closure_twist_release:
+            seg.add_joint(name=f"rotor_seg{i}_twist", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
         share = 1.0 - (n - 1) * seg_share if i == 0 else seg_share
         _inertial(seg, r.mass_kg * share, (r.transverse_inertia_kg_m2 * share,
                   r.transverse_inertia_kg_m2 * share, r.polar_inertia_kg_m2 * share), rotor_ipos)
@@ -196,18 +202,13 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
 
 
 def segment_share(options: ModelOptions, gimbals: int) -> float:
-    """Share of the rotor carried by each welded segment.
+    """Share of the rotor's mass properties carried by each welded segment: 1/n unless set.
 
-    Measured (benchmarks/convergence.py): a weld of time constant tc and impedance d adds an error
-    of opposite signs from two sources, one growing as share * d / ((1 - d) tc^2) (the weld's
-    stiffness acting on the segment's inertia), one as (1 - d) tc^2 / (d * share) (the fraction
-    1 - d of the outer flexure torque the weld lets through, on the segment alone). They balance at
-    share ~ tc^2 (1 - d) / d: 1e-4 at dt = 1e-5 s, tc = 2 dt, d = 0.95, scaled from there."""
+    With the twist released the welded segments are simply parts of one rigid rotor, and the
+    closure error no longer depends on the share (benchmarks/README.md, "Loop closures")."""
     if options.closure_segment_share is not None:
         return options.closure_segment_share
-    d = options.closure_impedance
-    tc = options.closure_timeconst_steps * options.timestep_s
-    return min(1.0 / gimbals, 1.0e-4 * (tc / 2.0e-5) ** 2 * ((1 - d) / d) / (0.05 / 0.95))
+    return 1.0 / gimbals
 
 
 def spin_inertia_kg_m2(gyro: Gyro) -> float:

@@ -198,9 +198,10 @@ class LinearSine(Motion):
 
 @dataclass(frozen=True)
 class Coning(Motion):
-    """Classical coning of half-angle alpha at rate Omega (equations.md C):
-    q(t) = [cos(a/2), 0, sin(a/2) cos Wt, sin(a/2) sin Wt]; body rate
-    w = [-2 W sin^2(a/2), -W sin a sin Wt, W sin a cos Wt] (x is the cone axis in the case)."""
+    """Classical coning of half-angle alpha at rate Omega about the case z (spin) axis, so that the
+    oscillating rates fall on the gyro's input axes x, y (equations.md C, axes relabelled x->z,
+    y->x, z->y): q(t) = [cos(a/2), sin(a/2) cos Wt, sin(a/2) sin Wt, 0], body rate
+    w = [-W sin a sin Wt, W sin a cos Wt, -2 W sin^2(a/2)]."""
 
     half_angle_rad: float = 0.0
     rate_rad_s: float = 0.0
@@ -215,28 +216,38 @@ class Coning(Motion):
         a, w = self.half_angle_rad, self.rate_rad_s
         t = np.asarray(t)
         out = np.empty((np.size(t), 3))
-        out[:, 0] = -2 * w * math.sin(a / 2) ** 2
-        out[:, 1] = -w * math.sin(a) * np.sin(w * t)
-        out[:, 2] = w * math.sin(a) * np.cos(w * t)
+        out[:, 0] = -w * math.sin(a) * np.sin(w * t)
+        out[:, 1] = w * math.sin(a) * np.cos(w * t)
+        out[:, 2] = -2 * w * math.sin(a / 2) ** 2
         return out
 
     def angular_accel(self, t):
         a, w = self.half_angle_rad, self.rate_rad_s
         t = np.asarray(t)
         out = np.zeros((np.size(t), 3))
-        out[:, 1] = -w * w * math.sin(a) * np.cos(w * t)
-        out[:, 2] = -w * w * math.sin(a) * np.sin(w * t)
+        out[:, 0] = -w * w * math.sin(a) * np.cos(w * t)
+        out[:, 1] = -w * w * math.sin(a) * np.sin(w * t)
         return out
 
+    def attitude(self, t: np.ndarray) -> np.ndarray:
+        """q(t), (k, 4), MuJoCo order."""
+        a, w = self.half_angle_rad, self.rate_rad_s
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return np.stack([np.full_like(t, math.cos(a / 2)), math.sin(a / 2) * np.cos(w * t),
+                         math.sin(a / 2) * np.sin(w * t), np.zeros_like(t)], axis=1)
+
     def initial_quat(self):
-        a = self.half_angle_rad
-        return np.array([math.cos(a / 2), 0.0, math.sin(a / 2), 0.0])
+        return self.attitude(np.array([0.0]))[0]
+
+    def true_coning_rate_rad_s(self) -> float:
+        """Rectified coning rate about the cone axis, W (1 - cos a) = 2 W sin^2(a/2) (equations.md C)."""
+        return self.rate_rad_s * (1 - math.cos(self.half_angle_rad))
 
     def max_frequency_rad_s(self):
         return abs(self.rate_rad_s)
 
     def describe(self):
-        return f"coning half-angle {self.half_angle_rad:g} rad at {self.rate_rad_s:g} rad/s"
+        return f"coning half-angle {self.half_angle_rad:g} rad at {self.rate_rad_s:g} rad/s about z"
 
 
 def sculling(angle_amplitude_rad: float, displacement_amplitude_m: float, frequency_hz: float,

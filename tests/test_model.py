@@ -21,7 +21,7 @@ def test_values_reach_the_compiled_model(sdg1, n):
     m = build_model(g, opts)
     h = Handles.of(m)
     assert len(h.inner_dof) == n and m.neq == n - 1
-    assert m.nv == 1 + 2 * n  # spin + inner + outer hinge per gimbal
+    assert m.nv == 1 + 2 * n + (n - 1)  # spin, inner + outer hinge per gimbal, twist per weld
     for i, psi in enumerate(g.gimbal.hinge_angles_rad):
         gi = m.body(f"gimbal{i}")
         np.testing.assert_allclose(gi.inertia, [g.gimbal.inner_axis_inertia_kg_m2,

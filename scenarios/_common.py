@@ -1,0 +1,29 @@
+"""What every scenario shares: its command line and its output folder."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+
+def parser(name: str, doc: str) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=f"tdfg scenario {name}", description=doc)
+    p.add_argument("--out", type=Path, default=Path("out") / name, help=f"output folder (default out/{name})")
+    p.add_argument("--rrd", type=Path, default=None, help="replay path (default OUT/NAME.rrd)")
+    p.add_argument("--gyro", default="sdg1", help="preset or TOML file (default sdg1)")
+    p.add_argument("--quick", action="store_true", help="short runs: a smoke test, not a measurement")
+    p.add_argument("--no-progress", action="store_true")
+    return p
+
+
+def main(module, argv=None) -> int:
+    name = module.__name__.rsplit(".", 1)[-1]
+    args = parser(name, module.__doc__).parse_args(argv)
+    rrd = args.rrd or args.out / f"{name}.rrd"
+    t0 = time.monotonic()
+    result = module.run(args.out, rrd=rrd, gyro_spec=args.gyro, quick=args.quick,
+                        progress=False if args.no_progress else None)
+    print(result["table"])
+    print(f"\nwrote {args.out}/{name}.json, {args.out}/{name}.csv, {rrd}  ({time.monotonic() - t0:.1f} s)")
+    return 0

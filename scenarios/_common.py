@@ -17,12 +17,11 @@ def parser(name: str, doc: str) -> argparse.ArgumentParser:
     return p
 
 
-def main(module, argv=None) -> int:
-    name = module.__name__.rsplit(".", 1)[-1]
-    args = parser(name, module.__doc__).parse_args(argv)
+def main(name: str, run, doc: str, argv=None) -> int:
+    args = parser(name, doc).parse_args(argv)
     rrd = args.rrd or args.out / f"{name}.rrd"
     t0 = time.monotonic()
-    result = module.run(args.out, rrd=rrd, gyro_spec=args.gyro, quick=args.quick,
+    result = run(args.out, rrd=rrd, gyro_spec=args.gyro, quick=args.quick,
                         progress=False if args.no_progress else None)
     print(result["table"])
     print(f"\nwrote {args.out}/{name}.json, {args.out}/{name}.csv, {rrd}  ({time.monotonic() - t0:.1f} s)")

@@ -77,4 +77,4 @@ def run(out: Path, rrd: Path | None = None, gyro_spec: str = "sdg1", quick: bool
 if __name__ == "__main__":
     from scenarios import _common
 
-    sys.exit(_common.main(sys.modules[__name__]))
+    sys.exit(_common.main("tuning_sweep", run, __doc__))

@@ -79,8 +79,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     cl = ClosedLoop(g, loop, ModelOptions(platform="driven", timestep_s=args.timestep),
                     output_rate_hz=args.output_rate)
     t0 = time.monotonic()
-    res = cl.run(motion, args.duration, settle_s=args.settle)
+    res = cl.run(motion, args.duration, settle_s=args.settle, record=args.rrd is not None)
     wall = time.monotonic() - t0
+    if args.rrd:
+        from tdfg import replay
+
+        replay.write_rrd(args.rrd, cl.sim.model, res.recording.arrays(), exaggeration=args.exaggeration)
     out = res.to_dict()
     out["wall_time_s"] = wall
     if args.json:
@@ -95,7 +99,31 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"{ax:>4} {out['mean_true_rate_rad_s'][k]:16.9f} {out['mean_indicated_rate_rad_s'][k]:16.9f} "
               f"{out['drift_deg_per_hr'][k]:14.6f} {'-' if sf is None else f'{sf:11.3e}':>11}")
     print(f"   z {out['mean_true_rate_rad_s'][2]:16.9f}   (spin axis: no output)")
+    if args.rrd:
+        print(f"replay: {args.rrd} (rerun {args.rrd})")
     return 0
+
+
+def cmd_scenario(args: argparse.Namespace) -> int:
+    try:
+        import scenarios
+    except ImportError:
+        print("tdfg: error: the scenarios package is not installed (pip install -e . from the "
+              "repository)", file=sys.stderr)
+        return 2
+    if args.list or not args.name:
+        for name in scenarios.NAMES:
+            doc = (scenarios.load(name).__doc__ or "").strip().splitlines()[0]
+            print(f"{name:14} {doc}")
+        return 0
+    try:
+        module = scenarios.load(args.name)
+    except KeyError as exc:
+        print(f"tdfg: error: {exc.args[0]}", file=sys.stderr)
+        return 2
+    from scenarios import _common
+
+    return _common.main(args.name, module.run, module.__doc__, args.rest)
 
 
 def cmd_mjcf(args: argparse.Namespace) -> int:
@@ -142,8 +170,15 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--delay", type=int, default=None, help="loop delay, whole samples")
     r.add_argument("--output-rate", type=float, default=1000.0, help="output rate, Hz (default 1000)")
     r.add_argument("--timestep", type=float, default=ModelOptions.timestep_s)
+    r.add_argument("--rrd", default=None, help="write a Rerun replay here (open with `rerun PATH`)")
+    r.add_argument("--exaggeration", type=float, default=100.0, help="deflection factor in the replay")
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=cmd_run)
+    sc = sub.add_parser("scenario", help="run a scenario script (--list shows them)", add_help=False)
+    sc.add_argument("name", nargs="?", default=None)
+    sc.add_argument("--list", action="store_true")
+    sc.add_argument("rest", nargs=argparse.REMAINDER)
+    sc.set_defaults(func=cmd_scenario)
     x = sub.add_parser("mjcf", help="write the MJCF models (1 and 3 gimbals) and a viewer scene")
     x.add_argument("directory", nargs="?", default="mjcf")
     x.add_argument("--gyro", default="sdg1")

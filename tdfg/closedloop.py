@@ -186,9 +186,9 @@ class ClosedLoop:
             kk = np.arange(k0, min(k0 + chunk, n_total))
             if driven:
                 t_mid = (kk + 0.5) * T
-                w_des = motion.angular_rate(kk * T + T)
+                w_des = motion.angular_rate(kk * T)  # compared with the velocity now, at t_k
                 a_ang = motion.angular_accel(t_mid) @ m_ang.T
-                v_des = motion.linear_velocity(kk * T + T)
+                v_des = motion.linear_velocity(kk * T)
                 a_lin = motion.linear_accel(t_mid) @ m_lin.T
             for j, k in enumerate(kk):
                 # 1. pickoff

@@ -151,3 +151,25 @@ def contents(path: str | Path) -> tuple[set[str], set[str]]:
         entities.add(str(chunk.entity_path))
         timelines.update(chunk.timeline_names)
     return entities, timelines
+
+
+def scalars(path: str | Path, prefix: str = "/signals/") -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Scalar series stored in an .rrd: entity -> (time s, values), sorted by time."""
+    from rerun.chunk import RrdReader
+
+    parts: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+    for chunk in RrdReader(str(path)).store().stream():
+        entity = str(chunk.entity_path)
+        if not entity.startswith(prefix) or "time" not in chunk.timeline_names:
+            continue
+        rb = chunk.to_record_batch()
+        t = rb.column("time").cast("int64").to_numpy() * 1e-9
+        v = np.array([x[0] for x in rb.column("Scalars:scalars").to_pylist()], dtype=float)
+        parts.setdefault(entity, []).append((t, v))
+    out = {}
+    for entity, chunks in parts.items():
+        t = np.concatenate([c[0] for c in chunks])
+        v = np.concatenate([c[1] for c in chunks])
+        order = np.argsort(t, kind="stable")
+        out[entity] = (t[order], v[order])
+    return out

@@ -43,6 +43,9 @@ class Recording:
     torque_n_m: list = field(default_factory=list)  # (2,) M applied
     spin_rate_rad_s: list = field(default_factory=list)
     qpos: list = field(default_factory=list)  # full MuJoCo qpos at the sample instant (replays)
+    indicated_increment_rad: list = field(default_factory=list)  # (2,) over the output interval
+    true_increment_rad: list = field(default_factory=list)  # (3,) case rotation over the interval
+    specific_force_m_s2: list = field(default_factory=list)  # (3,) case accelerometer, case axes
 
     def arrays(self) -> dict[str, np.ndarray]:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
@@ -248,6 +251,9 @@ class ClosedLoop:
                         rec.torque_n_m.append((mx, my))
                         rec.spin_rate_rad_s.append(d.qvel[sim.h.spin_dof])
                         rec.qpos.append(d.qpos.copy())
+                        rec.indicated_increment_rad.append(out_ind.copy())
+                        rec.true_increment_rad.append(out_true.copy())
+                        rec.specific_force_m_s2.append(sens[acc:acc + 3].copy())
                     out_ind = np.zeros(2)
                     out_true = np.zeros(3)
             bar.advance(len(kk))

@@ -150,3 +150,40 @@ def test_same_input_same_result_bit_for_bit(sdg1, loop25):
             for _ in range(2)]
     assert runs[0].stats.indicated_rad.tobytes() == runs[1].stats.indicated_rad.tobytes()
     assert runs[0].stats.true_rad.tobytes() == runs[1].stats.true_rad.tobytes()
+
+
+def _amp(t, y, w):
+    return abs(_fit(t, y, w))
+
+
+@pytest.mark.parametrize("freq", [1.0, 50.0])
+def test_spin_motor_follows_slow_and_decouples_from_fast_case_motion(sdg1, loop25, freq):
+    """Speed loop of bandwidth w_b on the spin hinge (first order, seed 4.1.1): under a case rate
+    W sin(w t) about z the rotor's speed relative to the case deviates by |s/(s + w_b)| W:
+    ~0 well below w_b (the rotor follows the case), ~W well above (it keeps its inertial speed)."""
+    w_amp = 0.2
+    cl = ClosedLoop(sdg1, loop25)
+    res = cl.run(AngularSine("z", w_amp, freq), duration_s=max(0.06, 1.0 / freq), settle_s=0.1, record=True)
+    a = res.recording.arrays()
+    w = 2 * math.pi * freq
+    keep = a["time_s"] > res.settle_s
+    dev = _amp(a["time_s"][keep], a["spin_rate_rad_s"][keep], w)
+    wb = 2 * math.pi * sdg1.motor.speed_loop_bandwidth_hz
+    expected = abs(1j * w / (1j * w + wb)) * w_amp
+    assert dev == pytest.approx(expected, rel=0.02, abs=2e-3 * w_amp)
+
+
+def test_truth_specific_force_from_the_case_accelerometer(sdg1, loop25):
+    """Linear vibration a sin(w t) along z plus gravity: the case accelerometer reads 9.81 m/s^2
+    on z on average and a w^2 of oscillation (truth from the case, not the command)."""
+    from tdfg.motion import LinearSine
+
+    amp, freq = 1e-4, 20.0
+    res = ClosedLoop(sdg1, loop25).run(LinearSine("z", amp, freq), duration_s=0.1, settle_s=0.05, record=True)
+    a = res.recording.arrays()
+    keep = a["time_s"] > res.settle_s
+    w = 2 * math.pi * freq
+    assert res.stats.mean_specific_force_m_s2[2] == pytest.approx(9.81, rel=1e-3)
+    assert _amp(a["time_s"][keep], a["specific_force_m_s2"][keep, 2], w) == pytest.approx(amp * w * w, rel=1e-2)
+    np.testing.assert_allclose(np.sum(a["indicated_increment_rad"], axis=0),
+                               np.sum(a["indicated_rate_rad_s"], axis=0) * 1e-3, rtol=1e-12, atol=1e-18)

@@ -126,6 +126,30 @@ def cmd_scenario(args: argparse.Namespace) -> int:
     return _common.main(args.name, module.run, module.__doc__, args.rest)
 
 
+def cmd_terms(args: argparse.Namespace) -> int:
+    import time
+
+    from scenarios import terms
+    from tdfg import report
+
+    g = _load_gyro(args.gyro, None)
+    t0 = time.monotonic()
+    results = terms.run_all(g, quick=args.quick, progress=None if not args.json else False)
+    rows = [dict(zip(terms.HEADER, r.row())) for r in results]
+    if args.out:
+        report.write_json(f"{args.out}/terms.json", rows)
+        report.write_csv(f"{args.out}/terms.csv", terms.HEADER, [r.row() for r in results])
+    if args.json:
+        print(json.dumps({"gyro": g.name, "terms": report._plain(rows), "wall_time_s": time.monotonic() - t0},
+                         indent=2))
+    else:
+        print(f"{g.name}: simulated drift vs the closed-form error model (seed Table 4.4-1), "
+              f"{time.monotonic() - t0:.0f} s")
+        print(terms.table(results))
+        print("(ratio: simulated / analytic total on that axis; scaling: exponent measured over the decade)")
+    return 0 if all(r.within_tolerance() for r in results) else 1
+
+
 def cmd_mjcf(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -179,6 +203,12 @@ def build_parser() -> argparse.ArgumentParser:
     sc.add_argument("--list", action="store_true")
     sc.add_argument("rest", nargs=argparse.REMAINDER)
     sc.set_defaults(func=cmd_scenario)
+    te = sub.add_parser("terms", help="error-model cross-check: each mechanism, analytic vs simulated")
+    te.add_argument("--gyro", default="sdg1", help="preset or TOML file (default sdg1)")
+    te.add_argument("--quick", action="store_true", help="half-length runs")
+    te.add_argument("--out", default=None, help="also write terms.json and terms.csv here")
+    te.add_argument("--json", action="store_true")
+    te.set_defaults(func=cmd_terms)
     x = sub.add_parser("mjcf", help="write the MJCF models (1 and 3 gimbals) and a viewer scene")
     x.add_argument("directory", nargs="?", default="mjcf")
     x.add_argument("--gyro", default="sdg1")

@@ -28,6 +28,18 @@ class Rotor:
     transverse_inertia_kg_m2: float  # A_r
     # Rotor centre of mass above the centre of support, along the spin axis (seed 4.2-3, delta_z).
     com_offset_m: float = 0.0
+    # Rotor suspension compliance, rotor axes (seed B-6), m/N: three numbers (a diagonal) or a
+    # symmetric 3x3 matrix given row by row (nine numbers). Empty: a rigid suspension.
+    compliance_m_per_n: tuple[float, ...] = ()
+
+    def compliance_matrix(self) -> "np.ndarray | None":
+        """3x3 compliance (m/N) in rotor axes, or None for a rigid suspension."""
+        import numpy as np
+
+        c = self.compliance_m_per_n
+        if not c:
+            return None
+        return np.diag(c) if len(c) == 3 else np.asarray(c, dtype=float).reshape(3, 3)
 
 
 @dataclass(frozen=True)
@@ -128,6 +140,10 @@ def _section(name: str, cls: type, table: Any) -> Any:
             if isinstance(value, bool) or not isinstance(value, int):
                 raise GyroError(f"{full}: expected an integer, got {type(value).__name__} {value!r}")
             values[key] = value
+        elif key == "compliance_m_per_n":
+            if not isinstance(value, list):
+                raise GyroError(f"{full}: expected a list of 3 or 9 numbers (m/N)")
+            values[key] = tuple(_number(f"{full}[{i}]", v) for i, v in enumerate(value))
         elif key == "hinge_angles_rad":
             if not isinstance(value, list):
                 raise GyroError(f"{full}: expected a list of angles in radians")
@@ -198,6 +214,17 @@ def validate(gyro: Gyro) -> Gyro:
     if len(g.hinge_angles_rad) != g.count:
         raise GyroError(f"gimbal.hinge_angles_rad: {len(g.hinge_angles_rad)} angles for "
                         f"gimbal.count = {g.count}")
+    c = r.compliance_m_per_n
+    if c:
+        import numpy as np
+
+        if len(c) not in (3, 9):
+            raise GyroError(f"rotor.compliance_m_per_n: expected 3 or 9 numbers, got {len(c)}")
+        k = r.compliance_matrix()
+        if not np.allclose(k, k.T, rtol=1e-9, atol=0):
+            raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be symmetric")
+        if not np.all(np.linalg.eigvalsh(k) > 0):
+            raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be positive definite")
     if f.inner_stiffness_n_m_per_rad + f.outer_stiffness_n_m_per_rad <= 0.0:
         raise GyroError("flexure: inner and outer stiffness are both zero; nothing to tune")
     return gyro

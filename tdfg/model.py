@@ -24,6 +24,7 @@ import numpy as np
 from tdfg.gyro import Gyro
 
 PLATFORMS = ("fixed", "free", "driven")
+TINY = 1e-6  # mass fraction of a body that only carries joints
 INTEGRATORS = {"RK4": mujoco.mjtIntegrator.mjINT_RK4, "Euler": mujoco.mjtIntegrator.mjINT_EULER,
                "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
                "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST}
@@ -155,7 +156,12 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
     _visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.012], steel, pos=(0, 0, -0.014))
 
     seg_share = segment_share(options, n)
-    rotor_ipos = (0.0, 0.0, r.com_offset_m)
+    compliance = r.compliance_matrix()
+    # The rotor's centre of mass sits com_offset_m above the centre of support. MuJoCo treats an
+    # inertial offset below 1e-6 m as zero (its same-frame test), so the offset is carried by the
+    # rotor bodies' frames instead, with their hinges shifted back onto the centre of support.
+    dz = r.com_offset_m
+    rotor_ipos = (0.0, 0.0, 0.0)
     for i, psi in enumerate(gm.hinge_angles_rad):
         gimbal = shaft.add_body(name=f"gimbal{i}", quat=_zrot_quat(psi))
         inner = gimbal.add_joint(name=f"gimbal{i}_inner", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
@@ -169,16 +175,33 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
         _visual(gimbal, mujoco.mjtGeom.mjGEOM_CAPSULE, [0.0006, ring * 0.9], blue,
                 quat=[math.sqrt(0.5), math.sqrt(0.5), 0, 0])
         # rotor (i = 0) or rotor segment, in the rotor frame (= case frame at zero deflection)
-        seg = gimbal.add_body(name="rotor" if i == 0 else f"rotor_seg{i}", quat=_zrot_quat(-psi))
+        seg = gimbal.add_body(name="rotor" if i == 0 else f"rotor_seg{i}", quat=_zrot_quat(-psi),
+                              pos=[0.0, 0.0, dz])
         outer = seg.add_joint(name=f"gimbal{i}_outer", type=mujoco.mjtJoint.mjJNT_HINGE,
-                              axis=[-math.sin(psi), math.cos(psi), 0.0])
+                              axis=[-math.sin(psi), math.cos(psi), 0.0], pos=[0.0, 0.0, -dz])
         outer.stiffness = [fx.outer_stiffness_n_m_per_rad, 0.0, 0.0]
         outer.damping = [fx.outer_damping_n_m_s_per_rad, 0.0, 0.0]
         if i > 0 and options.closure_twist_release:
-            seg.add_joint(name=f"rotor_seg{i}_twist", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+            seg.add_joint(name=f"rotor_seg{i}_twist", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
+                          pos=[0.0, 0.0, -dz])
         share = 1.0 - (n - 1) * seg_share if i == 0 else seg_share
-        _inertial(seg, r.mass_kg * share, (r.transverse_inertia_kg_m2 * share,
-                  r.transverse_inertia_kg_m2 * share, r.polar_inertia_kg_m2 * share), rotor_ipos)
+        inertia = (r.transverse_inertia_kg_m2 * share, r.transverse_inertia_kg_m2 * share,
+                   r.polar_inertia_kg_m2 * share)
+        if compliance is None:
+            _inertial(seg, r.mass_kg * share, inertia, rotor_ipos)
+        elif i > 0:  # the compliant rotor mass lives on the rotor's sprung body alone
+            _inertial(seg, TINY * r.mass_kg, inertia)
+        else:
+            # rotor frame (hinges, torquer, welds) -> three sprung slides along the principal axes of
+            # the compliance -> the rotor mass (seed B-2: the centre of mass moves by K (m f))
+            _inertial(seg, TINY * r.mass_kg, tuple(TINY * x for x in inertia))
+            lam, vec = np.linalg.eigh(compliance)
+            sprung = seg.add_body(name="rotor_mass")
+            for k in range(3):
+                sl = sprung.add_joint(name=f"rotor_slide{k}", type=mujoco.mjtJoint.mjJNT_SLIDE,
+                                      axis=list(vec[:, k]))
+                sl.stiffness = [1.0 / lam[k], 0.0, 0.0]
+            _inertial(sprung, r.mass_kg * (1 - TINY * (n - 1)), inertia, rotor_ipos)
         if i == 0:
             _visual(seg, mujoco.mjtGeom.mjGEOM_CYLINDER, [disc, 0.004], gold, name="rotor_disc")
             _visual(seg, mujoco.mjtGeom.mjGEOM_BOX, [disc * 0.95, 0.0015, 0.0042], [0.3, 0.2, 0.1, 1],

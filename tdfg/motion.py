@@ -250,6 +250,27 @@ class Coning(Motion):
         return f"coning half-angle {self.half_angle_rad:g} rad at {self.rate_rad_s:g} rad/s about z"
 
 
+@dataclass(frozen=True)
+class RateRamp(Motion):
+    """Constant angular acceleration: rate = alpha (t - centre_s) (case axes), rad/s^2. A window
+    centred on centre_s sees a zero mean rate."""
+
+    accel_rad_s2: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    centre_s: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "accel_rad_s2", tuple(_vec3("accel_rad_s2", self.accel_rad_s2)))
+
+    def angular_rate(self, t):
+        return np.outer(np.atleast_1d(t) - self.centre_s, self.accel_rad_s2)
+
+    def angular_accel(self, t):
+        return np.tile(np.asarray(self.accel_rad_s2), (np.size(t), 1))
+
+    def describe(self):
+        return "rate ramp [{:g}, {:g}, {:g}] rad/s^2".format(*self.accel_rad_s2)
+
+
 def sculling(angle_amplitude_rad: float, displacement_amplitude_m: float, frequency_hz: float,
              rotation_axis: str = "x", translation_axis: str = "y") -> Motion:
     """Angular oscillation about one axis, angle a_e sin(wt), with a translation along another,

@@ -31,7 +31,9 @@ def fastest_rate_rad_s(gyro: Gyro, spin_rate_rad_s: float) -> float:
     f, gm = gyro.flexure, gyro.gimbal
     hinge = math.sqrt(max(f.inner_stiffness_n_m_per_rad, f.outer_stiffness_n_m_per_rad)
                       / min(gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2))
-    return max(2 * abs(spin_rate_rad_s), nut + abs(spin_rate_rad_s), hinge)
+    k = gyro.rotor.compliance_matrix()
+    sprung = 0.0 if k is None else math.sqrt(1.0 / (float(np.linalg.eigvalsh(k).min()) * gyro.rotor.mass_kg))
+    return max(2 * abs(spin_rate_rad_s), nut + abs(spin_rate_rad_s), hinge, sprung)
 
 
 def check_timestep(gyro: Gyro, timestep_s: float, spin_rate_rad_s: float) -> None:

@@ -1,0 +1,258 @@
+"""Cross-checks of the closed-form error model (tdfg.errormodel), mechanism by mechanism.
+
+Each check runs the multibody gyro under the motion that excites one mechanism, on the output axis
+where that mechanism shows, at two excitation levels a decade apart. Runs are paired where a
+symmetry separates the mechanism from what else the motion excites (the pair's half difference:
+a term odd in the flipped quantity survives, scale-factor and other even terms cancel). The
+simulated drift is compared with the analytic total on that axis (all mechanisms, so that what is
+not isolated is still accounted for), and the measured scaling exponent with the expected one.
+
+Tolerance: 5 % of the analytic value plus three standard errors of the simulated drift, the
+standard error taken from the spread of the drift over five equal segments of the run.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from tdfg import errormodel
+from tdfg import gyro as gyro_mod
+from tdfg import loop as loop_mod
+from tdfg import motion as mo
+from tdfg.closedloop import ClosedLoop
+from tdfg.model import ModelOptions
+from tdfg.progress import Progress
+from tdfg.report import DEG_HR_PER_RAD_S
+
+SEGMENTS = 5
+
+
+@dataclass(frozen=True)
+class Check:
+    """One mechanism's excitation. `setup(level, sign)` returns (gyro, loop, motion, options,
+    spin_rate or None); the drift used is (run(+1) - run(-1)) / 2 when `paired`, else run(+1)."""
+
+    mechanism: str
+    axis: int
+    excitation: str
+    levels: tuple[float, float]
+    exponent: float
+    setup: Callable
+    duration_s: float = 0.2
+    paired: bool = True
+    note: str = ""
+    baseline: bool = False  # subtract a run at level 0 (e.g. torquer asymmetry a = 0)
+
+
+def _anisoinertia_low(base, level, sign, duration_s):
+    g = base
+    return g, loop_mod.preset("25hz", g), mo.ConstantRate((0.0, level, sign * level)), None, None
+
+
+def _anisoinertia_high(base, level, sign, duration_s):
+    g = base.replace(motor={"speed_loop_bandwidth_hz": 1.0})
+    m = mo.AngularSine("y", level, 5.0) + mo.AngularSine("z", sign * level, 5.0)
+    return g, loop_mod.preset("50hz", g), m, None, None
+
+
+def _misalignment(base, level, sign, duration_s):
+    g = base.replace(motor={"speed_loop_bandwidth_hz": 200.0})
+    loop = loop_mod.preset("25hz", g)
+    centre = ClosedLoop(g, loop).default_settle_s + duration_s / 2
+    m = mo.ConstantRate((0.1, 0.0, 0.0)) + mo.RateRamp((0.0, 0.0, sign * level), centre)
+    return g, loop, m, None, None
+
+
+def _accel_sensitivity(base, level, sign, duration_s):
+    g = base
+    loop = loop_mod.preset("25hz", g)
+    centre = ClosedLoop(g, loop).default_settle_s + duration_s / 2
+    return g, loop, mo.RateRamp((sign * level, 0.0, 0.0), centre), None, None
+
+
+def _mass_unbalance(base, level, sign, duration_s):
+    g = base.replace(rotor={"com_offset_m": sign * level})
+    return g, loop_mod.preset("25hz", g), mo.Motion(), ModelOptions(platform="driven", gravity_m_s2=(9.81, 0, 0)), None
+
+
+def _compliance(base, level, sign, duration_s):
+    g = base.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    m = mo.LinearSine("y", level, 20.0) + mo.LinearSine("z", level, 20.0, 0.0 if sign > 0 else math.pi)
+    return g, loop_mod.preset("25hz", g), m, None, None
+
+
+def _detuning(base, level, sign, duration_s):
+    g = base
+    return g, loop_mod.preset("25hz", g), mo.ConstantRate((0.1, 0.0, 0.0)), None, g.motor.spin_rate_rad_s * (1 + sign * level)
+
+
+def _asymmetry(base, level, sign, duration_s):
+    g = base
+    return g, loop_mod.preset("25hz", g, scale_factor_asymmetry=level), mo.AngularSine("x", 0.5, 4.0), None, None
+
+
+CHECKS = (
+    Check("anisoinertia", 1, "constant W_y = +-W_z = W rad/s", (0.02, 0.2), 2.0, _anisoinertia_low,
+          note="low frequency: the rotor follows W_z; (C - A) W_y W_z"),
+    Check("cross_coupling", 0, "constant W_y = +-W_z = W rad/s", (0.02, 0.2), 2.0, _anisoinertia_low,
+          note="H W_z theta_y, theta from the loop"),
+    Check("anisoinertia", 1, "W_y, +-W_z: W rad/s at 5 Hz, speed loop 1 Hz, 50 Hz loop", (0.02, 0.2), 2.0,
+          _anisoinertia_high, duration_s=0.4,
+          note="high frequency: the rotor keeps its spin, C drops out; sign reversed"),
+    Check("misalignment", 0, "W_x = 0.1 rad/s, W_z ramp +-a rad/s^2 centred, speed loop 200 Hz", (0.2, 2.0), 1.0,
+          _misalignment, note="(C - A) theta_x W_z'; the speed loop's ramp lag (anisoinertia) is in the total"),
+    Check("acceleration_sensitivity", 1, "W_x ramp +-a rad/s^2, centred", (0.02, 0.2), 1.0, _accel_sensitivity,
+          duration_s=0.1, note="(I/H_c) W_x' on y"),
+    Check("mass_unbalance", 0, "specific force 9.81 m/s^2 along -x, rotor offset +-d m", (1e-7, 1e-6), 1.0,
+          _mass_unbalance, duration_s=0.1),
+    Check("compliance", 1, "vibration along y and z (+-phase), d m at 20 Hz", (1e-4, 1e-3), 2.0, _compliance,
+          duration_s=0.25, note="m^2 (K_zz - K_yy) f_y f_z"),
+    Check("detuning", 1, "W_x = 0.1 rad/s, spin (1 +- d) x tuned", (0.005, 0.05), 1.0, _detuning, duration_s=0.1,
+          note="K theta on the cross axis"),
+    Check("torquer_asymmetry", 0, "W_x = 0.5 rad/s sin 4 Hz, asymmetry a", (5e-6, 50e-6), 1.0, _asymmetry,
+          duration_s=0.5, paired=False, baseline=True),
+)
+
+
+@dataclass
+class CheckResult:
+    check: Check
+    levels: list = field(default_factory=list)
+    simulated_rad_s: list = field(default_factory=list)
+    std_error_rad_s: list = field(default_factory=list)
+    analytic_rad_s: list = field(default_factory=list)  # total of all mechanisms, on the check's axis
+    mechanism_rad_s: list = field(default_factory=list)  # the checked mechanism alone
+
+    @property
+    def ratio(self) -> float:
+        return self.simulated_rad_s[-1] / self.analytic_rad_s[-1]
+
+    @property
+    def exponent_simulated(self) -> float:
+        s0, s1 = self.simulated_rad_s
+        l0, l1 = self.levels
+        return math.log(abs(s1 / s0)) / math.log(l1 / l0)
+
+    def within_tolerance(self) -> bool:
+        return all(abs(s - a) <= 0.05 * abs(a) + 3 * e
+                   for s, a, e in zip(self.simulated_rad_s, self.analytic_rad_s, self.std_error_rad_s))
+
+    def row(self) -> list:
+        c = self.check
+        return [c.mechanism, "xy"[c.axis], c.excitation, self.levels[-1],
+                self.analytic_rad_s[-1] * DEG_HR_PER_RAD_S, self.mechanism_rad_s[-1] * DEG_HR_PER_RAD_S,
+                self.simulated_rad_s[-1] * DEG_HR_PER_RAD_S, self.std_error_rad_s[-1] * DEG_HR_PER_RAD_S,
+                self.ratio, c.exponent, self.exponent_simulated, "ok" if self.within_tolerance() else "FAIL"]
+
+
+HEADER = ["mechanism", "axis", "excitation", "level", "analytic_total_deg_hr", "analytic_term_deg_hr",
+          "simulated_deg_hr", "sim_std_error_deg_hr", "ratio", "exponent_expected", "exponent_simulated", "verdict"]
+
+
+def _run_once(check: Check, base, level: float, sign: int, duration_s: float):
+    g, loop, motion, opts, spin = check.setup(base, level, sign, duration_s)
+    cl = ClosedLoop(g, loop, opts or ModelOptions(platform="driven"))
+    res = cl.run(motion, duration_s, spin_rate_rad_s=spin, record=True)
+    a = res.recording.arrays()
+    keep = a["time_s"] > res.settle_s + 1e-12
+    dt = float(np.median(np.diff(a["time_s"])))
+    t = a["time_s"][keep] - dt / 2
+    rate_err = (a["indicated_increment_rad"][keep] - a["true_increment_rad"][keep, :2])[:, check.axis] / dt
+    grav = (opts or ModelOptions()).gravity_m_s2
+    comps = errormodel.components(motion, grav)
+    drift, se = _drift_and_error(t, rate_err, [c.frequency_rad_s for c in comps if c.frequency_rad_s > 0])
+    terms = errormodel.terms(g, loop, motion, spin_rate_rad_s=spin, gravity_m_s2=grav)
+    total = sum(tm.drift_rad_s for tm in terms.values())[check.axis]
+    return drift, se, total, terms[check.mechanism].drift_rad_s[check.axis]
+
+
+def _drift_and_error(t: np.ndarray, err: np.ndarray, freqs: list[float]) -> tuple[float, float]:
+    """The mean drift as the constant of a least-squares fit err = c + d (t - mean t) + cos and sin
+    terms at the motion's frequencies and their second harmonics (the mean for whole periods, and
+    unbiased otherwise), and its standard error from the residual's spread over SEGMENTS segments."""
+    cols = [np.ones_like(t), t - t.mean()]  # a linear term absorbs what a rate ramp makes ramp
+    for w in freqs:
+        for k in (1, 2):
+            cols += [np.cos(k * w * t), np.sin(k * w * t)]
+    basis = np.stack(cols, axis=1)
+    coef, *_ = np.linalg.lstsq(basis, err, rcond=None)
+    resid = err - basis @ coef
+    seg = np.array([s.mean() for s in np.array_split(resid, SEGMENTS)])
+    return float(coef[0]), float(seg.std(ddof=1) / math.sqrt(SEGMENTS))
+
+
+def run_check(check: Check, gyro=None, quick: bool = False) -> CheckResult:
+    """Both levels of one check (half the duration when quick) on `gyro` (default: the SDG-1)."""
+    g = gyro if gyro is not None else gyro_mod.load("sdg1")
+    dur = check.duration_s / (2 if quick else 1)
+    out = CheckResult(check)
+    base = _run_once(check, g, 0.0, 1, dur) if check.baseline else None
+    for level in check.levels:
+        p = _run_once(check, g, level, 1, dur)
+        if check.paired:
+            n = _run_once(check, g, level, -1, dur)
+            vals = [(x - y) / 2 for x, y in zip(p, n)]
+            vals[1] = math.hypot(p[1], n[1]) / 2
+        elif base is not None:
+            vals = [p[0] - base[0], math.hypot(p[1], base[1]), p[2] - base[2], p[3]]
+        else:
+            vals = list(p)
+        out.levels.append(level)
+        out.simulated_rad_s.append(vals[0])
+        out.std_error_rad_s.append(vals[1])
+        out.analytic_rad_s.append(vals[2])
+        out.mechanism_rad_s.append(vals[3])
+    return out
+
+
+def run_all(gyro=None, quick: bool = False, progress=None, only: str | None = None) -> list[CheckResult]:
+    checks = [c for c in CHECKS if only is None or c.mechanism == only]
+    bar = Progress(len(checks), "terms", enabled=progress)
+    results = []
+    for c in checks:
+        results.append(run_check(c, gyro, quick))
+        bar.advance()
+    return results
+
+
+def main(argv=None) -> int:
+    """`python -m scenarios.terms`: the table, JSON and CSV into out/terms."""
+    import argparse
+    from pathlib import Path
+
+    from tdfg import report
+
+    ap = argparse.ArgumentParser(prog="scenarios.terms", description=__doc__.splitlines()[0])
+    ap.add_argument("--gyro", default="sdg1")
+    ap.add_argument("--out", type=Path, default=Path("out") / "terms")
+    ap.add_argument("--quick", action="store_true")
+    a = ap.parse_args(argv)
+    results = run_all(gyro_mod.load(a.gyro), a.quick)
+    rows = [r.row() for r in results]
+    report.write_json(a.out / "terms.json", [dict(zip(HEADER, r)) for r in rows])
+    report.write_csv(a.out / "terms.csv", HEADER, rows)
+    print(table(results))
+    return 0 if all(r.within_tolerance() for r in results) else 1
+
+
+def table(results: list[CheckResult]) -> str:
+    from tdfg import report
+
+    return report.table(["term", "axis", "excitation", "level", "analytic deg/hr", "(term alone)",
+                         "simulated deg/hr", "ratio", "scaling", "verdict"],
+                        [[r.check.mechanism, "xy"[r.check.axis], r.check.excitation, r.levels[-1],
+                          r.analytic_rad_s[-1] * DEG_HR_PER_RAD_S, r.mechanism_rad_s[-1] * DEG_HR_PER_RAD_S,
+                          r.simulated_rad_s[-1] * DEG_HR_PER_RAD_S, r.ratio,
+                          f"{r.exponent_simulated:.3f} (exp. {r.check.exponent:g})",
+                          "ok" if r.within_tolerance() else "FAIL"] for r in results],
+                        ["", "", "", ".3g", ".4f", ".4f", ".4f", ".4f", "", ""])
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(main())

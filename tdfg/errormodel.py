@@ -1,0 +1,336 @@
+"""Closed-form error model: the rectified drift of each mechanism of seed Chapter 4 (Table 4.4-1).
+
+Error torques (seed 4.1-1, 4.1-2, 4.2-1, 4.2-2, 4.3-8; the seed's sign convention, where the
+rotor equations read A th_x'' + H th_y' = -A W_x' - H W_y - M_x - e_x) are bilinear in signals
+that are linear in the motion: case rate W, its derivative, specific force f, the rotor deflection
+theta (through the closed loop, seed 3.2-8 / 4.1-7 in matrix form) and the rotor's share of the
+spin-axis rate (through the spin-motor speed loop, seed 4.1.1). The steady output then errs by
+(seed 3.2-16, 3.3-3): drift_x = -<e_y> / H_c, drift_y = +<e_x> / H_c.
+
+The motion is either deterministic, a sum of components Re(U_k exp(i w_k t)) with U a complex
+6-vector (W_x, W_y, W_z, f_x, f_y, f_z in case axes), or stationary random, a one-sided
+cross-spectral density S(w) (6 x 6, per rad/s). A mean product <a b> is
+sum_k c_k Re(a_k conj(b_k)) (c = 1 at w = 0, 1/2 otherwise), or the integral of
+Re(h_a(w) S(w) h_b(w)^H) over w. Derivations and the places where the report's scan is garbled:
+docs/error_model.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from tdfg import loop as loop_mod
+from tdfg import motion as mo
+from tdfg import theory
+from tdfg.gyro import Gyro
+from tdfg.loop import LoopDesign
+
+MECHANISMS = ("anisoinertia", "cross_coupling", "misalignment", "acceleration_sensitivity",
+              "mass_unbalance", "compliance", "detuning", "torquer_asymmetry", "loop_lag")
+
+
+# --------------------------------------------------------------------------- motion as components
+
+@dataclass(frozen=True)
+class Component:
+    frequency_rad_s: float
+    phasor: np.ndarray  # (6,) complex: W_x, W_y, W_z (rad/s), f_x, f_y, f_z (m/s^2), case axes
+
+
+def mean_angular_accel(motion: mo.Motion) -> np.ndarray:
+    """Mean case angular acceleration (3,): non-zero only for rate ramps."""
+    if isinstance(motion, mo.Combined):
+        return sum((mean_angular_accel(p) for p in motion.parts), start=np.zeros(3))
+    if isinstance(motion, mo.RateRamp):
+        return np.asarray(motion.accel_rad_s2, float)
+    return np.zeros(3)
+
+
+def components(motion: mo.Motion, gravity_m_s2=(0.0, 0.0, -9.81)) -> list[Component]:
+    """A deterministic motion as frequency components. The specific force of a non-rotating case is
+    a - g; the rotation of g by the angular motion is second order and left out. A rate ramp is taken
+    over a window centred on its zero crossing: zero mean rate, its acceleration in
+    mean_angular_accel."""
+    parts: dict[float, np.ndarray] = {0.0: np.zeros(6, complex)}
+    parts[0.0][3:] = -np.asarray(gravity_m_s2, float)
+
+    def add(w: float, u: np.ndarray) -> None:
+        parts.setdefault(w, np.zeros(6, complex))
+        parts[w] = parts[w] + u
+
+    def walk(m: mo.Motion) -> None:
+        u = np.zeros(6, complex)
+        if isinstance(m, mo.Combined):
+            for p in m.parts:
+                walk(p)
+        elif isinstance(m, mo.ConstantRate):
+            u[:3] = m.rate_rad_s
+            add(0.0, u)
+        elif isinstance(m, mo.AngularSine):  # A sin(wt + p) = Re(-i A e^{ip} e^{iwt})
+            u[m.axis] = -1j * m.amplitude_rad_s * np.exp(1j * m.phase_rad)
+            add(2 * math.pi * m.frequency_hz, u)
+        elif isinstance(m, mo.LinearSine):  # a = -A w^2 sin(wt + p)
+            w = 2 * math.pi * m.frequency_hz
+            u[3 + m.axis] = 1j * m.amplitude_m * w * w * np.exp(1j * m.phase_rad)
+            add(w, u)
+        elif isinstance(m, mo.Coning):
+            a, w = m.half_angle_rad, m.rate_rad_s
+            u[0], u[1] = 1j * w * math.sin(a), w * math.sin(a)
+            add(abs(w), u if w >= 0 else np.conj(u))
+            dc = np.zeros(6, complex)
+            dc[2] = -2 * w * math.sin(a / 2) ** 2
+            add(0.0, dc)
+        elif type(m) is mo.Motion or isinstance(m, mo.RateRamp):
+            return  # a ramp enters through mean_angular_accel (its growing rate has no spectrum)
+        else:
+            raise mo.MotionError(f"{m.describe()}: no closed-form components; give a spectrum instead")
+
+    walk(motion)
+    return [Component(w, u) for w, u in sorted(parts.items())]
+
+
+# --------------------------------------------------------------------------- signals
+
+class Signals:
+    """Transfer rows h(w) (6,) from the motion to each signal, for one gyro and loop."""
+
+    def __init__(self, gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None):
+        self.gyro, self.loop = gyro, loop
+        self.n = gyro.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
+        self.i = theory.transverse_inertia_kg_m2(gyro)
+        self.h = theory.angular_momentum_n_m_s(gyro, self.n)
+        self.hc = theory.scale_factor_n_m_s(gyro, self.n)  # the rotor's, at the running spin rate
+        self.hc_nominal = theory.scale_factor_n_m_s(gyro)  # the instrument's calibration
+        self.k = theory.spring_rate_n_m_per_rad(gyro, self.n)
+        self.speed_bw = 2 * math.pi * gyro.motor.speed_loop_bandwidth_hz
+        self._cache: dict[float, np.ndarray] = {}
+
+    def theta(self, w: float) -> np.ndarray:
+        """(2, 6): rotor deflection per unit motion, theta = (A + F)^-1 (H_c J - I s) W."""
+        if w not in self._cache:
+            s = 1j * w
+            a = (self.i * s * s + self.k) * np.eye(2) + self.h * s * loop_mod.R2
+            f = loop_mod.loop_transfer(self.loop, s) if w > 0 else discrete_dc(self.loop)
+            t = np.zeros((2, 6), complex)
+            t[:, :2] = np.linalg.solve(a + f, self.hc * loop_mod.J2 - self.i * s * np.eye(2))
+            self._cache[w] = t
+        return self._cache[w]
+
+    def torque(self, w: float) -> np.ndarray:
+        """(2, 6): rebalance torque M = F theta."""
+        f = loop_mod.loop_transfer(self.loop, 1j * w) if w > 0 else discrete_dc(self.loop)
+        return f @ self.theta(w)
+
+    def rate(self, axis: int, w: float) -> np.ndarray:
+        e = np.zeros(6, complex)
+        e[axis] = 1.0
+        return e
+
+    def accel(self, axis: int, w: float) -> np.ndarray:
+        return 1j * w * self.rate(axis, w)
+
+    def force(self, axis: int, w: float) -> np.ndarray:
+        e = np.zeros(6, complex)
+        e[3 + axis] = 1.0
+        return e
+
+    def spin_axis_rate_followed(self, w: float) -> np.ndarray:
+        """The part of W_z the rotor follows through a first-order speed loop: w_b / (s + w_b)."""
+        return self.speed_bw / (1j * w + self.speed_bw) * self.rate(2, w)
+
+
+def discrete_dc(loop: LoopDesign) -> np.ndarray:
+    return loop_mod.discretise(loop).transfer(1.0 + 0j)
+
+
+# --------------------------------------------------------------------------- mean products
+
+Row = Callable[[float], np.ndarray]
+
+
+def mean_product(a: Row, b: Row, comps: list[Component]) -> float:
+    """<a b> for deterministic components."""
+    total = 0.0
+    for c in comps:
+        pa, pb = a(c.frequency_rad_s) @ c.phasor, b(c.frequency_rad_s) @ c.phasor
+        total += (1.0 if c.frequency_rad_s == 0 else 0.5) * float(np.real(pa * np.conj(pb)))
+    return total
+
+
+def mean_product_spectral(a: Row, b: Row, density: Callable[[float], np.ndarray],
+                          grid_rad_s: np.ndarray) -> float:
+    """<a b> = integral Re(h_a S h_b^H) dw over a one-sided cross-spectral density (trapezoid)."""
+    vals = np.array([float(np.real(a(w) @ density(w) @ np.conj(b(w)))) for w in grid_rad_s])
+    return float(np.trapezoid(vals, grid_rad_s))
+
+
+# --------------------------------------------------------------------------- the mechanisms
+
+@dataclass(frozen=True)
+class Term:
+    mechanism: str
+    drift_rad_s: np.ndarray  # (2,) x, y: the full expression
+    approximation_rad_s: np.ndarray  # (2,) the report's most significant term (Table 4.4-1)
+    note: str = ""
+
+
+def _drift(ex: float, ey: float, hc: float) -> np.ndarray:
+    return np.array([-ey / hc, ex / hc])
+
+
+def spin_averaged(k_rotor: np.ndarray) -> np.ndarray:
+    """Case-frame compliance seen by the spinning rotor: the mean of R K R^T over a turn (exact
+    with 8 equally spaced angles for a quadratic form)."""
+    out = np.zeros((3, 3))
+    for a in np.arange(8) * math.pi / 4:
+        c, s = math.cos(a), math.sin(a)
+        rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+        out += rz @ k_rotor @ rz.T
+    return out / 8
+
+
+def terms(gyro: Gyro, loop: LoopDesign, motion: mo.Motion | None = None, *,
+          density: Callable[[float], np.ndarray] | None = None, grid_rad_s: np.ndarray | None = None,
+          spin_rate_rad_s: float | None = None, gravity_m_s2=(0.0, 0.0, -9.81)) -> dict[str, Term]:
+    """Every mechanism's rectified drift (rad/s, case x and y) for a deterministic motion (its
+    components, including gravity) plus, optionally, a zero-mean random part given by a one-sided
+    cross-spectral density on a frequency grid."""
+    sg = Signals(gyro, loop, spin_rate_rad_s)
+    comps = components(motion if motion is not None else mo.Motion(), gravity_m_s2)
+    if density is not None and grid_rad_s is None:
+        raise ValueError("grid_rad_s: needed with a density")
+
+    def mean(a: Row, b: Row) -> float:
+        total = mean_product(a, b, comps)
+        if density is not None:
+            total += mean_product_spectral(a, b, density, grid_rad_s)
+        return total
+
+    def mean1(a: Row) -> float:  # mean of one signal: its w = 0 part (the random part has zero mean)
+        return float(sum(np.real(a(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
+
+    r = gyro.rotor
+    cr, ar, m = r.polar_inertia_kg_m2, r.transverse_inertia_kg_m2, r.mass_kg
+    hc, h = sg.hc_nominal, sg.h  # the output is read with the nominal scale factor
+    kd = -float(np.real(discrete_dc(loop)[1, 0]))  # My = -Fd(0) th_x
+    w_ = lambda k: (lambda w: sg.rate(k, w))  # noqa: E731
+    dw = lambda k: (lambda w: sg.accel(k, w))  # noqa: E731
+    f_ = lambda k: (lambda w: sg.force(k, w))  # noqa: E731
+    th = lambda k: (lambda w: sg.theta(w)[k])  # noqa: E731
+    wz_f = sg.spin_axis_rate_followed
+    out: dict[str, Term] = {}
+
+    # anisoinertia (seed 4.1-3, 4.1-4): e_x = C W_y W_z,rotor - A W_y W_z, e_y = -(C W_x W_z,rotor - A W_x W_z)
+    # a spin-axis rate ramp is followed 1/w_b late by the first-order speed loop: <W_z,rotor> -= a_z/w_b
+    lag_z = alpha_z(motion) / sg.speed_bw
+    dcv = np.real(_dc(comps))
+    ex = cr * (mean(w_(1), wz_f) - dcv[1] * lag_z) - ar * mean(w_(1), w_(2))
+    ey = -(cr * (mean(w_(0), wz_f) - dcv[0] * lag_z) - ar * mean(w_(0), w_(2)))
+    # a torque that ramps reaches the output through the loop's lag tau = H/kd: over a window centred
+    # on the ramp's zero the output errs by tau x slope / H_c (used for cross coupling below)
+    tau = sg.h / (-float(np.real(discrete_dc(loop)[1, 0])))
+    az = alpha_z(motion)
+    approx = _drift((cr / 2) * mean(w_(1), w_(2)), -(cr / 2) * mean(w_(0), w_(2)), hc)
+    out["anisoinertia"] = Term("anisoinertia", _drift(ex, ey, hc), approx,
+                               "full: the rotor follows W_z through the speed loop; approx: (C/2) W W_z (low frequency)")
+    # cross coupling (seed 4.1-6 ... 4.1-15): e_x = H W_z theta_x, e_y = H W_z theta_y
+    ex, ey = h * mean(th(0), w_(2)), h * mean(th(1), w_(2))
+    th_dc = np.real(sg.theta(0.0) @ _dc(comps))
+    ex -= tau * h * th_dc[0] * az  # the ramping H W_z theta seen through the loop lag
+    ey -= tau * h * th_dc[1] * az
+    approx = _drift(-(h * h / kd) * mean(w_(0), w_(2)), -(h * h / kd) * mean(w_(1), w_(2)), hc)
+    out["cross_coupling"] = Term("cross_coupling", _drift(ex, ey, hc), approx,
+                                 "full: theta through the sampled loop (Q1, Q2); approx: theta = -(H/kd) W (4.1-13)")
+    # misalignment (seed 4.1-16 ... 4.1-19, A-19, A-20): e_x = (C-A) theta_y W_z', e_y = -(C-A) theta_x W_z'.
+    # (A speed-loop-filtered variant, (C T_s - A), disagrees with the simulation above the speed-loop
+    # bandwidth, where the report's form agrees: docs/error_model.md.)
+    ca = cr - ar
+    ex = ca * mean(th(1), dw(2)) + ca * float(np.real(np.asarray(th(1)(0.0)) @ _dc(comps))) * alpha_z(motion)
+    ey = -ca * mean(th(0), dw(2)) - ca * float(np.real(np.asarray(th(0)(0.0)) @ _dc(comps))) * alpha_z(motion)
+    out["misalignment"] = Term("misalignment", _drift(ex, ey, hc), _drift(ex, ey, hc),
+                               "theta W_z' terms (a mean W_z' from a ramp included); triple products left out")
+    # angular-acceleration sensitivity (seed 3.3-7, 4.1.4): dW = (I/H_c) z x W'; it rectifies at the
+    # sensor only for a mean acceleration (a ramp), and otherwise feeds pseudo-coning (4.1-20)
+    alpha = mean_angular_accel(motion) if motion is not None else np.zeros(3)
+    acc = np.array([-(sg.i / hc) * alpha[1], (sg.i / hc) * alpha[0]])
+    approx = np.array([-(ar / h) * alpha[1], (ar / h) * alpha[0]])
+    out["acceleration_sensitivity"] = Term("acceleration_sensitivity", acc, approx,
+                                           "full: I/H_c with gimbals (equations.md B); approx: A/H")
+    # mass unbalance (seed 4.2-3, 4.2-4): e_x = -m dz f_y, e_y = m dz f_x
+    dz = r.com_offset_m
+    d = _drift(-m * dz * mean1(f_(1)), m * dz * mean1(f_(0)), hc)
+    out["mass_unbalance"] = Term("mass_unbalance", d, d, "")
+    # compliance (seed 4.2-5 ... 4.2-9, B-2): e = m^2 f x (K f), K spin-averaged into case axes
+    kmat = r.compliance_matrix()
+    if kmat is None:
+        full = approx = np.zeros(2)
+    else:
+        kc = spin_averaged(kmat)
+
+        def kf(j):
+            return lambda w: sum(kc[j, q] * sg.force(q, w) for q in range(3))
+
+        full = _drift(m * m * (mean(f_(1), kf(2)) - mean(f_(2), kf(1))),
+                      m * m * (mean(f_(2), kf(0)) - mean(f_(0), kf(2))), hc)
+        approx = _drift(m * m * (kc[2, 2] - kc[1, 1]) * mean(f_(1), f_(2)),
+                        m * m * (kc[0, 0] - kc[2, 2]) * mean(f_(2), f_(0)), hc)
+    out["compliance"] = Term("compliance", full, approx, "full 3x3 (spin-averaged); approx: diagonal (4.2-9)")
+    # detuning (seed 4.3-8, 4.3-10): e = K theta, K = k - J N^2 at the running spin rate. Full: the
+    # linear steady output of the off-speed rotor, read with the nominal scale factor, minus the
+    # truth: the spring K theta on the cross axis and the rotor's own H_c(N)/H_c(N_0) on the input axis
+    dc = sum((c.phasor for c in comps if c.frequency_rad_s == 0), start=np.zeros(6, complex))
+    indicated = np.real(loop_mod.R2 @ (sg.torque(0.0) @ dc)) / hc
+    full = indicated - np.real(dc[:2]) if np.any(dc[:2]) else np.zeros(2)
+    approx = _drift(-sg.k * (sg.hc / kd) * mean1(w_(0)), -sg.k * (sg.hc / kd) * mean1(w_(1)), hc)
+    out["detuning"] = Term("detuning", full, approx,
+                           "full: includes the scale-factor change H_c(N)/H_c(N_t); approx: K theta, theta = -(H_c/kd) W (4.3-10)")
+    # torquer scale-factor asymmetry: M_act = M (1 +- a/2) for M >< 0. The loop nulls the mean
+    # actual torque, so <M_cmd> = -(a/2) <|M|>: drift_x = -(a/2) <|My|>/H_c, drift_y = +(a/2) <|Mx|>/H_c
+    a = loop.scale_factor_asymmetry
+    mx_abs = _mean_abs(lambda w: sg.torque(w)[0], comps, density, grid_rad_s)
+    my_abs = _mean_abs(lambda w: sg.torque(w)[1], comps, density, grid_rad_s)
+    d = np.array([-(a / 2) * my_abs / hc, (a / 2) * mx_abs / hc])
+    out["torquer_asymmetry"] = Term("torquer_asymmetry", d, d,
+                                    "<|M|> over the motion (Gaussian for a spectrum)")
+    # loop lag: not an error torque; the input-axis lag of a type-0 loop under a mean angular
+    # acceleration, -(H/kd) alpha to first order (tdfg.loop: dG/ds at 0, diagonal part)
+    eps = 1e-3
+    g1 = (loop_mod.closed_loop_response(gyro, loop, eps / (2 * math.pi), sg.n)
+          - loop_mod.closed_loop_response(gyro, loop, 0.0 + 1e-12, sg.n)) / (1j * eps)
+    lag = np.real(np.diag(g1)) * alpha[:2]
+    out["loop_lag"] = Term("loop_lag", lag, np.array([-(h / kd) * alpha[0], -(h / kd) * alpha[1]]),
+                           "input-axis lag of the loop under a rate ramp, not a drift source")
+    return out
+
+
+def _dc(comps: list[Component]) -> np.ndarray:
+    return sum((c.phasor for c in comps if c.frequency_rad_s == 0), start=np.zeros(6, complex))
+
+
+def alpha_z(motion: mo.Motion | None) -> float:
+    return 0.0 if motion is None else float(mean_angular_accel(motion)[2])
+
+
+def _mean_abs(row: Row, comps: list[Component], density, grid) -> float:
+    """<|x|> of a signal: exact over a long window for deterministic components; for a random part,
+    that of a Gaussian with the deterministic mean."""
+    dc = float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
+    osc = [(c.frequency_rad_s, row(c.frequency_rad_s) @ c.phasor) for c in comps if c.frequency_rad_s != 0]
+    if density is not None:
+        var = mean_product_spectral(row, row, density, grid) + sum(0.5 * abs(p) ** 2 for _, p in osc)
+        sd = math.sqrt(var)
+        if sd == 0:
+            return abs(dc)
+        return sd * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * var)) + dc * math.erf(dc / (sd * math.sqrt(2)))
+    if not osc:
+        return abs(dc)
+    if len(osc) == 1 and abs(dc) <= 1e-12 * abs(osc[0][1]):
+        return 2 / math.pi * abs(osc[0][1])
+    w_min = min(w for w, _ in osc)
+    t = np.linspace(0.0, 400 * math.pi / w_min, 400001)
+    sig = dc + sum(np.real(p * np.exp(1j * w * t)) for w, p in osc)
+    return float(np.mean(np.abs(sig)))

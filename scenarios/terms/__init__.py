@@ -59,6 +59,19 @@ def _anisoinertia_high(base, level, sign, duration_s):
     return g, loop_mod.preset("50hz", g), m, None, None
 
 
+def _cross_coupling_dynamic(base, level, sign, duration_s):
+    g = base
+    m = mo.AngularSine("y", level, 10.0) + mo.AngularSine("z", sign * level, 10.0)
+    return g, loop_mod.preset("25hz", g), m, None, None
+
+
+def _compliance_full(base, level, sign, duration_s):
+    k = (2e-7, 5e-8, 1e-7, 5e-8, 3e-7, 0.0, 1e-7, 0.0, 1e-6)  # rotor axes; spin-averages to diag(2.5, 2.5, 10)e-7
+    g = base.replace(rotor={"compliance_m_per_n": k})
+    m = mo.LinearSine("x", level, 20.0) + mo.LinearSine("z", level, 20.0, 0.0 if sign > 0 else math.pi)
+    return g, loop_mod.preset("25hz", g), m, None, None
+
+
 def _misalignment(base, level, sign, duration_s):
     g = base.replace(motor={"speed_loop_bandwidth_hz": 200.0})
     loop = loop_mod.preset("25hz", g)
@@ -103,6 +116,9 @@ CHECKS = (
     Check("anisoinertia", 1, "W_y, +-W_z: W rad/s at 5 Hz, speed loop 1 Hz, 50 Hz loop", (0.02, 0.2), 2.0,
           _anisoinertia_high, duration_s=0.4,
           note="high frequency: the rotor keeps its spin, C drops out; sign reversed"),
+    Check("cross_coupling", 0, "W_y, +-W_z: W rad/s at 10 Hz, 25 Hz loop", (0.02, 0.2), 2.0,
+          _cross_coupling_dynamic, duration_s=0.3,
+          note="theta through the loop at 10 Hz (Q1, Q2 of 4.1-7, not their DC limit); misalignment in the total"),
     Check("misalignment", 0, "W_x = 0.1 rad/s, W_z ramp +-a rad/s^2 centred, speed loop 200 Hz", (0.2, 2.0), 1.0,
           _misalignment, note="(C - A) theta_x W_z'; the speed loop's ramp lag (anisoinertia) is in the total"),
     Check("acceleration_sensitivity", 1, "W_x ramp +-a rad/s^2, centred", (0.02, 0.2), 1.0, _accel_sensitivity,
@@ -111,6 +127,9 @@ CHECKS = (
           _mass_unbalance, duration_s=0.1),
     Check("compliance", 1, "vibration along y and z (+-phase), d m at 20 Hz", (1e-4, 1e-3), 2.0, _compliance,
           duration_s=0.25, note="m^2 (K_zz - K_yy) f_y f_z"),
+    Check("compliance", 0, "vibration along x and z (+-phase), d m at 20 Hz, full 3x3 K", (1e-4, 1e-3), 2.0,
+          _compliance_full, duration_s=0.25,
+          note="rotor-axes K with off-diagonal terms: the spin averages them out"),
     Check("detuning", 1, "W_x = 0.1 rad/s, spin (1 +- d) x tuned", (0.005, 0.05), 1.0, _detuning, duration_s=0.1,
           note="K theta on the cross axis"),
     Check("torquer_asymmetry", 0, "W_x = 0.5 rad/s sin 4 Hz, asymmetry a", (5e-6, 50e-6), 1.0, _asymmetry,

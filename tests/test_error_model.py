@@ -1,0 +1,67 @@
+"""The closed-form error model against the multibody simulation, mechanism by mechanism.
+
+Each check (scenarios/terms) runs at half duration. Tolerance per check, derived from the run:
+5 % of the analytic value (the model's first-order validity: second-order products of the
+mechanisms reach 2 %) plus three standard errors of the simulated drift, the standard error from
+the spread of the residual of a least-squares fit (constant, ramp, motion harmonics) over five
+equal segments. The measured scaling exponent over a decade must match to 0.05.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import scenarios.terms as terms_mod
+from tdfg import errormodel, loop as loop_mod
+from tdfg.motion import AngularSine, ConstantRate, LinearSine
+
+
+@pytest.mark.parametrize("check", terms_mod.CHECKS, ids=lambda c: f"{c.mechanism}-{c.excitation[:18]}")
+def test_mechanism_cross_check(check):
+    r = terms_mod.run_check(check, quick=True)
+    for sim, th, se in zip(r.simulated_rad_s, r.analytic_rad_s, r.std_error_rad_s):
+        assert sim * th > 0, "sign"  # the sign first
+        assert abs(sim - th) <= 0.05 * abs(th) + 3 * se, (check.mechanism, sim, th, se)
+    assert r.exponent_simulated == pytest.approx(check.exponent, abs=0.05)
+
+
+def test_spectral_form_equals_deterministic_for_a_line_spectrum(sdg1):
+    """A one-sided density S = (1/2) U U^H concentrated at w0 gives the deterministic mean
+    (1/2) Re(a conj b): the random-motion integrals reduce to the sinusoid formulas."""
+    loop = loop_mod.preset("25hz", sdg1)
+    motion = AngularSine("y", 0.1, 12.0) + AngularSine("z", 0.1, 12.0, 0.3) + LinearSine("y", 1e-3, 12.0)
+    g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    det = errormodel.terms(g, loop, motion, gravity_m_s2=(0, 0, 0))
+    comp = [c for c in errormodel.components(motion, (0, 0, 0)) if c.frequency_rad_s > 0][0]
+    w0, width = comp.frequency_rad_s, 1e-3
+    grid = np.linspace(w0 - width, w0 + width, 201)
+
+    def density(w):  # a narrow triangle of unit area times (1/2) U U^H
+        return max(0.0, 1 - abs(w - w0) / width) / width * 0.5 * np.outer(comp.phasor, np.conj(comp.phasor))
+
+    spec = errormodel.terms(g, loop, None, density=density, grid_rad_s=grid, gravity_m_s2=(0, 0, 0))
+    for name in ("anisoinertia", "cross_coupling", "misalignment", "compliance"):
+        np.testing.assert_allclose(spec[name].drift_rad_s, det[name].drift_rad_s, rtol=1e-4, atol=1e-15)
+
+
+def test_report_approximations_are_the_low_frequency_limits(sdg1):
+    """Table 4.4-1's forms agree with the full expressions where the report says they hold."""
+    loop = loop_mod.preset("25hz", sdg1)
+    t = errormodel.terms(sdg1, loop, ConstantRate((0.0, 0.1, 0.1)))
+    # anisoinertia (C/2) vs (C - A): equal to the rounding of C = 2A
+    np.testing.assert_allclose(t["anisoinertia"].approximation_rad_s, t["anisoinertia"].drift_rad_s, rtol=1e-3,
+                               atol=1e-12)
+    # cross coupling with theta = -(H/kd) W vs the sampled loop at DC (H vs H_c, 5e-4)
+    np.testing.assert_allclose(t["cross_coupling"].approximation_rad_s, t["cross_coupling"].drift_rad_s, rtol=2e-3,
+                               atol=1e-12)
+
+
+def test_components_of_a_sine_and_the_spin_average():
+    comps = errormodel.components(AngularSine("x", 2.0, 5.0, 0.5), (0, 0, 0))
+    c = [c for c in comps if c.frequency_rad_s > 0][0]
+    t = 0.013
+    assert np.real(c.phasor[0] * np.exp(1j * c.frequency_rad_s * t)) == pytest.approx(2.0 * math.sin(2 * math.pi * 5 * t + 0.5))
+    k = np.array([[1.0, 0.2, 0.1], [0.2, 3.0, 0.0], [0.1, 0.0, 5.0]])
+    ks = errormodel.spin_averaged(k)
+    np.testing.assert_allclose(ks, np.diag([2.0, 2.0, 5.0]), atol=1e-12)

@@ -64,7 +64,6 @@ def _motion(args: argparse.Namespace):
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    import math
     import time
 
     from tdfg import loop as loop_mod

@@ -119,8 +119,7 @@ class ClosedLoop:
             mujoco.mj_fullM(m, d, full)
             self._m_ang = full[self._ball_v:self._ball_v + 3, self._ball_v:self._ball_v + 3].copy()
             self._m_lin = full[self._slide_v:self._slide_v + 3, self._slide_v:self._slide_v + 3].copy()
-        elif self.options.platform == "free" and isinstance(motion, (ConstantRate, Motion)) and (
-                type(motion) in (ConstantRate, Motion)):
+        elif self.options.platform == "free" and type(motion) in (ConstantRate, Motion):
             # a free platform is released at the motion's rate and then left alone
             pv = int(m.jnt_dofadr[m.joint("platform").id])
             d.qvel[pv + 3:pv + 6] = motion.angular_rate(np.array([0.0]))[0]

@@ -32,8 +32,8 @@ class Rotor:
     # symmetric 3x3 matrix given row by row (nine numbers). Empty: a rigid suspension.
     compliance_m_per_n: tuple[float, ...] = ()
 
-    def compliance_matrix(self) -> "np.ndarray | None":
-        """3x3 compliance (m/N) in rotor axes, or None for a rigid suspension."""
+    def compliance_matrix(self):
+        """3x3 compliance (m/N) in rotor axes (a numpy array), or None for a rigid suspension."""
         import numpy as np
 
         c = self.compliance_m_per_n

@@ -151,7 +151,7 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
                     objtype=mujoco.mjtObj.mjOBJ_SITE, objname="case_origin")
 
     shaft = case.add_body(name="shaft")
-    spin = shaft.add_joint(name="spin", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
+    shaft.add_joint(name="spin", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
     _inertial(shaft, mo.shaft_mass_kg, (mo.shaft_polar_inertia_kg_m2,) * 3)
     _visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.012], steel, pos=(0, 0, -0.014))
 

@@ -28,6 +28,21 @@ def _vec3(name: str, v) -> np.ndarray:
     return a
 
 
+def _check_sine(m, amplitude_key: str) -> None:
+    """Shared validation of the one-axis sinusoids; normalises the axis to 0, 1, 2."""
+    object.__setattr__(m, "axis", _axis("axis", m.axis))
+    if not (math.isfinite(m.frequency_hz) and m.frequency_hz > 0):
+        raise MotionError(f"frequency_hz: must be positive, got {m.frequency_hz!r}")
+    if not math.isfinite(getattr(m, amplitude_key)):
+        raise MotionError(f"{amplitude_key}: must be finite, got {getattr(m, amplitude_key)!r}")
+
+
+def _on_axis(axis: int, t, values: np.ndarray) -> np.ndarray:
+    out = np.zeros((np.size(t), 3))
+    out[:, axis] = values
+    return out
+
+
 def _axis(name: str, axis) -> int:
     if isinstance(axis, str):
         if axis not in "xyz" or len(axis) != 1:
@@ -132,24 +147,17 @@ class AngularSine(Motion):
     phase_rad: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "axis", _axis("axis", self.axis))
-        if not (math.isfinite(self.frequency_hz) and self.frequency_hz > 0):
-            raise MotionError(f"frequency_hz: must be positive, got {self.frequency_hz!r}")
-        if not math.isfinite(self.amplitude_rad_s):
-            raise MotionError(f"amplitude_rad_s: must be finite, got {self.amplitude_rad_s!r}")
+        _check_sine(self, "amplitude_rad_s")
 
     def _w(self):
         return 2 * math.pi * self.frequency_hz
 
     def angular_rate(self, t):
-        out = np.zeros((np.size(t), 3))
-        out[:, self.axis] = self.amplitude_rad_s * np.sin(self._w() * np.asarray(t) + self.phase_rad)
-        return out
+        return _on_axis(self.axis, t, self.amplitude_rad_s * np.sin(self._w() * np.asarray(t) + self.phase_rad))
 
     def angular_accel(self, t):
-        out = np.zeros((np.size(t), 3))
-        out[:, self.axis] = self.amplitude_rad_s * self._w() * np.cos(self._w() * np.asarray(t) + self.phase_rad)
-        return out
+        w = self._w()
+        return _on_axis(self.axis, t, self.amplitude_rad_s * w * np.cos(w * np.asarray(t) + self.phase_rad))
 
     def max_frequency_rad_s(self):
         return self._w()
@@ -170,24 +178,18 @@ class LinearSine(Motion):
     phase_rad: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "axis", _axis("axis", self.axis))
-        if not (math.isfinite(self.frequency_hz) and self.frequency_hz > 0):
-            raise MotionError(f"frequency_hz: must be positive, got {self.frequency_hz!r}")
-        if not math.isfinite(self.amplitude_m):
-            raise MotionError(f"amplitude_m: must be finite, got {self.amplitude_m!r}")
+        _check_sine(self, "amplitude_m")
 
     def _w(self):
         return 2 * math.pi * self.frequency_hz
 
     def linear_velocity(self, t):
-        out = np.zeros((np.size(t), 3))
-        out[:, self.axis] = self.amplitude_m * self._w() * np.cos(self._w() * np.asarray(t) + self.phase_rad)
-        return out
+        w = self._w()
+        return _on_axis(self.axis, t, self.amplitude_m * w * np.cos(w * np.asarray(t) + self.phase_rad))
 
     def linear_accel(self, t):
-        out = np.zeros((np.size(t), 3))
-        out[:, self.axis] = -self.amplitude_m * self._w() ** 2 * np.sin(self._w() * np.asarray(t) + self.phase_rad)
-        return out
+        w = self._w()
+        return _on_axis(self.axis, t, -self.amplitude_m * w * w * np.sin(w * np.asarray(t) + self.phase_rad))
 
     def max_frequency_rad_s(self):
         return self._w()

@@ -108,13 +108,14 @@ class Signals:
         self.k = theory.spring_rate_n_m_per_rad(gyro, self.n)
         self.speed_bw = 2 * math.pi * gyro.motor.speed_loop_bandwidth_hz
         self._cache: dict[float, np.ndarray] = {}
+        self._discrete = loop_mod.discretise(loop)
 
     def theta(self, w: float) -> np.ndarray:
         """(2, 6): rotor deflection per unit motion, theta = (A + F)^-1 (H_c J - I s) W."""
         if w not in self._cache:
             s = 1j * w
             a = (self.i * s * s + self.k) * np.eye(2) + self.h * s * loop_mod.R2
-            f = loop_mod.loop_transfer(self.loop, s) if w > 0 else discrete_dc(self.loop)
+            f = self._f(w)
             t = np.zeros((2, 6), complex)
             t[:, :2] = np.linalg.solve(a + f, self.hc * loop_mod.J2 - self.i * s * np.eye(2))
             self._cache[w] = t
@@ -122,8 +123,12 @@ class Signals:
 
     def torque(self, w: float) -> np.ndarray:
         """(2, 6): rebalance torque M = F theta."""
-        f = loop_mod.loop_transfer(self.loop, 1j * w) if w > 0 else discrete_dc(self.loop)
-        return f @ self.theta(w)
+        return self._f(w) @ self.theta(w)
+
+    def _f(self, w: float) -> np.ndarray:
+        if w > 0:
+            return loop_mod.loop_transfer(self.loop, 1j * w, self._discrete)
+        return self._discrete.transfer(1.0 + 0j)
 
     def rate(self, axis: int, w: float) -> np.ndarray:
         e = np.zeros(6, complex)

@@ -184,10 +184,11 @@ R2 = np.array([[0.0, 1.0], [-1.0, 0.0]])
 J2 = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
-def loop_transfer(loop: LoopDesign, s: complex) -> np.ndarray:
+def loop_transfer(loop: LoopDesign, s: complex, discrete: "DiscreteLoop | None" = None) -> np.ndarray:
     """Effective continuous 2x2 theta -> M transfer of the sampled loop at s = j w:
-    D(e^{sT}) (1 - e^{-sT})/(sT) e^{-s d T}, the fundamental of the sampled-data loop (ZOH output)."""
-    dl = discretise(loop)
+    D(e^{sT}) (1 - e^{-sT})/(sT) e^{-s d T}, the fundamental of the sampled-data loop (ZOH output).
+    Pass `discrete` (discretise(loop)) when calling at many frequencies."""
+    dl = discretise(loop) if discrete is None else discrete
     t = loop.sample_period_s
     zoh = (1 - np.exp(-s * t)) / (s * t) if s != 0 else 1.0
     return dl.transfer(np.exp(s * t)) * zoh * np.exp(-s * loop.delay_samples * t)

@@ -4,7 +4,8 @@ Each check (scenarios/terms) runs at half duration. Tolerance per check, derived
 5 % of the analytic value (the model's first-order validity: second-order products of the
 mechanisms reach 2 %) plus three standard errors of the simulated drift, the standard error from
 the spread of the residual of a least-squares fit (constant, ramp, motion harmonics) over five
-equal segments. The measured scaling exponent over a decade must match to 0.05.
+equal segments (5 % alone for a run that is one whole period of a many-line random realisation,
+where the window mean is exact). The measured scaling exponent over a decade must match to 0.05.
 """
 
 import math
@@ -22,7 +23,8 @@ def test_mechanism_cross_check(check):
     r = terms_mod.run_check(check, quick=True)
     for sim, th, se in zip(r.simulated_rad_s, r.analytic_rad_s, r.std_error_rad_s):
         assert sim * th > 0, "sign"  # the sign first
-        assert abs(sim - th) <= 0.05 * abs(th) + 3 * se, (check.mechanism, sim, th, se)
+        k = 0.0 if check.whole_period else 3.0
+        assert abs(sim - th) <= 0.05 * abs(th) + k * se, (check.mechanism, sim, th, se)
     assert r.exponent_simulated == pytest.approx(check.exponent, abs=0.05)
 
 

@@ -7,8 +7,10 @@ a term odd in the flipped quantity survives, scale-factor and other even terms c
 simulated drift is compared with the analytic total on that axis (all mechanisms, so that what is
 not isolated is still accounted for), and the measured scaling exponent with the expected one.
 
-Tolerance: 5 % of the analytic value plus three standard errors of the simulated drift, the
-standard error taken from the spread of the drift over five equal segments of the run.
+Tolerance: 5 % of the analytic value (the first-order model's validity) plus three standard errors
+of the simulated drift, the standard error taken from the spread, over five equal segments, of the
+residual of a least-squares fit (constant, ramp, the motion's frequencies and second harmonics);
+for a run that is one whole period of a many-line realisation, 5 % alone.
 """
 
 from __future__ import annotations
@@ -46,6 +48,9 @@ class Check:
     paired: bool = True
     note: str = ""
     baseline: bool = False  # subtract a run at level 0 (e.g. torquer asymmetry a = 0)
+    # The run is one whole period of a realisation with many lines: the window mean is exact and
+    # the segment spread (dominated by intermodulation the fit cannot remove) is no error estimate.
+    whole_period: bool = False
 
 
 def _anisoinertia_low(base, level, sign, duration_s):
@@ -70,6 +75,51 @@ def _compliance_full(base, level, sign, duration_s):
     g = base.replace(rotor={"compliance_m_per_n": k})
     m = mo.LinearSine("x", level, 20.0) + mo.LinearSine("z", level, 20.0, 0.0 if sign > 0 else math.pi)
     return g, loop_mod.preset("25hz", g), m, None, None
+
+
+BAND_HZ = (2.0, 40.0)
+DIRECTION = np.array([0.0, 1.0, 0.7 * np.exp(0.4j), 0.0, 0.0, 0.0])  # W_y, and W_z correlated with it
+
+
+def band_density(rms_rad_s: float, sign: int):
+    """One-sided cross-spectral density (per rad/s) of a band-limited angular vibration: a Hann-shaped
+    band on W_y, with W_z fully correlated (0.7, +-0.4 rad ahead): rank one, S = s(w) v v^H."""
+    lo, hi = (2 * math.pi * f for f in BAND_HZ)
+    v = DIRECTION * np.array([1, 1, sign, 1, 1, 1])
+    scale = rms_rad_s ** 2 / ((hi - lo) / 2)  # the Hann shape integrates to (hi - lo)/2
+
+    def density(w: float) -> np.ndarray:
+        s_w = scale * math.sin(math.pi * (w - lo) / (hi - lo)) ** 2 if lo <= w <= hi else 0.0
+        return s_w * np.outer(v, np.conj(v))
+
+    return density, np.linspace(lo, hi, 4001)
+
+
+def realisation(density, duration_s: float, rng_seed: int = 7) -> mo.Motion:
+    """A sample of the motion: lines at multiples of 1/duration_s with U = sqrt(2 S dw) and random
+    phases (fixed seed), so that the run is one whole period of it."""
+    df = 1.0 / duration_s
+    rng = np.random.default_rng(rng_seed)
+    parts = []
+    for f in np.arange(math.ceil(BAND_HZ[0] / df), math.floor(BAND_HZ[1] / df) + 1) * df:
+        w = 2 * math.pi * f
+        s_mat = density(w)
+        if s_mat[1, 1].real <= 0:
+            continue
+        u = np.sqrt(2 * 2 * math.pi * df) * s_mat[:, 1] / math.sqrt(s_mat[1, 1].real) * np.exp(
+            2j * math.pi * rng.random())
+        for axis in (1, 2):  # AngularSine's phasor is -i A e^{ip}
+            parts.append(mo.AngularSine("xyz"[axis], abs(u[axis]), f, float(np.angle(1j * u[axis]))))
+    out = parts[0]
+    for p_ in parts[1:]:
+        out = out + p_
+    return out
+
+
+def _random_band(base, level, sign, duration_s):
+    g = base
+    density, grid = band_density(level, sign)
+    return g, loop_mod.preset("25hz", g), realisation(density, duration_s), None, None, (density, grid)
 
 
 def _misalignment(base, level, sign, duration_s):
@@ -119,6 +169,12 @@ CHECKS = (
     Check("cross_coupling", 0, "W_y, +-W_z: W rad/s at 10 Hz, 25 Hz loop", (0.02, 0.2), 2.0,
           _cross_coupling_dynamic, duration_s=0.3,
           note="theta through the loop at 10 Hz (Q1, Q2 of 4.1-7, not their DC limit); misalignment in the total"),
+    Check("cross_coupling", 0, "random 2-40 Hz band, W_z correlated with W_y (spectrum), W rms", (0.02, 0.2), 2.0,
+          _random_band, duration_s=1.0, whole_period=True,
+          note="analytic: the integral over the cross-spectral density; simulated: one realisation"),
+    Check("anisoinertia", 1, "random 2-40 Hz band, W_z correlated with W_y (spectrum), W rms", (0.02, 0.2), 2.0,
+          _random_band, duration_s=1.0, whole_period=True,
+          note="analytic: the integral over the cross-spectral density; simulated: one realisation"),
     Check("misalignment", 0, "W_x = 0.1 rad/s, W_z ramp +-a rad/s^2 centred, speed loop 200 Hz", (0.2, 2.0), 1.0,
           _misalignment, note="(C - A) theta_x W_z'; the speed loop's ramp lag (anisoinertia) is in the total"),
     Check("acceleration_sensitivity", 1, "W_x ramp +-a rad/s^2, centred", (0.02, 0.2), 1.0, _accel_sensitivity,
@@ -157,7 +213,8 @@ class CheckResult:
         return math.log(abs(s1 / s0)) / math.log(l1 / l0)
 
     def within_tolerance(self) -> bool:
-        return all(abs(s - a) <= 0.05 * abs(a) + 3 * e
+        k = 0.0 if self.check.whole_period else 3.0
+        return all(abs(s - a) <= 0.05 * abs(a) + k * e
                    for s, a, e in zip(self.simulated_rad_s, self.analytic_rad_s, self.std_error_rad_s))
 
     def row(self) -> list:
@@ -172,21 +229,41 @@ HEADER = ["mechanism", "axis", "excitation", "level", "analytic_total_deg_hr", "
           "simulated_deg_hr", "sim_std_error_deg_hr", "ratio", "exponent_expected", "exponent_simulated", "verdict"]
 
 
+_RUNS: dict = {}
+
+
 def _run_once(check: Check, base, level: float, sign: int, duration_s: float):
-    g, loop, motion, opts, spin = check.setup(base, level, sign, duration_s)
+    """(drift, standard error, analytic total, analytic term) on the check's axis. Runs are shared
+    between checks that use the same excitation."""
+    key = (check.setup, base, level, sign, duration_s)
+    if key not in _RUNS:
+        _RUNS.clear() if len(_RUNS) > 64 else None
+        _RUNS[key] = _simulate(check, base, level, sign, duration_s)
+    sim, terms = _RUNS[key]
+    total = sum(tm.drift_rad_s for tm in terms.values())[check.axis]
+    return sim[check.axis][0], sim[check.axis][1], total, terms[check.mechanism].drift_rad_s[check.axis]
+
+
+def _simulate(check: Check, base, level: float, sign: int, duration_s: float):
+    g, loop, motion, opts, spin, *spectral = check.setup(base, level, sign, duration_s)
     cl = ClosedLoop(g, loop, opts or ModelOptions(platform="driven"))
     res = cl.run(motion, duration_s, spin_rate_rad_s=spin, record=True)
     a = res.recording.arrays()
     keep = a["time_s"] > res.settle_s + 1e-12
     dt = float(np.median(np.diff(a["time_s"])))
     t = a["time_s"][keep] - dt / 2
-    rate_err = (a["indicated_increment_rad"][keep] - a["true_increment_rad"][keep, :2])[:, check.axis] / dt
+    rate_err = (a["indicated_increment_rad"][keep] - a["true_increment_rad"][keep, :2]) / dt
     grav = (opts or ModelOptions()).gravity_m_s2
     comps = errormodel.components(motion, grav)
-    drift, se = _drift_and_error(t, rate_err, [c.frequency_rad_s for c in comps if c.frequency_rad_s > 0])
-    terms = errormodel.terms(g, loop, motion, spin_rate_rad_s=spin, gravity_m_s2=grav)
-    total = sum(tm.drift_rad_s for tm in terms.values())[check.axis]
-    return drift, se, total, terms[check.mechanism].drift_rad_s[check.axis]
+    freqs = [c.frequency_rad_s for c in comps if c.frequency_rad_s > 0]
+    sim = [_drift_and_error(t, rate_err[:, k], freqs) for k in (0, 1)]
+    if spectral:  # predict from the spectrum, not from the realisation that was simulated
+        density, grid = spectral[0]
+        terms = errormodel.terms(g, loop, None, density=density, grid_rad_s=grid, spin_rate_rad_s=spin,
+                                 gravity_m_s2=grav)
+    else:
+        terms = errormodel.terms(g, loop, motion, spin_rate_rad_s=spin, gravity_m_s2=grav)
+    return sim, terms
 
 
 def _drift_and_error(t: np.ndarray, err: np.ndarray, freqs: list[float]) -> tuple[float, float]:

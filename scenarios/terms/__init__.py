@@ -347,8 +347,3 @@ def table(results: list[CheckResult]) -> str:
                           "ok" if r.within_tolerance() else "FAIL"] for r in results],
                         ["", "", "", ".3g", ".4f", ".4f", ".4f", ".4f", "", ""])
 
-
-if __name__ == "__main__":
-    import sys
-
-    sys.exit(main())

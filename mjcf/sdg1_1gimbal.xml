@@ -39,6 +39,8 @@
 
   <actuator>
     <general name="spin_motor" joint="spin" input="vel" biastype="affine" gainprm="0.00900205" biasprm="0 0 -0.00900205"/>
+    <general name="torquer_x" site="rotor_origin" refsite="case_origin" gear="0 0 0 1"/>
+    <general name="torquer_y" site="rotor_origin" refsite="case_origin" gear="0 0 0 0 1"/>
   </actuator>
 
   <sensor>

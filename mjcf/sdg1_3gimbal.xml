@@ -66,6 +66,8 @@
 
   <actuator>
     <general name="spin_motor" joint="spin" input="vel" biastype="affine" gainprm="0.00906639" biasprm="0 0 -0.00906639"/>
+    <general name="torquer_x" site="rotor_origin" refsite="case_origin" gear="0 0 0 1"/>
+    <general name="torquer_y" site="rotor_origin" refsite="case_origin" gear="0 0 0 0 1"/>
   </actuator>
 
   <sensor>

@@ -3,7 +3,8 @@
 Per control period T (the loop's sample period, a whole number of physics steps):
   1. the pickoff reads theta (case axes) at the sample instant;
   2. the discrete controller (tdfg.loop) computes M[k]; M[k - d] is applied over [t_k, t_k + T):
-     torque -M_act on the rotor and +M_act on the case (equal and opposite), with
+     torque -M_act on the rotor and +M_act on the case (equal and opposite), about the case axes
+     as they turn (MuJoCo site actuators referred to the case), with
      M_act = M (1 +- a/2) for M >< 0 (scale-factor asymmetry a) and saturation;
   3. the indicated angle increment is M[k - d] T / H_c rotated as seed 3.3-3:
      dtheta_x = My T / H_c, dtheta_y = -Mx T / H_c (H_c: equations.md B);
@@ -159,8 +160,8 @@ class ClosedLoop:
         half_a = loop.scale_factor_asymmetry / 2
         sat = loop.saturation_n_m
         inv_hc = 1.0 / self.scale_factor_n_m_s
-        rotor_xfrc = d.xfrc_applied[self._rotor]
-        case_xfrc = d.xfrc_applied[self._case]
+        ctrl = d.ctrl
+        tq_x, tq_y = (int(i) for i in sim.h.torquer_actuators)
         xmat_case, xmat_rotor = d.xmat[self._case], d.xmat[self._rotor]
         xquat_case = d.xquat[self._case]
         sens = d.sensordata
@@ -216,13 +217,10 @@ class ClosedLoop:
                 ay = my * (1.0 + half_a if my > 0 else 1.0 - half_a)
                 ax = min(max(ax, -sat), sat)
                 ay = min(max(ay, -sat), sat)
-                # torque on the rotor -M_act (case axes) -> world; the case takes the reaction
-                tx, ty = -ax, -ay
-                wx_ = r[0] * tx + r[1] * ty
-                wy_ = r[3] * tx + r[4] * ty
-                wz_ = r[6] * tx + r[7] * ty
-                rotor_xfrc[3], rotor_xfrc[4], rotor_xfrc[5] = wx_, wy_, wz_
-                case_xfrc[3], case_xfrc[4], case_xfrc[5] = -wx_, -wy_, -wz_
+                # torque -M_act on the rotor about the case axes; the torquer actuators apply it in
+                # the case frame at every physics step, and its reaction on the case
+                ctrl[tq_x] = -ax
+                ctrl[tq_y] = -ay
                 # 4. platform driver: computed force with velocity feedback, held over the period
                 if driven:
                     qfrc[bv:bv + 3] = a_ang[j] + bias[bv:bv + 3] + wc * (m_ang @ (w_des[j] - qvel[bv:bv + 3]))

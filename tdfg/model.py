@@ -221,6 +221,13 @@ def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjS
     kv = 2 * math.pi * mo.speed_loop_bandwidth_hz * spin_inertia_kg_m2(gyro)
     act = spec.add_actuator(name="spin_motor", target="spin", trntype=mujoco.mjtTrn.mjTRN_JOINT)
     act.set_to_velocity(kv=kv)
+    # Torquer: torques on the rotor about the case x and y axes (refsite: the case frame, so MuJoCo
+    # turns them with the case at every step), with the reaction on the case (relative Jacobian).
+    for k, axis in enumerate("xy"):
+        tq = spec.add_actuator(name=f"torquer_{axis}", target="rotor_origin", refsite="case_origin",
+                               trntype=mujoco.mjtTrn.mjTRN_SITE)
+        tq.gear = [0, 0, 0, float(k == 0), float(k == 1), 0]
+        tq.set_to_motor()
     return spec
 
 
@@ -293,6 +300,7 @@ class Handles:
     outer_qpos: np.ndarray
     outer_dof: np.ndarray
     spin_actuator: int
+    torquer_actuators: np.ndarray  # (2,): torque on the rotor about case x, y
     platform_qpos: int  # -1 if fixed
     platform_dof: int
 
@@ -313,4 +321,6 @@ class Handles:
             inner_dof=np.array([jd(f"gimbal{i}_inner") for i in range(n)]),
             outer_qpos=np.array([jq(f"gimbal{i}_outer") for i in range(n)]),
             outer_dof=np.array([jd(f"gimbal{i}_outer") for i in range(n)]),
-            spin_actuator=m.actuator("spin_motor").id, platform_qpos=pq, platform_dof=pd)
+            spin_actuator=m.actuator("spin_motor").id,
+            torquer_actuators=np.array([m.actuator("torquer_x").id, m.actuator("torquer_y").id]),
+            platform_qpos=pq, platform_dof=pd)

@@ -26,3 +26,17 @@ def main(name: str, run, doc: str, argv=None) -> int:
     print(result["table"])
     print(f"\nwrote {args.out}/{name}.json, {args.out}/{name}.csv, {rrd}  ({time.monotonic() - t0:.1f} s)")
     return 0
+
+
+def write_outputs(out: Path, name: str, result: dict, header: list[str], rows: list[list],
+                  rrd: Path | None, replay_source) -> None:
+    """NAME.json (result, with rows keyed by header), NAME.csv (rows) and, where asked, the replay
+    NAME.rrd of replay_source = (model, recording arrays)."""
+    from tdfg import replay, report
+
+    result["rows"] = [dict(zip(header, r)) for r in rows]
+    out.mkdir(parents=True, exist_ok=True)
+    report.write_json(out / f"{name}.json", result)
+    report.write_csv(out / f"{name}.csv", header, rows)
+    if rrd is not None:
+        replay.write_rrd(rrd, replay_source[0], replay_source[1], name=name)

@@ -15,9 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+from scenarios import _common
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
-from tdfg import replay, report
+from tdfg import report
 from tdfg.closedloop import ClosedLoop
 from tdfg.motion import AngularSine
 
@@ -60,17 +61,11 @@ def run(out: Path, rrd: Path | None = None, gyro_spec: str = "sdg1", quick: bool
     header = ["loop", "gain_x12_sim", "gain_x12_analytic", "phase_x12_sim_deg", "phase_x12_analytic_deg",
               "gain_y30_sim", "gain_y30_analytic", "phase_y30_sim_deg", "phase_y30_analytic_deg",
               "rms_error_x_rad_s", "rms_error_y_rad_s", "drift_x_deg_hr", "drift_y_deg_hr"]
-    result = {"scenario": "bandwidth", "gyro": g.name, "motion": vibration().describe(),
-              "rows": [dict(zip(header, r)) for r in rows], "runs": detail}
-    out.mkdir(parents=True, exist_ok=True)
-    report.write_json(out / "bandwidth.json", result)
-    report.write_csv(out / "bandwidth.csv", header, rows)
-    if rrd is not None:
-        replay.write_rrd(rrd, keep_replay[0], keep_replay[1], name="bandwidth")
-    short = [[r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9], r[10], r[11], r[12]] for r in rows]
+    result = {"scenario": "bandwidth", "gyro": g.name, "motion": vibration().describe(), "runs": detail}
+    _common.write_outputs(out, "bandwidth", result, header, rows, rrd, keep_replay)
     result["table"] = report.table(
         ["loop", "|G| x 12Hz", "th", "phase", "th", "|G| y 30Hz", "th", "phase", "th", "rms x", "rms y",
-         "drift x", "drift y"], short,
+         "drift x", "drift y"], rows,
         ["", ".4f", ".4f", ".2f", ".2f", ".4f", ".4f", ".2f", ".2f", ".2e", ".2e", ".4f", ".4f"]) + (
         "\n(gain and phase of indicated vs true rate, sim and theory; rms tracking error rad/s; drift deg/hr)")
     return result

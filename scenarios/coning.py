@@ -18,9 +18,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from scenarios import _common
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
-from tdfg import replay, report
+from tdfg import report
 from tdfg.closedloop import ClosedLoop
 from tdfg.motion import Coning
 from tdfg.progress import Progress
@@ -102,12 +103,8 @@ def run(out: Path, rrd: Path | None = None, gyro_spec: str = "sdg1", quick: bool
     header = ["frequency_hz", "commanded_coning_rad_s", "true_coning_rad_s", "indicated_coning_sim_rad_s",
               "indicated_coning_analytic_rad_s", "undetected_sim_rad_s", "undetected_analytic_rad_s"]
     result = {"scenario": "coning", "gyro": g.name, "half_angle_rad": HALF_ANGLE_RAD, "loop": loop.name,
-              "rows": [dict(zip(header, r)) for r in rows], "runs": detail}
-    out.mkdir(parents=True, exist_ok=True)
-    report.write_json(out / "coning.json", result)
-    report.write_csv(out / "coning.csv", header, rows)
-    if rrd is not None:
-        replay.write_rrd(rrd, keep[0], keep[1], name="coning")
+              "runs": detail}
+    _common.write_outputs(out, "coning", result, header, rows, rrd, keep)
     deg = report.DEG_HR_PER_RAD_S
     result["table"] = report.table(
         ["Hz", "commanded", "true", "indicated sim", "indicated th", "undetected sim", "undetected th"],

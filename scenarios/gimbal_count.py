@@ -15,9 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
+from scenarios import _common
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
-from tdfg import measure, replay, report, theory
+from tdfg import measure, report, theory
 from tdfg.closedloop import ClosedLoop
 from tdfg.motion import ConstantRate
 from tdfg.progress import Progress
@@ -78,13 +79,8 @@ def run(out: Path, rrd: Path | None = None, gyro_spec: str = "sdg1", quick: bool
         bar.advance()
     header = ["variant", "gimbals", "wobble_2N_sim", "wobble_2N_linear", "wobble_2N_sim_dB",
               "drift_x_deg_hr", "drift_y_deg_hr", "ripple_x_rad_s", "ripple_y_rad_s"]
-    result = {"scenario": "gimbal_count", "gyro": base.name, "tilt_rad": TILT_RAD,
-              "rows": [dict(zip(header, r)) for r in rows], "closed_loop_runs": detail}
-    out.mkdir(parents=True, exist_ok=True)
-    report.write_json(out / "gimbal_count.json", result)
-    report.write_csv(out / "gimbal_count.csv", header, rows)
-    if rrd is not None:
-        replay.write_rrd(rrd, replay_run[0], replay_run[1], name="gimbal_count")
+    result = {"scenario": "gimbal_count", "gyro": base.name, "tilt_rad": TILT_RAD, "closed_loop_runs": detail}
+    _common.write_outputs(out, "gimbal_count", result, header, rows, rrd, replay_run)
     result["table"] = report.table(["variant", "n", "2N sim", "2N linear", "dB", "drift x", "drift y",
                                     "ripple x", "ripple y"], rows,
                                    ["", "d", ".3e", ".3e", ".1f", ".4f", ".4f", ".2e", ".2e"]) + (

@@ -11,9 +11,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from scenarios import _common
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
-from tdfg import replay, report, theory
+from tdfg import report, theory
 from tdfg.closedloop import ClosedLoop
 from tdfg.motion import ConstantRate
 from tdfg.progress import Progress
@@ -58,13 +59,10 @@ def run(out: Path, rrd: Path | None = None, gyro_spec: str = "sdg1", quick: bool
         "scenario": "tuning_sweep", "gyro": g.name, "case_rate_rad_s": [RATE_RAD_S, 0.0, 0.0],
         "tuned_speed_analytic_rad_s": open_loop.tuned_speed_analytic_rad_s,
         "tuned_speed_simulated_rad_s": open_loop.tuned_speed_simulated_rad_s,
-        "rows": [dict(zip(header, r)) for r in rows], "closed_loop_runs": runs,
+        "closed_loop_runs": runs,
     }
-    out.mkdir(parents=True, exist_ok=True)
-    report.write_json(out / "tuning_sweep.json", result)
-    report.write_csv(out / "tuning_sweep.csv", header, rows)
-    if rrd is not None:
-        replay.write_rrd(rrd, cl.sim.model, worst.recording.arrays(), name="tuning_sweep")
+    _common.write_outputs(out, "tuning_sweep", result, header, rows, rrd,
+                          (cl.sim.model, worst.recording.arrays()))
     result["table"] = (report.table(["spin rad/s", "precess sim", "precess th", "drift x sim", "x th",
                                      "drift y sim", "y th"], rows,
                                     [".2f", ".4e", ".4e", ".4f", ".4f", ".4f", ".4f"])

@@ -140,12 +140,6 @@ class CaseFrameComponent:
     amplitude_rad: complex
 
 
-def case_frame_modes(model: ShaftFrameModel) -> list[tuple[complex, np.ndarray]]:
-    """Eigenvalues lambda (shaft frame) and eigenvectors of the state matrix."""
-    lam, vec = np.linalg.eig(model.state_matrix())
-    return list(zip(lam, vec.T))
-
-
 def linear_response(model: ShaftFrameModel, theta0_rad: complex,
                     theta_rate0_rad_s: complex = 0.0) -> list[CaseFrameComponent]:
     """Free response from a case-frame tilt theta0 and tilt rate, as four case-frame components.

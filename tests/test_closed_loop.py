@@ -187,3 +187,15 @@ def test_truth_specific_force_from_the_case_accelerometer(sdg1, loop25):
     assert _amp(a["time_s"][keep], a["specific_force_m_s2"][keep, 2], w) == pytest.approx(amp * w * w, rel=1e-2)
     np.testing.assert_allclose(np.sum(a["indicated_increment_rad"], axis=0),
                                np.sum(a["indicated_rate_rad_s"], axis=0) * 1e-3, rtol=1e-12, atol=1e-18)
+
+
+def test_torquer_saturation_clips_the_applied_torque(sdg1):
+    """With the torquer limited to H_c x 0.05 rad/s, a 0.1 rad/s case rate cannot be rebalanced: the
+    applied torque stays at the limit, the rotor runs away, and the run stops with its state."""
+    hc = theory.scale_factor_n_m_s(sdg1)
+    cl = ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, saturation_n_m=0.05 * hc))
+    with pytest.raises(SimulationError, match="diverged"):
+        cl.run(ConstantRate((0.1, 0.0, 0.0)), duration_s=2.0, settle_s=0.0)
+    applied = cl.sim.data.ctrl[cl.sim.h.torquer_actuators]
+    assert np.max(np.abs(applied)) <= 0.05 * hc * (1 + 1e-12)
+    assert np.max(np.abs(applied)) == pytest.approx(0.05 * hc, rel=1e-9)  # pinned at the limit

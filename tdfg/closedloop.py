@@ -28,7 +28,7 @@ from tdfg.measure import DriftStatistics
 from tdfg.model import ModelOptions
 from tdfg.motion import ConstantRate, Motion
 from tdfg.progress import Progress
-from tdfg.sim import Simulation, SimulationError
+from tdfg.sim import Simulation, SimulationError, tilt_from_xmat
 
 DIVERGED_TILT_RAD = 0.05  # a rebalanced rotor sits at milliradians; this is lost control
 
@@ -99,7 +99,6 @@ class ClosedLoop:
         self.discrete = discretise(loop)
         self.scale_factor_n_m_s = theory.scale_factor_n_m_s(gyro)
         m = self.sim.model
-        self._rotor, self._case = m.body("rotor").id, m.body("case").id
         self._accel_adr = int(m.sensor_adr[m.sensor("case_accel").id])
         if options.platform == "driven":
             self._ball_q = int(m.jnt_qposadr[m.joint("platform_ball").id])
@@ -162,8 +161,8 @@ class ClosedLoop:
         inv_hc = 1.0 / self.scale_factor_n_m_s
         ctrl = d.ctrl
         tq_x, tq_y = (int(i) for i in sim.h.torquer_actuators)
-        xmat_case, xmat_rotor = d.xmat[self._case], d.xmat[self._rotor]
-        xquat_case = d.xquat[self._case]
+        xmat_case, xmat_rotor = d.xmat[sim.h.case_body], d.xmat[sim.h.rotor_body]
+        xquat_case = d.xquat[sim.h.case_body]
         sens = d.sensordata
         acc = self._accel_adr
         driven = self.options.platform == "driven"
@@ -195,12 +194,7 @@ class ClosedLoop:
                 a_lin = motion.linear_accel(t_mid) @ m_lin.T
             for j, k in enumerate(kk):
                 # 1. pickoff
-                r = xmat_case
-                zr = (xmat_rotor[2], xmat_rotor[5], xmat_rotor[8])
-                zx = r[0] * zr[0] + r[3] * zr[1] + r[6] * zr[2]
-                zy = r[1] * zr[0] + r[4] * zr[1] + r[7] * zr[2]
-                zz = r[2] * zr[0] + r[5] * zr[1] + r[8] * zr[2]
-                th_x, th_y = math.atan2(-zy, zz), math.atan2(zx, zz)
+                th_x, th_y = tilt_from_xmat(xmat_case, xmat_rotor)
                 if not (abs(th_x) < DIVERGED_TILT_RAD and abs(th_y) < DIVERGED_TILT_RAD):
                     self._diverged(th_x, th_y)
                 # 2. controller, delay, torquer

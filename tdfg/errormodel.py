@@ -125,6 +125,10 @@ class Signals:
         """(2, 6): rebalance torque M = F theta."""
         return self._f(w) @ self.theta(w)
 
+    def torque_dc_gain(self) -> np.ndarray:
+        """(2, 2) DC gain theta -> M of the discrete loop (F(0))."""
+        return self._f(0.0)
+
     def _f(self, w: float) -> np.ndarray:
         if w > 0:
             return loop_mod.loop_transfer(self.loop, 1j * w, self._discrete)
@@ -146,10 +150,6 @@ class Signals:
     def spin_axis_rate_followed(self, w: float) -> np.ndarray:
         """The part of W_z the rotor follows through a first-order speed loop: w_b / (s + w_b)."""
         return self.speed_bw / (1j * w + self.speed_bw) * self.rate(2, w)
-
-
-def discrete_dc(loop: LoopDesign) -> np.ndarray:
-    return loop_mod.discretise(loop).transfer(1.0 + 0j)
 
 
 # --------------------------------------------------------------------------- mean products
@@ -215,13 +215,17 @@ def terms(gyro: Gyro, loop: LoopDesign, motion: mo.Motion | None = None, *,
             total += mean_product_spectral(a, b, density, grid_rad_s)
         return total
 
+    dc = _dc(comps)  # the constant part of the motion (6,)
+    alpha = mean_angular_accel(motion) if motion is not None else np.zeros(3)  # from rate ramps
+    az = alpha[2]
+
     def mean1(a: Row) -> float:  # mean of one signal: its w = 0 part (the random part has zero mean)
-        return float(sum(np.real(a(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
+        return float(np.real(a(0.0) @ dc))
 
     r = gyro.rotor
     cr, ar, m = r.polar_inertia_kg_m2, r.transverse_inertia_kg_m2, r.mass_kg
     hc, h = sg.hc_nominal, sg.h  # the output is read with the nominal scale factor
-    kd = -float(np.real(discrete_dc(loop)[1, 0]))  # My = -Fd(0) th_x
+    kd = -float(np.real(sg.torque_dc_gain()[1, 0]))  # My = -Fd(0) th_x
     w_ = lambda k: (lambda w: sg.rate(k, w))  # noqa: E731
     dw = lambda k: (lambda w: sg.accel(k, w))  # noqa: E731
     f_ = lambda k: (lambda w: sg.force(k, w))  # noqa: E731
@@ -231,20 +235,19 @@ def terms(gyro: Gyro, loop: LoopDesign, motion: mo.Motion | None = None, *,
 
     # anisoinertia (seed 4.1-3, 4.1-4): e_x = C W_y W_z,rotor - A W_y W_z, e_y = -(C W_x W_z,rotor - A W_x W_z)
     # a spin-axis rate ramp is followed 1/w_b late by the first-order speed loop: <W_z,rotor> -= a_z/w_b
-    lag_z = alpha_z(motion) / sg.speed_bw
-    dcv = np.real(_dc(comps))
+    lag_z = az / sg.speed_bw
+    dcv = np.real(dc)
     ex = cr * (mean(w_(1), wz_f) - dcv[1] * lag_z) - ar * mean(w_(1), w_(2))
     ey = -(cr * (mean(w_(0), wz_f) - dcv[0] * lag_z) - ar * mean(w_(0), w_(2)))
     # a torque that ramps reaches the output through the loop's lag tau = H/kd: over a window centred
     # on the ramp's zero the output errs by tau x slope / H_c (used for cross coupling below)
-    tau = sg.h / (-float(np.real(discrete_dc(loop)[1, 0])))
-    az = alpha_z(motion)
+    tau = h / kd
     approx = _drift((cr / 2) * mean(w_(1), w_(2)), -(cr / 2) * mean(w_(0), w_(2)), hc)
     out["anisoinertia"] = Term("anisoinertia", _drift(ex, ey, hc), approx,
                                "full: the rotor follows W_z through the speed loop; approx: (C/2) W W_z (low frequency)")
     # cross coupling (seed 4.1-6 ... 4.1-15): e_x = H W_z theta_x, e_y = H W_z theta_y
     ex, ey = h * mean(th(0), w_(2)), h * mean(th(1), w_(2))
-    th_dc = np.real(sg.theta(0.0) @ _dc(comps))
+    th_dc = np.real(sg.theta(0.0) @ dc)
     ex -= tau * h * th_dc[0] * az  # the ramping H W_z theta seen through the loop lag
     ey -= tau * h * th_dc[1] * az
     approx = _drift(-(h * h / kd) * mean(w_(0), w_(2)), -(h * h / kd) * mean(w_(1), w_(2)), hc)
@@ -254,13 +257,12 @@ def terms(gyro: Gyro, loop: LoopDesign, motion: mo.Motion | None = None, *,
     # (A speed-loop-filtered variant, (C T_s - A), disagrees with the simulation above the speed-loop
     # bandwidth, where the report's form agrees: docs/error_model.md.)
     ca = cr - ar
-    ex = ca * mean(th(1), dw(2)) + ca * float(np.real(np.asarray(th(1)(0.0)) @ _dc(comps))) * alpha_z(motion)
-    ey = -ca * mean(th(0), dw(2)) - ca * float(np.real(np.asarray(th(0)(0.0)) @ _dc(comps))) * alpha_z(motion)
+    ex = ca * (mean(th(1), dw(2)) + th_dc[1] * az)
+    ey = -ca * (mean(th(0), dw(2)) + th_dc[0] * az)
     out["misalignment"] = Term("misalignment", _drift(ex, ey, hc), _drift(ex, ey, hc),
                                "theta W_z' terms (a mean W_z' from a ramp included); triple products left out")
     # angular-acceleration sensitivity (seed 3.3-7, 4.1.4): dW = (I/H_c) z x W'; it rectifies at the
     # sensor only for a mean acceleration (a ramp), and otherwise feeds pseudo-coning (4.1-20)
-    alpha = mean_angular_accel(motion) if motion is not None else np.zeros(3)
     acc = np.array([-(sg.i / hc) * alpha[1], (sg.i / hc) * alpha[0]])
     approx = np.array([-(ar / h) * alpha[1], (ar / h) * alpha[0]])
     out["acceleration_sensitivity"] = Term("acceleration_sensitivity", acc, approx,
@@ -287,7 +289,6 @@ def terms(gyro: Gyro, loop: LoopDesign, motion: mo.Motion | None = None, *,
     # detuning (seed 4.3-8, 4.3-10): e = K theta, K = k - J N^2 at the running spin rate. Full: the
     # linear steady output of the off-speed rotor, read with the nominal scale factor, minus the
     # truth: the spring K theta on the cross axis and the rotor's own H_c(N)/H_c(N_0) on the input axis
-    dc = sum((c.phasor for c in comps if c.frequency_rad_s == 0), start=np.zeros(6, complex))
     indicated = np.real(loop_mod.R2 @ (sg.torque(0.0) @ dc)) / hc
     full = indicated - np.real(dc[:2]) if np.any(dc[:2]) else np.zeros(2)
     approx = _drift(-sg.k * (sg.hc / kd) * mean1(w_(0)), -sg.k * (sg.hc / kd) * mean1(w_(1)), hc)
@@ -314,10 +315,6 @@ def terms(gyro: Gyro, loop: LoopDesign, motion: mo.Motion | None = None, *,
 
 def _dc(comps: list[Component]) -> np.ndarray:
     return sum((c.phasor for c in comps if c.frequency_rad_s == 0), start=np.zeros(6, complex))
-
-
-def alpha_z(motion: mo.Motion | None) -> float:
-    return 0.0 if motion is None else float(mean_angular_accel(motion)[2])
 
 
 def _mean_abs(row: Row, comps: list[Component], density, grid) -> float:

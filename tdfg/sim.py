@@ -20,6 +20,17 @@ from tdfg.model import Handles, ModelOptions, build_model
 MIN_STEPS_PER_PERIOD = 100
 
 
+def tilt_from_xmat(case_xmat, rotor_xmat) -> tuple[float, float]:
+    """(theta_x, theta_y) of the rotor spin axis in case axes from two flat (9,) body xmat rows:
+    z_r in case axes = R_case^T (rotor z), theta_x = atan2(-z_y, z_z), theta_y = atan2(z_x, z_z).
+    Plain float arithmetic: it runs once per control period."""
+    r, z0, z1, z2 = case_xmat, rotor_xmat[2], rotor_xmat[5], rotor_xmat[8]
+    zx = r[0] * z0 + r[3] * z1 + r[6] * z2
+    zy = r[1] * z0 + r[4] * z1 + r[7] * z2
+    zz = r[2] * z0 + r[5] * z1 + r[8] * z2
+    return math.atan2(-zy, zz), math.atan2(zx, zz)
+
+
 class SimulationError(RuntimeError):
     """Refused or diverged run; the message says why (and, on divergence, when and in what state)."""
 
@@ -86,11 +97,8 @@ class Simulation:
 
     def rotor_tilt(self) -> complex:
         """theta_x + i theta_y of the rotor spin axis relative to the case (rad)."""
-        d = self.data
-        rc = d.xmat[self.h.case_body].reshape(3, 3)
-        rr = d.xmat[self.h.rotor_body].reshape(3, 3)
-        z = rc.T @ rr[:, 2]
-        return complex(math.atan2(-z[1], z[2]), math.atan2(z[0], z[2]))
+        tx, ty = tilt_from_xmat(self.data.xmat[self.h.case_body], self.data.xmat[self.h.rotor_body])
+        return complex(tx, ty)
 
     def spin_rate(self) -> float:
         return float(self.data.qvel[self.h.spin_dof])

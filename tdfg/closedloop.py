@@ -26,7 +26,7 @@ from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign, LoopError, check_stability, discretise
 from tdfg.measure import DriftStatistics
 from tdfg.model import ModelOptions
-from tdfg.motion import Motion
+from tdfg.motion import Motion, MotionError
 from tdfg.progress import Progress
 from tdfg.sim import MAX_STEPS, Simulation, SimulationError, check_run_length, tilt_from_xmat
 from tdfg.units import DEG_HR_PER_RAD_S
@@ -109,6 +109,23 @@ class RunResult:
         }
 
 
+def followed_spin_axis_rate_at_start(motion: Motion, speed_bw_rad_s: float) -> float:
+    """The part of W_z(0) that the rotor's inertial spin rate carries in the steady state of the
+    first-order speed loop T_s = w_b / (s + w_b) (docs/error_model.md, "Conventions"): Re(T_s U_z)
+    summed over the motion's lines, and for the rest of W_z(0) (a constant or a rate ramp) that
+    rest less the ramp's lag a_z / w_b. A motion without closed-form lines is taken as followed."""
+    wz0 = float(motion.angular_rate(np.array([0.0]))[0, 2])
+    try:
+        lines = motion.lines()
+    except MotionError:
+        return wz0
+    followed = 0.0
+    for w, u in lines:
+        followed += float(np.real(speed_bw_rad_s / (1j * w + speed_bw_rad_s) * u[2]))
+        wz0 -= float(np.real(u[2]))
+    return followed + wz0 - float(motion.mean_angular_accel_rad_s2()[2]) / speed_bw_rad_s
+
+
 class ClosedLoop:
     """A gyro on a platform ("driven", "free" or "fixed"), under its rebalance loop.
 
@@ -167,6 +184,12 @@ class ClosedLoop:
             d.qpos[self._ball_q : self._ball_q + 4] = motion.initial_quat()
             d.qvel[self._ball_v : self._ball_v + 3] = motion.angular_rate(np.array([0.0]))[0]
             d.qvel[self._slide_v : self._slide_v + 3] = motion.linear_velocity(np.array([0.0]))[0]
+            # the shaft starts where the speed loop has followed the motion forever, so that its
+            # slow transient (time constant 1/w_b, longer than the settling time for a slow speed
+            # loop) does not bias the measured window
+            wz0 = float(motion.angular_rate(np.array([0.0]))[0, 2])
+            followed = followed_spin_axis_rate_at_start(motion, 2 * math.pi * self.gyro.motor.speed_loop_bandwidth_hz)
+            d.qvel[sim.h.spin_dof] = spin_rate_rad_s + followed - wz0
             mujoco.mj_forward(m, d)
             full = np.zeros((m.nv, m.nv))
             mujoco.mj_fullM(m, d, full)

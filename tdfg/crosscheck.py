@@ -181,9 +181,9 @@ def _accel_sensitivity(base, level, sign, duration_s):
 
 def _mass_unbalance(base, level, sign, duration_s):
     g = base.replace(rotor={"com_offset_m": sign * level})
-    # at 1e-5 s: this ratio is the one figure with a first-order time-step error (1.0132 at 1e-5 s,
-    # 1.0166 at 2e-5 s, 1.0029 at 2.5e-6 s; benchmarks/README.md, time-step study)
-    opts = ModelOptions(platform="driven", gravity_m_s2=(9.81, 0, 0), timestep_s=1e-5)
+    # at 5e-6 s: this ratio carries an error proportional to the closure welds' time constant (two
+    # steps): +0.58 % at 5e-6 s, +1.3 % at 1e-5 s, +1.7 % at 2e-5 s (docs/error_model.md, "Mass unbalance")
+    opts = ModelOptions(platform="driven", gravity_m_s2=(9.81, 0, 0), timestep_s=5e-6)
     return Setup(g, loop_mod.preset("25hz", g), mo.Motion(), options=opts)
 
 
@@ -235,9 +235,8 @@ CHECKS = (
         2.0,
         _anisoinertia_high,
         duration_s=0.4,
-        rel_tol=0.04,  # +2.9 %: the misalignment coefficient's speed-loop form overshoots at 5 Hz on a 1 Hz loop
-        note="high frequency: the rotor keeps its spin, C drops out; sign reversed; +2.9 % at both levels, the"
-        " misalignment term's share (docs/error_model.md, 'Misalignment')",
+        note="high frequency: the rotor keeps its spin, C drops out; sign reversed; the shaft starts in the"
+        " speed loop's steady state (its 0.16 s transient was +2.9 %; docs/error_model.md, 'Misalignment')",
     ),
     Check(
         "cross_coupling",
@@ -304,8 +303,7 @@ CHECKS = (
         1.0,
         _mass_unbalance,
         duration_s=0.1,
-        rel_tol=0.015,
-        note="+1.2 % / +1.3 %, unexplained (docs/error_model.md)",
+        note="run at 5e-6 s: the closure welds' softness adds +0.58 % there, in proportion to their time constant",
     ),
     Check(
         "compliance",

@@ -228,3 +228,27 @@ def test_torquer_saturation_clips_the_applied_torque(sdg1):
     applied = cl.sim.data.ctrl[cl.sim.h.torquer_actuators]
     assert np.max(np.abs(applied)) <= 0.05 * hc * (1 + 1e-12)
     assert np.max(np.abs(applied)) == pytest.approx(0.05 * hc, rel=1e-9)  # pinned at the limit
+
+
+def test_speed_loop_starts_in_its_steady_state(sdg1):
+    """The shaft starts where a first-order speed loop has followed the motion forever: the inertial
+    spin rate is N + Re(T_s U_z e^{iwt}), T_s = w_b/(s + w_b), from the first step. With a 1 Hz speed
+    loop the start-up transient (0.038 rad/s here, time constant 0.16 s) would still be 0.011 rad/s
+    at the end of the run; what the model leaves out (the spin load, second order in the tilt) is
+    below 1e-5 rad/s."""
+    from tdfg.closedloop import followed_spin_axis_rate_at_start
+    from tdfg.motion import RateRamp
+
+    g = sdg1.replace(motor={"speed_loop_bandwidth_hz": 1.0})
+    wb, w, a = 2 * math.pi, 2 * math.pi * 5.0, 0.2
+    ts = wb / (1j * w + wb)
+    motion = AngularSine("z", a, 5.0)  # a sin(wt) = Re(-i a e^{iwt})
+    assert followed_spin_axis_rate_at_start(motion, wb) == pytest.approx(np.real(ts * -1j * a))
+    ramp = RateRamp((0.0, 0.0, 2.0), 0.5) + ConstantRate((0.0, 0.0, 0.3))  # W_z(0) = 0.3 - 1.0
+    assert followed_spin_axis_rate_at_start(ramp, wb) == pytest.approx(-0.7 - 2.0 / wb)
+    cl = ClosedLoop(g, loop_mod.preset("25hz", g), ModelOptions(platform="driven"))
+    res = cl.run(motion, 0.1)
+    t_end = res.settle_s + 0.1
+    spin_rel = float(cl.sim.data.qvel[cl.sim.h.spin_dof])  # the shaft's rate relative to the case
+    expected = g.motor.spin_rate_rad_s + np.real(ts * -1j * a * np.exp(1j * w * t_end)) - a * math.sin(w * t_end)
+    assert abs(spin_rel - expected) < 1e-3, (spin_rel, expected)

@@ -1,7 +1,7 @@
 <mujoco model="tdfg_sdg1_1gimbal">
   <compiler angle="radian" inertiafromgeom="false"/>
 
-  <option timestep="2e-05" integrator="RK4">
+  <option timestep="2e-05" tolerance="1e-12" integrator="RK4">
     <flag contact="disable" energy="enable"/>
   </option>
 

@@ -51,6 +51,7 @@ def _load_gyro(spec: str, gimbals: int | None) -> gyro_mod.Gyro:
 
 
 def cmd_tune(args: argparse.Namespace) -> int:
+    from tdfg import tuning
     from tdfg.tuning import tune_sweep
 
     g = _load_gyro(args.gyro, args.gimbals)
@@ -65,11 +66,13 @@ def cmd_tune(args: argparse.Namespace) -> int:
     print(f"{'spin rad/s':>12} {'precession sim rad/s':>22} {'analytic rad/s':>16}")
     for n, ps, pa in zip(res.spin_rates_rad_s, res.precession_simulated_rad_s, res.precession_analytic_rad_s):
         print(f"{n:12.3f} {ps:22.6e} {pa:16.6e}")
+    for n, ps in zip(res.refined_spin_rates_rad_s, res.refined_precession_rad_s):
+        print(f"{n:12.3f} {ps:22.6e} {tuning.precession_analytic(g, n):16.6e}  (near the sweep's root)")
     print(f"tuned speed, analytic (exact linear): {res.tuned_speed_analytic_rad_s:.4f} rad/s")
     print(f"tuned speed, averaged sqrt(k/J):      {res.tuned_speed_averaged_rad_s:.4f} rad/s")
     print(
         f"tuned speed, simulated:               {res.tuned_speed_simulated_rad_s:.4f} rad/s "
-        f"({100 * res.tuned_speed_error:+.5f} %)"
+        f"({res.tuned_speed_error:+.2e} relative)"
     )
     if res.warning:
         print(f"warning: {res.warning}")

@@ -172,6 +172,17 @@ def _misalignment(base, level, sign, duration_s):
     return Setup(g, loop, m)
 
 
+def _misalignment_vibration(base, level, sign, duration_s):
+    # the rod-like rotor again, under stationary vibration: W_z 117.5 deg ahead of W_y at 10 Hz, where
+    # the cross coupling and the anisoinertia nearly cancel on y and the misalignment is the total
+    r = base.rotor
+    g = base.replace(
+        motor={"speed_loop_bandwidth_hz": 200.0}, rotor={"polar_inertia_kg_m2": 0.8 * r.transverse_inertia_kg_m2}
+    )
+    m = mo.AngularSine("y", level, 10.0) + mo.AngularSine("z", sign * level, 10.0, 2.05)
+    return Setup(g, loop_mod.preset("25hz", g), m)
+
+
 def _accel_sensitivity(base, level, sign, duration_s):
     g = base
     loop = loop_mod.preset("25hz", g)
@@ -181,9 +192,7 @@ def _accel_sensitivity(base, level, sign, duration_s):
 
 def _mass_unbalance(base, level, sign, duration_s):
     g = base.replace(rotor={"com_offset_m": sign * level})
-    # at 5e-6 s: this ratio carries an error proportional to the closure welds' time constant (two
-    # steps): +0.58 % at 5e-6 s, +1.3 % at 1e-5 s, +1.7 % at 2e-5 s (docs/error_model.md, "Mass unbalance")
-    opts = ModelOptions(platform="driven", gravity_m_s2=(9.81, 0, 0), timestep_s=5e-6)
+    opts = ModelOptions(platform="driven", gravity_m_s2=(9.81, 0, 0))
     return Setup(g, loop_mod.preset("25hz", g), mo.Motion(), options=opts)
 
 
@@ -258,7 +267,7 @@ CHECKS = (
         duration_s=1.0,
         whole_period=True,
         note="analytic: the integral over the cross-spectral density; simulated: one realisation; misalignment"
-        " with the speed-loop form of its coefficient in the total",
+        " (the speed-loop and tilt-rate terms) in the total",
     ),
     Check(
         "anisoinertia",
@@ -279,10 +288,21 @@ CHECKS = (
         (0.2, 2.0),
         1.0,
         _misalignment,
-        rel_tol=0.05,
-        note="(C/2 - A) theta_x W_z' for a ramp (zero for a flat rotor) with the loop's lag of the ramping"
-        " anisoinertia torque"
-        " and the speed loop's ramp lag in the total; +3.4 % at both levels (docs/error_model.md)",
+        rel_tol=0.04,  # +2.5 % at both levels, +0.02 % with 2 gimbals, +0.7 % with 4: not explained
+        note="(C_r/2 - I) theta_x W_z' for a ramp (zero for a flat rotor) with the loop's lag of the ramping"
+        " anisoinertia torque and the speed loop's ramp lag in the total; +2.5 % at both levels, a remainder"
+        " that depends on the gimbal count (docs/error_model.md)",
+    ),
+    Check(
+        "misalignment",
+        1,
+        "W_y, +-W_z at 10 Hz, W_z 117.5 deg ahead, speed loop 200 Hz, C_r = 0.8 A_r",
+        (0.03, 0.3),
+        2.0,
+        _misalignment_vibration,
+        duration_s=0.3,
+        note="stationary: the tilt-rate terms turn the ramp's C_r/2 - I into I - C_r/2 (the report's C - A has"
+        " the wrong sign here)",
     ),
     Check(
         "acceleration_sensitivity",
@@ -292,7 +312,6 @@ CHECKS = (
         1.0,
         _accel_sensitivity,
         duration_s=0.1,
-        rel_tol=0.02,  # +1.0 % at the lower level (0.02 rad/s^2), +0.04 % at the higher
         note="(I/H_c) W_x' on y",
     ),
     Check(
@@ -303,7 +322,7 @@ CHECKS = (
         1.0,
         _mass_unbalance,
         duration_s=0.1,
-        note="run at 5e-6 s: the closure welds' softness adds +0.58 % there, in proportion to their time constant",
+        note="m dz f on the cross axis (+1.3 % at MuJoCo's default solver tolerance, 1e-8: ModelOptions)",
     ),
     Check(
         "compliance",

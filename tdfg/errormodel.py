@@ -327,26 +327,49 @@ def cross_coupling(c: Context) -> Term:
 
 @mechanism
 def misalignment(c: Context) -> Term:
-    """The report's 4.1-16 ... 4.1-19, A-19, A-20 with a coefficient that depends on whether the spin
-    motor supplies the spin-axis acceleration: e_x = k(w) theta_y W_z', e_y = -k(w) theta_x W_z',
-    k(w) = C - A - (C/2) T_s(w), T_s = w_b / (s + w_b) the speed loop's following of W_z. Where the
-    motor follows (a ramp, w << w_b) half of C W_z' z_r is supplied along the gimbal axes and
-    k = C/2 - A; above the speed-loop bandwidth the rotor keeps its spin and k = C - A, the report's
-    form (docs/error_model.md, "Misalignment"; measured over C_r = 0.8 ... 2 A_r for ramps and in
-    random vibration)."""
+    """The report's 4.1-16 ... 4.1-19, A-19, A-20, rederived for a rotor whose spin the speed loop
+    follows (docs/error_model.md, "Misalignment"): the rotor's equation in case axes has
+
+        e_x = [(C_r/2) W_z,rotor' - I W_z'] theta_y + [C' W_z,rotor - 2 I W_z] theta_y',
+        e_y = -([(C_r/2) W_z,rotor' - I W_z'] theta_x + [C' W_z,rotor - 2 I W_z] theta_x'),
+
+    W_z,rotor = T_s W_z the followed spin-rate change (T_s = w_b / (s + w_b)), C' = H_c/N and I the
+    effective inertias. The first bracket is the spin acceleration that the gimbals do not transmit
+    (half of C_r) and the case frame's angular acceleration; the second the change of the spin
+    momentum and the frame's rotation acting on the tilt rate. Under a ramp theta' = 0 and the
+    coefficient is C_r/2 - I; under stationary vibration <x' y> = -<x y'> makes the two brackets one
+    coefficient of theta W_z', k(w) = I - (C' - C_r/2) T_s(w): I - C/2 below the speed-loop bandwidth,
+    the opposite sign of the ramp's."""
     sg, az = c.sg, c.alpha[2]
+    c_half, ce, ie = c.cr / 2, c.c_eff, c.a_eff
 
-    def k(w):
-        return (c.cr - c.ar) - (c.cr / 2) * sg.speed_bw / (1j * np.asarray(w) + sg.speed_bw)
+    def ts(w):
+        return sg.speed_bw / (1j * np.asarray(w) + sg.speed_bw)
 
-    def dwz(w):
-        return np.asarray(k(w))[..., None] * c.dw(2)(w)
+    def accel_row(w):  # (C_r/2) T_s W_z' - I W_z'
+        return np.asarray(c_half * ts(w) - ie)[..., None] * c.dw(2)(w)
 
-    k0 = c.cr / 2 - c.ar  # T_s(0) = 1: the mean acceleration of a ramp
-    ex = c.mean(c.th(1), dwz) + k0 * c.th_dc[1] * az
-    ey = -(c.mean(c.th(0), dwz) + k0 * c.th_dc[0] * az)
+    def rate_row(w):  # C' T_s W_z - 2 I W_z
+        return np.asarray(ce * ts(w) - 2 * ie)[..., None] * c.w(2)(w)
+
+    def tilt_rate(k: int) -> Row:
+        return lambda w: 1j * np.asarray(w)[..., None] * c.th(k)(w)
+
+    k0 = c_half - ie  # a ramp: theta' = 0, and the rotor's mean spin acceleration is the case's
+    ex = c.mean(c.th(1), accel_row) + c.mean(tilt_rate(1), rate_row) + k0 * c.th_dc[1] * az
+    ey = -(c.mean(c.th(0), accel_row) + c.mean(tilt_rate(0), rate_row) + k0 * c.th_dc[0] * az)
     d = _drift(ex, ey, c.hc)
-    return Term("misalignment", d, d, "k(w) theta W_z', k = C - A - (C/2) w_b/(s + w_b); triple products left out")
+    approx = _drift(
+        (c.cr - c.ar) * (c.mean(c.th(1), c.dw(2)) + c.th_dc[1] * az),
+        -(c.cr - c.ar) * (c.mean(c.th(0), c.dw(2)) + c.th_dc[0] * az),
+        c.hc,
+    )
+    return Term(
+        "misalignment",
+        d,
+        approx,
+        "full: [(C_r/2) T_s W_z' - I W_z'] theta + [C' T_s W_z - 2 I W_z] theta'; approx: (C - A) theta W_z' (4.1-16)",
+    )
 
 
 @mechanism

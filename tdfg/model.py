@@ -47,6 +47,11 @@ class ModelOptions:
     # tolerance against 5e-6 s (benchmarks/README.md, time-step study)
     timestep_s: float = 2.0e-5
     integrator: str = "RK4"
+    # MuJoCo's constraint-solver tolerance. At MuJoCo's default (1e-8) the solver often stops at the
+    # warm start, and the weld closures carry an error that does not scale with the motion: +2.4 %
+    # on a 0.82 deg/hr acceleration-sensitivity drift, 7e-5 at 1e-10 and below, at no measurable cost
+    # (docs/mujoco.md).
+    solver_tolerance: float = 1e-12
     # Weld closures: solref time constant in time steps (MuJoCo's minimum safe value is 2),
     # damping ratio, and a constant impedance d (solimp dmin = dmax = d).
     closure_timeconst_steps: float = 2.0
@@ -73,6 +78,8 @@ class ModelOptions:
     def __post_init__(self) -> None:
         if not (math.isfinite(self.timestep_s) and self.timestep_s > 0):
             raise ModelError(f"timestep_s: must be positive, got {self.timestep_s!r}")
+        if not (math.isfinite(self.solver_tolerance) and self.solver_tolerance >= 0):
+            raise ModelError(f"solver_tolerance: must be a finite number >= 0, got {self.solver_tolerance!r}")
         if self.integrator not in INTEGRATORS:
             raise ModelError(f"integrator: {self.integrator!r} unknown (known: {', '.join(INTEGRATORS)})")
         if self.platform not in PLATFORMS:
@@ -192,6 +199,7 @@ def _new_spec(gyro: Gyro, options: ModelOptions) -> mujoco.MjSpec:
     opt = spec.option
     opt.timestep = options.timestep_s
     opt.integrator = INTEGRATORS[options.integrator]
+    opt.tolerance = options.solver_tolerance
     opt.gravity = list(options.gravity_m_s2)
     opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY

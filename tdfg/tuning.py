@@ -3,14 +3,19 @@
 The case is held still and the rotor released with a small tilt; its slow precession rate p(N)
 is measured (tdfg.measure.precession_rate). Theory says p = -K/H with K = k - J N^2 and
 H proportional to N (the report's 2.2-6, docs/relations.md B), so p N is linear in N^2 and vanishes at the
-tuned speed: the simulated tuned speed is the root of a least-squares line through (N^2, p N).
+tuned speed: the sweep's root is that of a least-squares line through (N^2, p N), and the simulated
+tuned speed is then refined by the same line through two speeds +-REFINE_FRACTION about that root.
+The refinement matters: the rates measured 5-10 % off tune carry errors of about 1e-5 of themselves
+(3e-7 ... 8e-7 rad/s, growing with the gimbal count), which move the sweep's root by -2.4e-6,
+-3.1e-6, -3.9e-6 for 2, 3, 4 gimbals; near the root the rates are a hundred times smaller and
+so are their errors (docs/theory.md, "The tuned-speed residual").
 No closed form enters the simulated figure; the analytic ones are printed beside it.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -21,6 +26,8 @@ from tdfg.model import ModelOptions
 from tdfg.sim import MAX_STEPS, Simulation, check_run_length
 
 DEFAULT_FRACTIONS = (0.9, 0.95, 1.0, 1.05, 1.1)
+#: Half-spacing of the two speeds that refine the sweep's root (relative to it).
+REFINE_FRACTION = 1e-3
 #: Shortest free-precession record per speed that still resolves a precession rate.
 MIN_DURATION_S = 0.02
 
@@ -41,6 +48,15 @@ class TuneResult:
     tuned_speed_analytic_rad_s: float  # exact linear theory (= averaged for n >= 2)
     tuned_speed_averaged_rad_s: float  # sqrt(k / J), the report's 2.2-7
     warning: str = ""
+    # the two speeds +-REFINE_FRACTION about the sweep's root and their precession rates (empty when
+    # not refined: the simulated tuned speed is then the sweep's root)
+    refined_spin_rates_rad_s: list[float] = field(default_factory=list)
+    refined_precession_rad_s: list[float] = field(default_factory=list)
+
+    @property
+    def tuned_speed_sweep_rad_s(self) -> float:
+        """The root of the whole sweep's line, before refinement."""
+        return tuned_speed_from_sweep(np.array(self.spin_rates_rad_s), np.array(self.precession_simulated_rad_s))
 
     @property
     def tuned_speed_error(self) -> float:
@@ -76,9 +92,11 @@ def tune_sweep(
     progress: bool | None = None,
     max_steps: float = MAX_STEPS,
     runner=None,
+    refine: bool = True,
 ) -> TuneResult:
     """Simulate the free precession at spin rates `fractions` x the analytic tuned speed, each for
-    `duration_s` seconds from a tilt of `tilt_rad`, and fit the simulated tuned speed. The speeds
+    `duration_s` seconds from a tilt of `tilt_rad`, and fit the simulated tuned speed; with `refine`,
+    two more runs +-REFINE_FRACTION about the sweep's root give it (module docstring). The speeds
     are independent tasks of `runner` (tdfg.runner.Runner; None: serially here).
 
     Returns: TuneResult (spin rates, simulated and analytic precession rates in rad/s, the tuned
@@ -94,13 +112,31 @@ def tune_sweep(
             f"duration_s: {duration_s!r} s is too short to measure a precession rate "
             f"(at least {MIN_DURATION_S:g} s: many twice-spin and nutation periods)"
         )
-    check_run_length(gyro, options.timestep_s, duration_s * len(fractions), max_steps)
+    check_run_length(gyro, options.timestep_s, duration_s * (len(fractions) + 2 * refine), max_steps)
     from tdfg import runner as runner_mod
 
     tasks = sweep_tasks(gyro, options, fractions, duration_s, tilt_rad)
     label = f"tune {gyro.name} n={gyro.gimbal.count}"
     p_sim = runner_mod.run(tasks, runner, label, progress=progress)
-    return sweep_result(gyro, options, [dict(t.inputs)["spin_rate_rad_s"] for t in tasks], p_sim)
+    rates = [dict(t.inputs)["spin_rate_rad_s"] for t in tasks]
+    if not refine:
+        return sweep_result(gyro, options, rates, p_sim)
+    root = tuned_speed_from_sweep(np.array(rates), np.array(p_sim))
+    near = [root * (1 - REFINE_FRACTION), root * (1 + REFINE_FRACTION)]
+    near_tasks = [
+        runner_mod.task(
+            precession_run,
+            cost=duration_s,
+            gyro=gyro,
+            options=options,
+            duration_s=duration_s,
+            tilt_rad=tilt_rad,
+            spin_rate_rad_s=n,
+        )
+        for n in near
+    ]
+    p_near = runner_mod.run(near_tasks, runner, label + " (refine)", progress=progress)
+    return sweep_result(gyro, options, rates, p_sim, near, p_near)
 
 
 def precession_run(
@@ -132,9 +168,19 @@ def sweep_tasks(gyro: Gyro, options: ModelOptions, fractions, duration_s: float,
     ]
 
 
-def sweep_result(gyro: Gyro, options: ModelOptions, rates: list[float], p_sim: list[float]) -> TuneResult:
-    """The TuneResult of simulated precession rates `p_sim` at spin rates `rates`."""
+def sweep_result(
+    gyro: Gyro,
+    options: ModelOptions,
+    rates: list[float],
+    p_sim: list[float],
+    refined_rates: list[float] | None = None,
+    refined_p: list[float] | None = None,
+) -> TuneResult:
+    """The TuneResult of simulated precession rates `p_sim` at spin rates `rates` (and, where given,
+    of the two refining speeds near the root, which then give the simulated tuned speed)."""
     w_exact = theory.tuned_speed_exact_rad_s(gyro)
+    near_r, near_p = list(refined_rates or []), list(refined_p or [])
+    fit_r, fit_p = (near_r, near_p) if near_r else (list(rates), list(p_sim))
     return TuneResult(
         gyro=gyro.name,
         gimbals=gyro.gimbal.count,
@@ -142,10 +188,12 @@ def sweep_result(gyro: Gyro, options: ModelOptions, rates: list[float], p_sim: l
         spin_rates_rad_s=list(rates),
         precession_simulated_rad_s=list(p_sim),
         precession_analytic_rad_s=[precession_analytic(gyro, n) for n in rates],
-        tuned_speed_simulated_rad_s=tuned_speed_from_sweep(np.array(rates), np.array(p_sim)),
+        tuned_speed_simulated_rad_s=tuned_speed_from_sweep(np.array(fit_r), np.array(fit_p)),
         tuned_speed_analytic_rad_s=w_exact,
         tuned_speed_averaged_rad_s=theory.tuned_speed_averaged_rad_s(gyro),
         warning=_degeneracy_warning(gyro, w_exact),
+        refined_spin_rates_rad_s=near_r,
+        refined_precession_rad_s=near_p,
     )
 
 

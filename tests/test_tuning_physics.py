@@ -48,8 +48,11 @@ def test_simulated_tuned_speed_matches_analytic(sweeps, case):
     g, res = sweeps[case]
     assert res.tuned_speed_analytic_rad_s == pytest.approx(theory.tuned_speed_averaged_rad_s(g), rel=1e-9)
     se = _tuned_speed_std_error(res)
-    assert se < 5e-5  # the sweep resolves the tuned speed 10x finer than the tolerance
-    assert abs(res.tuned_speed_error) < 5e-4, (se, res.to_dict())
+    assert se < 5e-6  # the +-10 % sweep brackets the root this finely; the refining pair then gives it
+    # The refined tuned speed within 1e-6: three times its time-step error at 2e-5 s (-3.6e-7; -1.1e-7
+    # at 1e-5 s, benchmarks/README.md), while the pair's own measurement error is about 1e-8 (1e-5 of
+    # the 6e-4 rad/s precession 0.1 % off tune, times H/(2 J N^2)).
+    assert abs(res.tuned_speed_error) < 1e-6, (se, res.to_dict())
 
 
 @pytest.mark.parametrize("case", ["n2", "n3", "n4", "n3_unequal"])

@@ -2,8 +2,12 @@
 
 ``python benchmarks/convergence.py`` (closures): tuned-speed and precession-rate errors of the
 3-gimbal SDG-1 vs time step and weld settings (twist release, segment share, impedance).
-Tuned-speed error: simulated (sweep at 0.9, 1.0, 1.1 x tune, 0.1 s each) vs the analytic 628 rad/s.
+Tuned-speed error: simulated (sweep at 0.9, 1.0, 1.1 x tune, 0.1 s each, refined by two runs 0.1 %
+either side of its root; "sweep root": before the refinement) vs the analytic 628 rad/s.
 Precession error: simulated precession rate at 1.1 x tune vs -K/H (relative).
+
+``python benchmarks/convergence.py remainders [--jobs N]``: the measurement tables of the
+tuned-speed residual and of the error-model remainders (docs/theory.md, docs/error_model.md).
 
 ``python benchmarks/convergence.py timestep [--jobs N]``: every accuracy figure the project claims
 (tuned speed, nutation rate, energy and momentum over 1 s, closed-loop scale factor, frequency
@@ -33,13 +37,15 @@ from tdfg import loop as loop_mod
 from tdfg.errors import TdfgError
 from tdfg.model import ModelOptions
 from tdfg.motion import AngularSine, ConstantRate, Motion
-from tdfg.tuning import sweep_result, sweep_tasks, tune_sweep
+from tdfg.tuning import REFINE_FRACTION, sweep_result, sweep_tasks, tune_sweep
 from tdfg.units import DEG_HR_PER_RAD_S
 
 STEPS = (5e-6, 1e-5, 2e-5, 2.5e-5, 4e-5, 5e-5)  # 40, 20, 10, 8, 5, 4 steps per 0.2 ms loop period
 GUARD = sim.MIN_STEPS_PER_PERIOD
 sim.MIN_STEPS_PER_PERIOD = 20  # the study looks below the guard (module docstring)
 FREQS_HZ = (5.0, 20.0, 50.0)
+SWEEP = (0.9, 0.95, 1.0, 1.05, 1.1)
+NEAR = (1 - REFINE_FRACTION, 1 + REFINE_FRACTION)
 
 
 def nutation_error(g, dt: float) -> float:
@@ -105,7 +111,7 @@ def timestep_study(jobs: int | None, cache: str | None) -> None:
         tasks, slots = [], []
         for dt in STEPS:
             opts = ModelOptions(timestep_s=dt)
-            for k, t in enumerate(sweep_tasks(g, opts, (0.9, 0.95, 1.0, 1.05, 1.1), 0.2)):
+            for k, t in enumerate(sweep_tasks(g, opts, SWEEP + NEAR, 0.2)):
                 tasks.append(t)
                 slots.append(("tune", dt, k))
             extra = [
@@ -148,13 +154,13 @@ def timestep_study(jobs: int | None, cache: str | None) -> None:
                 figures.setdefault(f"phase error deg {name[4:]} Hz", {})[dt] = v[1]
         for dt in STEPS:
             opts = ModelOptions(timestep_s=dt)
-            tr = sweep_result(
-                g,
-                opts,
-                [dict(t.inputs)["spin_rate_rad_s"] for t in sweep_tasks(g, opts, (0.9, 0.95, 1.0, 1.05, 1.1), 0.2)],
-                tune_p[dt],
-            )
+            rates = [dict(t.inputs)["spin_rate_rad_s"] for t in sweep_tasks(g, opts, SWEEP + NEAR, 0.2)]
+            k = len(SWEEP)  # the refining pair sits about the analytic root (the sweep's is within 4e-6 of it)
+            tr = sweep_result(g, opts, rates[:k], tune_p[dt][:k], rates[k:], tune_p[dt][k:])
             figures.setdefault("tuned speed error", {})[dt] = tr.tuned_speed_error
+            figures.setdefault("tuned speed error, +-10 % sweep's root", {})[dt] = (
+                tr.tuned_speed_sweep_rad_s / tr.tuned_speed_analytic_rad_s - 1
+            )
         terms_tol: dict[str, float] = {}
         smallest = math.inf
         for dt in STEPS:
@@ -175,7 +181,8 @@ def timestep_study(jobs: int | None, cache: str | None) -> None:
         stats = r.total
     tol.update(
         {
-            "tuned speed error": 5e-4,
+            "tuned speed error": 1e-6,
+            "tuned speed error, +-10 % sweep's root": 1e-5,
             "nutation rate vs exact root": 1e-5,
             "energy change over 1 s (free)": 1e-8,
             "momentum change over 1 s (free)": 1e-8,
@@ -229,9 +236,64 @@ def timestep_study(jobs: int | None, cache: str | None) -> None:
         print(f"# {dt:.1e} s: {', '.join(failing[dt]) or 'converged'}")
 
 
+def remainders(jobs: int | None) -> None:
+    """The measurement tables behind docs/theory.md ("The tuned-speed residual") and
+    docs/error_model.md ("Gimbal terms", "Remainders"): tuned speed by the +-10 % sweep's root and
+    refined, against gimbal count, time step and tilt; the anisoinertia and cross-coupling rows
+    with gimbal inertias and flexure rates x10; the misalignment ramp row against gimbal count."""
+    base = gyro_mod.load("sdg1")
+    t0 = time.monotonic()
+    with runner.Runner(jobs=jobs, progress=sys.stderr.isatty()) as r:
+        print("# tuned speed error (relative), 0.1 s per speed, tilt 1e-4 rad unless stated")
+        print(f"{'gimbals':>7} {'dt s':>8} {'tilt rad':>9} {'sweep root':>11} {'refined':>11}")
+        for n, dt, tilt in [(n, dt, 1e-4) for dt in (2e-5, 1e-5) for n in (2, 3, 4)] + [
+            (3, 2e-5, t) for t in (0.5e-4, 2e-4, 4e-4, 1e-3)
+        ]:
+            g = base.with_gimbal_count(n)
+            res = tune_sweep(g, ModelOptions(timestep_s=dt), duration_s=0.1, tilt_rad=tilt, runner=r, progress=False)
+            sweep_err = res.tuned_speed_sweep_rad_s / res.tuned_speed_analytic_rad_s - 1
+            print(f"{n:7d} {dt:8.0e} {tilt:9.1e} {sweep_err:+11.2e} {res.tuned_speed_error:+11.2e}", flush=True)
+        unequal = base.replace(gimbal={"inner_axis_inertia_kg_m2": 3.0e-7, "outer_axis_inertia_kg_m2": 2.6e-7})
+        split = base.replace(rotor={"polar_inertia_kg_m2": 1.95 * base.rotor.transverse_inertia_kg_m2})
+        cases = (
+            ("2, A_g != B_g", unequal.with_gimbal_count(2), (0.9, 0.95, 1.0, 1.05, 1.1)),
+            ("3, A_g != B_g", unequal, (0.9, 0.95, 1.0, 1.05, 1.1)),
+            ("1, C_r = 1.95 A_r", split.with_gimbal_count(1), (0.95, 1.0, 1.05)),
+        )
+        for dt in (2e-5, 1e-5):
+            for label, g, fractions in cases:
+                res = tune_sweep(g, ModelOptions(timestep_s=dt), fractions, 0.1, runner=r, progress=False)
+                sweep_err = res.tuned_speed_sweep_rad_s / res.tuned_speed_analytic_rad_s - 1
+                print(f"{label:>17} {dt:8.0e} {sweep_err:+11.2e} {res.tuned_speed_error:+11.2e}", flush=True)
+        gm, fx = base.gimbal, base.flexure
+        x10 = base.replace(
+            gimbal={
+                "inner_axis_inertia_kg_m2": 10 * gm.inner_axis_inertia_kg_m2,
+                "outer_axis_inertia_kg_m2": 10 * gm.outer_axis_inertia_kg_m2,
+                "polar_inertia_kg_m2": 10 * gm.polar_inertia_kg_m2,
+            },
+            flexure={
+                "inner_stiffness_n_m_per_rad": 10 * fx.inner_stiffness_n_m_per_rad,
+                "outer_stiffness_n_m_per_rad": 10 * fx.outer_stiffness_n_m_per_rad,
+            },
+        )
+        print("# tdfg terms ratios (low level / high level), SDG-1 and gimbals x10 (still tuned)")
+        for label, g in (("SDG-1", base), ("x10", x10)):
+            for mech in ("anisoinertia", "cross_coupling"):
+                for res in cc.run_all(g, only=mech, runner=r):
+                    lo = res.simulated_rad_s[0] / res.analytic_rad_s[0]
+                    print(f"{label:>6} {mech:15} {res.check.excitation[:50]:50} {lo:.4f} {res.ratio:.4f}", flush=True)
+        print("# misalignment ramp row (C_r = 0.8 A_r) against gimbal count: simulated / analytic")
+        ramp = next(c for c in cc.CHECKS if c.mechanism == "misalignment" and "ramp" in c.excitation)
+        for n in (2, 3, 4, 5, 6):
+            res = cc.run_check(ramp, base.with_gimbal_count(n))
+            print(f"{n:7d} gimbals {res.simulated_rad_s[0] / res.analytic_rad_s[0]:.4f} {res.ratio:.4f}", flush=True)
+    print(f"# {time.monotonic() - t0:.0f} s")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("study", nargs="?", default="closures", choices=("closures", "timestep"))
+    ap.add_argument("study", nargs="?", default="closures", choices=("closures", "timestep", "remainders"))
     ap.add_argument("--gimbals", type=int, default=3)
     ap.add_argument("--jobs", type=int, default=None, help="worker processes (timestep study)")
     ap.add_argument("--cache", default="out/convergence/.cache", help="stored runs (timestep study)")
@@ -239,10 +301,17 @@ def main() -> None:
     if a.study == "timestep":
         timestep_study(a.jobs, a.cache)
         return
+    if a.study == "remainders":
+        sim.MIN_STEPS_PER_PERIOD = GUARD
+        remainders(a.jobs)
+        return
     sim.MIN_STEPS_PER_PERIOD = GUARD
     g = gyro_mod.load("sdg1").with_gimbal_count(a.gimbals)
     print(f"# SDG-1, {a.gimbals} gimbals, RK4, weld solref time constant = 2 dt, damping ratio 1")
-    print(f"{'twist':>5} {'dt s':>8} {'seg share':>9} {'impedance':>9} {'tuned err':>11} {'precession err':>15}")
+    print(
+        f"{'twist':>5} {'dt s':>8} {'seg share':>9} {'impedance':>9} {'sweep root':>11} {'tuned err':>11}"
+        f" {'precession err':>15}"
+    )
     grid = itertools.product((False, True), (2e-5, 1e-5, 5e-6), (1.0 / a.gimbals, 1e-4), (0.9, 0.99))
     for twist, dt, share, d in grid:
         opts = ModelOptions(
@@ -252,7 +321,9 @@ def main() -> None:
         p_err = r.precession_simulated_rad_s[-1] / r.precession_analytic_rad_s[-1] - 1
         label = "1/n" if share == 1.0 / a.gimbals else f"{share:g}"
         print(
-            f"{'yes' if twist else 'no':>5} {dt:8.0e} {label:>9} {d:9.2f} {r.tuned_speed_error:+11.2e} {p_err:+15.2e}",
+            f"{'yes' if twist else 'no':>5} {dt:8.0e} {label:>9} {d:9.2f} "
+            f"{r.tuned_speed_sweep_rad_s / r.tuned_speed_analytic_rad_s - 1:+11.2e} {r.tuned_speed_error:+11.2e}"
+            f" {p_err:+15.2e}",
             flush=True,
         )
 

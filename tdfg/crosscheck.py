@@ -245,7 +245,7 @@ CHECKS = (
         _anisoinertia_high,
         duration_s=0.4,
         note="high frequency: the rotor keeps its spin, C drops out; sign reversed; the shaft starts in the"
-        " speed loop's steady state (its 0.16 s transient was +2.9 %; docs/error_model.md, 'Misalignment')",
+        " speed loop's steady state (its 0.16 s transient was +2.9 %; docs/error_model.md, 'Remainders')",
     ),
     Check(
         "cross_coupling",

@@ -103,8 +103,8 @@ def tune_sweep(
         speeds in rad/s). Raises: TuningError when the sweep shows no zero crossing; SimulationError
         on divergence or a time step too coarse for the spin and nutation frequencies.
 
-    tilt_rad stays small: a tilted free rotor also precesses at about N theta^2 / 4 (nonlinear,
-    docs/relations.md B), 1.6e-6 rad/s at 1e-4 rad for the SDG-1, far below what tuning resolves."""
+    tilt_rad stays small: a tilted rotor's tuned speed moves by about -7.9 theta^2 (relative, the
+    SDG-1; docs/theory.md), -8e-8 at 1e-4 rad."""
     if not math.isfinite(duration_s):
         raise TuningError(f"duration_s: must be a finite number of seconds, got {duration_s!r}")
     if not duration_s >= MIN_DURATION_S:

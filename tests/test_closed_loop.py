@@ -44,17 +44,18 @@ def test_second_order_scale_factor(sdg1, loop_name):
     """Under a constant rate W the torque about case y has the part M_y th_x along the tilted spin
     axis; the proportional speed loop answers with dN = M_y th_x / kv and the output errs by dN/N,
     -|W|^2/(w_b w_s) (errormodel.spin_load): -2.5e-5 at 0.5 rad/s in the 25 Hz loop, half that in
-    the 50 Hz loop. Each rate within 10 % of the term plus 3e-7 (the linear floor: the settling
-    transient and the sampled loop leave -1.9e-7 in the 50 Hz loop, at every rate), and the W^2
-    coefficient (0.3 and 0.5 rad/s, which removes the floor) within 10 % (measured: +1.7 %, +0.4 %)."""
+    the 50 Hz loop. The runs settle for twice the default: at the default the tail of the slowest
+    pole (e^-12 of it) still leaves -1.9e-7 of scale factor over 0.1 s in the 50 Hz loop, -1.5e-9
+    after twice that. Each rate within 10 % of the term plus 3e-8 (measured at every rate: +1.8 % in
+    the 25 Hz loop, +0.3 ... +0.4 % in the 50 Hz loop), and the W^2 coefficient within 10 %."""
     lp = loop_mod.preset(loop_name, sdg1)
     cl = ClosedLoop(sdg1, lp, output_rate_hz=1000.0)
     sim, model = {}, {}
     for w_ in (0.1, 0.3, 0.5):
         motion = ConstantRate((w_, 0.0, 0.0))
-        sim[w_] = cl.run(motion, duration_s=0.1).stats.scale_factor_error[0]
+        sim[w_] = cl.run(motion, duration_s=0.1, settle_s=2 * cl.default_settle_s).stats.scale_factor_error[0]
         model[w_] = errormodel.terms(sdg1, lp, motion, only=("spin_load",))["spin_load"].drift_rad_s[0] / w_
-        assert abs(sim[w_] - model[w_]) <= 0.1 * abs(model[w_]) + 3e-7, (w_, sim[w_], model[w_])
+        assert abs(sim[w_] - model[w_]) <= 0.1 * abs(model[w_]) + 3e-8, (w_, sim[w_], model[w_])
     b_sim = (sim[0.5] - sim[0.3]) / (0.5**2 - 0.3**2)
     b_model = (model[0.5] - model[0.3]) / (0.5**2 - 0.3**2)
     assert b_sim == pytest.approx(b_model, rel=0.1)

@@ -96,11 +96,17 @@ def test_two_parameter_sweep(sdg1):
     assert by[(40.0, 1e-4)]["total_deg_hr"] > by[(40.0, 0.0)]["total_deg_hr"]
 
 
-def test_multibody_point_agrees_and_pickles(sdg1):
-    env = trade.load_environment("harmonic")
+@pytest.mark.parametrize("name", ["harmonic", "broadband"])
+def test_multibody_point_agrees_and_pickles(sdg1, name):
+    """One gyro in one realisation (0.3 s, seed 2, 25 Hz loop) against the closed form for its lines:
+    the largest axis difference relative to the larger prediction is 1.6 % (harmonic) and 1.4 %
+    (broadband) at 2e-5 s (docs/error_model.md, "Misalignment"); 3 % leaves room for the products
+    of mechanisms the first-order model leaves out. With the report's misalignment C - A the
+    harmonic point is 6.5 % off."""
+    env = trade.load_environment(name)
     res = trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]})
-    task = trade.multibody_tasks(res, sdg1, "harmonic", [0], seed=2, period_s=0.3)[0]
+    task = trade.multibody_tasks(res, sdg1, name, [0], seed=2, period_s=0.3)[0]
     assert pickle.loads(pickle.dumps(task)) == task
     out = trade.run_multibody(task)
     assert not out["faults"]
-    assert max(out["relative_difference"]) < 0.10, out
+    assert max(out["relative_difference"]) < 0.03, out

@@ -22,6 +22,7 @@ file.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import math
 import sys
@@ -236,6 +237,35 @@ def timestep_study(jobs: int | None, cache: str | None) -> None:
         print(f"# {dt:.1e} s: {', '.join(failing[dt]) or 'converged'}")
 
 
+def scaled_gimbals(base, factor: float):
+    """The gyro with gimbal inertias and flexure rates times `factor` (still tuned)."""
+    gm, fx = base.gimbal, base.flexure
+    return base.replace(
+        gimbal={
+            "inner_axis_inertia_kg_m2": factor * gm.inner_axis_inertia_kg_m2,
+            "outer_axis_inertia_kg_m2": factor * gm.outer_axis_inertia_kg_m2,
+            "polar_inertia_kg_m2": factor * gm.polar_inertia_kg_m2,
+        },
+        flexure={
+            "inner_stiffness_n_m_per_rad": factor * fx.inner_stiffness_n_m_per_rad,
+            "outer_stiffness_n_m_per_rad": factor * fx.outer_stiffness_n_m_per_rad,
+        },
+    )
+
+
+class _ramp_with_rotor:
+    """The misalignment ramp check's setup with the rotor's C_r / A_r set (picklable)."""
+
+    def __init__(self, ratio: float) -> None:
+        self.ratio = ratio
+
+    def __call__(self, base, level, sign, duration_s):
+        st = cc._misalignment(base, level, sign, duration_s)
+        r = st.gyro.rotor
+        g = st.gyro.replace(rotor={"polar_inertia_kg_m2": self.ratio * r.transverse_inertia_kg_m2})
+        return dataclasses.replace(st, gyro=g, loop=loop_mod.preset("25hz", g))
+
+
 def remainders(jobs: int | None) -> None:
     """The measurement tables behind docs/theory.md ("The tuned-speed residual") and
     docs/error_model.md ("Gimbal terms", "Remainders"): tuned speed by the +-10 % sweep's root and
@@ -265,24 +295,54 @@ def remainders(jobs: int | None) -> None:
                 res = tune_sweep(g, ModelOptions(timestep_s=dt), fractions, 0.1, runner=r, progress=False)
                 sweep_err = res.tuned_speed_sweep_rad_s / res.tuned_speed_analytic_rad_s - 1
                 print(f"{label:>17} {dt:8.0e} {sweep_err:+11.2e} {res.tuned_speed_error:+11.2e}", flush=True)
-        gm, fx = base.gimbal, base.flexure
-        x10 = base.replace(
-            gimbal={
-                "inner_axis_inertia_kg_m2": 10 * gm.inner_axis_inertia_kg_m2,
-                "outer_axis_inertia_kg_m2": 10 * gm.outer_axis_inertia_kg_m2,
-                "polar_inertia_kg_m2": 10 * gm.polar_inertia_kg_m2,
-            },
-            flexure={
-                "inner_stiffness_n_m_per_rad": 10 * fx.inner_stiffness_n_m_per_rad,
-                "outer_stiffness_n_m_per_rad": 10 * fx.outer_stiffness_n_m_per_rad,
-            },
-        )
+        x10 = scaled_gimbals(base, 10.0)
         print("# tdfg terms ratios (low level / high level), SDG-1 and gimbals x10 (still tuned)")
         for label, g in (("SDG-1", base), ("x10", x10)):
             for mech in ("anisoinertia", "cross_coupling"):
                 for res in cc.run_all(g, only=mech, runner=r):
                     lo = res.simulated_rad_s[0] / res.analytic_rad_s[0]
                     print(f"{label:>6} {mech:15} {res.check.excitation[:50]:50} {lo:.4f} {res.ratio:.4f}", flush=True)
+        print("# misalignment rows against the gimbal inertias and flexure rates (x0.1, x1, x10; still tuned)")
+        for label, factor in (("x0.1", 0.1), ("x1", 1.0), ("x10", 10.0)):
+            g = scaled_gimbals(base, factor)
+            for res in cc.run_all(g, only="misalignment", runner=r):
+                lo = res.simulated_rad_s[0] / res.analytic_rad_s[0]
+                print(f"{label:>6} {res.check.excitation[:50]:50} {lo:.4f} {res.ratio:.4f}", flush=True)
+        print("# misalignment identification: C_r = 0.8 A_r, 200 Hz speed loop, 25 Hz loop, W_y = 0.2 sin wt,")
+        print(
+            "# W_z = +-0.2 cos wt (pair half difference, y axis, deg/hr): simulated less every other term vs the term"
+        )
+        rod = base.replace(
+            motor={"speed_loop_bandwidth_hz": 200.0},
+            rotor={"polar_inertia_kg_m2": 0.8 * base.rotor.transverse_inertia_kg_m2},
+        )
+        loop = loop_mod.preset("25hz", rod)
+        for f in (1.0, 2.0, 5.0):
+            runs = []
+            for sign in (1, -1):
+                m = AngularSine("y", 0.2, f) + AngularSine("z", sign * 0.2, f, math.pi / 2)
+                runs.append(cc.Setup(rod, loop, m))
+            out = r.map([runner.task(cc._simulate, cost=2 / f, st=st, duration_s=max(0.2, 2 / f)) for st in runs])
+            (sp, tp), (sn, tn) = out
+            sim = (sp[1][0] - sn[1][0]) / 2
+            total = sum((tp[k].drift_rad_s[1] - tn[k].drift_rad_s[1]) / 2 for k in tp)
+            term = (tp["misalignment"].drift_rad_s[1] - tn["misalignment"].drift_rad_s[1]) / 2
+            need = sim - (total - term)
+            print(
+                f"{f:5.1f} Hz  needed {need * DEG_HR_PER_RAD_S:+.4f}  term {term * DEG_HR_PER_RAD_S:+.4f}"
+                f"  ratio {need / term:.4f}",
+                flush=True,
+            )
+        print("# misalignment ramp row against C_r / A_r (3 gimbals): simulated / analytic")
+        ramp = next(c for c in cc.CHECKS if c.mechanism == "misalignment" and "ramp" in c.excitation)
+        for ratio in (0.6, 0.8, 1.0, 1.2, 1.6, 2.0):
+            res = cc.run_check(dataclasses.replace(ramp, setup=_ramp_with_rotor(ratio)), base)
+            print(
+                f"{ratio:5.2f}  simulated {res.simulated_rad_s[-1] * DEG_HR_PER_RAD_S:+.4f}"
+                f"  analytic {res.analytic_rad_s[-1] * DEG_HR_PER_RAD_S:+.4f}  term"
+                f" {res.mechanism_rad_s[-1] * DEG_HR_PER_RAD_S:+.4f}  ratio {res.ratio:.4f}",
+                flush=True,
+            )
         print("# misalignment ramp row (C_r = 0.8 A_r) against gimbal count: simulated / analytic")
         ramp = next(c for c in cc.CHECKS if c.mechanism == "misalignment" and "ramp" in c.excitation)
         for n in (2, 3, 4, 5, 6):

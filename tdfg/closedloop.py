@@ -281,6 +281,18 @@ class ClosedLoop:
         acc = self._accel_adr
         driven = self.options.platform == "driven"
         wc = 2 * math.pi * driver_bandwidth_hz
+        # The driver's feedforward is the platform rows of M qacc + bias with the platform's own
+        # accelerations commanded: the bias force at the platform joints carries the gyro's internal
+        # Coriolis terms, and the coupling M_pg qacc_g of the gyro's own accelerations (the last
+        # step's) balances them. Without that coupling the velocity feedback alone left a rate error
+        # of 2 H_c / (wc I) of every transverse rate (-5.7e-4 for the SDG-1) and a spurious 5e-5 rad/s
+        # cross-axis line under vibration (docs/mujoco.md). The integral term (critically damped with
+        # wc) removes what is left at DC.
+        wi = wc * wc / 4
+        int_ang = np.zeros(3)
+        int_lin = np.zeros(3)
+        acc_g = np.zeros(m.nv)
+        coupling = np.zeros(m.nv)
         if driven:
             bv, sv = self._ball_v, self._slide_v
             qvel, qfrc, bias = d.qvel, d.qfrc_applied, d.qfrc_bias
@@ -340,8 +352,20 @@ class ClosedLoop:
                 ctrl[tq_y] = -ay
                 # 4. platform driver: computed force with velocity feedback, held over the period
                 if driven:
-                    qfrc[bv : bv + 3] = a_ang[j] + bias[bv : bv + 3] + wc * (m_ang @ (w_des[j] - qvel[bv : bv + 3]))
-                    qfrc[sv : sv + 3] = a_lin[j] + bias[sv : sv + 3] + wc * (m_lin @ (v_des[j] - qvel[sv : sv + 3]))
+                    e_ang = w_des[j] - qvel[bv : bv + 3]
+                    e_lin = v_des[j] - qvel[sv : sv + 3]
+                    int_ang += e_ang * T
+                    int_lin += e_lin * T
+                    acc_g[:] = d.qacc
+                    acc_g[bv : bv + 3] = 0.0
+                    acc_g[sv : sv + 3] = 0.0
+                    mujoco.mj_mulM(m, d, coupling, acc_g)
+                    qfrc[bv : bv + 3] = (
+                        a_ang[j] + bias[bv : bv + 3] + coupling[bv : bv + 3] + m_ang @ (wc * e_ang + wi * int_ang)
+                    )
+                    qfrc[sv : sv + 3] = (
+                        a_lin[j] + bias[sv : sv + 3] + coupling[sv : sv + 3] + m_lin @ (wc * e_lin + wi * int_lin)
+                    )
                 # physics
                 mujoco.mj_step(m, d, nstep=self.control_every)
                 mujoco.mj_kinematics(m, d)

@@ -328,34 +328,35 @@ def cross_coupling(c: Context) -> Term:
 @mechanism
 def misalignment(c: Context) -> Term:
     """The report's 4.1-16 ... 4.1-19, A-19, A-20, rederived for a rotor whose spin the speed loop
-    follows (docs/error_model.md, "Misalignment"): the rotor's equation in case axes has
+    follows, on gimbals that turn with the shaft (docs/error_model.md, "Misalignment"):
 
-        e_x = [(C_r/2) W_z,rotor' - I W_z'] theta_y + [C' W_z,rotor - 2 I W_z] theta_y',
-        e_y = -([(C_r/2) W_z,rotor' - I W_z'] theta_x + [C' W_z,rotor - 2 I W_z] theta_x'),
+        e_x = [(H/2N) W_z,rotor' - I W_z'] theta_y + [(H/N) W_z,rotor - 2 I W_z] theta_y',
+        e_y = -([(H/2N) W_z,rotor' - I W_z'] theta_x + [(H/N) W_z,rotor - 2 I W_z] theta_x'),
 
-    W_z,rotor = T_s W_z the followed spin-rate change (T_s = w_b / (s + w_b)), C' = H_c/N and I the
-    effective inertias. The first bracket is the spin acceleration that the gimbals do not transmit
-    (half of C_r) and the case frame's angular acceleration; the second the change of the spin
+    W_z,rotor = T_s W_z the followed spin-rate change (T_s = w_b / (s + w_b)), H/N = C_r + sum A_g
+    (the coefficient of theta') and I = A_r + sum A_g / 2. The first bracket is the spin acceleration
+    that the gimbals do not transmit (half of C_r; each gimbal adds A_g/2 through the shaft angle's
+    acceleration) and the case frame's angular acceleration; the second the change of the spin
     momentum and the frame's rotation acting on the tilt rate. Under a ramp theta' = 0 and the
-    coefficient is C_r/2 - I; under stationary vibration <x' y> = -<x y'> makes the two brackets one
-    coefficient of theta W_z', k(w) = I - (C' - C_r/2) T_s(w): I - C/2 below the speed-loop bandwidth,
-    the opposite sign of the ramp's."""
+    coefficient is H/2N - I = C_r/2 - A_r; under stationary vibration <x' y> = -<x y'> makes the two
+    brackets one coefficient of theta W_z', k(w) = I - (H/2N) T_s(w): about I - C/2 below the
+    speed-loop bandwidth (the opposite sign of the ramp's), I above it."""
     sg, az = c.sg, c.alpha[2]
-    c_half, ce, ie = c.cr / 2, c.c_eff, c.a_eff
+    c_m, ie = c.h / sg.n, c.a_eff  # H/N = C_r + sum A_g, and I
 
     def ts(w):
         return sg.speed_bw / (1j * np.asarray(w) + sg.speed_bw)
 
-    def accel_row(w):  # (C_r/2) T_s W_z' - I W_z'
-        return np.asarray(c_half * ts(w) - ie)[..., None] * c.dw(2)(w)
+    def accel_row(w):  # (H/2N) T_s W_z' - I W_z'
+        return np.asarray(0.5 * c_m * ts(w) - ie)[..., None] * c.dw(2)(w)
 
-    def rate_row(w):  # C' T_s W_z - 2 I W_z
-        return np.asarray(ce * ts(w) - 2 * ie)[..., None] * c.w(2)(w)
+    def rate_row(w):  # (H/N) T_s W_z - 2 I W_z
+        return np.asarray(c_m * ts(w) - 2 * ie)[..., None] * c.w(2)(w)
 
     def tilt_rate(k: int) -> Row:
         return lambda w: 1j * np.asarray(w)[..., None] * c.th(k)(w)
 
-    k0 = c_half - ie  # a ramp: theta' = 0, and the rotor's mean spin acceleration is the case's
+    k0 = 0.5 * c_m - ie  # a ramp: theta' = 0, and the rotor's mean spin acceleration is the case's
     ex = c.mean(c.th(1), accel_row) + c.mean(tilt_rate(1), rate_row) + k0 * c.th_dc[1] * az
     ey = -(c.mean(c.th(0), accel_row) + c.mean(tilt_rate(0), rate_row) + k0 * c.th_dc[0] * az)
     d = _drift(ex, ey, c.hc)
@@ -368,7 +369,7 @@ def misalignment(c: Context) -> Term:
         "misalignment",
         d,
         approx,
-        "full: [(C_r/2) T_s W_z' - I W_z'] theta + [C' T_s W_z - 2 I W_z] theta'; approx: (C - A) theta W_z' (4.1-16)",
+        "full: [(H/2N) T_s W_z' - I W_z'] theta + [(H/N) T_s W_z - 2 I W_z] theta'; approx: (C - A) theta W_z'",
     )
 
 

@@ -253,3 +253,23 @@ def test_speed_loop_starts_in_its_steady_state(sdg1):
     spin_rel = float(cl.sim.data.qvel[cl.sim.h.spin_dof])  # the shaft's rate relative to the case
     expected = g.motor.spin_rate_rad_s + np.real(ts * -1j * a * np.exp(1j * w * t_end)) - a * math.sin(w * t_end)
     assert abs(spin_rel - expected) < 1e-3, (spin_rel, expected)
+
+
+def test_driven_case_follows_the_commanded_motion(sdg1, loop25):
+    """The platform driver feeds forward the gyro's coupling through the mass matrix: the case turns at
+    the commanded rate. Without it a 0.1 rad/s rate about x ran 5.7e-5 rad/s slow (2 H_c/(wc I) of
+    it) and a 10 Hz vibration put a 5e-5 rad/s line on the cross axis; now 1e-9 and 8e-7 rad/s
+    (docs/mujoco.md). Bounds: a tenth of the old errors, far above what the time step leaves."""
+    cl = ClosedLoop(sdg1, loop25, ModelOptions(platform="driven"))
+    bv = int(cl.sim.model.jnt_dofadr[cl.sim.model.joint("platform_ball").id])
+    motion = ConstantRate((0.1, 0.0, 0.0))
+    cl.run(motion, 0.05)
+    assert np.max(np.abs(cl.sim.data.qvel[bv : bv + 3] - [0.1, 0.0, 0.0])) < 5.7e-6
+    vib = AngularSine("y", 0.3, 10.0) + AngularSine("z", 0.3, 10.0, 2.05)
+    res = cl.run(vib, 0.2, record=True)
+    a = res.arrays()
+    keep = a["time_s"] > res.settle_s
+    dt = float(np.median(np.diff(a["time_s"])))
+    t = a["time_s"][keep] - dt / 2
+    wx = a["true_increment_rad"][keep, 0] / dt
+    assert abs(measure.phasor(t, wx, 2 * math.pi * 10.0)) < 5e-6

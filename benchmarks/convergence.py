@@ -37,7 +37,7 @@ from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg.errors import TdfgError
 from tdfg.model import ModelOptions
-from tdfg.motion import AngularSine, ConstantRate, Motion
+from tdfg.motion import AngularSine, ConstantRate, Motion, RateRamp
 from tdfg.tuning import REFINE_FRACTION, sweep_result, sweep_tasks, tune_sweep
 from tdfg.units import DEG_HR_PER_RAD_S
 
@@ -260,10 +260,15 @@ class _ramp_with_rotor:
         self.ratio = ratio
 
     def __call__(self, base, level, sign, duration_s):
-        st = cc._misalignment(base, level, sign, duration_s)
-        r = st.gyro.rotor
-        g = st.gyro.replace(rotor={"polar_inertia_kg_m2": self.ratio * r.transverse_inertia_kg_m2})
-        return dataclasses.replace(st, gyro=g, loop=loop_mod.preset("25hz", g))
+        # the check's own set-up with another rotor (C_r / A_r), the ramp centred on this gyro's window
+        g = base.replace(
+            motor={"speed_loop_bandwidth_hz": 200.0},
+            rotor={"polar_inertia_kg_m2": self.ratio * base.rotor.transverse_inertia_kg_m2},
+        )
+        loop = loop_mod.preset("25hz", g)
+        centre = closedloop.ClosedLoop(g, loop).default_settle_s + duration_s / 2
+        m = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, sign * level), centre)
+        return cc.Setup(g, loop, m)
 
 
 def remainders(jobs: int | None) -> None:

@@ -102,7 +102,7 @@ def test_multibody_point_agrees_and_pickles(sdg1, name):
     the largest axis difference relative to the larger prediction is 1.6 % (harmonic) and 1.4 %
     (broadband) at 2e-5 s (docs/error_model.md, "Misalignment"); 3 % leaves room for the products
     of mechanisms the first-order model leaves out. With the report's misalignment C - A the
-    harmonic point is 6.5 % off."""
+    harmonic point is 6.6 % off."""
     env = trade.load_environment(name)
     res = trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]})
     task = trade.multibody_tasks(res, sdg1, name, [0], seed=2, period_s=0.3)[0]

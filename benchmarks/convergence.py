@@ -256,19 +256,21 @@ def scaled_gimbals(base, factor: float):
 class _ramp_with_rotor:
     """The misalignment ramp check's setup with the rotor's C_r / A_r set (picklable)."""
 
-    def __init__(self, ratio: float) -> None:
-        self.ratio = ratio
+    def __init__(self, ratio: float, loop_name: str = "25hz", options: dict | None = None) -> None:
+        self.ratio, self.loop_name, self.options = ratio, loop_name, dict(options or {})
 
     def __call__(self, base, level, sign, duration_s):
-        # the check's own set-up with another rotor (C_r / A_r), the ramp centred on this gyro's window
+        # the check's own set-up with another rotor (C_r / A_r), loop or closure settings, the ramp
+        # centred on this gyro's window
         g = base.replace(
             motor={"speed_loop_bandwidth_hz": 200.0},
             rotor={"polar_inertia_kg_m2": self.ratio * base.rotor.transverse_inertia_kg_m2},
         )
-        loop = loop_mod.preset("25hz", g)
-        centre = closedloop.ClosedLoop(g, loop).default_settle_s + duration_s / 2
+        loop = loop_mod.preset(self.loop_name, g)
+        opts = ModelOptions(platform="driven", **self.options)
+        centre = closedloop.ClosedLoop(g, loop, opts).default_settle_s + duration_s / 2
         m = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, sign * level), centre)
-        return cc.Setup(g, loop, m)
+        return cc.Setup(g, loop, m, options=opts)
 
 
 def remainders(jobs: int | None) -> None:
@@ -348,6 +350,18 @@ def remainders(jobs: int | None) -> None:
                 f" {res.mechanism_rad_s[-1] * DEG_HR_PER_RAD_S:+.4f}  ratio {res.ratio:.4f}",
                 flush=True,
             )
+        print("# misalignment ramp row: loop and closure settings (deg/hr: simulated, analytic, residual)")
+        variants = (
+            ("C_r = 2 A_r, 25 Hz loop", 2.0, "25hz", {}),
+            ("C_r = 2 A_r, 50 Hz loop", 2.0, "50hz", {}),
+            ("C_r = 0.8 A_r, segment share 0.05", 0.8, "25hz", {"closure_segment_share": 0.05}),
+            ("C_r = 0.8 A_r, impedance 0.99", 0.8, "25hz", {"closure_impedance": 0.99}),
+            ("C_r = 0.8 A_r, weld 4 steps", 0.8, "25hz", {"closure_timeconst_steps": 4.0}),
+        )
+        for label, ratio, loop_name, opts in variants:
+            res = cc.run_check(dataclasses.replace(ramp, setup=_ramp_with_rotor(ratio, loop_name, opts)), base)
+            s_, a_ = res.simulated_rad_s[-1] * DEG_HR_PER_RAD_S, res.analytic_rad_s[-1] * DEG_HR_PER_RAD_S
+            print(f"{label:36} {s_:+.4f} {a_:+.4f} {s_ - a_:+.4f}", flush=True)
         print("# misalignment ramp row (C_r = 0.8 A_r) against gimbal count: simulated / analytic")
         ramp = next(c for c in cc.CHECKS if c.mechanism == "misalignment" and "ramp" in c.excitation)
         for n in (2, 3, 4, 5, 6):

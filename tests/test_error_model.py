@@ -75,3 +75,76 @@ def test_components_of_a_sine_and_the_spin_average():
     k = np.array([[1.0, 0.2, 0.1], [0.2, 3.0, 0.0], [0.1, 0.0, 5.0]])
     ks = errormodel.spin_averaged(k)
     np.testing.assert_allclose(ks, np.diag([2.0, 2.0, 5.0]), atol=1e-12)
+
+
+def _bilinear_ramp_drift(g, loop_name: str, accel_rad_s2: float, wx: float = 0.1, dur: float = 0.2) -> float:
+    """x drift (rad/s) of a direct integration of the bilinear rotor model under W = (wx, 0, a (t - c)):
+    the rotor equations of docs/error_model.md ("Conventions") with the cross-coupling, spring-change,
+    anisoinertia and misalignment torques taken instantaneously, the first-order speed loop and the
+    preset loop's continuous networks, c the window's centre; the drift is the constant of a
+    constant-and-ramp fit over the window, as in tdfg.crosscheck."""
+    from scipy.integrate import solve_ivp
+
+    from tdfg import theory
+    from tdfg.closedloop import ClosedLoop
+
+    n = g.motor.spin_rate_rad_s
+    i, h, hc = (
+        theory.transverse_inertia_kg_m2(g),
+        theory.angular_momentum_n_m_s(g, n),
+        theory.scale_factor_n_m_s(g, n),
+    )
+    k, j, cp = theory.spring_rate_n_m_per_rad(g, n), theory.tuning_inertia_kg_m2(g), hc / n
+    wb = 2 * math.pi * g.motor.speed_loop_bandwidth_hz
+    wl, wf = 2 * math.pi * loop_mod.PRESET_BANDWIDTH_HZ[loop_name], 2 * math.pi * 1000.0
+    kd, c = hc * wl, 3 * i * wl  # tdfg.loop.preset
+    settle = ClosedLoop(g, loop_mod.preset(loop_name, g)).default_settle_s
+    centre = settle + dur / 2
+
+    def rhs(t, y):
+        tx, ty, vx, vy, px, py, d_om = y
+        wz = accel_rad_s2 * (t - centre)
+        om_dot = wb * (wz - d_om)
+        ppx, ppy = wf * (tx - px), wf * (ty - py)
+        mx, my = c * ppx + kd * py, c * ppy - kd * px
+        b1 = 0.5 * (h / n) * om_dot - i * accel_rad_s2
+        b2 = (h / n) * d_om - 2 * i * wz
+        ex = h * wz * tx - 2 * j * n * d_om * tx + b1 * ty + b2 * vy
+        ey = h * wz * ty - 2 * j * n * d_om * ty - (cp * wx * d_om - i * wx * wz) - (b1 * tx + b2 * vx)
+        return [vx, vy, (-mx - ex - h * vy - k * tx) / i, (hc * wx - my - ey + h * vx - k * ty) / i, ppx, ppy, om_dot]
+
+    ts = np.linspace(settle, settle + dur, 2001)
+    y0 = [0.0] * 6 + [-accel_rad_s2 * centre - accel_rad_s2 / wb]
+    sol = solve_ivp(rhs, (0, ts[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14, t_eval=ts, max_step=2e-4)
+    tx, ty, _, _, px, py, _ = sol.y
+    out_x = (c * wf * (ty - py) - kd * px) / hc - wx
+    basis = np.stack([np.ones_like(ts), ts - ts.mean()], axis=1)
+    return float(np.linalg.lstsq(basis, out_x, rcond=None)[0][0])
+
+
+@pytest.mark.parametrize("c_over_a", [0.8, 2.0])
+def test_ramp_closed_form_solves_the_bilinear_model(sdg1, c_over_a):
+    """Under a spin-axis rate ramp the closed form (misalignment C_r/2 - A_r at theta' = 0, the speed
+    loop's ramp lag, the loop's lag of the ramping anisoinertia torque) is the exact window-centre
+    drift of the bilinear model it is built from: a direct integration agrees within 1e-4 of the term
+    (measured 1e-5). So the ramp row's +3.6 % (docs/error_model.md, "Remainders") lies in the
+    multibody physics that model leaves out, not in the closed form's treatment of the ramp."""
+    g = sdg1.replace(
+        motor={"speed_loop_bandwidth_hz": 200.0},
+        rotor={"polar_inertia_kg_m2": c_over_a * sdg1.rotor.transverse_inertia_kg_m2},
+    )
+    from tdfg.closedloop import ClosedLoop
+    from tdfg.motion import RateRamp
+
+    loop = loop_mod.preset("25hz", g)
+    centre = ClosedLoop(g, loop).default_settle_s + 0.1
+    pair = []
+    for a in (2.0, -2.0):
+        motion = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, a), centre)
+        terms = errormodel.terms(g, loop, motion)
+        pair.append(
+            (_bilinear_ramp_drift(g, "25hz", a), sum(t.drift_rad_s[0] for n, t in terms.items() if n != "loop_lag"))
+        )
+    direct = (pair[0][0] - pair[1][0]) / 2
+    closed = (pair[0][1] - pair[1][1]) / 2
+    assert direct == pytest.approx(closed, rel=1e-4)

@@ -256,8 +256,11 @@ def scaled_gimbals(base, factor: float):
 class _ramp_with_rotor:
     """The misalignment ramp check's setup with the rotor's C_r / A_r set (picklable)."""
 
-    def __init__(self, ratio: float, loop_name: str = "25hz", options: dict | None = None) -> None:
+    def __init__(
+        self, ratio: float, loop_name: str = "25hz", options: dict | None = None, sample_rate_hz: float = 5000.0
+    ) -> None:
         self.ratio, self.loop_name, self.options = ratio, loop_name, dict(options or {})
+        self.sample_rate_hz = sample_rate_hz
 
     def __call__(self, base, level, sign, duration_s):
         # the check's own set-up with another rotor (C_r / A_r), loop or closure settings, the ramp
@@ -266,7 +269,7 @@ class _ramp_with_rotor:
             motor={"speed_loop_bandwidth_hz": 200.0},
             rotor={"polar_inertia_kg_m2": self.ratio * base.rotor.transverse_inertia_kg_m2},
         )
-        loop = loop_mod.preset(self.loop_name, g)
+        loop = loop_mod.preset(self.loop_name, g, sample_rate_hz=self.sample_rate_hz)
         opts = ModelOptions(platform="driven", **self.options)
         centre = closedloop.ClosedLoop(g, loop, opts).default_settle_s + duration_s / 2
         m = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, sign * level), centre)
@@ -357,9 +360,16 @@ def remainders(jobs: int | None) -> None:
             ("C_r = 0.8 A_r, segment share 0.05", 0.8, "25hz", {"closure_segment_share": 0.05}),
             ("C_r = 0.8 A_r, impedance 0.99", 0.8, "25hz", {"closure_impedance": 0.99}),
             ("C_r = 0.8 A_r, weld 4 steps", 0.8, "25hz", {"closure_timeconst_steps": 4.0}),
+            ("C_r = 2 A_r, loop sampled at 2 kHz", 2.0, "25hz", {}, 2000.0),
+            ("C_r = 2 A_r, loop sampled at 10 kHz", 2.0, "25hz", {}, 10000.0),
+            ("C_r = 2 A_r, loop sampled at 25 kHz", 2.0, "25hz", {}, 25000.0),
+            ("C_r = 0.8 A_r, loop sampled at 2 kHz", 0.8, "25hz", {}, 2000.0),
+            ("C_r = 0.8 A_r, loop sampled at 10 kHz", 0.8, "25hz", {}, 10000.0),
+            ("C_r = 0.8 A_r, loop sampled at 25 kHz", 0.8, "25hz", {}, 25000.0),
         )
-        for label, ratio, loop_name, opts in variants:
-            res = cc.run_check(dataclasses.replace(ramp, setup=_ramp_with_rotor(ratio, loop_name, opts)), base)
+        for label, ratio, loop_name, opts, *rate in variants:
+            setup = _ramp_with_rotor(ratio, loop_name, opts, *rate)
+            res = cc.run_check(dataclasses.replace(ramp, setup=setup), base)
             s_, a_ = res.simulated_rad_s[-1] * DEG_HR_PER_RAD_S, res.analytic_rad_s[-1] * DEG_HR_PER_RAD_S
             print(f"{label:36} {s_:+.4f} {a_:+.4f} {s_ - a_:+.4f}", flush=True)
         print("# misalignment ramp row (C_r = 0.8 A_r) against gimbal count: simulated / analytic")

@@ -10,7 +10,8 @@ not isolated is still accounted for), and the measured scaling exponent with the
 Tolerance: Check.rel_tol of the analytic value (1 %, the first-order model's validity, unless a
 measured remainder is documented with the check) plus three standard errors of the simulated
 drift, the standard error taken from the spread, over five equal segments, of the
-residual of a least-squares fit (constant, ramp, the motion's frequencies and second harmonics);
+residual of a least-squares fit (constant, ramp, the motion's and the spin's frequencies and second
+harmonics; for a rate ramp also its square, and the constant read at the ramp's zero crossing);
 for a run that is one whole period of a many-line realisation, rel_tol alone.
 """
 
@@ -70,7 +71,7 @@ class Check:
     # the segment spread (dominated by intermodulation the fit cannot remove) is no error estimate.
     whole_period: bool = False
     # The model's validity for this check: what it leaves out, relative to the analytic total
-    # (second-order products; for misalignment a measured, unexplained first-order remainder).
+    # (second-order products).
     rel_tol: float = 0.01
 
 
@@ -288,10 +289,9 @@ CHECKS = (
         (0.2, 2.0),
         1.0,
         _misalignment,
-        rel_tol=0.05,  # +3.6 % at both levels, +0.8 % with 2 gimbals, +2.0 % with 4: not explained
         note="(C_r/2 - A_r) theta_x W_z' for a ramp (zero for a flat rotor) with the loop's lag of the ramping"
-        " anisoinertia torque and the speed loop's ramp lag in the total; +3.6 % at both levels, a remainder"
-        " that depends on the gimbal count but not on the gimbal inertias (docs/error_model.md)",
+        " anisoinertia torque and the speed loop's ramp lag in the total; the drift read at the ramp's zero"
+        " crossing (docs/error_model.md, 'Remainders')",
     ),
     Check(
         "misalignment",
@@ -519,7 +519,12 @@ def _simulate(st: Setup, duration_s: float):
     rate_err = (a["indicated_increment_rad"][keep] - a["true_increment_rad"][keep, :2]) / dt
     grav = st.options.gravity_m_s2
     freqs = [c.frequency_rad_s for c in st.motion.components(grav) if c.frequency_rad_s > 0]
-    sim = [_drift_and_error(t, rate_err[:, k], freqs) for k in (0, 1)]
+    # and the spin frequency (with its second harmonic, the 2N wobble), where the output resolves it
+    spin = st.gyro.spin_rate(st.spin_rate_rad_s)
+    if 2 * spin < math.pi / dt:
+        freqs.append(spin)
+    t_ref = _ramp_centre_s(st.motion)
+    sim = [_drift_and_error(t, rate_err[:, k], freqs, t_ref) for k in (0, 1)]
     if st.density is not None:  # predict from the spectrum, not from the realisation that was simulated
         terms = errormodel.terms(
             st.gyro,
@@ -535,11 +540,29 @@ def _simulate(st: Setup, duration_s: float):
     return sim, terms
 
 
-def _drift_and_error(t: np.ndarray, err: np.ndarray, freqs: list[float]) -> tuple[float, float]:
-    """The mean drift as the constant of a least-squares fit err = c + d (t - mean t) + cos and sin
-    terms at the motion's frequencies and their second harmonics (the mean for whole periods, and
-    unbiased otherwise), and its standard error from the residual's spread over SEGMENTS segments."""
-    cols = [np.ones_like(t), t - t.mean()]  # a linear term absorbs what a rate ramp makes ramp
+def _ramp_centre_s(motion: mo.Motion) -> float | None:
+    """The zero crossing (s) of the motion's rate ramp, if it has one."""
+    parts = motion.parts if isinstance(motion, mo.Combined) else (motion,)
+    centres = [p.centre_s for p in parts if isinstance(p, mo.RateRamp)]
+    return centres[0] if centres else None
+
+
+def _drift_and_error(
+    t: np.ndarray, err: np.ndarray, freqs: list[float], t_ref: float | None = None
+) -> tuple[float, float]:
+    """The drift as the constant of a least-squares fit err = c + d (t - t_ref) + cos and sin terms
+    at the motion's and the spin's frequencies and their second harmonics (the mean for whole periods, and
+    unbiased otherwise), and its standard error from the residual's spread over SEGMENTS segments.
+    t_ref is the window's mean time, or for a rate ramp its zero crossing, where the closed form
+    gives the drift: the recorded window starts at the first output sample after the settling, up
+    to one output interval off the ramp's centre, and a ramping error read at the window's mean
+    would carry its slope times that offset (0.013 deg/hr on the misalignment ramp row). A ramp
+    also gets a quadratic term: the products of the growing rate with itself, which the pair of
+    runs cancels but which would otherwise dominate each run's residual and its standard error."""
+    t0 = t.mean() if t_ref is None else t_ref
+    cols = [np.ones_like(t), t - t0]  # a linear term absorbs what a rate ramp makes ramp
+    if t_ref is not None:  # and a quadratic one what it makes grow as its square (even in the ramp)
+        cols.append((t - t0) ** 2)
     for w in freqs:
         for k in (1, 2):
             cols += [np.cos(k * w * t), np.sin(k * w * t)]

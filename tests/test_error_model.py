@@ -127,8 +127,8 @@ def test_ramp_closed_form_solves_the_bilinear_model(sdg1, c_over_a):
     """Under a spin-axis rate ramp the closed form (misalignment C_r/2 - A_r at theta' = 0, the speed
     loop's ramp lag, the loop's lag of the ramping anisoinertia torque) is the exact window-centre
     drift of the bilinear model it is built from: a direct integration agrees within 1e-4 of the term
-    (measured 1e-5). So the ramp row's +3.6 % (docs/error_model.md, "Remainders") lies in the
-    multibody physics that model leaves out, not in the closed form's treatment of the ramp."""
+    (measured 1e-5). The multibody ramp row agrees within 0.1 % once its drift is read at the ramp's
+    zero crossing (docs/error_model.md, "Remainders")."""
     g = sdg1.replace(
         motor={"speed_loop_bandwidth_hz": 200.0},
         rotor={"polar_inertia_kg_m2": c_over_a * sdg1.rotor.transverse_inertia_kg_m2},

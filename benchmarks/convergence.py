@@ -265,10 +265,7 @@ class _ramp_with_rotor:
     def __call__(self, base, level, sign, duration_s):
         # the check's own set-up with another rotor (C_r / A_r), loop or closure settings, the ramp
         # centred on this gyro's window
-        g = base.replace(
-            motor={"speed_loop_bandwidth_hz": 200.0},
-            rotor={"polar_inertia_kg_m2": self.ratio * base.rotor.transverse_inertia_kg_m2},
-        )
+        g = cc.rod_gyro(base, self.ratio)
         loop = loop_mod.preset(self.loop_name, g, sample_rate_hz=self.sample_rate_hz)
         opts = ModelOptions(platform="driven", **self.options)
         centre = closedloop.ClosedLoop(g, loop, opts).default_settle_s + duration_s / 2
@@ -322,10 +319,7 @@ def remainders(jobs: int | None) -> None:
         print(
             "# W_z = +-0.2 cos wt (pair half difference, y axis, deg/hr): simulated less every other term vs the term"
         )
-        rod = base.replace(
-            motor={"speed_loop_bandwidth_hz": 200.0},
-            rotor={"polar_inertia_kg_m2": 0.8 * base.rotor.transverse_inertia_kg_m2},
-        )
+        rod = cc.rod_gyro(base)
         loop = loop_mod.preset("25hz", rod)
         for f in (1.0, 2.0, 5.0):
             runs = []

@@ -161,12 +161,17 @@ def _random_band_aniso(base, level, sign, duration_s):
     return Setup(g, loop_mod.preset("50hz", g), m, density=density, grid_rad_s=grid)
 
 
-def _misalignment(base, level, sign, duration_s):
-    # a rod-like rotor, C_r = 0.8 A_r: for the SDG-1's flat rotor (C = 2A) the term C/2 - A vanishes
-    r = base.rotor
-    g = base.replace(
-        motor={"speed_loop_bandwidth_hz": 200.0}, rotor={"polar_inertia_kg_m2": 0.8 * r.transverse_inertia_kg_m2}
+def rod_gyro(base: Gyro, c_over_a: float = 0.8) -> Gyro:
+    """The misalignment checks' gyro: a rotor with C_r = c_over_a A_r (for the SDG-1's flat rotor,
+    C = 2A, the ramp's C_r/2 - A_r vanishes) and a 200 Hz speed loop."""
+    return base.replace(
+        motor={"speed_loop_bandwidth_hz": 200.0},
+        rotor={"polar_inertia_kg_m2": c_over_a * base.rotor.transverse_inertia_kg_m2},
     )
+
+
+def _misalignment(base, level, sign, duration_s):
+    g = rod_gyro(base)
     loop = loop_mod.preset("25hz", g)
     centre = ClosedLoop(g, loop).default_settle_s + duration_s / 2
     m = mo.ConstantRate((0.1, 0.0, 0.0)) + mo.RateRamp((0.0, 0.0, sign * level), centre)
@@ -176,10 +181,7 @@ def _misalignment(base, level, sign, duration_s):
 def _misalignment_vibration(base, level, sign, duration_s):
     # the rod-like rotor again, under stationary vibration: W_z 117.5 deg ahead of W_y at 10 Hz, where
     # the cross coupling and the anisoinertia nearly cancel on y and the misalignment is the total
-    r = base.rotor
-    g = base.replace(
-        motor={"speed_loop_bandwidth_hz": 200.0}, rotor={"polar_inertia_kg_m2": 0.8 * r.transverse_inertia_kg_m2}
-    )
+    g = rod_gyro(base)
     m = mo.AngularSine("y", level, 10.0) + mo.AngularSine("z", sign * level, 10.0, 2.05)
     return Setup(g, loop_mod.preset("25hz", g), m)
 
@@ -523,7 +525,7 @@ def _simulate(st: Setup, duration_s: float):
     spin = st.gyro.spin_rate(st.spin_rate_rad_s)
     if 2 * spin < math.pi / dt:
         freqs.append(spin)
-    t_ref = _ramp_centre_s(st.motion)
+    t_ref = st.motion.ramp_centre_s()
     sim = [_drift_and_error(t, rate_err[:, k], freqs, t_ref) for k in (0, 1)]
     if st.density is not None:  # predict from the spectrum, not from the realisation that was simulated
         terms = errormodel.terms(
@@ -538,13 +540,6 @@ def _simulate(st: Setup, duration_s: float):
     else:
         terms = errormodel.terms(st.gyro, st.loop, st.motion, spin_rate_rad_s=st.spin_rate_rad_s, gravity_m_s2=grav)
     return sim, terms
-
-
-def _ramp_centre_s(motion: mo.Motion) -> float | None:
-    """The zero crossing (s) of the motion's rate ramp, if it has one."""
-    parts = motion.parts if isinstance(motion, mo.Combined) else (motion,)
-    centres = [p.centre_s for p in parts if isinstance(p, mo.RateRamp)]
-    return centres[0] if centres else None
 
 
 def _drift_and_error(

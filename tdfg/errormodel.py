@@ -344,14 +344,13 @@ def misalignment(c: Context) -> Term:
     sg, az = c.sg, c.alpha[2]
     c_m, ie = c.h / sg.n, c.a_eff  # H/N = C_r + sum A_g, and I
 
-    def ts(w):
-        return sg.speed_bw / (1j * np.asarray(w) + sg.speed_bw)
+    followed = sg.spin_axis_rate_followed  # T_s W_z
 
     def accel_row(w):  # (H/2N) T_s W_z' - I W_z'
-        return np.asarray(0.5 * c_m * ts(w) - ie)[..., None] * c.dw(2)(w)
+        return 0.5 * c_m * 1j * np.asarray(w)[..., None] * followed(w) - ie * c.dw(2)(w)
 
     def rate_row(w):  # (H/N) T_s W_z - 2 I W_z
-        return np.asarray(c_m * ts(w) - 2 * ie)[..., None] * c.w(2)(w)
+        return c_m * followed(w) - 2 * ie * c.w(2)(w)
 
     def tilt_rate(k: int) -> Row:
         return lambda w: 1j * np.asarray(w)[..., None] * c.th(k)(w)

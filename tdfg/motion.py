@@ -106,6 +106,10 @@ class Motion:
         has no spectrum."""
         return np.zeros(3)
 
+    def ramp_centre_s(self) -> float | None:
+        """The zero crossing (s) of the motion's rate ramp, None if it has none."""
+        return None
+
     def constant_rate_rad_s(self) -> np.ndarray | None:
         """The case rate (3,) if the motion is a constant rate with no translation (rest included:
         a free platform can be released at it), else None."""
@@ -175,6 +179,9 @@ class Combined(Motion):
 
     def mean_angular_accel_rad_s2(self):
         return sum((p.mean_angular_accel_rad_s2() for p in self.parts), start=np.zeros(3))
+
+    def ramp_centre_s(self):
+        return next((c for p in self.parts if (c := p.ramp_centre_s()) is not None), None)
 
     def __add__(self, other):
         return Combined(self.parts + (other,))
@@ -363,6 +370,9 @@ class RateRamp(Motion):
 
     def mean_angular_accel_rad_s2(self):
         return np.asarray(self.accel_rad_s2, float)
+
+    def ramp_centre_s(self):
+        return self.centre_s
 
     def lines(self):  # the growing rate has no spectrum: it enters through its mean acceleration
         return []

@@ -123,18 +123,7 @@ def tune_sweep(
         return sweep_result(gyro, options, rates, p_sim)
     root = tuned_speed_from_sweep(np.array(rates), np.array(p_sim))
     near = [root * (1 - REFINE_FRACTION), root * (1 + REFINE_FRACTION)]
-    near_tasks = [
-        runner_mod.task(
-            precession_run,
-            cost=duration_s,
-            gyro=gyro,
-            options=options,
-            duration_s=duration_s,
-            tilt_rad=tilt_rad,
-            spin_rate_rad_s=n,
-        )
-        for n in near
-    ]
+    near_tasks = precession_tasks(gyro, options, near, duration_s, tilt_rad)
     p_near = runner_mod.run(near_tasks, runner, label + " (refine)", progress=progress)
     return sweep_result(gyro, options, rates, p_sim, near, p_near)
 
@@ -149,11 +138,10 @@ def precession_run(
     return measure.precession_rate(t, th, spin_rate_rad_s)[0]
 
 
-def sweep_tasks(gyro: Gyro, options: ModelOptions, fractions, duration_s: float, tilt_rad: float = 1e-4) -> list:
-    """The runner tasks of a tuning sweep, one per spin rate (fractions x the analytic tuned speed)."""
+def precession_tasks(gyro: Gyro, options: ModelOptions, rates_rad_s, duration_s: float, tilt_rad: float) -> list:
+    """The runner tasks of precession_run at each spin rate of `rates_rad_s`."""
     from tdfg import runner
 
-    w_exact = theory.tuned_speed_exact_rad_s(gyro)
     return [
         runner.task(
             precession_run,
@@ -162,10 +150,16 @@ def sweep_tasks(gyro: Gyro, options: ModelOptions, fractions, duration_s: float,
             options=options,
             duration_s=duration_s,
             tilt_rad=tilt_rad,
-            spin_rate_rad_s=w_exact * f,
+            spin_rate_rad_s=n,
         )
-        for f in fractions
+        for n in rates_rad_s
     ]
+
+
+def sweep_tasks(gyro: Gyro, options: ModelOptions, fractions, duration_s: float, tilt_rad: float = 1e-4) -> list:
+    """The runner tasks of a tuning sweep, one per spin rate (fractions x the analytic tuned speed)."""
+    w_exact = theory.tuned_speed_exact_rad_s(gyro)
+    return precession_tasks(gyro, options, [w_exact * f for f in fractions], duration_s, tilt_rad)
 
 
 def sweep_result(

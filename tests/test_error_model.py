@@ -129,10 +129,7 @@ def test_ramp_closed_form_solves_the_bilinear_model(sdg1, c_over_a):
     drift of the bilinear model it is built from: a direct integration agrees within 1e-4 of the term
     (measured 1e-5). The multibody ramp row agrees within 0.1 % once its drift is read at the ramp's
     zero crossing (docs/error_model.md, "Remainders")."""
-    g = sdg1.replace(
-        motor={"speed_loop_bandwidth_hz": 200.0},
-        rotor={"polar_inertia_kg_m2": c_over_a * sdg1.rotor.transverse_inertia_kg_m2},
-    )
+    g = terms_mod.rod_gyro(sdg1, c_over_a)
     from tdfg.closedloop import ClosedLoop
     from tdfg.motion import RateRamp
 
@@ -148,3 +145,18 @@ def test_ramp_closed_form_solves_the_bilinear_model(sdg1, c_over_a):
     direct = (pair[0][0] - pair[1][0]) / 2
     closed = (pair[0][1] - pair[1][1]) / 2
     assert direct == pytest.approx(closed, rel=1e-4)
+
+
+def test_ramp_drift_is_read_at_the_ramp_zero_crossing():
+    """The closed form gives a ramp's drift at its zero crossing; the recorded window starts up to one
+    output interval off it. An error growing with the ramp (and with its square) is read at the
+    crossing, not at the window's mean time (which put +3.6 % on the misalignment ramp row)."""
+    from tdfg.motion import RateRamp
+
+    motion = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, 2.0), 0.2)
+    assert motion.ramp_centre_s() == 0.2
+    assert ConstantRate((0.1, 0.0, 0.0)).ramp_centre_s() is None
+    t = np.arange(0.1004, 0.3, 1e-3)  # a window 0.4 ms off the centre
+    err = 1e-6 + 1.6e-4 * (t - 0.2) + 3e-5 * (t - 0.2) ** 2
+    drift, _ = terms_mod._drift_and_error(t, err, [], motion.ramp_centre_s())
+    assert drift == pytest.approx(1e-6, rel=1e-9)

@@ -28,6 +28,7 @@ eigen-amplitudes and random phases.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass, field
 from importlib import resources
@@ -37,15 +38,26 @@ from typing import Any
 import numpy as np
 from scipy.special import ndtr
 
+from tdfg import files, limits, tomlfile
 from tdfg import motion as mo
-from tdfg import tomlfile
 from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.units import STANDARD_GRAVITY_M_S2
 
 CHANNELS = ("W_x", "W_y", "W_z", "f_x", "f_y", "f_z")
 PRESETS = ("ch46c", "broadband", "harmonic")
 DB_PER_OCTAVE = 10.0 * math.log10(2.0)  # a PSD slope of f^1 in dB per octave
-PSD_TOLERANCE = 1e-9  # eigenvalues down to -tol x the largest count as zero
+PSD_TOLERANCE = 1e-9  # eigenvalues down to -tol x the largest count as zero (of the coherence matrix)
+# Plausibility limits of a description (far beyond any vehicle, well inside floating point)
+MAX_FREQUENCY_HZ = 1e6
+MIN_FREQUENCY_HZ = 1e-6  # a nonzero frequency below this is refused
+MAX_RATE_RMS_RAD_S = 100.0
+MAX_FORCE_RMS_M_S2 = 1e4  # about 1000 g
+MAX_LEVER_ARM_M = 100.0
+MAX_ROLLOFF_DB_PER_OCTAVE = 1000.0  # steeper: write inf (a sharp edge)
+MAX_PARTS = 200  # [[broadband]] and [[peak]] tables together (the grid grows with each)
+MAX_TABLE_ROWS = 20000
+#: A run or a prediction that loses more than this fraction of a channel's variance is refused.
+MATERIAL_LOSS = 0.01
 
 
 class EnvError(TdfgValueError):
@@ -311,6 +323,24 @@ class Environment:
         """rms of each IMU channel (SI), linear part, all frequencies."""
         return dict(zip(CHANNELS, np.sqrt(np.maximum(np.diag(self.covariance()), 0.0)).tolist()))
 
+    def variance_fraction(self, lo_hz: float, hi_hz: float) -> np.ndarray:
+        """Fraction (6,) of each IMU channel's variance (linear part) within [lo, hi] Hz; 1 for
+        a channel without variance."""
+        total = np.diag(self.covariance())
+        part = np.diag(self.covariance(lo_hz, hi_hz))
+        frac = np.where(total > 0, part / np.where(total > 0, total, 1.0), 1.0)
+        return np.clip(frac, 0.0, 1.0)
+
+    def grid_fraction(self, grid_hz: np.ndarray) -> np.ndarray:
+        """Fraction (6,) of each IMU channel's variance that the trapezoid rule over `grid_hz`
+        (a spectral prediction's grid) integrates; 1 for a channel without variance."""
+        g = np.asarray(grid_hz, float)
+        auto = np.real(np.einsum("kii->ki", self.csd_hz(g)))
+        got = np.trapezoid(auto, g, axis=0)
+        total = np.diag(self.covariance())
+        frac = np.where(total > 0, got / np.where(total > 0, total, 1.0), 1.0)
+        return np.clip(frac, 0.0, 1.0)
+
     # ------------------------------------------------------------------ synthesis
     def realise(
         self,
@@ -331,6 +361,11 @@ class Environment:
         sqrt(2 w_pk) V sqrt(lambda) u; a table's bin CSD is eigen-decomposed
         per bin. |u_j| = 1 with random phases (gaussian=True: u complex normal, unit variance), so
         E[Z Z^H] = 2 S_k. The same seed gives bit-identical output (numpy's default Generator)."""
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise EnvError(f"seed: must be a whole number >= 0, got {seed!r}")
+        if not (math.isfinite(duration_s) and math.isfinite(sample_rate_hz)):
+            raise EnvError(f"realisation: {duration_s!r} s at {sample_rate_hz!r} Hz is not finite")
+        limits.check_memory(realisation_bytes(duration_s * sample_rate_hz), f"a realisation of {duration_s:g} s")
         n = int(round(duration_s * sample_rate_hz))
         if not (duration_s > 0 and sample_rate_hz > 0) or n < 8 or abs(n - duration_s * sample_rate_hz) > 1e-6 * n:
             raise EnvError(
@@ -358,6 +393,8 @@ class Environment:
             lam, vec = np.linalg.eigh(p.matrix)
             keep = lam > PSD_TOLERANCE * max(lam[-1], 0.0)
             factor = vec[:, keep] * np.sqrt(lam[keep])
+            if not _realises(factor, p.matrix):  # a quiet channel lost to the others' units
+                factor = _unit_free_factor(p.matrix)
             live = np.nonzero(w > 1e-16 * w.max())[0] if w.max() > 0 else np.zeros(0, int)
             z[live] += (np.sqrt(2 * w[live])[:, None] * unit((len(live), int(keep.sum())))) @ factor.T
         if self.table is not None:  # a tabulated CSD: one eigen-decomposition per bin that has power
@@ -365,8 +402,60 @@ class Environment:
             live = np.nonzero(np.abs(s).reshape(len(f), -1).max(axis=1) > 0)[0]
             lam, vec = np.linalg.eigh(s[live])
             lam = np.maximum(lam, 0.0)
-            z[live] += np.einsum("kij,kj->ki", vec, np.sqrt(2 * lam) * unit((len(live), 6)))
+            u = unit((len(live), 6))
+            zt = np.einsum("kij,kj->ki", vec, np.sqrt(2 * lam) * u)
+            for j in np.nonzero(~_realises(vec * np.sqrt(lam)[:, None, :], s[live]))[0]:  # badly scaled bins
+                zt[j] = _unit_free_factor(s[live][j]) @ (math.sqrt(2.0) * u[j])
+            z[live] += zt
         return Realisation._build(self, n, sample_rate_hz, k, z, seed)
+
+
+def _realises(factor: np.ndarray, m: np.ndarray, tol: float = 1e-6) -> np.ndarray:
+    """Whether factor factor^H reproduces m (stacks too) to `tol` of each entry's scale
+    sqrt(m_aa m_bb): unit-free, so a channel far quieter than the others is not lost."""
+    d = np.sqrt(np.maximum(np.real(np.einsum("...ii->...i", m)), 0.0))
+    scale = d[..., :, None] * d[..., None, :]
+    err = np.abs(factor @ np.conj(np.swapaxes(factor, -1, -2)) - m)
+    return np.all(err <= tol * scale + 1e-300, axis=(-1, -2))
+
+
+def _unit_free_factor(m: np.ndarray) -> np.ndarray:
+    """L with L L^H = m, factorised on the coherence-normalised matrix D^-1 m D^-1 (D = sqrt diag)."""
+    d = np.sqrt(np.maximum(np.real(np.diag(m)), 0.0))
+    inv = np.where(d > 0, 1.0 / np.where(d > 0, d, 1.0), 0.0)
+    lam, vec = np.linalg.eigh(inv[:, None] * m * inv[None, :])
+    return d[:, None] * vec * np.sqrt(np.maximum(lam, 0.0))[None, :]
+
+
+def realisation_bytes(samples: float, oversample: int = 4) -> float:
+    """Memory a realisation of `samples` samples and its motion table take, bytes (an estimate:
+    the time series, the transforms' temporaries and the oversampled motion table)."""
+    return float(samples) * 8.0 * (40 + 2 * 12 * oversample)
+
+
+def realised_fraction(env: Environment, real: Realisation) -> np.ndarray:
+    """Fraction of each IMU channel's variance (linear part) a realisation carries: its lines
+    k / T, k = 1 .. K, carry the band [1 / 2T, (K + 1/2) / T] (E-5); content below or above it
+    is not realised. A channel without variance counts as whole."""
+    if len(real.frequency_hz) == 0:
+        return np.zeros(6)
+    half = 0.5 / real.period_s
+    return env.variance_fraction(half, float(real.frequency_hz[-1]) + half)
+
+
+def band_loss(fraction: np.ndarray, what: str) -> str | None:
+    """None when every channel keeps all but MATERIAL_LOSS of its variance; else a sentence
+    giving each channel's realised percentage."""
+    fraction = np.asarray(fraction, float)
+    if np.all(fraction >= 1.0 - MATERIAL_LOSS):
+        return None
+    worst = int(np.argmin(fraction))
+    each = ", ".join(f"{c} {100 * x:.1f} %" for c, x in zip(CHANNELS, fraction))
+    return f"{what} carries only {100 * fraction[worst]:.1f} % of {CHANNELS[worst]}'s variance ({each})"
+
+
+def format_fraction(fraction: np.ndarray) -> str:
+    return ", ".join(f"{c} {100 * x:.1f} %" for c, x in zip(CHANNELS, np.asarray(fraction, float)))
 
 
 # --------------------------------------------------------------------------- realisation
@@ -533,12 +622,14 @@ def _number(key: str, value: Any, positive: bool = False, allow_inf: bool = Fals
     return v
 
 
-def _vector(key: str, value: Any, nonnegative: bool = False) -> np.ndarray:
+def _vector(key: str, value: Any, nonnegative: bool = False, largest: float = math.inf) -> np.ndarray:
     if not isinstance(value, list) or len(value) != 3:
         raise EnvError(f"{key}: expected three numbers (x, y, z), got {value!r}")
     v = np.array([_number(f"{key}[{i}]", x) for i, x in enumerate(value)])
     if nonnegative and np.any(v < 0):
         raise EnvError(f"{key}: an rms must not be negative, got {value!r}")
+    if np.any(np.abs(v) > largest):
+        raise EnvError(f"{key}: {value!r} is outside the plausible range (at most {largest:g} in magnitude)")
     return v
 
 
@@ -547,15 +638,81 @@ def _keys(key: str, table: Any, allowed: set[str]) -> None:
 
 
 def _check_psd(key: str, m: np.ndarray, where: str = "") -> None:
-    """Refuse a non-Hermitian or indefinite 6x6 (or stack) matrix, naming the worst eigenvalue."""
-    if not np.allclose(m, np.conj(m.T), rtol=1e-9, atol=1e-300):
-        raise EnvError(f"{key}{where}: not Hermitian (S_ab must equal conj(S_ba))")
-    lam = np.linalg.eigvalsh(m)
-    if lam[0] < -PSD_TOLERANCE * max(lam[-1], 0.0) or (lam[-1] <= 0 and lam[0] < 0):
+    """Refuse a non-Hermitian or indefinite 6x6 matrix, naming the worst pair (check_spectra)."""
+    check_spectra(key, np.asarray(m)[None], [where])
+
+
+def check_spectra(key: str, s: np.ndarray, where: list[str] | None = None) -> None:
+    """Refuse a stack (k, 6, 6) of cross-spectral matrices unless each is Hermitian and positive
+    semidefinite. Definiteness is checked unit-free, on the coherence-normalised matrix
+    D^-1 S D^-1 (D = sqrt of the auto-spectra): rates in (rad/s)^2 and specific forces in
+    (m/s^2)^2 do not mix, and a coherence above 1 between a quiet and a loud channel is seen.
+    `where[r]` names matrix r in the message (default: its index)."""
+    s = np.asarray(s)
+    if s.ndim != 3 or s.shape[1:] != (6, 6):
+        raise EnvError(f"{key}: expected (k, 6, 6) cross-spectral matrices, got shape {s.shape}")
+    if not np.all(np.isfinite(s)):
+        r = int(np.nonzero(~np.all(np.isfinite(s), axis=(1, 2)))[0][0])
+        raise EnvError(f"{key}{_where(where, r)}: NaN or infinite entries")
+
+    def fail(bad: np.ndarray, text: str) -> None:
+        if np.any(bad):
+            raise EnvError(f"{key}{_where(where, int(np.nonzero(bad)[0][0]))}: {text}")
+
+    sh = np.conj(np.swapaxes(s, 1, 2))
+    fail(~np.all(np.isclose(s, sh, rtol=1e-9, atol=1e-300), axis=(1, 2)), "not Hermitian (S_ab must equal conj(S_ba))")
+    d = np.real(np.einsum("kii->ki", s))
+    fail(np.any(d < 0, axis=1), "an auto-spectrum is negative")
+    silent = d <= 0
+    cross = np.abs(s) * ~np.eye(6, dtype=bool)
+    fail(np.any(silent[:, :, None] & (cross > 0), axis=(1, 2)), "a cross-spectrum with a channel that is silent there")
+    inv = np.where(silent, 0.0, 1.0 / np.sqrt(np.where(silent, 1.0, d)))
+    n = inv[:, :, None] * s * inv[:, None, :]
+    lam = np.linalg.eigvalsh(n)
+    bad = lam[:, 0] < -PSD_TOLERANCE
+    if np.any(bad):
+        r = int(np.nonzero(bad)[0][0])
+        c = np.abs(n[r]) * ~np.eye(6, dtype=bool)
+        a, b = np.unravel_index(int(np.argmax(c)), c.shape)
+        pair = f"|coherence| {CHANNELS[a]}-{CHANNELS[b]} = {c[a, b]:.6g}"
+        why = f"{pair} exceeds 1" if c[a, b] > 1 + 1e-9 else f"the coherences cannot hold together ({pair})"
         raise EnvError(
-            f"{key}{where}: indefinite (not positive semidefinite): most negative eigenvalue "
-            f"{lam[0]:.6g} (largest {lam[-1]:.6g})"
+            f"{key}{_where(where, r)}: indefinite (not positive semidefinite): {why}; most negative "
+            f"eigenvalue of the coherence-normalised matrix {lam[r, 0]:.6g}"
         )
+
+
+def _where(where: list[str] | None, r: int) -> str:
+    return where[r] if where is not None and r < len(where) else f" (matrix {r})"
+
+
+def _frequency(key: str, value: Any, zero: bool = False) -> float:
+    """A frequency within the plausibility limits: (0 or) [MIN_FREQUENCY_HZ, MAX_FREQUENCY_HZ]."""
+    f = _number(key, value)
+    if zero and f == 0:
+        return f
+    if not MIN_FREQUENCY_HZ <= f <= MAX_FREQUENCY_HZ:
+        low = "0 or " if zero else ""
+        raise EnvError(f"{key}: {value!r} Hz is outside {low}[{MIN_FREQUENCY_HZ:g}, {MAX_FREQUENCY_HZ:g}] Hz")
+    return f
+
+
+def _check_levels(env: Environment) -> Environment:
+    """Refuse an environment whose total levels are not finite or exceed the plausibility limits
+    (MAX_RATE_RMS_RAD_S, MAX_FORCE_RMS_M_S2), naming the channel."""
+    with np.errstate(all="ignore"):
+        cov = np.diag(env.covariance())
+        acc = np.diag(env.angular_accel_covariance())
+    for c, v, top in zip(CHANNELS, cov, (MAX_RATE_RMS_RAD_S,) * 3 + (MAX_FORCE_RMS_M_S2,) * 3):
+        unit = "rad/s" if c.startswith("W") else "m/s^2"
+        if not (math.isfinite(v) and math.sqrt(max(v, 0.0)) <= top):
+            raise EnvError(
+                f"{env.source or env.name}: {c} rms {math.sqrt(max(v, 0.0)) if math.isfinite(v) else v:.3g} {unit} "
+                f"is outside the plausible range (at most {top:g} {unit})"
+            )
+    if not np.all(np.isfinite(acc)):
+        raise EnvError(f"{env.source or env.name}: the angular acceleration's variance is not finite")
+    return env
 
 
 def _part_matrix(key: str, t: dict) -> np.ndarray:
@@ -564,8 +721,8 @@ def _part_matrix(key: str, t: dict) -> np.ndarray:
             raise EnvError(f"{key}.{k}: required key is missing (three rms values, zero for a quiet channel)")
     rms = np.concatenate(
         [
-            _vector(f"{key}.rate_rms_rad_s", t["rate_rms_rad_s"], True),
-            _vector(f"{key}.force_rms_m_s2", t["force_rms_m_s2"], True),
+            _vector(f"{key}.rate_rms_rad_s", t["rate_rms_rad_s"], True, MAX_RATE_RMS_RAD_S),
+            _vector(f"{key}.force_rms_m_s2", t["force_rms_m_s2"], True, MAX_FORCE_RMS_M_S2),
         ]
     )
     gamma = np.eye(6, dtype=complex)
@@ -606,12 +763,21 @@ def _band(key: str, t: dict) -> Part:
     lo, hi = _number(f"{key}.band_hz[0]", band[0]), _number(f"{key}.band_hz[1]", band[1])
     if not 0.0 <= lo < hi:
         raise EnvError(f"{key}.band_hz: need 0 <= low < high, got {band!r}")
+    lo, hi = _frequency(f"{key}.band_hz[0]", lo, zero=True), _frequency(f"{key}.band_hz[1]", hi)
+    if hi - lo < 1e-6 * hi:
+        raise EnvError(f"{key}.band_hz: {band!r} is narrower than 1e-6 of its upper edge (use a [[peak]])")
     ro = t.get("rolloff_db_per_octave", math.inf)
     ro = ro if isinstance(ro, list) else [ro, ro]
     if len(ro) != 2:
         raise EnvError(f"{key}.rolloff_db_per_octave: one number or [below, above], got {ro!r}")
     rlo = _number(f"{key}.rolloff_db_per_octave[0]", ro[0], positive=True, allow_inf=True)
     rhi = _number(f"{key}.rolloff_db_per_octave[1]", ro[1], positive=True, allow_inf=True)
+    for j, r in enumerate((rlo, rhi)):
+        if math.isfinite(r) and not 0.1 <= r <= MAX_ROLLOFF_DB_PER_OCTAVE:
+            raise EnvError(
+                f"{key}.rolloff_db_per_octave[{j}]: {r!r} is outside [0.1, {MAX_ROLLOFF_DB_PER_OCTAVE:g}] "
+                "dB/octave (inf: a sharp edge)"
+            )
     if rhi <= 3 * DB_PER_OCTAVE:
         raise EnvError(
             f"{key}.rolloff_db_per_octave: above the band it must exceed {3 * DB_PER_OCTAVE:.2f} "
@@ -630,14 +796,16 @@ def _peak(key: str, t: dict, rotor_hz: float | None) -> Part:
             raise EnvError(f"{key}.harmonic: expected a whole number >= 1, got {h!r}")
         if rotor_hz is None:
             raise EnvError(f"{key}.harmonic: needs rotor_frequency_hz at the top level")
-        f0 = h * rotor_hz
+        f0 = _frequency(f"{key}.harmonic", h * rotor_hz)
         label = t.get("label", f"{h}P")
     else:
-        f0 = _number(f"{key}.frequency_hz", t["frequency_hz"], positive=True)
+        f0 = _frequency(f"{key}.frequency_hz", t["frequency_hz"])
         label = t.get("label", f"{f0:g} Hz")
     if "width_hz" not in t:
         raise EnvError(f"{key}.width_hz: required key is missing")
     width = _number(f"{key}.width_hz", t["width_hz"], positive=True)
+    if width < 1e-6 * f0:
+        raise EnvError(f"{key}.width_hz: {width!r} Hz is below 1e-6 of the peak frequency {f0:g} Hz")
     if width > f0 / 4:
         raise EnvError(f"{key}.width_hz: {width!r} Hz exceeds a quarter of the peak frequency {f0:g} Hz")
     return Part(str(label), Peak(f0, width), _part_matrix(key, t))
@@ -647,13 +815,23 @@ def read_csd_csv(path: Path, key: str = "table") -> Table:
     """A tabulated CSD (E-3): a header row, then one row per frequency. Columns: frequency_hz;
     auto:A for each of the six channels; co:A:B and quad:A:B (S_AB = co + i quad, S_AB = E[X_A X_B*],
     quad > 0 when A leads B) or S:A:B with complex entries (1e-6+2e-7j). Missing pairs are zero."""
+    files.check_input(path, key, EnvError)
     try:
-        with open(path, newline="") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+        data = Path(path).read_bytes()
     except OSError as exc:
         raise EnvError(f"{key}: cannot read {str(path)!r}: {exc.strerror}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise EnvError(f"{key}: {path}: not a UTF-8 text file (byte {exc.start})") from None
+    try:
+        rows = [r for r in csv.reader(io.StringIO(text, newline="")) if r and not r[0].lstrip().startswith("#")]
+    except csv.Error as exc:
+        raise EnvError(f"{key}: {path}: malformed CSV: {exc}") from None
     if len(rows) < 3:
         raise EnvError(f"{key}: {path}: need a header and at least two frequency rows")
+    if len(rows) - 1 > MAX_TABLE_ROWS:
+        raise EnvError(f"{key}: {path}: {len(rows) - 1} frequency rows, above the limit of {MAX_TABLE_ROWS}")
     header = [h.strip() for h in rows[0]]
     if header[0] != "frequency_hz":
         raise EnvError(f"{key}: {path}: the first column must be frequency_hz, got {header[0]!r}")
@@ -694,6 +872,11 @@ def read_csd_csv(path: Path, key: str = "table") -> Table:
             raise EnvError(f"{key}: {path}: row {r + 2}: frequency_hz {row[0]!r} is not a number") from None
         if not math.isfinite(f[r]):
             raise EnvError(f"{key}: {path}: row {r + 2}: frequency_hz is {row[0]!r}")
+        if f[r] != 0 and not MIN_FREQUENCY_HZ <= abs(f[r]) <= MAX_FREQUENCY_HZ:
+            raise EnvError(
+                f"{key}: {path}: row {r + 2}: frequency_hz {row[0]!r} is outside 0 or "
+                f"[{MIN_FREQUENCY_HZ:g}, {MAX_FREQUENCY_HZ:g}] Hz"
+            )
         co = np.full((6, 6), np.nan)
         qu = np.full((6, 6), np.nan)
         for j, name, kind, a, b in parsed:
@@ -733,12 +916,11 @@ def read_csd_csv(path: Path, key: str = "table") -> Table:
                 s[r, a, b] = complex(re_, im_)
     if f[0] < 0:
         raise EnvError(f"{key}: {path}: frequency_hz must not be negative, got {f[0]:g} Hz (row 2)")
-    bad = np.nonzero(np.diff(f) <= 0)[0]
+    bad = np.nonzero(np.diff(f) <= 1e-9 * np.abs(f[1:]))[0]
     if len(bad):
         r = int(bad[0])
-        raise EnvError(f"{key}: {path}: frequency_hz must increase: {f[r + 1]:g} Hz (row {r + 3}) after {f[r]:g} Hz")
-    for r in range(n):
-        _check_psd(f"{key}: {path}", s[r], f" at f = {f[r]:g} Hz (row {r + 2})")
+        raise EnvError(f"{key}: {path}: frequency_hz must increase (by 1e-9 of itself at least): {f[r + 1]:g} Hz (row {r + 3}) after {f[r]:g} Hz")
+    check_spectra(f"{key}: {path}", s, [f" at f = {f[r]:g} Hz (row {r + 2})" for r in range(n)])
     return Table(f, s, str(path))
 
 
@@ -751,31 +933,35 @@ def from_dict(data: dict[str, Any], source: str = "", base: Path | None = None) 
     desc = data.get("description", "")
     if not isinstance(desc, str):
         raise EnvError("description: expected a string")
-    lever = _vector("lever_arm_m", data.get("lever_arm_m", [0.0, 0.0, 0.0]))
+    lever = _vector("lever_arm_m", data.get("lever_arm_m", [0.0, 0.0, 0.0]), largest=MAX_LEVER_ARM_M)
     rotor = data.get("rotor_frequency_hz")
-    rotor = None if rotor is None else _number("rotor_frequency_hz", rotor, positive=True)
+    rotor = None if rotor is None else _frequency("rotor_frequency_hz", rotor)
     parts: list[Part] = []
     for sect, builder in (("broadband", lambda k, t: _band(k, t)), ("peak", lambda k, t: _peak(k, t, rotor))):
         items = data.get(sect, [])
         if not isinstance(items, list):
             raise EnvError(f"{sect}: expected an array of tables ([[{sect}]])")
+        if len(parts) + len(items) > MAX_PARTS:
+            raise EnvError(f"{sect}: {len(parts) + len(items)} parts, above the limit of {MAX_PARTS} (use a table)")
         parts += [builder(f"{sect}[{i}]", t) for i, t in enumerate(items)]
     table = None
     if "table" in data:
         if not isinstance(data["table"], str):
             raise EnvError("table: expected the path of a CSV file (relative to this file)")
         p = Path(data["table"])
-        table = read_csd_csv(p if p.is_absolute() or base is None else base / p)
+        table = read_csd_csv(p if p.is_absolute() or base is None else base / p, key="table")
     if not parts and table is None:
         raise EnvError("environment: no [[broadband]], [[peak]] or table: nothing vibrates")
-    return Environment(
-        name=name,
-        parts=tuple(parts),
-        table=table,
-        lever_arm_m=tuple(lever.tolist()),
-        rotor_frequency_hz=rotor,
-        description=desc,
-        source=source,
+    return _check_levels(
+        Environment(
+            name=name,
+            parts=tuple(parts),
+            table=table,
+            lever_arm_m=tuple(lever.tolist()),
+            rotor_frequency_hz=rotor,
+            description=desc,
+            source=source,
+        )
     )
 
 
@@ -789,17 +975,16 @@ def from_csd(frequency_hz, csd, name: str = "tabulated", lever_arm_m=(0.0, 0.0, 
         raise EnvError("csd: NaN or infinite entries")
     if f[0] < 0 or np.any(np.diff(f) <= 0):
         raise EnvError("csd: frequencies must be non-negative and increasing")
-    for r in range(len(f)):
-        _check_psd("csd", s[r], f" at f = {f[r]:g} Hz")
-    lever = _vector("lever_arm_m", list(lever_arm_m))
-    return Environment(name=name, table=Table(f, s, "arrays"), lever_arm_m=tuple(lever.tolist()))
+    check_spectra("csd", s, [f" at f = {f[r]:g} Hz" for r in range(len(f))])
+    lever = _vector("lever_arm_m", list(lever_arm_m), largest=MAX_LEVER_ARM_M)
+    return _check_levels(Environment(name=name, table=Table(f, s, "arrays"), lever_arm_m=tuple(lever.tolist())))
 
 
 def load_environment(spec: str | Path) -> Environment:
     """An environment from a preset name (ch46c, broadband, harmonic), a TOML file or a CSV table."""
     path = Path(spec)
     if not (isinstance(spec, str) and spec in PRESETS) and path.suffix.lower() == ".csv" and path.is_file():
-        return Environment(name=path.stem, table=read_csd_csv(path, key=str(path.name)), source=str(path))
+        return _check_levels(Environment(name=path.stem, table=read_csd_csv(path, key=str(path.name)), source=str(path)))
     data, source = tomlfile.read(spec, PRESETS, "environment", EnvError, prefix="env_")
     base = Path(str(resources.files("tdfg.presets"))) if source.startswith("preset:") else path.parent
     return from_dict(data, source=source, base=base)

@@ -89,3 +89,66 @@ def write_text(path: str | Path, text: str) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(path)
+
+
+#: Image formats a plot may be written in, by file suffix (matplotlib's names).
+IMAGE_FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".jpg": "jpeg", ".jpeg": "jpeg", ".eps": "eps"}
+
+
+def check_image(path: str | Path, option: str = "plot") -> Path:
+    """Refuse a plot path without a known image suffix (IMAGE_FORMATS), or one check_writable
+    refuses; the message names `option`. Returns the path, written as given (never with a suffix
+    added)."""
+    if Path(str(path)).suffix.lower() not in IMAGE_FORMATS:
+        known = ", ".join(IMAGE_FORMATS)
+        raise OutputError(f"{option} {str(path)!r}: the name must end in an image suffix ({known})")
+    return check_writable(path)
+
+
+def save_figure(fig, path: str | Path, dpi: int = 110) -> Path:
+    """Write a matplotlib figure to `path` through the checked, atomic writer (check_image)."""
+    target = check_image(path)
+    with atomic_path(target) as tmp:
+        fig.savefig(tmp, format=IMAGE_FORMATS[target.suffix.lower()], dpi=dpi)
+    return target
+
+
+def check_folder(path: str | Path, option: str) -> Path:
+    """Refuse a folder option that is empty, or names something that exists and is not a folder
+    (a file, a FIFO, a symlink to either), or a folder that cannot be written."""
+    if str(path) in ("",):
+        raise OutputError(f"{option} '': a folder name is needed")
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise OutputError(f"{option} {str(path)!r}: exists and is not a folder")
+    probe = p
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise OutputError(f"{option} {str(path)!r}: {probe} is not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise OutputError(f"{option} {str(path)!r}: folder {probe} is not writable")
+    return p
+
+
+#: Largest input file (a description or a table) read: larger is refused before reading.
+MAX_INPUT_BYTES = 64 * 2**20
+
+
+def check_input(path: str | Path, key: str, error: type[TdfgValueError] = TdfgValueError) -> Path:
+    """Refuse an input that is not a regular file (missing, a folder, a FIFO, a device), or larger
+    than MAX_INPUT_BYTES, before opening it: a FIFO would block the read forever. `key` names the
+    option or description key in the message."""
+    p = Path(path)
+    try:
+        st = p.stat()
+    except FileNotFoundError:
+        raise error(f"{key}: {str(path)!r}: no such file") from None
+    except OSError as exc:
+        raise error(f"{key}: {str(path)!r}: cannot be read ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "a FIFO" if stat.S_ISFIFO(st.st_mode) else "not a file"
+        raise error(f"{key}: {str(path)!r}: is {kind}; a regular file is needed")
+    if st.st_size > MAX_INPUT_BYTES:
+        raise error(f"{key}: {str(path)!r}: {st.st_size / 2**20:.0f} MiB, above the {MAX_INPUT_BYTES >> 20} MiB limit")
+    return p

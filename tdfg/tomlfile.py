@@ -17,6 +17,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from tdfg import files
 from tdfg.errors import TdfgValueError
 
 
@@ -33,6 +34,7 @@ def read(
         path = Path(spec)
         if not path.is_file():
             raise error(f"{what} {str(spec)!r}: neither a preset ({', '.join(presets)}) nor a file")
+        files.check_input(path, what, error)
         try:
             text = path.read_bytes().decode("utf-8")
         except PermissionError:

@@ -35,6 +35,42 @@ def _outputs(*paths) -> None:
             files.check_writable(p)
 
 
+def _seed(text: str) -> int:
+    """argparse type of --seed: a whole number >= 0 (numpy's generators take no negative seed)."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"must be a whole number >= 0, got {text!r}")
+    return v
+
+
+def _limit(text: str) -> float:
+    """argparse type of a limit (--max-steps, --max-points): a positive finite number; nan or inf
+    would switch the limit off."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text!r}")
+    return v
+
+
+def _band_check(fraction, what: str, allow: bool) -> None:
+    """Refuse (or, with --allow-band-loss, warn on one line) when `what` loses a material part of a
+    channel's variance (tdfg.environment.band_loss)."""
+    from tdfg import environment
+
+    loss = environment.band_loss(fraction, what)
+    if loss is None:
+        return
+    if not allow:
+        raise OptionError(f"{loss}: the rest lies outside its band (--allow-band-loss to accept it)")
+    print(f"tdfg: warning: {loss}", file=sys.stderr)
+
+
 def runner_arguments(p: argparse.ArgumentParser, cache_default: str) -> None:
     from tdfg import runner
 
@@ -106,27 +142,48 @@ def _environment_motion(args: argparse.Namespace):
     from tdfg import environment
     from tdfg import loop as loop_mod
 
+    from tdfg import limits, sim
+
     env = environment.load_environment(args.env)
+    option = "--duration" if args.period is None else "--period"
     period = args.duration if args.period is None else args.period
     if not (math.isfinite(period) and period > 0):
-        raise OptionError(f"--period: must be a positive finite number of seconds, got {period!r}")
-    sample_rate = loop_mod.load(args.loop, _load_gyro(args.gyro, args.gimbals)).sample_rate_hz
+        raise OptionError(f"{option}: must be a positive finite number of seconds, got {period!r}")
+    g = _load_gyro(args.gyro, args.gimbals)
+    sample_rate = loop_mod.load(args.loop, g).sample_rate_hz
     if args.sample_rate is not None:
         sample_rate = args.sample_rate
+    if math.isfinite(args.duration) and math.isfinite(args.timestep) and args.timestep > 0:
+        settle = args.settle if args.settle is not None and math.isfinite(args.settle) else 0.0
+        sim.check_run_length(g, args.timestep, args.duration + max(settle, 0.0), args.max_steps)
     f_max = 0.9 * 0.5 * sample_rate / (2 * math.pi)  # ClosedLoop's limit, w T <= 0.5, with a margin
     rate = sample_rate / 2  # realisation samples: Nyquist well above f_max
-    n = max(8, round(period * rate))
-    return env.realise(n / rate, rate, args.seed, max_frequency_hz=f_max).motion()
+    if not period * rate >= 8:
+        raise OptionError(
+            f"{option}: {period:g} s is shorter than the realisation's 8 samples at {rate:g} Hz "
+            f"(at least {8 / rate:g} s)"
+        )
+    limits.check_memory(environment.realisation_bytes(period * rate), f"{option} {period:g} s (the realisation)")
+    n = round(period * rate)
+    real = env.realise(n / rate, rate, args.seed, max_frequency_hz=f_max)
+    args.realised_fraction = environment.realised_fraction(env, real)
+    _band_check(
+        args.realised_fraction, f"the {real.period_s:g} s realisation of {env.name} up to {f_max:g} Hz", args.allow_band_loss
+    )
+    return real.motion()
 
 
 def cmd_env(args: argparse.Namespace) -> int:
     from tdfg import environment
 
-    env = environment.load_environment(args.environment)
+    from tdfg import files
+
     if args.action == "plot":
         if args.output is None:
             raise OptionError("env plot: -o FILE.png is needed")
-        _outputs(args.output)
+        files.check_image(args.output, "-o")
+    env = environment.load_environment(args.environment)
+    if args.action == "plot":
         environment.plot(env, args.output)
         print(args.output)
         return 0
@@ -160,8 +217,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         if v is not None
     }
     loop = loop_mod.load(args.loop, g, **overrides)
-    motion = _motion(args)
     _outputs(args.rrd)
+    motion = _motion(args)
     if (
         args.rrd is not None
         and args.exaggeration is not None
@@ -180,6 +237,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         )
     out = res.to_dict()
     out["wall_time_s"] = wall
+    fraction = getattr(args, "realised_fraction", None)
+    if fraction is not None:
+        out["environment_realised_fraction"] = dict(zip(("W_x", "W_y", "W_z", "f_x", "f_y", "f_z"), fraction.tolist()))
     faults = res.faults()
     status = 1 if faults and not args.allow_saturation else 0
     if args.json:
@@ -196,6 +256,10 @@ def cmd_run(args: argparse.Namespace) -> int:
             f"{out['drift_deg_per_hr'][k]:14.6f} {'-' if sf is None else f'{sf:11.3e}':>11}"
         )
     print(f"   z {out['mean_true_rate_rad_s'][2]:16.9f}   (spin axis: no output)")
+    if fraction is not None:
+        from tdfg import environment
+
+        print(f"environment variance realised: {environment.format_fraction(fraction)}")
     if args.rrd is not None:
         print(f"replay: {args.rrd} (rerun {args.rrd})")
     _report_faults(faults, args.allow_saturation)
@@ -240,13 +304,25 @@ def _key_values(items: list[str], option: str) -> list[tuple[str, str]]:
 def cmd_trade(args: argparse.Namespace) -> int:
     from tdfg import trade
 
-    axes = {
-        k: trade.values_from_spec(v) for k, v in _key_values(args.sweep or ["bandwidth_hz=3:200:100:log"], "--sweep")
-    }
+    from tdfg import environment, files
+
+    axes: dict[str, list[float]] = {}
+    for k, v in _key_values(args.sweep or ["bandwidth_hz=3:200:100:log"], "--sweep"):
+        if k in axes:
+            raise OptionError(f"--sweep {k}: given twice")
+        axes[k] = trade.values_from_spec(v)
     if not 1 <= len(axes) <= 2:
         raise OptionError(f"--sweep: one or two parameters, got {len(axes)}")
+    points = math.prod(len(v) for v in axes.values())
+    if points > args.max_points:
+        raise OptionError(
+            f"--sweep: {points} points, about {points * 0.06:.3g} s of spectral prediction; the limit is "
+            f"{args.max_points:g} points (--max-points to raise it)"
+        )
     fixed: dict[str, float] = {}
     for k, v in _key_values(args.set, "--set"):
+        if k in fixed:
+            raise OptionError(f"--set {k}: given twice")
         try:
             fixed[k] = float(v)
         except ValueError:
@@ -255,12 +331,26 @@ def cmd_trade(args: argparse.Namespace) -> int:
         raise OptionError(f"--manoeuvre-rate: must be a finite rate >= 0, got {args.manoeuvre_rate!r}")
     if args.multibody and not (math.isfinite(args.period) and 0.05 <= args.period <= 20):
         raise OptionError(f"--period: must lie in [0.05, 20] s, got {args.period!r}")
-    _outputs(args.plot)
+    if args.plot is not None:
+        files.check_image(args.plot, "--plot")
+    if args.multibody and not args.no_cache and args.cache is not None:
+        files.check_folder(args.cache, "--cache")
     g = _load_gyro(args.gyro, None)
     env = trade.load_environment(args.env)
+    _band_check(env.grid_fraction(env.grid_hz()), "the spectral prediction's grid", args.allow_band_loss)
     res = trade.sweep(env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate)
     if args.multibody:
         from tdfg import runner
+
+        if res.optimum["values"] is None:
+            raise OptionError(
+                "--multibody: no point of the sweep is feasible (the rotor's deflection exceeds the linear "
+                "range everywhere; --manoeuvre-rate): nothing to verify"
+            )
+        for i in trade.default_multibody_points(res):
+            values = {**res.fixed, **res.points[i]["values"]}
+            fraction = trade.multibody_fraction(env, g, values, args.period)
+            _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", args.allow_band_loss)
 
         with runner.from_arguments(args, "out/trade/.cache", None if not args.json else False) as r:
             trade.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r)
@@ -334,12 +424,29 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         raise OptionError(f"--period: must be a positive finite number of seconds, got {args.period!r}")
     if args.asymmetry is not None and not (math.isfinite(args.asymmetry) and abs(args.asymmetry) < 0.1):
         raise OptionError(f"--asymmetry: must be a finite fraction below 0.1, got {args.asymmetry!r}")
+    from tdfg import limits, sim, trade
+
     t0 = time.monotonic()
     env = environment.load_environment(args.env)
     sysd = system_mod.load_system(args.system, loop_override=args.loop, asymmetry=args.asymmetry)
     grid = env.grid_rad_s()
+    grid_fraction = env.grid_fraction(grid / (2 * math.pi))
+    _band_check(grid_fraction, "the spectral prediction's grid", args.allow_band_loss)
+    t_sub = sysd.computer.sub_interval_s
+    _band_check(
+        env.variance_fraction(0.0, 0.5 / t_sub),
+        f"the computer's band (up to its Nyquist frequency {0.5 / t_sub:g} Hz, computer.sub_interval_s)",
+        args.allow_band_loss,
+    )
+    if args.simulate:  # the simulation's work, estimated before any of it (or the prediction) starts
+        period = 1.2 if args.period is None else args.period
+        system_mod.check_simulable(sysd, period, "--period")
+        g0 = sysd.gyros[0].gyro
+        sim.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
+        limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
     pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)
+    faults = trade.linear_range_faults(sysd, spectra, grid)
     spectral_s = time.monotonic() - t0
     u = pred.in_units()
     out: dict = {
@@ -349,15 +456,22 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         "system_drift_deg_hr": {k: v.tolist() for k, v in u["system_deg_hr"].items()},
         "system_accel_error_ug": {k: v.tolist() for k, v in u["system_accel_ug"].items()},
         "spectral_wall_s": spectral_s,
+        "grid_variance_fraction": dict(zip(environment.CHANNELS, grid_fraction.tolist())),
+        "faults": faults,
     }
     text = [pred.table(vehicle=env.description or env.name, gyro=sysd.gyros[0].gyro.name)]
     text.append(f"(spectral prediction: {spectral_s:.2f} s)")
+    if faults:
+        text.append("linear range: " + "; ".join(faults) + ": the prediction above assumes the linear regime")
     status = 0
     if args.simulate:
-        period = 1.2 if args.period is None else args.period
         real = system_mod.realise(env, period, args.seed, sysd)
+        fraction = environment.realised_fraction(env, real)
+        if len(real.frequency_hz) == 0:
+            raise OptionError(f"--period: {period:g} s realises no line the loops resolve (too short)")
+        _band_check(fraction, f"the {real.period_s:g} s realisation of {env.name}", args.allow_band_loss)
         lines = system_mod.predict_lines(sysd, real.motion())
-        run = system_mod.simulate(sysd, real, progress=None if not args.json else False)
+        run = system_mod.simulate(sysd, real, progress=None if not args.json else False, max_steps=args.max_steps)
         ens = system_mod.totals(pred)
         lin = system_mod.totals(lines)
         sim = run.as_dict()
@@ -372,6 +486,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
             "wall_s": run.wall_s,
             "physics_steps": run.steps,
             "faults": list(run.faults),
+            "realised_fraction": dict(zip(environment.CHANNELS, fraction.tolist())),
         }
         text.append("")
         text.append(
@@ -385,6 +500,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
                 s_, l_, e_ = sim[b][k] * f, lin[b][k] * f, ens[b][k] * f
                 ratio = f"{s_ / l_:11.3f}" if l_ != 0 else f"{'-':>11}"
                 text.append(f"{title if k == 0 else '':28}{'xyz'[k]:>5}{s_:12.4f}{l_:12.4f}{ratio}{e_:12.4f}")
+        text.append(f"environment variance realised: {environment.format_fraction(fraction)}")
         if run.faults:
             text.append("faults: " + "; ".join(run.faults))
             status = 1
@@ -392,6 +508,9 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         print(_dumps(out))
     else:
         print("\n".join(text))
+    if faults:
+        _report_faults(faults, args.allow_saturation)
+        status = status if args.allow_saturation else 1
     return status
 
 
@@ -408,6 +527,12 @@ def cmd_mjcf(args: argparse.Namespace) -> int:
     for path in write_mjcf(directory, g):
         print(path)
     return 0
+
+
+BAND_LOSS_HELP = (
+    "run even if more than 1 %% of a channel's variance lies outside what the run realises or the "
+    "prediction's grid holds (a warning gives each channel's fraction)"
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -436,7 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--json", action="store_true", help="print one JSON object")
     t.add_argument(
         "--max-steps",
-        type=float,
+        type=_limit,
         default=MAX_STEPS,
         help=f"refuse sweeps of more physics steps (default {MAX_STEPS:.0e})",
     )
@@ -479,7 +604,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="NAME|FILE",
         help="vibrate the case with a realisation of this environment (ch46c, broadband, or a TOML/CSV file)",
     )
-    r.add_argument("--seed", type=int, default=0, help="seed of the environment realisation (default 0)")
+    r.add_argument("--seed", type=_seed, default=0, help="seed of the environment realisation (default 0)")
     r.add_argument(
         "--period",
         type=float,
@@ -489,7 +614,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--json", action="store_true")
     r.add_argument(
         "--max-steps",
-        type=float,
+        type=_limit,
         default=MAX_STEPS,
         help=f"refuse runs of more physics steps (default {MAX_STEPS:.0e}, about ten minutes)",
     )
@@ -498,6 +623,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="exit 0 even if the torquer saturated or the rotor left the linear range (a warning is printed)",
     )
+    r.add_argument("--allow-band-loss", action="store_true", help=BAND_LOSS_HELP)
     r.set_defaults(func=cmd_run)
     sc = sub.add_parser(
         "scenario",
@@ -542,9 +668,21 @@ def build_parser() -> argparse.ArgumentParser:
         help="torquer scale-factor asymmetry of every gyro (default: the system's, the report's 50e-6)",
     )
     sp.add_argument("--simulate", action="store_true", help="also simulate the multibody system on one realisation")
-    sp.add_argument("--seed", type=int, default=0, help="seed of the realisation (default 0)")
+    sp.add_argument("--seed", type=_seed, default=0, help="seed of the realisation (default 0)")
     sp.add_argument("--period", type=float, default=None, help="period of the realisation, s (default 1.2)")
     sp.add_argument("--json", action="store_true")
+    sp.add_argument(
+        "--max-steps",
+        type=_limit,
+        default=MAX_STEPS,
+        help=f"--simulate: refuse runs of more physics steps, all gyros together (default {MAX_STEPS:.0e})",
+    )
+    sp.add_argument(
+        "--allow-saturation",
+        action="store_true",
+        help="exit 0 even if the environment's 3-sigma demand saturates a torquer or leaves the linear range",
+    )
+    sp.add_argument("--allow-band-loss", action="store_true", help=BAND_LOSS_HELP)
     sp.set_defaults(func=cmd_sepp)
     tr = sub.add_parser(
         "trade",
@@ -565,7 +703,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="sustained vehicle rate the loop must hold within the linear range, rad/s (default 0.5)",
     )
     tr.add_argument("--multibody", action="store_true", help="verify the first, optimum, worst and last points")
-    tr.add_argument("--seed", type=int, default=1, help="seed of the multibody realisation (default 1)")
+    tr.add_argument("--seed", type=_seed, default=1, help="seed of the multibody realisation (default 1)")
+    tr.add_argument(
+        "--max-points", type=_limit, default=5000, help="refuse sweeps of more points (default 5000, about 3 minutes)"
+    )
+    tr.add_argument("--allow-band-loss", action="store_true", help=BAND_LOSS_HELP)
     tr.add_argument("--period", type=float, default=1.0, help="multibody realisation length, s (default 1)")
     tr.add_argument("--plot", default=None, metavar="PNG", help="write the plot here (needs matplotlib)")
     tr.add_argument("--json", action="store_true", help="print one JSON object: points, optimum, multibody")
@@ -578,12 +720,22 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Python and NumPy warnings as one line on stderr, like every other report."""
+    text = " ".join(str(message).split())
+    print(f"tdfg: warning: {category.__name__}: {text}", file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command; returns the exit status: 0 done, 1 a result outside its tolerance or a
     faulty run, 2 a refusal (one line naming the input), 130 interrupted."""
+    import warnings
+
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _one_line_warning
+            return args.func(args)
     except TdfgError as exc:
         print(f"tdfg: error: {exc}", file=sys.stderr)
         return 2

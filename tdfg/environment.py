@@ -395,7 +395,7 @@ class Environment:
             factor = vec[:, keep] * np.sqrt(lam[keep])
             if not _realises(factor, p.matrix):  # a quiet channel lost to the others' units
                 factor = _unit_free_factor(p.matrix)
-            live = np.nonzero(w > 1e-16 * w.max())[0] if w.max() > 0 else np.zeros(0, int)
+            live = np.nonzero(w > 1e-16 * w.max())[0] if w.size and w.max() > 0 else np.zeros(0, int)
             z[live] += (np.sqrt(2 * w[live])[:, None] * unit((len(live), int(keep.sum())))) @ factor.T
         if self.table is not None:  # a tabulated CSD: one eigen-decomposition per bin that has power
             s = self.table.cumulative(hi) - self.table.cumulative(lo)
@@ -1104,7 +1104,7 @@ def plot(env: Environment, path: str | Path) -> Path:
     ax[2].grid(True, which="both", alpha=0.3)
     fig.suptitle(f"vibration environment {env.name}: CSD at the IMU")
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    try:
+        return files.save_figure(fig, path)
+    finally:
+        plt.close(fig)

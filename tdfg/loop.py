@@ -31,6 +31,8 @@ class LoopError(TdfgValueError):
 
 
 PRESET_BANDWIDTH_HZ = {"25hz": 25.0, "50hz": 50.0}
+#: Most samples of loop delay (the discretised loop carries one state per sample of delay).
+MAX_DELAY_SAMPLES = 100
 PRESETS = tuple(PRESET_BANDWIDTH_HZ)
 
 
@@ -71,6 +73,8 @@ class LoopDesign:
             raise LoopError(f"sample_rate_hz: must lie in [1, 1e7] Hz, got {self.sample_rate_hz!r}")
         if not (isinstance(self.delay_samples, int) and self.delay_samples >= 0):
             raise LoopError(f"delay_samples: must be a whole number >= 0, got {self.delay_samples!r}")
+        if self.delay_samples > MAX_DELAY_SAMPLES:  # the discretised state grows with the delay
+            raise LoopError(f"delay_samples: at most {MAX_DELAY_SAMPLES}, got {self.delay_samples!r}")
         if not (0.0 <= abs(self.scale_factor_asymmetry) < 0.1):
             raise LoopError(
                 f"scale_factor_asymmetry: must be below 0.1 in magnitude, got {self.scale_factor_asymmetry!r}"

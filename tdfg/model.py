@@ -25,6 +25,19 @@ from tdfg import files
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
 
+#: MuJoCo's warnings, newest last: MuJoCo hands them to this process (mujoco.set_mju_user_warning)
+#: instead of printing them and appending them to MUJOCO_LOG.TXT in the working folder; a run that
+#: warned is refused by tdfg.sim (SimulationError), which quotes the newest.
+MUJOCO_WARNINGS: list[str] = []
+
+
+def _mujoco_warning(message: str) -> None:
+    del MUJOCO_WARNINGS[:-99]
+    MUJOCO_WARNINGS.append(" ".join(str(message).split()))
+
+
+mujoco.set_mju_user_warning(_mujoco_warning)
+
 PLATFORMS = ("fixed", "free", "driven")
 TINY = 1e-6  # mass fraction of a body that only carries joints
 INTEGRATORS = {

@@ -214,6 +214,20 @@ def _call(t: Task) -> Any:
     return t()
 
 
+def _watch_parent(parent_pid: int, every_s: float = 0.5) -> None:
+    """Worker initializer: a daemon thread ends this worker as soon as its parent is gone (killed,
+    even by SIGKILL, which runs no clean-up), so that no orphan keeps computing."""
+    import threading
+
+    def watch() -> None:
+        while True:
+            if os.getppid() != parent_pid:
+                os._exit(1)
+            time.sleep(every_s)
+
+    threading.Thread(target=watch, name="tdfg-parent-watch", daemon=True).start()
+
+
 def default_jobs() -> int:
     """As many workers as this process may use cores."""
     try:
@@ -332,7 +346,12 @@ class Runner:
         if self._pool is None:
             import multiprocessing
 
-            self._pool = ProcessPoolExecutor(self.jobs, mp_context=multiprocessing.get_context(START_METHOD))
+            self._pool = ProcessPoolExecutor(
+                self.jobs,
+                mp_context=multiprocessing.get_context(START_METHOD),
+                initializer=_watch_parent,
+                initargs=(os.getpid(),),
+            )
         futures: dict[Future, str] = {self._pool.submit(_call, tasks[idx[0]]): k for k, idx in pending}
         try:
             remaining = set(futures)
@@ -401,6 +420,8 @@ def add_arguments(p: Any, cache_default: str) -> None:
 def from_arguments(args: Any, cache_default: str | Path, progress: bool | None = None) -> Runner:
     """The Runner the arguments of :func:`add_arguments` describe."""
     cache = None if args.no_cache else (args.cache if args.cache is not None else cache_default)
+    if cache is not None:
+        files.check_folder(cache, "--cache")
     return Runner(jobs=args.jobs, cluster=args.cluster, cache=cache, progress=progress)
 
 

@@ -104,6 +104,8 @@ class Computer:
     def __post_init__(self):
         if not (self.sub_interval_s > 0 and math.isfinite(self.sub_interval_s)):
             raise SeppError(f"sub_interval_s: must be positive, got {self.sub_interval_s!r}")
+        if not 1e-6 <= self.sub_interval_s <= 1.0:  # plausibility: a strapdown computer's cycle
+            raise SeppError(f"sub_interval_s: must lie in [1e-06, 1] s, got {self.sub_interval_s!r}")
         if self.samples not in strapdown.CONING_COEFFICIENTS:
             raise SeppError(f"samples: {self.samples!r} not available (1, 2 or 3)")
 

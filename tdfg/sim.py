@@ -180,4 +180,7 @@ class Simulation:
         w = self.data.warning
         bad = [mujoco.mjtWarning(i).name for i in range(len(w)) if w[i].number > 0]
         if bad or not np.all(np.isfinite(self.data.qacc)):
-            raise SimulationError(f"MuJoCo warned at t = {self.data.time:.6f} s: {', '.join(bad) or 'NaN'}")
+            from tdfg.model import MUJOCO_WARNINGS
+
+            said = f" ({MUJOCO_WARNINGS[-1]})" if bad and MUJOCO_WARNINGS else ""
+            raise SimulationError(f"MuJoCo warned at t = {self.data.time:.6f} s: {', '.join(bad) or 'NaN'}{said}")

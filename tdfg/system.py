@@ -266,6 +266,7 @@ def simulate(
     settle_s: float | None = None,
     timestep_s: float = ModelOptions.timestep_s,
     progress: bool | None = None,
+    max_steps: float | None = None,
 ) -> SystemRun:
     """Simulate every gyro of `system` on its driven case under one period of `realisation`
     (tdfg.environment.Realisation, vehicle axes) and run the strapdown computation on the
@@ -275,9 +276,12 @@ def simulate(
     from tdfg.closedloop import ClosedLoop
     from tdfg.model import ModelOptions
 
+    from tdfg.sim import MAX_STEPS
+
     cp = system.computer
     t_sub = cp.sub_interval_s
     period = float(realisation.period_s)
+    check_simulable(system, period)
     motion = realisation.motion()
     g_v = np.asarray(system.gravity_m_s2, float)
     n_sub = int(round(period / t_sub))
@@ -295,7 +299,14 @@ def simulate(
         opts = ModelOptions(platform="driven", timestep_s=timestep_s, gravity_m_s2=(gc[0], gc[1], gc[2]))
         cl = ClosedLoop(mg.gyro, mg.loop, opts, output_rate_hz=1.0 / t_sub)
         settle = cl.default_settle_s if settle_s is None else settle_s
-        res = cl.run(in_case_axes(motion, mg), period, settle_s=settle, record=True, progress=progress)
+        res = cl.run(
+            in_case_axes(motion, mg),
+            period,
+            settle_s=settle,
+            record=True,
+            progress=progress,
+            max_steps=MAX_STEPS if max_steps is None else max_steps,
+        )
         steps += int(round((res.settle_s + period) / timestep_s))
         faults += [f"gyro {i + 1}: {f}" for f in res.faults()]
         a = res.arrays()
@@ -319,6 +330,26 @@ def simulate(
     sensor = (ind_v - true_v).sum(axis=0) / duration
     accel = (comp.velocity_increments_m_s - truth.velocity_increments_m_s).sum(axis=0) / duration
     return SystemRun(sensor, total - sensor, accel, duration, wall, steps, tuple(faults), replay)
+
+
+def check_simulable(system: sepp.System, period_s: float, name: str = "period_s") -> None:
+    """Refuse, before any work, a system whose computer cannot read its gyros' samples (the
+    sub-interval a whole number of every loop's sample periods) or a period without one whole
+    update of the computer."""
+    t_sub = system.computer.sub_interval_s
+    for i, mg in enumerate(system.gyros):
+        ratio = t_sub / mg.loop.sample_period_s
+        if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9 * ratio:
+            raise SystemDescriptionError(
+                f"computer.sub_interval_s: {t_sub:g} s is not a whole number of gyro {i + 1}'s loop "
+                f"samples ({mg.loop.sample_period_s:g} s): the multibody system cannot be simulated"
+            )
+    need = t_sub * system.computer.samples
+    if not period_s >= need:
+        raise SystemDescriptionError(
+            f"{name}: {period_s:g} s is shorter than one update of the computer "
+            f"({system.computer.samples} x {t_sub:g} s)"
+        )
 
 
 def realise(env, period_s: float, seed: int, system: sepp.System):

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
+from tdfg import files
 from tdfg import errormodel, loopfamily, sepp, strapdown, theory
 from tdfg import loop as loop_mod
 from tdfg.errors import TdfgError, TdfgValueError
@@ -45,6 +46,10 @@ from tdfg.model import ModelOptions
 from tdfg.units import DEG_HR_PER_RAD_S
 
 LINEAR_TILT_RAD = 0.01  # tdfg.closedloop.LINEAR_TILT_RAD (not imported: it pulls in MuJoCo)
+
+
+#: Most values one swept parameter may take (tdfg.cli bounds the whole grid by --max-points).
+MAX_POINTS = 10_000_000
 
 
 class TradeError(TdfgValueError):
@@ -225,6 +230,31 @@ def deflection_rad(
     return worst
 
 
+def linear_range_faults(system: sepp.System, spectra: np.ndarray, grid: np.ndarray) -> list[str]:
+    """Where a linear prediction does not hold in this environment (as a run's faults, tdfg.closedloop):
+    a gyro whose torquer's 3-sigma demand H_c x (indicated rate, Sy-3) exceeds its saturation, or a
+    rotor whose 3-sigma deflection (deflection_rad at rest, T-3) exceeds LINEAR_TILT_RAD."""
+    w = np.asarray(grid, float)
+    wt = sepp.trapezoid_weights(w)
+    out = []
+    for i, mg in enumerate(system.gyros):
+        g, loop = mg.gyro, mg.loop
+        t6 = sepp.motion_rotation(mg.matrix())
+        s_case = t6 @ spectra @ t6.T
+        rate = sepp.case_transfers(g, loop, w)["rate"]
+        sigma = max(math.sqrt(max(_mean(rate[:, j], rate[:, j], s_case, wt), 0.0)) for j in (0, 1))
+        torque = 3 * theory.scale_factor_n_m_s(g) * sigma
+        if torque > loop.saturation_n_m:
+            out.append(
+                f"gyro {i + 1}: the torquer's 3-sigma demand {torque:.3g} N m exceeds its saturation "
+                f"{loop.saturation_n_m:.3g} N m"
+            )
+    theta = deflection_rad(system, spectra, grid, 0.0)
+    if theta > LINEAR_TILT_RAD:
+        out.append(f"the rotor's 3-sigma deflection {theta:.3g} rad exceeds the linear range {LINEAR_TILT_RAD:g} rad")
+    return out
+
+
 def total(rows: dict[str, np.ndarray]) -> tuple[float, np.ndarray]:
     """(total, per-axis e_a) of T-2: e_a = |sum of the deterministic rows| + |asymmetry row|."""
     det = sum((v for k, v in rows.items() if k != ASYMMETRY), start=np.zeros(3))
@@ -333,6 +363,9 @@ def optimum(points: list[dict[str, Any]], keys: Sequence[str]) -> dict[str, Any]
         "worst_over_optimum": float(raw[worst] / tot[best]) if tot[best] > 0 else math.inf,
         "interior": False,
     }
+    if not np.any(ok):  # nothing holds the linear range: no optimum to name
+        out.update(values=None, total_deg_hr=None, worst_over_optimum=None)
+        return out
     if len(keys) == 1:
         x = np.array([p["values"][keys[0]] for p in points])
         near = tot <= 1.1 * tot[best]
@@ -377,6 +410,23 @@ def realisation_period_s(environment: env_mod.Environment, period_s: float, samp
     return max(8, round(p * sample_rate_hz)) / sample_rate_hz
 
 
+def multibody_fraction(
+    environment: env_mod.Environment, gyro: Gyro, values: dict[str, float], period_s: float
+) -> np.ndarray:
+    """Fraction (6,) of each channel's variance the realisation of run_multibody carries (its lines
+    k / T up to the loop sampling's limit: tdfg.environment.realised_fraction), without synthesising it."""
+    _, loop = build(gyro, values)
+    rate = loop.sample_rate_hz / 2
+    period = realisation_period_s(environment, period_s, rate)
+    n = int(round(period * rate))
+    last = (n + 1) // 2 - 1 if n % 2 else n // 2 - 1
+    f_max = 0.9 * 0.5 * loop.sample_rate_hz / (2 * math.pi)
+    k = min(last, math.floor(f_max * period * (1 + 1e-12)))
+    if k < 1:
+        return np.zeros(6)
+    return environment.variance_fraction(0.5 / period, (k + 0.5) / period)
+
+
 def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     """Simulate one task (picklable in, plain data out): sensor-level drift of gyro 1 (x, y) from the
     multibody run against the closed form for the realisation's lines, deg/hr."""
@@ -411,6 +461,7 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
         "predicted_deg_hr": pred.tolist(),
         "predicted_by_mechanism_deg_hr": per,
         "relative_difference": (np.abs(sim - pred) / scale).tolist(),
+        "realised_fraction": env_mod.realised_fraction(environment, real).tolist(),
         "faults": res.faults(),
         "wall_time_s": time.monotonic() - t0,
     }
@@ -441,7 +492,8 @@ def default_multibody_points(result: TradeResult) -> list[int]:
     """The first point, the optimum, the worst point and the last, without repeats."""
     vals = [p["values"] for p in result.points]
     o = result.optimum
-    picks = [0, vals.index(o["values"]), vals.index(o["worst_values"]), len(vals) - 1]
+    best = [] if o["values"] is None else [vals.index(o["values"])]
+    picks = [0, *best, vals.index(o["worst_values"]), len(vals) - 1]
     return sorted(set(picks))
 
 
@@ -498,6 +550,12 @@ def table(result: TradeResult, principal: float = 0.002) -> str:
         cells += "".join(f"{np.linalg.norm(p['system_drift_deg_hr'][k]):18.4f}" for k in names)
         lines.append(cells)
     o = result.optimum
+    if o["values"] is None:
+        lines.append(
+            f"no feasible point: at every point the rotor's deflection exceeds the linear range "
+            f"{LINEAR_TILT_RAD:g} rad (--manoeuvre-rate, or other parameter values); no optimum"
+        )
+        return "\n".join(lines)
     lines.append(
         "optimum: "
         + _describe(o["values"])
@@ -547,7 +605,8 @@ def plot(result: TradeResult, path: str | Path, title: str = "") -> Path:
             if max(y) >= 0.01 * max(p["total_deg_hr"] for p in pts):
                 ax.plot(x, y, "--", lw=1.2, label=k.replace("_", " "))
     o = result.optimum
-    ax.plot([o["values"][key]], [o["total_deg_hr"]], "o", ms=9, mfc="none", mec="r", label="optimum")
+    if o["values"] is not None:
+        ax.plot([o["values"][key]], [o["total_deg_hr"]], "o", ms=9, mfc="none", mec="r", label="optimum")
     if result.multibody:
         ax.plot(
             [m["values"][key] for m in result.multibody],
@@ -567,9 +626,10 @@ def plot(result: TradeResult, path: str | Path, title: str = "") -> Path:
     ax.legend(fontsize=7, ncol=2)
     ax.set_title(title or f"{result.environment}: system drift against {key}")
     fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    try:
+        out = files.save_figure(fig, path)
+    finally:
+        plt.close(fig)
     return out
 
 
@@ -580,13 +640,23 @@ def values_from_spec(spec: str) -> list[float]:
         if ":" in spec:
             parts = spec.split(":")
             lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
-            log = len(parts) > 3 and parts[3] == "log"
+            scale = parts[3].strip().lower() if len(parts) > 3 else "lin"
+            if scale not in ("lin", "log"):
+                raise TradeError(f"values {spec!r}: the fourth field must be log or lin, got {parts[3]!r}")
+            log = scale == "log"
             if n < 1 or not (math.isfinite(lo) and math.isfinite(hi)) or len(parts) > 4:
                 raise ValueError
+            if n > MAX_POINTS:
+                raise TradeError(f"values {spec!r}: {n} values, above the limit of {MAX_POINTS} per parameter")
             if log and not (lo > 0 and hi > 0):
                 raise ValueError
             return (np.geomspace(lo, hi, n) if log else np.linspace(lo, hi, n)).tolist()
-        return [float(x) for x in spec.split(",") if x.strip()]
+        out = [float(x) for x in spec.split(",") if x.strip()]
+        if len(out) > MAX_POINTS:
+            raise TradeError(f"values: {len(out)} values, above the limit of {MAX_POINTS} per parameter")
+        return out
+    except TradeError:
+        raise
     except ValueError:
         raise TradeError(f"values {spec!r}: expected LO:HI:N[:log] or a comma list of numbers") from None
 

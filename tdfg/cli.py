@@ -266,15 +266,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     return status
 
 
-def _report_faults(faults: list[str], allowed: bool) -> None:
+def _report_faults(faults: list[str], allowed: bool, what: str = "measurement") -> None:
     if not faults:
         return
-    what = "; ".join(faults)
+    said = "; ".join(faults)
     if allowed:
-        print(f"tdfg: warning: {what}: the output above is outside the rebalanced, linear regime", file=sys.stderr)
+        print(f"tdfg: warning: {said}: the output above is outside the rebalanced, linear regime", file=sys.stderr)
     else:
         print(
-            f"tdfg: error: {what}: the output is not a valid measurement (--allow-saturation to accept it)",
+            f"tdfg: error: {said}: the output is not a valid {what} (--allow-saturation to accept it)",
             file=sys.stderr,
         )
 
@@ -509,7 +509,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
     else:
         print("\n".join(text))
     if faults:
-        _report_faults(faults, args.allow_saturation)
+        _report_faults(faults, args.allow_saturation, "prediction")
         status = status if args.allow_saturation else 1
     return status
 

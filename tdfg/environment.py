@@ -396,7 +396,7 @@ class Environment:
             if not _realises(factor, p.matrix):  # a quiet channel lost to the others' units
                 factor = _unit_free_factor(p.matrix)
             live = np.nonzero(w > 1e-16 * w.max())[0] if w.size and w.max() > 0 else np.zeros(0, int)
-            z[live] += (np.sqrt(2 * w[live])[:, None] * unit((len(live), int(keep.sum())))) @ factor.T
+            z[live] += (np.sqrt(2 * w[live])[:, None] * unit((len(live), factor.shape[1]))) @ factor.T
         if self.table is not None:  # a tabulated CSD: one eigen-decomposition per bin that has power
             s = self.table.cumulative(hi) - self.table.cumulative(lo)
             live = np.nonzero(np.abs(s).reshape(len(f), -1).max(axis=1) > 0)[0]
@@ -416,7 +416,7 @@ def _realises(factor: np.ndarray, m: np.ndarray, tol: float = 1e-6) -> np.ndarra
     d = np.sqrt(np.maximum(np.real(np.einsum("...ii->...i", m)), 0.0))
     scale = d[..., :, None] * d[..., None, :]
     err = np.abs(factor @ np.conj(np.swapaxes(factor, -1, -2)) - m)
-    return np.all(err <= tol * scale + 1e-300, axis=(-1, -2))
+    return np.all((err <= tol * scale) | (scale == 0), axis=(-1, -2))  # a silent channel: nothing to realise
 
 
 def _unit_free_factor(m: np.ndarray) -> np.ndarray:
@@ -677,8 +677,8 @@ def check_spectra(key: str, s: np.ndarray, where: list[str] | None = None) -> No
         pair = f"|coherence| {CHANNELS[a]}-{CHANNELS[b]} = {c[a, b]:.6g}"
         why = f"{pair} exceeds 1" if c[a, b] > 1 + 1e-9 else f"the coherences cannot hold together ({pair})"
         raise EnvError(
-            f"{key}{_where(where, r)}: indefinite (not positive semidefinite): {why}; most negative "
-            f"eigenvalue of the coherence-normalised matrix {lam[r, 0]:.6g}"
+            f"{key}{_where(where, r)}: indefinite (not positive semidefinite): most negative eigenvalue "
+            f"{lam[r, 0]:.6g} of the coherence-normalised matrix; {why}"
         )
 
 
@@ -919,7 +919,7 @@ def read_csd_csv(path: Path, key: str = "table") -> Table:
     bad = np.nonzero(np.diff(f) <= 1e-9 * np.abs(f[1:]))[0]
     if len(bad):
         r = int(bad[0])
-        raise EnvError(f"{key}: {path}: frequency_hz must increase (by 1e-9 of itself at least): {f[r + 1]:g} Hz (row {r + 3}) after {f[r]:g} Hz")
+        raise EnvError(f"{key}: {path}: frequency_hz must increase: {f[r + 1]:g} Hz (row {r + 3}) after {f[r]:g} Hz (by 1e-9 of itself at least)")
     check_spectra(f"{key}: {path}", s, [f" at f = {f[r]:g} Hz (row {r + 2})" for r in range(n)])
     return Table(f, s, str(path))
 

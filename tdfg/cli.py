@@ -139,10 +139,8 @@ def _motion(args: argparse.Namespace):
 def _environment_motion(args: argparse.Namespace):
     """One period of a seeded realisation of --env, band-limited to what the loop's sampling
     resolves (ClosedLoop refuses faster motion)."""
-    from tdfg import environment
+    from tdfg import environment, limits, sim
     from tdfg import loop as loop_mod
-
-    from tdfg import limits, sim
 
     env = environment.load_environment(args.env)
     option = "--duration" if args.period is None else "--period"
@@ -168,15 +166,15 @@ def _environment_motion(args: argparse.Namespace):
     real = env.realise(n / rate, rate, args.seed, max_frequency_hz=f_max)
     args.realised_fraction = environment.realised_fraction(env, real)
     _band_check(
-        args.realised_fraction, f"the {real.period_s:g} s realisation of {env.name} up to {f_max:g} Hz", args.allow_band_loss
+        args.realised_fraction,
+        f"the {real.period_s:g} s realisation of {env.name} up to {f_max:g} Hz",
+        args.allow_band_loss,
     )
     return real.motion()
 
 
 def cmd_env(args: argparse.Namespace) -> int:
-    from tdfg import environment
-
-    from tdfg import files
+    from tdfg import environment, files
 
     if args.action == "plot":
         if args.output is None:
@@ -302,9 +300,7 @@ def _key_values(items: list[str], option: str) -> list[tuple[str, str]]:
 
 
 def cmd_trade(args: argparse.Namespace) -> int:
-    from tdfg import trade
-
-    from tdfg import environment, files
+    from tdfg import files, trade
 
     axes: dict[str, list[float]] = {}
     for k, v in _key_values(args.sweep or ["bandwidth_hz=3:200:100:log"], "--sweep"):
@@ -424,7 +420,8 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         raise OptionError(f"--period: must be a positive finite number of seconds, got {args.period!r}")
     if args.asymmetry is not None and not (math.isfinite(args.asymmetry) and abs(args.asymmetry) < 0.1):
         raise OptionError(f"--asymmetry: must be a finite fraction below 0.1, got {args.asymmetry!r}")
-    from tdfg import limits, sim, trade
+    from tdfg import limits, trade
+    from tdfg import sim as sim_mod
 
     t0 = time.monotonic()
     env = environment.load_environment(args.env)
@@ -442,7 +439,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         period = 1.2 if args.period is None else args.period
         system_mod.check_simulable(sysd, period, "--period")
         g0 = sysd.gyros[0].gyro
-        sim.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
+        sim_mod.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
         limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
     pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)

@@ -919,7 +919,10 @@ def read_csd_csv(path: Path, key: str = "table") -> Table:
     bad = np.nonzero(np.diff(f) <= 1e-9 * np.abs(f[1:]))[0]
     if len(bad):
         r = int(bad[0])
-        raise EnvError(f"{key}: {path}: frequency_hz must increase: {f[r + 1]:g} Hz (row {r + 3}) after {f[r]:g} Hz (by 1e-9 of itself at least)")
+        raise EnvError(
+            f"{key}: {path}: frequency_hz must increase: {f[r + 1]:g} Hz (row {r + 3}) after {f[r]:g} Hz "
+            "(by 1e-9 of itself at least)"
+        )
     check_spectra(f"{key}: {path}", s, [f" at f = {f[r]:g} Hz (row {r + 2})" for r in range(n)])
     return Table(f, s, str(path))
 
@@ -984,7 +987,9 @@ def load_environment(spec: str | Path) -> Environment:
     """An environment from a preset name (ch46c, broadband, harmonic), a TOML file or a CSV table."""
     path = Path(spec)
     if not (isinstance(spec, str) and spec in PRESETS) and path.suffix.lower() == ".csv" and path.is_file():
-        return _check_levels(Environment(name=path.stem, table=read_csd_csv(path, key=str(path.name)), source=str(path)))
+        return _check_levels(
+            Environment(name=path.stem, table=read_csd_csv(path, key=str(path.name)), source=str(path))
+        )
     data, source = tomlfile.read(spec, PRESETS, "environment", EnvError, prefix="env_")
     base = Path(str(resources.files("tdfg.presets"))) if source.startswith("preset:") else path.parent
     return from_dict(data, source=source, base=base)

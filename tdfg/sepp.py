@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tdfg import errormodel, strapdown
+from tdfg import environment, errormodel, strapdown
 from tdfg import loop as loop_mod
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
@@ -364,6 +364,10 @@ def predict(
         spectra = np.asarray(spectra, complex)
         if spectra.shape != (len(grid), 6, 6) or not np.all(np.isfinite(spectra)):
             raise SeppError(f"spectra: expected finite (k, 6, 6) on the grid of {len(grid)}, got {spectra.shape}")
+    try:  # Hermitian and positive semidefinite, checked unit-free (coherence-normalised)
+        environment.check_spectra("spectra", spectra, [f" at {w:g} rad/s" for w in grid])
+    except environment.EnvError as exc:
+        raise SeppError(str(exc)) from None
     sensor = sensor_level(system, spectra, grid)
     att, acc = system_level(system, grid, spectra, weights)
     return Prediction(sensor, att, acc, title)

@@ -275,7 +275,6 @@ def simulate(
 
     from tdfg.closedloop import ClosedLoop
     from tdfg.model import ModelOptions
-
     from tdfg.sim import MAX_STEPS
 
     cp = system.computer

@@ -37,8 +37,7 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
-from tdfg import files
-from tdfg import errormodel, loopfamily, sepp, strapdown, theory
+from tdfg import errormodel, files, loopfamily, sepp, strapdown, theory
 from tdfg import loop as loop_mod
 from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.gyro import MAX_GIMBALS, Gyro

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import re
 import sys
 import time
@@ -11,8 +12,15 @@ from pathlib import Path
 from tdfg import runner
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit 2), like every other refusal of the command line."""
+
+    def error(self, message: str):
+        self.exit(2, f"tdfg: error: {self.prog}: {message}\n")
+
+
 def parser(name: str, doc: str) -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog=f"tdfg scenario {name}", description=doc)
+    p = _Parser(prog=f"tdfg scenario {name}", description=doc)
     p.add_argument("--out", type=Path, default=Path("out") / name, help=f"output folder (default out/{name})")
     p.add_argument("--rrd", type=Path, default=None, help="replay path (default OUT/NAME.rrd)")
     p.add_argument("--gyro", default="sdg1", help="preset or TOML file (default sdg1)")
@@ -29,7 +37,9 @@ def main(name: str, argv=None) -> int:
     scenario = scenarios.load(name)
     args = parser(name, scenario.doc).parse_args(argv)
     rrd = args.rrd or args.out / f"{name}.rrd"
-    for path in outputs(args.out, name, rrd):
+    variants = getattr(importlib.import_module(scenario.module), "VARIANTS", None)
+    replay_paths = variant_paths(rrd, list(variants)) if variants else [rrd]
+    for path in outputs(args.out, name, None) + replay_paths:  # every file it will write, before any work
         files.check_writable(path)
     t0 = time.monotonic()
     progress = False if args.no_progress else None

@@ -163,13 +163,10 @@ def _environment_motion(args: argparse.Namespace):
         )
     limits.check_memory(environment.realisation_bytes(period * rate), f"{option} {period:g} s (the realisation)")
     n = round(period * rate)
+    fraction = environment.realisable_fraction(env, n / rate, rate, f_max)
+    _band_check(fraction, f"the {n / rate:g} s realisation of {env.name} up to {f_max:g} Hz", args.allow_band_loss)
     real = env.realise(n / rate, rate, args.seed, max_frequency_hz=f_max)
     args.realised_fraction = environment.realised_fraction(env, real)
-    _band_check(
-        args.realised_fraction,
-        f"the {real.period_s:g} s realisation of {env.name} up to {f_max:g} Hz",
-        args.allow_band_loss,
-    )
     return real.motion()
 
 
@@ -441,6 +438,12 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         g0 = sysd.gyros[0].gyro
         sim_mod.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
         limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
+        f_max = min(0.9 * 0.5 * mg.loop.sample_rate_hz / (2 * math.pi) for mg in sysd.gyros)
+        n = round(period / t_sub)
+        fraction = environment.realisable_fraction(env, n * t_sub, 1.0 / t_sub, f_max)
+        if not any(fraction > 0):
+            raise OptionError(f"--period: {period:g} s realises no line the loops resolve (too short)")
+        _band_check(fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
     pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)
     faults = trade.linear_range_faults(sysd, spectra, grid)
@@ -464,9 +467,6 @@ def cmd_sepp(args: argparse.Namespace) -> int:
     if args.simulate:
         real = system_mod.realise(env, period, args.seed, sysd)
         fraction = environment.realised_fraction(env, real)
-        if len(real.frequency_hz) == 0:
-            raise OptionError(f"--period: {period:g} s realises no line the loops resolve (too short)")
-        _band_check(fraction, f"the {real.period_s:g} s realisation of {env.name}", args.allow_band_loss)
         lines = system_mod.predict_lines(sysd, real.motion())
         run = system_mod.simulate(sysd, real, progress=None if not args.json else False, max_steps=args.max_steps)
         ens = system_mod.totals(pred)

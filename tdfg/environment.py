@@ -443,6 +443,24 @@ def realised_fraction(env: Environment, real: Realisation) -> np.ndarray:
     return env.variance_fraction(half, float(real.frequency_hz[-1]) + half)
 
 
+def realisable_fraction(
+    env: Environment, duration_s: float, sample_rate_hz: float, max_frequency_hz: float | None = None
+) -> np.ndarray:
+    """realised_fraction of the realisation realise(duration_s, sample_rate_hz, max_frequency_hz=...)
+    would give, found without synthesising it: its lines k / T, k = 1 .. K (K below N/2 and at
+    most max_frequency_hz x T) carry [1 / 2T, (K + 1/2) / T]. Zeros where it has no line."""
+    n = int(round(duration_s * sample_rate_hz))
+    if n < 1:
+        return np.zeros(6)
+    period = n / sample_rate_hz
+    last = (n + 1) // 2 - 1 if n % 2 else n // 2 - 1
+    if max_frequency_hz is not None:
+        last = min(last, math.floor(max_frequency_hz * period * (1 + 1e-12)))
+    if last < 1:
+        return np.zeros(6)
+    return env.variance_fraction(0.5 / period, (last + 0.5) / period)
+
+
 def band_loss(fraction: np.ndarray, what: str) -> str | None:
     """None when every channel keeps all but MATERIAL_LOSS of its variance; else a sentence
     giving each channel's realised percentage."""

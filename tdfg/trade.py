@@ -417,13 +417,8 @@ def multibody_fraction(
     _, loop = build(gyro, values)
     rate = loop.sample_rate_hz / 2
     period = realisation_period_s(environment, period_s, rate)
-    n = int(round(period * rate))
-    last = (n + 1) // 2 - 1 if n % 2 else n // 2 - 1
     f_max = 0.9 * 0.5 * loop.sample_rate_hz / (2 * math.pi)
-    k = min(last, math.floor(f_max * period * (1 + 1e-12)))
-    if k < 1:
-        return np.zeros(6)
-    return environment.variance_fraction(0.5 / period, (k + 0.5) / period)
+    return env_mod.realisable_fraction(environment, period, rate, f_max)
 
 
 def run_multibody(task: MultibodyTask) -> dict[str, Any]:

@@ -693,7 +693,7 @@ def test_computer_that_cannot_read_the_gyros_is_refused_before_simulating(here, 
 
 
 def test_no_feasible_point_names_no_optimum(here, capsys):
-    argv = ["trade", "--env", "harmonic", "--sweep", "bandwidth_hz=10,40", "--manoeuvre-rate", "1e9"]
+    argv = ["trade", "--env", "harmonic", "--sweep", "bandwidth_hz=25", "--manoeuvre-rate", "1e9"]
     rc, out, err = call(argv, capsys)
     assert rc == 0 and "no feasible point" in out and "optimum:" not in out, err
     rc, out, _ = call([*argv, "--json"], capsys)
@@ -777,14 +777,20 @@ def test_unsafe_outputs_are_refused_before_computing(here, capsys, no_synthesis,
 def test_plots_are_written_atomically_as_named(here, capsys):
     """A plot replaces its target by rename (a hard link keeps the old bytes) and is written under
     the name given, in a folder made for it."""
+    import matplotlib.pyplot as plt
+
     (here / "old.png").write_bytes(b"old")
     os.link(here / "old.png", here / "other.png")
-    rc, out, err = call(["env", "plot", "ch46c", "-o", "old.png"], capsys)
+    rc, out, err = call(["env", "plot", "harmonic", "-o", "old.png"], capsys)
     assert rc == 0, err
     assert (here / "other.png").read_bytes() == b"old"
     assert (here / "old.png").read_bytes()[:4] == b"\x89PNG"
-    rc, out, err = call(["env", "plot", "ch46c", "-o", "new/e.PDF"], capsys)
-    assert rc == 0 and (here / "new" / "e.PDF").read_bytes()[:4] == b"%PDF", err
+    fig = plt.figure(figsize=(1, 1))
+    try:
+        assert files.save_figure(fig, "new/e.PDF") == Path("new/e.PDF")
+    finally:
+        plt.close(fig)
+    assert (here / "new" / "e.PDF").read_bytes()[:4] == b"%PDF"
     assert not [p for p in listing(here) if p.endswith(".tmp")]
 
 

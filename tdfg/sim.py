@@ -34,6 +34,8 @@ def check_run_length(gyro: Gyro, timestep_s: float, simulated_s: float, max_step
     `max_steps` steps before it starts, with the count and the estimated wall time."""
     if not (math.isfinite(simulated_s) and simulated_s >= 0):
         raise SimulationError(f"simulated time: must be finite and >= 0 s, got {simulated_s!r}")
+    if not (isinstance(max_steps, (int, float)) and math.isfinite(max_steps) and max_steps > 0):
+        raise SimulationError(f"max_steps: must be a positive finite number, got {max_steps!r}")
     steps = simulated_s / timestep_s
     if steps > max_steps:
         wall = steps * (STEP_COST_S[0] + STEP_COST_S[1] * gyro.gimbal.count)

@@ -761,6 +761,7 @@ def test_fuzz_sweep_specs(here, capsys, fields, sep):
         (["terms", "--cache", "fifo"], "--cache"),
         (["trade", "--multibody", "--cache", "", "--sweep", "bandwidth_hz=25"], "--cache"),
         (["trade", "--multibody", "--cache", "afile", "--sweep", "bandwidth_hz=25"], "--cache"),
+        (["trade", "--env", "wide.toml", "--multibody", "--no-cache", "--sweep", "bandwidth_hz=25"], "variance"),
         (["scenario", "bandwidth", "--quick", "--cache", ""], "--cache"),
         (["scenario", "bandwidth", "--quick", "--cache", "fifo"], "--cache"),
     ],
@@ -768,6 +769,7 @@ def test_fuzz_sweep_specs(here, capsys, fields, sep):
 def test_unsafe_outputs_are_refused_before_computing(here, capsys, no_synthesis, argv, names):
     _pipe(here / "fifo")
     (here / "link.png").symlink_to(here / "afile")
+    env_toml(here / "wide.toml", band("[20.0, 2000.0]"))  # the multibody realisation keeps 17 % of it
     before = listing(here)
     rc, _, err = call(argv, capsys)
     assert_refused(rc, err, names)

@@ -830,6 +830,12 @@ def test_a_fifo_named_by_a_description_is_refused(here, capsys):
     for command in (["env", "show"], ["sepp", "--env"], ["run", *QUICK, "--env"]):
         rc, _, err = call([*command, here / "e.toml"], capsys)
         assert_refused(rc, err, "FIFO")
+    _pipe(here / "fifo.toml")
+    for key in ("gyro", "loop"):  # the files a system description names
+        path = here / "s.toml"
+        path.write_text(SYSTEM.replace(f'{key} = "{"sdg1" if key == "gyro" else "25hz"}"', f'{key} = "fifo.toml"', 1))
+        rc, _, err = call(["sepp", "--system", path], capsys)
+        assert_refused(rc, err, "fifo.toml")
 
 
 def test_many_peaks_are_refused_over_the_limit(here, capsys):

@@ -446,8 +446,8 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         _band_check(fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
     pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)
-    faults = trade.linear_range_faults(sysd, spectra, grid)
     spectral_s = time.monotonic() - t0
+    faults = trade.linear_range_faults(sysd, spectra, grid)
     u = pred.in_units()
     out: dict = {
         "environment": env.name,

@@ -71,6 +71,42 @@ def _band_check(fraction, what: str, allow: bool) -> None:
     print(f"tdfg: warning: {loss}", file=sys.stderr)
 
 
+#: The library's names of what the command line's options set (run, tune).
+OPTION_KEYS = {
+    "delay_samples": "--delay",
+    "sample_rate_hz": "--sample-rate",
+    "scale_factor_asymmetry": "--asymmetry",
+    "output_rate_hz": "--output-rate",
+    "duration_s": "--duration",
+    "settle_s": "--settle",
+    "timestep_s": "--timestep",
+}
+
+
+class _OptionNames:
+    """Context: a refusal whose message starts with a library key the user set by an option is
+    re-raised naming the option first (``--delay (delay_samples: ...)``), the same error type."""
+
+    def __init__(self, *keys: str):
+        self.keys = keys
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind, exc, tb) -> None:
+        if exc is None or not isinstance(exc, TdfgError):
+            return None
+        text = str(exc)
+        for key in self.keys:
+            if text.startswith(f"{key}:") and key in OPTION_KEYS:
+                try:
+                    renamed = type(exc)(f"{OPTION_KEYS[key]} ({text})")
+                except TypeError:  # an error type with another signature: leave it as it is
+                    return None
+                raise renamed from None
+        return None
+
+
 def runner_arguments(p: argparse.ArgumentParser, cache_default: str) -> None:
     from tdfg import runner
 
@@ -91,7 +127,8 @@ def cmd_tune(args: argparse.Namespace) -> int:
     from tdfg.tuning import tune_sweep
 
     g = _load_gyro(args.gyro, args.gimbals)
-    res = tune_sweep(g, ModelOptions(timestep_s=args.timestep), duration_s=args.duration, max_steps=args.max_steps)
+    with _OptionNames("duration_s", "timestep_s"):
+        res = tune_sweep(g, ModelOptions(timestep_s=args.timestep), duration_s=args.duration, max_steps=args.max_steps)
     if args.json:
         print(_dumps(res.to_dict()))
         return 0
@@ -211,7 +248,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         )
         if v is not None
     }
-    loop = loop_mod.load(args.loop, g, **overrides)
+    with _OptionNames(*overrides):
+        loop = loop_mod.load(args.loop, g, **overrides)
     _outputs(args.rrd)
     motion = _motion(args)
     if (
@@ -220,9 +258,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         and not (math.isfinite(args.exaggeration) and args.exaggeration > 0)
     ):
         raise OptionError(f"--exaggeration: must be a positive finite factor, got {args.exaggeration!r}")
-    cl = ClosedLoop(g, loop, ModelOptions(platform="driven", timestep_s=args.timestep), output_rate_hz=args.output_rate)
+    with _OptionNames("output_rate_hz", "timestep_s"):
+        cl = ClosedLoop(
+            g, loop, ModelOptions(platform="driven", timestep_s=args.timestep), output_rate_hz=args.output_rate
+        )
     t0 = time.monotonic()
-    res = cl.run(motion, args.duration, settle_s=args.settle, record=args.rrd is not None, max_steps=args.max_steps)
+    with _OptionNames("duration_s", "settle_s"):
+        res = cl.run(motion, args.duration, settle_s=args.settle, record=args.rrd is not None, max_steps=args.max_steps)
     wall = time.monotonic() - t0
     if args.rrd is not None:
         from tdfg import replay

@@ -53,7 +53,7 @@ MIN_FREQUENCY_HZ = 1e-6  # a nonzero frequency below this is refused
 MAX_RATE_RMS_RAD_S = 100.0
 MAX_FORCE_RMS_M_S2 = 1e4  # about 1000 g
 MAX_LEVER_ARM_M = 100.0
-MAX_ROLLOFF_DB_PER_OCTAVE = 1000.0  # steeper: write inf (a sharp edge)
+MAX_ROLLOFF_DB_PER_OCTAVE = 100.0  # steeper: write inf (a sharp edge); keeps hi^b finite up to 1e6 Hz
 MAX_PARTS = 200  # [[broadband]] and [[peak]] tables together (the grid grows with each)
 MAX_TABLE_ROWS = 20000
 #: A run or a prediction that loses more than this fraction of a channel's variance is refused.

@@ -928,6 +928,21 @@ def test_messages_name_the_option(here, capsys, no_synthesis, argv, names):
         assert internal not in err
 
 
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["run", "--delay", "100000", *QUICK], "--delay (delay_samples"),
+        (["run", "--output-rate", "0", *QUICK], "--output-rate (output_rate_hz"),
+        (["run", "--sample-rate", "1e-300", *QUICK], "--sample-rate (sample_rate_hz"),
+        (["tune", "--duration", "nan"], "--duration (duration_s"),
+    ],
+)
+def test_library_keys_are_named_by_their_option(here, capsys, argv, option):
+    rc, _, err = call(argv, capsys)
+    assert_refused(rc, err, option)
+    assert err.startswith(f"tdfg: error: {option}")
+
+
 def test_non_utf8_table_is_refused(here, capsys):
     csd_csv(here / "t.csv")
     (here / "t.csv").write_bytes(b"# caf\xe9\n" + (here / "t.csv").read_bytes())

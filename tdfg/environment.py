@@ -439,7 +439,7 @@ def realised_fraction(env: Environment, real: Realisation) -> np.ndarray:
     is not realised. A channel without variance counts as whole."""
     if len(real.frequency_hz) == 0:
         return np.zeros(6)
-    half = 0.5 / real.period_s
+    half = 0.5 * (1.0 / real.period_s)
     return env.variance_fraction(half, float(real.frequency_hz[-1]) + half)
 
 
@@ -453,12 +453,13 @@ def realisable_fraction(
     if n < 1:
         return np.zeros(6)
     period = n / sample_rate_hz
-    last = (n + 1) // 2 - 1 if n % 2 else n // 2 - 1
+    df = 1.0 / period
+    k = np.arange(1, (n + 1) // 2) if n % 2 else np.arange(1, n // 2)  # the lines, as realise keeps them
     if max_frequency_hz is not None:
-        last = min(last, math.floor(max_frequency_hz * period * (1 + 1e-12)))
-    if last < 1:
+        k = k[k * df <= max_frequency_hz]
+    if len(k) == 0:
         return np.zeros(6)
-    return env.variance_fraction(0.5 / period, (last + 0.5) / period)
+    return env.variance_fraction(0.5 * df, float(k[-1] / period) + 0.5 * df)
 
 
 def band_loss(fraction: np.ndarray, what: str) -> str | None:

@@ -976,3 +976,20 @@ def test_fuzz_sepp_simulate_options(here, capsys, option, value):
     rc, _, err = call(argv, capsys)
     _no_traceback(rc, err)
     assert rc == 2
+
+
+@FUZZ
+@given(
+    samples=st.integers(8, 4000),
+    rate=st.sampled_from([500.0, 2500.0, 5000.0]),
+    f_max=st.one_of(st.none(), st.floats(1.0, 3000.0)),
+    name=st.sampled_from(["ch46c", "broadband", "harmonic"]),
+)
+def test_fuzz_the_band_found_before_synthesis_is_the_realised_one(samples, rate, f_max, name):
+    """The refusal before synthesis (realisable_fraction) judges the realisation that follows."""
+    from tdfg import environment
+
+    env = environment.load_environment(name)
+    real = env.realise(samples / rate, rate, seed=0, max_frequency_hz=f_max)
+    before = environment.realisable_fraction(env, samples / rate, rate, f_max)
+    assert np.array_equal(before, environment.realised_fraction(env, real))

@@ -348,12 +348,6 @@ def cmd_trade(args: argparse.Namespace) -> int:
         axes[k] = trade.values_from_spec(v)
     if not 1 <= len(axes) <= 2:
         raise OptionError(f"--sweep: one or two parameters, got {len(axes)}")
-    points = math.prod(len(v) for v in axes.values())
-    if points > args.max_points:
-        raise OptionError(
-            f"--sweep: {points} points, about {points * 0.06:.3g} s of spectral prediction; the limit is "
-            f"{args.max_points:g} points (--max-points to raise it)"
-        )
     fixed: dict[str, float] = {}
     for k, v in _key_values(args.set, "--set"):
         if k in fixed:
@@ -372,6 +366,13 @@ def cmd_trade(args: argparse.Namespace) -> int:
         files.check_folder(args.cache, "--cache")
     g = _load_gyro(args.gyro, None)
     env = trade.load_environment(args.env)
+    points = math.prod(len(v) for v in axes.values())
+    if points > args.max_points:
+        per_point = 4e-5 * len(env.grid_hz())  # measured: about 0.06 s on ch46c's 1400-point grid
+        raise OptionError(
+            f"--sweep: {points} points, about {points * per_point:.3g} s of spectral prediction; the limit is "
+            f"{args.max_points:g} points (--max-points to raise it)"
+        )
     _band_check(env.grid_fraction(env.grid_hz()), "the spectral prediction's grid", args.allow_band_loss)
     res = trade.sweep(env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate)
     if args.multibody:

@@ -289,12 +289,16 @@ def simulate(
     replay = None
     steps = 0
     t0 = time.monotonic()
-    for i, mg in enumerate(system.gyros):
-        r = mg.matrix()
-        gc = r.T @ g_v
+    loops = []
+    for mg in system.gyros:
+        gc = mg.matrix().T @ g_v
         opts = ModelOptions(platform="driven", timestep_s=timestep_s, gravity_m_s2=(gc[0], gc[1], gc[2]))
-        cl = ClosedLoop(mg.gyro, mg.loop, opts, output_rate_hz=1.0 / t_sub)
-        settle = cl.default_settle_s if settle_s is None else settle_s
+        loops.append(ClosedLoop(mg.gyro, mg.loop, opts, output_rate_hz=1.0 / t_sub))
+    # one settle for all gyros, so that their measured windows are the same interval of the motion
+    # (the cross-axis products of the strapdown computation pair samples of different gyros)
+    settle = max(cl.default_settle_s for cl in loops) if settle_s is None else settle_s
+    for i, (mg, cl) in enumerate(zip(system.gyros, loops)):
+        r = mg.matrix()
         res = cl.run(in_case_axes(motion, mg), period, settle_s=settle, record=True, progress=progress)
         steps += int(round((res.settle_s + period) / timestep_s))
         faults += [f"gyro {i + 1}: {f}" for f in res.faults()]

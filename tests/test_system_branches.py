@@ -1,0 +1,242 @@
+"""The system level on a system that leaves no branch of the preset's dark: both gyros mounted
+reversed and off identity, gyro 1 with a centre-of-mass offset, a suspension compliance and a spin
+1 % off its tuned speed, the two gyros on different loops (25 Hz, 50 Hz), a 2-sample computer and a
+gravity with three nonzero components. It runs through system.simulate, system.predict_lines and
+sepp.predict, compared entry by entry.
+
+Tolerances, per entry, from the runs themselves:
+
+* system level (the strapdown computation's rectification, exact to second order in the motion):
+  four times the measured non-quadratic part |d(A) - 4 d(A/2)| of the simulated entry (a cubic
+  remainder is twice that), plus twice the time-step change |d(dt) - d(dt/2)| (a first-order
+  integrator's error at dt), plus a floor of 1e-3 of the block's largest entry (what the first two
+  estimate with their own scatter);
+* sensor level (the first-order closed-form error model against the multibody gyro): the same, plus
+  5 % of the sum of the magnitudes of the motion-induced mechanism rows and 2 % of the static ones
+  (gravity on the centre-of-mass offset and the compliance), the products of mechanisms the model
+  leaves out; on this run the motion-induced parts agree to 2.9 / 1.4 / 0.2 % (x / y / z) and the
+  static parts to 0.2 % of their rows.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from tdfg import environment, errormodel, sepp, strapdown
+from tdfg import loop as loop_mod
+from tdfg import system as sy
+from tdfg.model import ModelOptions
+
+GRAVITY = (2.0, -3.0, -9.0)  # vehicle axes: every component nonzero and distinct
+MOUNT_1 = ["-y", "x", "z"]  # case x on -y, case y on x: gyro 1 supplies x (+ case y) and y (- case x)
+MOUNT_2 = ["-z", "-x", "y"]  # case x on -z: gyro 2 supplies z with its sign reversed
+
+
+@pytest.fixture(scope="module")
+def dark_gyro(sdg1):
+    g = sdg1.replace(rotor={"com_offset_m": 2e-6, "compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    return g.replace(motor={"spin_rate_rad_s": 1.01 * sdg1.motor.spin_rate_rad_s})
+
+
+@pytest.fixture(scope="module")
+def dark_system(sdg1, dark_gyro):
+    g1 = sepp.MountedGyro(
+        dark_gyro,
+        loop_mod.preset("25hz", dark_gyro, scale_factor_asymmetry=50e-6),
+        sy.mounting_matrix("gyro[0].mounting", MOUNT_1),
+        (0, 1),
+    )
+    g2 = sepp.MountedGyro(
+        sdg1,
+        loop_mod.preset("50hz", sdg1, scale_factor_asymmetry=50e-6),
+        sy.mounting_matrix("gyro[1].mounting", MOUNT_2),
+        (2,),
+    )
+    return sepp.System((g1, g2), sepp.Computer(2e-4, 2), GRAVITY)
+
+
+def _scaled(real, k):
+    return dataclasses.replace(real, phasors=k * real.phasors)
+
+
+@pytest.fixture(scope="module")
+def dark_runs(dark_system):
+    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest and half the time step;
+    predicted (lines) at full level and at rest."""
+    env = environment.load_environment("ch46c")
+    real = sy.realise(env, 0.12, 1, dark_system)
+    dt = ModelOptions.timestep_s
+    sim = {
+        "A": sy.simulate(dark_system, real, progress=False),
+        "half": sy.simulate(dark_system, _scaled(real, 0.5), progress=False),
+        "rest": sy.simulate(dark_system, _scaled(real, 0.0), progress=False),
+        "fine": sy.simulate(dark_system, real, timestep_s=dt / 2, progress=False),
+    }
+    pred = {"A": sy.predict_lines(dark_system, real.motion()), "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion())}
+    return real, sim, pred
+
+
+def _tolerance(sim, block):
+    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
+    nonquad = np.abs((a - z) - 4 * (h - z))
+    return 4 * nonquad + 2 * np.abs(a - f) + 1e-3 * np.max(np.abs(a))
+
+
+def test_dark_system_runs_clean(dark_runs):
+    _, sim, _ = dark_runs
+    assert all(not r.faults for r in sim.values())
+    # the system level resolves its rows: each block far above its tolerance
+    for block in ("system_drift", "system_accel"):
+        assert np.max(np.abs(sim["A"].as_dict()[block])) > 50 * np.max(_tolerance(sim, block))
+
+
+@pytest.mark.parametrize("block", ["system_drift", "system_accel"])
+def test_dark_system_level_entry_by_entry(dark_runs, block):
+    _, sim, pred = dark_runs
+    got = sim["A"].as_dict()[block]
+    want = sy.totals(pred["A"])[block]
+    tol = _tolerance(sim, block)
+    assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
+
+
+def test_dark_sensor_level_entry_by_entry(dark_runs):
+    _, sim, pred = dark_runs
+    rows_a, rows_0 = pred["A"].sensor_drift_rad_s, pred["rest"].sensor_drift_rad_s
+    model = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a) + 0.02 * sum(np.abs(v) for v in rows_0.values())
+    tol = _tolerance(sim, "sensor_drift") + model
+    for level in ("A", "rest"):
+        got = sim[level].as_dict()["sensor_drift"]
+        want = sy.totals(pred[level])["sensor_drift"]
+        assert np.all(np.abs(got - want) <= tol), (level, got, want, tol)
+    # the static mass-unbalance bias (gravity in each case's axes) is resolved
+    assert np.all(np.abs(rows_0["mass_unbalance"][:2]) > 5 * tol[:2])
+
+
+def _as_density(real):
+    """The realisation's lines as a density on a grid of their frequencies: S_k = (1/2) U U^H / w_k
+    with w_k the trapezoid weight, so that the density's integrals are the lines' sums."""
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    grid = np.array([w for w, _ in lines])
+    spectra = sepp.line_spectra(np.array([u for _, u in lines]))
+    return grid, spectra / sepp.trapezoid_weights(grid)[:, None, None]
+
+
+# the rows that are means of products (exact for lines and density alike); the torquer asymmetry
+# is <|M|>: a Gaussian's for a density, the lines' own for lines
+QUADRATIC = ("anisoinertia", "cross_coupling", "misalignment", "mass_unbalance", "compliance")
+
+
+def test_density_path_equals_the_lines_path(dark_system, dark_runs):
+    """sepp.predict takes the density into each case as T S T^T; predict_lines rotates the motion
+    (system.RotatedMotion) and evaluates the lines. The same lines through both: equal."""
+    real, _, pred = dark_runs
+    grid, spectra = _as_density(real)
+    dens = sepp.predict(dark_system, None, grid, spectra=spectra)
+    lines = pred["A"]
+    for k in QUADRATIC:
+        a, b = dens.sensor_drift_rad_s[k], lines.sensor_drift_rad_s[k]
+        assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b)) + 1e-18, (k, a, b)
+    for blk in ("system_drift_rad_s", "system_accel_m_s2"):
+        for k, b in getattr(lines, blk).items():
+            a = getattr(dens, blk)[k]
+            assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b)) + 1e-18, (blk, k)
+
+
+def test_sensor_level_is_the_gyro_model_in_case_axes(dark_system, dark_runs):
+    """Each vehicle entry is ± one case entry of errormodel.terms on the case motion, written out
+    here: vehicle axis a = R[a, c] case axis c; the case density P S P^T with P = blockdiag(R^T, R^T)
+    and gravity R^T g."""
+    real, _, _ = dark_runs
+    grid, spectra = _as_density(real)
+    got = sepp.sensor_level(dark_system, spectra, grid)
+    for mg in dark_system.gyros:
+        r = mg.matrix()
+        p = np.kron(np.eye(2), r.T)
+        case = errormodel.terms(
+            mg.gyro,
+            mg.loop,
+            grid_rad_s=grid,
+            spectra=np.einsum("ij,njk,lk->nil", p, spectra, p),
+            gravity_m_s2=tuple(r.T @ np.asarray(GRAVITY)),
+            only=tuple(sepp.SENSOR_NAMES),
+        )
+        for key, name in sepp.SENSOR_NAMES.items():
+            for a in mg.supplies:
+                c = int(np.flatnonzero(np.abs(r[a]) > 0.5)[0])
+                assert got[name][a] == pytest.approx(r[a, c] * case[key].drift_rad_s[c], rel=1e-12, abs=1e-300)
+
+
+def test_transfer_parts_of_the_detuned_gyro(dark_gyro):
+    """The parts of the indicated-rate transfer add to the closed loop for a detuned gyro (the
+    detuning part carries -I s), and the mass-unbalance part at zero frequency is the static drift
+    of the error model under gravity (specific force -g at rest)."""
+    lp = loop_mod.preset("25hz", dark_gyro)
+    f_hz = np.array([1.0, 13.2, 60.0])
+    parts = sepp.case_transfers(dark_gyro, lp, 2 * math.pi * f_hz)
+    assert np.max(np.abs(parts["detuning"])) > 1e-6  # the detuning is resolved
+    for k, f in enumerate(f_hz):
+        ref = loop_mod.closed_loop_response(dark_gyro, lp, float(f))
+        assert np.max(np.abs(sum(p[k][:, :2] for p in parts.values()) - ref)) < 1e-13
+    grav = np.array([3.0, 2.0, -9.0])
+    static = errormodel.terms(dark_gyro, lp, None, gravity_m_s2=tuple(grav), only=("mass_unbalance",))
+    dc = np.real(sepp.case_transfers(dark_gyro, lp, np.array([1e-7]))["mass_unbalance"][0] @ np.r_[0, 0, 0, -grav])
+    assert np.all(np.abs(static["mass_unbalance"].drift_rad_s) > 1e-6)
+    np.testing.assert_allclose(dc, static["mass_unbalance"].drift_rad_s, rtol=1e-6)
+
+
+# --------------------------------------------------------------------------- the computer's rows
+
+
+def _increments(w, rows, k, t):
+    """Exact increments over k sub-intervals of sum_l Re(rows_l exp(i w_l t)), rows (L, 3)."""
+    g = (np.exp(1j * w * t) - 1) / (1j * w)
+    e = np.exp(1j * np.outer(t * np.arange(k), w))
+    return np.real(e @ (rows * g[:, None]))
+
+
+def _lines(seed=4):
+    """Lines at whole hertz (exact means over whole seconds) up to 200 Hz, where the algorithms differ."""
+    rng = np.random.default_rng(seed)
+    w = 2 * math.pi * np.array([7.0, 31.0, 97.0, 151.0, 199.0])
+    u = np.zeros((len(w), 6), complex)
+    u[:, :3] = 2e-3 * w[:, None] * (rng.normal(size=(len(w), 3)) + 1j * rng.normal(size=(len(w), 3)))
+    u[:, 3:] = 2.0 * (rng.normal(size=(len(w), 3)) + 1j * rng.normal(size=(len(w), 3)))
+    return w, u
+
+
+def _algorithm_difference(q, w, u, samples, t_sub):
+    """(attitude, specific force) of the N-sample computer minus the 3-sample one on the same
+    indicated increments over 3 s (whole updates of both): the difference of their residuals."""
+    k = int(round(3.0 / t_sub))
+    d = _increments(w, np.einsum("lij,lj->li", q, u), k, t_sub)
+    dv = _increments(w, u[:, 3:], k, t_sub)
+    r_n, r_3 = strapdown.run(d, dv, t_sub, samples), strapdown.run(d, dv, t_sub, 3)
+    att = strapdown.rotation_vector_from_quat(
+        strapdown.quat_multiply(r_n.quaternions[-1], strapdown.quat_conjugate(r_3.quaternions[-1]))
+    )
+    dvel = r_n.velocity_increments_m_s.sum(0) - r_3.velocity_increments_m_s.sum(0)
+    return att / 3.0, dvel / 3.0
+
+
+@pytest.mark.parametrize("samples", [1, 2])
+def test_algorithm_rows_against_the_computer_run(dark_system, samples):
+    """The algorithm rows of an N-sample computer (1 ms sub-interval) minus those of a 3-sample one,
+    against the two computers run on the same increments of the dark system's gyros; tolerance four
+    times the measured non-quadratic part plus the quaternion chain's rounding."""
+    t_sub = 1e-3
+    w, u = _lines()
+    systems = {n: dataclasses.replace(dark_system, computer=sepp.Computer(t_sub, n)) for n in (samples, 3)}
+    tr = sepp.vehicle_transfers(systems[3], w)
+    q = sum(tr.values())  # indicated rate per unit motion, (L, 3, 6)
+    runs = [_algorithm_difference(q, w, s * u, samples, t_sub) for s in (1.0, 0.5)]
+    preds = {n: sepp.system_level(s, w, sepp.line_spectra(u), np.ones(len(w))) for n, s in systems.items()}
+    for i, floor in ((0, 1e-15), (1, 1e-13)):
+        got, half = runs[0][i], runs[1][i]
+        want = preds[samples][i]["algorithm"] - preds[3][i]["algorithm"]
+        tol = 4 * np.abs(got - 4 * half) + floor
+        assert np.all(np.abs(got - want) <= tol), (i, got, want, tol)
+        assert np.max(np.abs(want)) > 5 * np.max(tol)  # resolved

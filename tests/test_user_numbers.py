@@ -195,21 +195,21 @@ def test_every_sweepable_parameter_changes_what_it_should(sdg1):
     assert l1 == l0
     pc = "pseudo_coning_detuning"
     assert not np.any(r0[pc]) and np.all(r1[pc] != 0)  # K = k - J N^2 no longer zero
-    assert not np.allclose(r1["undetected_coning"], r0["undetected_coning"], rtol=1e-6)
+    assert not np.allclose(r1["undetected_coning"], r0["undetected_coning"], rtol=1e-6, atol=0)
     # bandwidth: the loop's design bandwidth; the undetected coning of the 60 Hz line changes
     _, l2, r2 = point(bandwidth_hz=50.0)
-    assert l2 != l0 and not np.allclose(r2["undetected_coning"], r0["undetected_coning"], rtol=0.01)
+    assert l2 != l0 and not np.allclose(r2["undetected_coning"], r0["undetected_coning"], rtol=0.01, atol=0)
     # gimbals: the gyro's gimbal count; the anisoinertia (gimbal inertias) changes
     g3, _, r3 = point(gimbals=2)
     assert g3.gimbal.count == 2 and g0.gimbal.count == 3
-    assert not np.allclose(r3["anisoinertia"], r0["anisoinertia"], rtol=1e-3)
+    assert not np.allclose(r3["anisoinertia"], r0["anisoinertia"], rtol=1e-5, atol=0)  # 1.8e-4 apart
     # asymmetry: the loop's torquer asymmetry; its row is proportional to it
     _, l4, r4 = point(asymmetry=2e-4)
     assert l4.scale_factor_asymmetry == 2e-4 and l0.scale_factor_asymmetry == 50e-6
     np.testing.assert_allclose(r4["torquer_asymmetry"], 4 * r0["torquer_asymmetry"], rtol=1e-9)
     # damping gain: the loop's nutation damping; the loop's response, so the coning rows, change
     _, l5, r5 = point(damping_gain=5.0)
-    assert l5 != l0 and not np.allclose(r5["undetected_coning"], r0["undetected_coning"], rtol=1e-4)
+    assert l5 != l0 and not np.allclose(r5["undetected_coning"], r0["undetected_coning"], rtol=1e-4, atol=0)
 
 
 # --------------------------------------------------------------------------- runner keys

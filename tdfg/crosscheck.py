@@ -271,6 +271,9 @@ CHECKS = (
         whole_period=True,
         note="analytic: the integral over the cross-spectral density; simulated: one realisation; misalignment"
         " (the speed-loop and tilt-rate terms) in the total",
+        # measured remainder 7e-5 (half duration) and 1.4e-4 (full), the same at both levels: twice
+        # the larger (the spring change -2 J N W_z theta alone is 5e-4 of the row)
+        rel_tol=3e-4,
     ),
     Check(
         "anisoinertia",
@@ -315,6 +318,9 @@ CHECKS = (
         _accel_sensitivity,
         duration_s=0.1,
         note="(I/H_c) W_x' on y",
+        # measured remainder 5.5e-4 (half duration) and 5.0e-4 (full), the same at both levels: twice
+        # the larger (A_r/H in place of I/H_c is 7e-3 off)
+        rel_tol=1e-3,
     ),
     Check(
         "mass_unbalance",

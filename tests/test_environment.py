@@ -365,12 +365,20 @@ def test_synthesis_is_fast(broadband):
 
 def test_short_realisation_keeps_the_power_of_narrow_peaks(ch46c):
     """Each bin carries the spectrum integrated over it, so a 0.066 Hz wide line keeps its power
-    in a 0.5 s record of 2 Hz bins: the rate rms holds to the synthesis scatter."""
-    r = ch46c.realise(0.5, 2000.0, seed=1)
-    got = np.sqrt(np.mean(r.rate_rad_s**2, axis=0))
-    want = np.sqrt(np.diag(ch46c.covariance(1.0, 999.0))[:3])
-    assert got == pytest.approx(want, rel=0.5)  # few lines: large scatter, but no lost peak
-    assert np.all(got > 0.3 * want)
+    in a 0.5 s record of 2 Hz bins. The realised rate variance scatters with the random phases
+    (a line in one bin, its eigen-components beating): the scatter measured over 16 other seeds,
+    the record's variance lies within four of its standard deviations of the band's (1 ... 999 Hz),
+    and the 16 seeds' mean within four standard errors, which a lost 3P line (2/3 of the
+    variance) would leave."""
+    want = np.diag(ch46c.covariance(1.0, 999.0))[:3]
+    got = np.mean(ch46c.realise(0.5, 2000.0, seed=1).rate_rad_s ** 2, axis=0)
+    others = np.array([np.mean(ch46c.realise(0.5, 2000.0, seed=s).rate_rad_s ** 2, axis=0) for s in range(2, 18)])
+    sd = others.std(axis=0, ddof=1)
+    three_p = next(p for p in ch46c.parts if "13.2 Hz" in p.shape.describe())
+    lost = np.real(np.diag(three_p.matrix))[:3]  # the 3P line's variance (its shape has unit area)
+    assert np.all(lost > 4 * sd / 4)  # the mean's check resolves a lost 3P line
+    assert np.all(np.abs(got - want) <= 4 * sd), (got, want, sd)
+    assert np.all(np.abs(others.mean(axis=0) - want) <= 4 * sd / 4), (others.mean(axis=0), want, sd)
 
 
 def test_motion_follows_the_realisation(broadband):

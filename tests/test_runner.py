@@ -75,7 +75,8 @@ def test_store_reruns_only_what_changed(tmp_path, monkeypatch):
         # stored results are exact
         stored = pickle.loads(runner.Cache(tmp_path).path(tasks[1].key).read_bytes())
         assert stored == (1, 1 / 3)
-        # any edit of tdfg's source changes every key
+        # a new code version changes every key (code_version() itself, on an edited copy of the
+        # package: tests/test_user_numbers.py)
         monkeypatch.setattr(runner, "_CODE_VERSION", "edited")
         r.map(tasks)
         assert (r.last.cached, r.last.computed) == (0, 4)

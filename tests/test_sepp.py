@@ -46,11 +46,20 @@ def _coning_line(axis_pair, w, half_angle):
 
 @pytest.mark.parametrize("f_hz", [5.0, 40.0])
 def test_undetected_coning_single_frequency(system, f_hz):
-    """Coning about vehicle x (y from gyro 1, z from gyro 2): -(1 - |G|^2) W (1 - cos a)."""
+    """Coning about vehicle x (y from gyro 1, z from gyro 2): -(1 - |G|^2) W (1 - cos a), G the rate
+    response without the acceleration-sensitivity part: the closed loop G_cl = P (H_c J - I s) of
+    tdfg.loop (the tuned preset, K = 0) gives G = G_cl (H_c J - I s)^-1 H_c J."""
     w, a = 2 * math.pi * f_hz, 1e-3
     att, _ = sepp.system_level(system, np.array([w]), sepp.line_spectra(_coning_line((1, 2), w, a)[None]), np.ones(1))
-    g = sepp.vehicle_transfers(system, np.array([w]))["rate"][0]
-    assert g[1, 1] == pytest.approx(g[2, 2], rel=1e-12)  # the same loop on both gyros
+    from tdfg import theory
+
+    mg = system.gyros[0]
+    assert theory.spring_rate_n_m_per_rad(mg.gyro, mg.gyro.motor.spin_rate_rad_s) == pytest.approx(0.0, abs=1e-12)
+    hc_j = theory.scale_factor_n_m_s(mg.gyro) * loop_mod.J2
+    i_s = theory.transverse_inertia_kg_m2(mg.gyro) * 1j * w * np.eye(2)
+    g_cl = loop_mod.closed_loop_response(mg.gyro, mg.loop, f_hz)  # case axes; both gyros alike
+    g = g_cl @ np.linalg.solve(hc_j - i_s, hc_j)
+    assert abs(g[0, 0]) == pytest.approx(abs(g[1, 1]), rel=1e-12)  # y from gyro 1's case y, z from gyro 2's case x
     closed = -(1 - abs(g[1, 1]) ** 2) * w * (1 - math.cos(a))
     assert att["undetected_coning"][0] == pytest.approx(closed, rel=a * a / 4 + 1e-9)
 
@@ -115,11 +124,17 @@ def _realisation(seed=3):
 
 def _check(q_ind, q_pred_rows, system, coning_pred, scull_pred):
     w, u = _realisation()
-    runs = [_time_domain(q_ind, w, s * u, system.computer.samples) for s in (1.0, 0.5)]
-    (att1, acc1), (att2, acc2) = runs
+    runs = [_time_domain(q_ind, w, s * u, system.computer.samples) for s in (1.0, 0.5, 0.25)]
+    (att1, acc1), (att2, acc2), (att4, acc4) = runs
     # the non-quadratic part is at most 2 |d(A) - 4 d(A/2)| (a cubic term); twice that
     tol_att = 4 * np.abs(att1 - 4 * att2) + 1e-15
     tol_acc = 4 * np.abs(acc1 - 4 * acc2) + 1e-13
+    # the estimate is itself checked: the non-quadratic part shrinks as A^3 (8 x per halving) or
+    # faster, so that it is a remainder of the run and not a difference the prediction misses
+    for big, mid, small in ((att1, att2, att4), (acc1, acc2, acc4)):
+        nq1, nq2 = np.abs(big - 4 * mid), np.abs(mid - 4 * small)
+        k = np.argmax(nq1)
+        assert nq1[k] >= 6 * nq2[k], (nq1, nq2)
     spectra = sepp.line_spectra(u)
     c = coning_pred(spectra, w)
     s = scull_pred(spectra, w)
@@ -174,44 +189,54 @@ def test_time_domain_acceleration_sensitivity_alone(system):
     assert abs(c[2] - (-k * mean_sq)) <= self_bound
 
 
-def test_density_prediction_is_fast_and_complete(system):
-    import time
-
-    rng = np.random.default_rng(1)
-    peaks = [4.4, 13.2, 26.4, 39.6, 52.8]
-    vs = [
-        np.concatenate(
-            [
-                0.01 * (rng.normal(size=3) + 1j * rng.normal(size=3)),
-                0.5 * (rng.normal(size=3) + 1j * rng.normal(size=3)),
-            ]
-        )
-        for _ in peaks
-    ]
-    sig = 2 * math.pi * 0.2
+def _peaks_density(sig_hz, seed=1):
+    """Gaussian peaks of standard deviation sig_hz at the helicopter harmonics, each (1/2) v v^H."""
+    rng = np.random.default_rng(seed)
+    peaks = 2 * math.pi * np.array([4.4, 13.2, 26.4, 39.6, 52.8])
+    vs = np.array(
+        [
+            np.concatenate(
+                [
+                    0.01 * (rng.normal(size=3) + 1j * rng.normal(size=3)),
+                    0.5 * (rng.normal(size=3) + 1j * rng.normal(size=3)),
+                ]
+            )
+            for _ in peaks
+        ]
+    )
+    sig = 2 * math.pi * sig_hz
 
     def density(w):
-        s = np.zeros((6, 6), complex)
-        for f, v in zip(peaks, vs):
-            s += (
-                np.exp(-0.5 * ((w - 2 * math.pi * f) / sig) ** 2)
-                / (sig * math.sqrt(2 * math.pi))
-                * np.outer(v, v.conj())
-                / 2
-            )
-        return s
+        z = (w - peaks) / sig
+        gauss = np.exp(-0.5 * z * z) / (sig * math.sqrt(2 * math.pi))
+        return np.einsum("p,pi,pj->ij", gauss, vs, vs.conj()) / 2
 
-    grid = np.concatenate([2 * math.pi * f + sig * np.linspace(-5, 5, 61) for f in peaks])
-    t0 = time.perf_counter()
-    p = sepp.predict(system, density, grid, "test density")
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 1.0
-    units = p.in_units()
-    assert set(units["system_deg_hr"]) >= {"undetected_coning", "angular_acceleration_sensitivity", "algorithm"}
-    assert set(units["sensor_deg_hr"]) >= {"anisoinertia", "cross_coupling", "torquer_asymmetry"}
-    # the computer's own error is far below the gyro effects
-    assert np.max(np.abs(units["system_deg_hr"]["algorithm"])) < 1e-6
-    assert "Undetected Coning Motion" in p.table()
+    grid = np.concatenate([wp + sig * np.linspace(-6, 6, 121) for wp in peaks])
+    return density, grid, peaks, vs
+
+
+def test_density_prediction_converges_to_its_lines(system):
+    """A density of Gaussian peaks tends to the lines (1/2) v v^H at their centres as the width
+    sigma shrinks, as sigma^2 (the transfers' curvature over the peak): the prediction's every row
+    (sensor, system drift, specific force; the asymmetry, <|M|>, excepted) at sigma = 0.2 Hz lies
+    within 1.5 x the Richardson estimate (4/3)|p(sigma) - p(sigma/2)| of the lines' prediction."""
+    _, _, peaks, vs = _peaks_density(0.2)
+    lines = sepp.predict(
+        system, None, peaks, spectra=sepp.line_spectra(vs) / sepp.trapezoid_weights(peaks)[:, None, None]
+    )
+    preds = [sepp.predict(system, d, g) for d, g, _, _ in (_peaks_density(0.2), _peaks_density(0.1))]
+    for blk in ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2"):
+        ref = getattr(lines, blk)
+        wide, narrow = (getattr(p, blk) for p in preds)
+        scale = max(np.max(np.abs(v)) for v in ref.values())
+        for k in ref:
+            if k == "torquer_asymmetry":
+                continue
+            err = np.abs(wide[k] - ref[k])
+            richardson = (4 / 3) * np.abs(wide[k] - narrow[k])
+            assert np.all(err <= 1.5 * richardson + 1e-9 * scale), (blk, k, err, richardson)
+        # the check resolves the rows: the width's effect is far below them
+        assert max(np.max(np.abs(wide[k] - ref[k])) for k in ref) < 1e-3 * scale
 
 
 def test_refusals(system):

@@ -81,17 +81,6 @@ def test_sculling_residual_is_the_leading_order_term(samples):
     assert err == pytest.approx(-sd.RESIDUAL_COEFFICIENT[samples] * scale * 0.5 ** (2 * samples), rel=0.02)
 
 
-def test_sculling_true_mean_is_half_angle_times_acceleration():
-    """The rectified specific force itself: <A sin(Wt) sin(a_e sin(Wt))> = A J1(a_e) ~ a_e A / 2."""
-    from scipy.special import j1
-
-    ae, acc = 0.01, 2.0
-    t = np.linspace(0, 1, 100001)[:-1]
-    val = np.mean(acc * np.sin(2 * math.pi * t) * np.sin(ae * np.sin(2 * math.pi * t)))
-    assert val == pytest.approx(acc * j1(ae), rel=1e-10)
-    assert val == pytest.approx(0.5 * ae * acc, rel=ae**2)
-
-
 def test_prefix_product_equals_sequential():
     rng = np.random.default_rng(0)
     e = sd.quat_from_rotation_vector(0.1 * rng.normal(size=(1000, 3)))

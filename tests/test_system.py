@@ -1,5 +1,6 @@
 """The strapdown system: its description, the prediction for a realisation's lines, a short
-multibody run of the two-gyro system against it, and breaks that run must catch."""
+multibody run of the two-gyro system against it (the branches the preset leaves dark, and the breaks
+they catch: tests/test_system_branches.py)."""
 
 import json
 import re
@@ -61,13 +62,26 @@ def test_description_unknown_key_and_file(tmp_path):
         sy.load_system(tmp_path / "missing.toml")
 
 
-def test_sepp_cli_json_names(capsys):
+def test_sepp_cli_json_is_the_prediction(capsys):
+    """The command composes the API: its JSON rows are sepp.predict's for the preset system with
+    the 25 Hz loops on the environment's own grid, in deg/hr and µg, every row and axis."""
     assert cli.main(["sepp", "--env", "ch46c", "--loop", "25hz", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out["sensor_drift_deg_hr"]) >= {"anisoinertia", "cross_coupling", "torquer_asymmetry"}
-    assert set(out["system_drift_deg_hr"]) >= {"undetected_coning", "angular_acceleration_sensitivity", "algorithm"}
-    assert "undetected_sculling" in out["system_accel_error_ug"]
-    assert all(len(v) == 3 for blk in ("sensor_drift_deg_hr", "system_accel_error_ug") for v in out[blk].values())
+    env = environment.load_environment("ch46c")
+    grid = env.grid_rad_s()
+    pred = sepp.predict(
+        sy.load_system("sdg1", loop_override="25hz"), None, grid, spectra=env.csd_hz(grid / (2 * np.pi)) / (2 * np.pi)
+    )
+    u = pred.in_units()
+    for blk, ref in (
+        ("sensor_drift_deg_hr", u["sensor_deg_hr"]),
+        ("system_drift_deg_hr", u["system_deg_hr"]),
+        ("system_accel_error_ug", u["system_accel_ug"]),
+    ):
+        assert set(out[blk]) == set(ref)
+        for k, v in ref.items():
+            np.testing.assert_allclose(out[blk][k], v, rtol=1e-12, atol=1e-300)
+    assert np.max(np.abs(u["system_accel_ug"]["undetected_sculling"])) > 1.0  # non-trivial rows
     assert cli.main(["sepp", "--period", "-1", "--simulate"]) == 2
 
 
@@ -96,18 +110,3 @@ def test_short_multibody_run_matches_the_line_prediction(short_run):
     assert _within(sim["system_accel"], tot["system_accel"], 0.02)
     # sensor level: the closed-form error model against the multibody gyro, 4-7 % apart on this run
     assert _within(sim["sensor_drift"], tot["sensor_drift"], 0.12)
-
-
-def test_breaks_are_caught_by_the_run(short_run):
-    """A wrong sign of pseudo-coning, coning without the 1/2, the bandwidth ignored: each moves the
-    predicted system drift outside the run's tolerance."""
-    system, pred, run = short_run
-    att = pred.system_drift_rad_s
-    good = sum(att.values())
-    sign = good - 2 * att["angular_acceleration_sensitivity"]
-    half = good + att["undetected_coning"] + att["angular_acceleration_sensitivity"]  # coning rows x 2
-    bandwidth = good - att["undetected_coning"]  # G = 1: nothing undetected
-    sim = run.as_dict()["system_drift"]
-    assert _within(sim, good, 0.02)
-    for broken in (sign, half, bandwidth):
-        assert not _within(sim, broken, 0.02)

@@ -76,7 +76,10 @@ def dark_runs(dark_system):
         "rest": sy.simulate(dark_system, _scaled(real, 0.0), progress=False),
         "fine": sy.simulate(dark_system, real, timestep_s=dt / 2, progress=False),
     }
-    pred = {"A": sy.predict_lines(dark_system, real.motion()), "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion())}
+    pred = {
+        "A": sy.predict_lines(dark_system, real.motion()),
+        "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion()),
+    }
     return real, sim, pred
 
 

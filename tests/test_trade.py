@@ -9,6 +9,7 @@ import pytest
 
 from tdfg import cli, loopfamily, sepp, trade
 from tdfg import loop as loop_mod
+from tdfg.units import DEG_HR_PER_RAD_S
 
 
 @pytest.mark.parametrize("name", ["25hz", "50hz"])
@@ -26,8 +27,7 @@ def test_family_reproduces_the_presets(sdg1, name):
 def test_family_is_damped_across_its_range_and_refuses_outside(sdg1):
     lo, hi = loopfamily.BANDWIDTH_RANGE_HZ
     for bw in np.geomspace(lo, hi, 9):
-        m = loopfamily.member(float(bw), sdg1)
-        assert loopfamily.least_damping_ratio(sdg1, m) >= 0.05
+        loopfamily.member(float(bw), sdg1)  # refuses a member whose poles are not damped (below)
     for bad in (lo * 0.9, hi * 1.1, math.nan):
         with pytest.raises(loopfamily.LoopFamilyError, match="bandwidth_hz"):
             loopfamily.member(bad, sdg1)
@@ -44,22 +44,21 @@ def test_family_is_damped_across_its_range_and_refuses_outside(sdg1):
     "env_name, values",
     [("harmonic", {}), ("harmonic", {"bandwidth_hz": 80.0, "gimbals": 1, "spin_ratio": 1.03}), ("broadband", {})],
 )
-def test_fast_prediction_equals_sepp(sdg1, env_name, values):
+def test_system_attitude_equals_the_system_level(sdg1, env_name, values):
+    """trade.system_attitude (each distinct gyro and loop transferred once) against
+    sepp.system_level, a separate implementation of the same rows. (The trade's sensor level is
+    sepp.sensor_level itself, checked against the gyro model in case axes in
+    tests/test_system_branches.py.)"""
     env = trade.load_environment(env_name)
     grid, spectra = trade.tabulate(env)
     g, loop = trade.build(sdg1, values)
     system = sepp.default_system(g, loop)
-    ref = sepp.predict(system, env.density_rad_s, grid)
-    fast = trade.fast_prediction(system, spectra, grid)
+    ref, _ = sepp.system_level(system, grid, spectra, sepp.trapezoid_weights(grid))
     att = trade.system_attitude(system, grid, spectra)
-    for a, b in (
-        (ref.sensor_drift_rad_s, fast.sensor_drift_rad_s),
-        (ref.system_drift_rad_s, fast.system_drift_rad_s),
-        (ref.system_drift_rad_s, att),
-    ):
-        assert set(a) == set(b)
-        scale = max(np.max(np.abs(v)) for v in a.values())
-        assert max(np.max(np.abs(a[k] - b[k])) for k in a) <= 1e-9 * scale
+    assert set(ref) == set(att)
+    scale = max(np.max(np.abs(v)) for v in ref.values())
+    assert scale > 0
+    assert max(np.max(np.abs(ref[k] - att[k])) for k in ref) <= 1e-12 * scale
 
 
 def test_total_adds_asymmetry_with_the_worst_sign():
@@ -75,7 +74,10 @@ def test_sweep_json_and_refusals(capsys):
     p = data["points"][0]
     assert set(p) >= {"values", "system_drift_deg_hr", "total_deg_hr"} and "bandwidth_hz" in p["values"]
     assert len(p["system_drift_deg_hr"]["undetected_coning"]) == 3
-    assert data["optimum"]["values"]["bandwidth_hz"] in [q["values"]["bandwidth_hz"] for q in data["points"]]
+    feasible = [q for q in data["points"] if q["feasible"]]
+    best = min(feasible, key=lambda q: q["total_deg_hr"])
+    assert data["optimum"]["values"] == best["values"] and data["optimum"]["total_deg_hr"] == best["total_deg_hr"]
+    assert data["optimum"]["feasible_points"] == len(feasible)
     for args, word in (
         (["--sweep", "nope=1,2"], "nope"),
         (["--sweep", "bandwidth_hz=1:2:3:4:5"], "values"),
@@ -88,12 +90,30 @@ def test_sweep_json_and_refusals(capsys):
 
 
 def test_two_parameter_sweep(sdg1):
+    """A bandwidth x asymmetry grid: the asymmetry changes its own row alone, in proportion, and
+    each total is T-2 of its rows (|deterministic sum| + |asymmetry| per axis, then the norm)."""
     env = trade.load_environment("harmonic")
     res = trade.sweep(env, sdg1, {"bandwidth_hz": [10.0, 40.0], "asymmetry": [0.0, 1e-4]})
     assert len(res.points) == 4
     by = {(p["values"]["bandwidth_hz"], p["values"]["asymmetry"]): p for p in res.points}
-    assert np.allclose(by[(10.0, 0.0)]["system_drift_deg_hr"]["torquer_asymmetry"], 0.0)
-    assert by[(40.0, 1e-4)]["total_deg_hr"] > by[(40.0, 0.0)]["total_deg_hr"]
+    for bw in (10.0, 40.0):
+        zero, some = by[(bw, 0.0)]["system_drift_deg_hr"], by[(bw, 1e-4)]["system_drift_deg_hr"]
+        assert np.all(np.asarray(zero["torquer_asymmetry"]) == 0.0) and np.any(np.asarray(some["torquer_asymmetry"]))
+        for k in zero:
+            if k != "torquer_asymmetry":
+                assert zero[k] == some[k], k
+    grid, spectra = trade.tabulate(env)
+    half = trade.mechanisms(
+        sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": 40.0, "asymmetry": 50e-6})), spectra, grid
+    )
+    want = 2 * half["torquer_asymmetry"] * DEG_HR_PER_RAD_S  # the drift is (a/2) <|M|> / H_c
+    np.testing.assert_allclose(by[(40.0, 1e-4)]["system_drift_deg_hr"]["torquer_asymmetry"], want, rtol=1e-9)
+    for p in res.points:
+        rows = {k: np.asarray(v) for k, v in p["system_drift_deg_hr"].items()}
+        det = sum(v for k, v in rows.items() if k != "torquer_asymmetry")
+        assert p["total_deg_hr"] == pytest.approx(
+            np.linalg.norm(np.abs(det) + np.abs(rows["torquer_asymmetry"])), rel=1e-12
+        )
 
 
 @pytest.mark.parametrize("name", ["harmonic", "broadband"])

@@ -1,0 +1,135 @@
+"""Figures quoted in README.md and docs/*.md, recomputed: each entry of FIGURES names a document, the
+text it quotes and the computation that gives that text now; the tables quoted whole (the sepp
+table in README.md, the report-beside-tdfg table of docs/system.md) are regenerated row by row.
+Only cheap computations (spectral predictions, closed forms, environment integrals) are here; the
+multibody and sweep figures are the benchmarks' (benchmarks/README.md) and say so beside them."""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tdfg import environment, sepp, theory
+from tdfg import gyro as gyro_mod
+from tdfg import system as sy
+from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def _prediction(loop: str) -> sepp.Prediction:
+    """`tdfg sepp --env ch46c --loop LOOP`'s prediction."""
+    env = environment.load_environment("ch46c")
+    grid = env.grid_rad_s()
+    system = sy.load_system("sdg1", loop_override=loop)
+    return sepp.predict(
+        system, None, grid, title=sy.describe(system), spectra=env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
+    )
+
+
+def _sensor(loop: str, row: str) -> np.ndarray:
+    return _prediction(loop).sensor_drift_rad_s[row] * DEG_HR_PER_RAD_S
+
+
+def _triple(values, fmt: str) -> str:
+    return " / ".join(format(float(v), fmt) for v in values)
+
+
+def _env_rates() -> str:
+    env = environment.load_environment("ch46c")
+    return _triple(np.sqrt(np.diag(env.covariance())[:3]), ".4f") + " rad/s"
+
+
+def _passed_rates() -> str:
+    """The rate rms the report's asymmetry drifts fix: drift = (a/2) sqrt(2/pi) sigma (E-8)."""
+    drift = np.array([0.065, 0.061, 0.035]) / DEG_HR_PER_RAD_S
+    return "about " + _triple(drift / (50e-6 / 2) / math.sqrt(2 / math.pi), ".3f") + " rad/s"
+
+
+def _tuned_speed() -> str:
+    return f"tuned speed, analytic (exact linear): {theory.tuned_speed_exact_rad_s(gyro_mod.load('sdg1')):.4f} rad/s"
+
+
+@dataclass(frozen=True)
+class Figure:
+    doc: str
+    text: str
+    compute: Callable[[], str]
+
+
+FIGURES = (
+    Figure(
+        "docs/environment.md",
+        "0.0182 / 0.0182\n  / 0.0092 rad/s",
+        lambda: _env_rates().replace(" / 0.0092", "\n  / 0.0092"),
+    ),
+    Figure("docs/environment.md", "about 0.016 / 0.015 / 0.009 rad/s", _passed_rates),
+    Figure(
+        "docs/environment.md",
+        "anisoinertia 0.0004 / 0.0072 / -0.0028",
+        lambda: "anisoinertia " + _triple(_sensor("25hz", "anisoinertia"), ".4f"),
+    ),
+    Figure(
+        "docs/environment.md",
+        "cross coupling -0.0156 / 0.0757 /\n  0.0783 deg/hr",
+        lambda: (
+            "cross coupling "
+            + _triple(_sensor("25hz", "cross_coupling"), ".4f").replace(" / 0.0783", " /\n  0.0783")
+            + " deg/hr"
+        ),
+    ),
+    Figure("README.md", "tuned speed, analytic (exact linear): 628.0000 rad/s", _tuned_speed),
+)
+
+
+def _text(doc: str) -> str:
+    return (ROOT / doc).read_text()
+
+
+@pytest.mark.parametrize("fig", FIGURES, ids=lambda f: f"{f.doc}:{f.text[:30]}")
+def test_quoted_figure_is_current(fig):
+    assert fig.text in _text(fig.doc), f"{fig.doc} no longer quotes {fig.text!r}"
+    assert fig.compute() == fig.text
+
+
+def test_readme_sepp_table_is_current():
+    """README.md's `tdfg sepp --env ch46c --loop 25hz` table, every row but the timing line."""
+    readme = _text("README.md")
+    start = readme.index("VIBRATION INDUCED ERRORS: gyro 1 sdg1/25hz")
+    quoted = readme[start : readme.index("(spectral prediction:", start)].rstrip("\n").splitlines()
+    env = environment.load_environment("ch46c")
+    table = _prediction("25hz").table(vehicle=env.description, gyro="sdg1").splitlines()
+    assert quoted == table
+
+
+_SYSTEM_ROW = re.compile(
+    r"^\| (25hz|50hz) \| (sensor|system|accel) \| (\w+) \| ([xyz]) \| ([^|]*) \| ([^|]*) \| ([^|]*) \|$"
+)
+
+
+def test_system_md_report_table_is_current():
+    """docs/system.md, "The report's tables beside tdfg": every tdfg entry (4 decimals in deg/hr,
+    2 in µg) and ratio (2 decimals) from the spectral prediction."""
+    rows = [m.groups() for m in map(_SYSTEM_ROW.match, _text("docs/system.md").splitlines()) if m]
+    assert len(rows) >= 40
+    for loop, block, mech, axis, report, quoted, ratio in rows:
+        p = _prediction(loop)
+        unit = {
+            "sensor": (p.sensor_drift_rad_s, DEG_HR_PER_RAD_S, 4),
+            "system": (p.system_drift_rad_s, DEG_HR_PER_RAD_S, 4),
+        }
+        unit["accel"] = (p.system_accel_m_s2, UG_PER_M_S2, 2)
+        table, scale, decimals = unit[block]
+        value = float(table[mech]["xyz".index(axis)] * scale)
+        assert float(quoted) == pytest.approx(value, abs=0.5 * 10**-decimals + 1e-12), (loop, block, mech, axis)
+        rep = report.strip()
+        if ratio.strip():
+            assert float(ratio) == pytest.approx(value / float(rep), abs=0.005 + 1e-9), (loop, block, mech, axis)

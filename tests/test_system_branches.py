@@ -59,14 +59,18 @@ def dark_system(sdg1, dark_gyro):
     return sepp.System((g1, g2), sepp.Computer(2e-4, 2), GRAVITY)
 
 
+def _one_sample(system):
+    return dataclasses.replace(system, computer=sepp.Computer(system.computer.sub_interval_s, 1))
+
+
 def _scaled(real, k):
     return dataclasses.replace(real, phasors=k * real.phasors)
 
 
 @pytest.fixture(scope="module")
 def dark_runs(dark_system):
-    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest and half the time step;
-    predicted (lines) at full level and at rest."""
+    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest, half the time step and
+    (full level) with a 1-sample computer; predicted (lines) at full level, at rest and with N = 1."""
     env = environment.load_environment("ch46c")
     real = sy.realise(env, 0.12, 1, dark_system)
     dt = ModelOptions.timestep_s
@@ -75,10 +79,12 @@ def dark_runs(dark_system):
         "half": sy.simulate(dark_system, _scaled(real, 0.5), progress=False),
         "rest": sy.simulate(dark_system, _scaled(real, 0.0), progress=False),
         "fine": sy.simulate(dark_system, real, timestep_s=dt / 2, progress=False),
+        "N1": sy.simulate(_one_sample(dark_system), real, progress=False),
     }
     pred = {
         "A": sy.predict_lines(dark_system, real.motion()),
         "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion()),
+        "N1": sy.predict_lines(_one_sample(dark_system), real.motion()),
     }
     return real, sim, pred
 
@@ -102,6 +108,18 @@ def test_dark_system_level_entry_by_entry(dark_runs, block):
     _, sim, pred = dark_runs
     got = sim["A"].as_dict()[block]
     want = sy.totals(pred["A"])[block]
+    tol = _tolerance(sim, block)
+    assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
+
+
+@pytest.mark.parametrize("block", ["system_drift", "system_accel"])
+def test_dark_system_with_a_one_sample_computer(dark_runs, block):
+    """The same gyro runs through an uncompensated (N = 1) computer, within the tolerance of the
+    2-sample runs (the gyros' part is the same). Its algorithm rows (r_1 = -7e-4 at 53 Hz) stay
+    below that tolerance here; test_algorithm_rows_against_the_computer_run resolves them."""
+    _, sim, pred = dark_runs
+    got = sim["N1"].as_dict()[block]
+    want = sy.totals(pred["N1"])[block]
     tol = _tolerance(sim, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 

@@ -53,12 +53,21 @@ def test_system_attitude_equals_the_system_level(sdg1, env_name, values):
     grid, spectra = trade.tabulate(env)
     g, loop = trade.build(sdg1, values)
     system = sepp.default_system(g, loop)
-    ref, _ = sepp.system_level(system, grid, spectra, sepp.trapezoid_weights(grid))
-    att = trade.system_attitude(system, grid, spectra)
-    assert set(ref) == set(att)
-    scale = max(np.max(np.abs(v)) for v in ref.values())
-    assert scale > 0
-    assert max(np.max(np.abs(ref[k] - att[k])) for k in ref) <= 1e-12 * scale
+    # and on the same gyros mounted reversed (case x on -y, on -z): the signs of the mounting
+    reversed_ = sepp.System(
+        (
+            sepp.MountedGyro(g, loop, ((0.0, 1.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 0.0, 1.0)), (0, 1)),
+            sepp.MountedGyro(g, loop, ((0.0, -1.0, 0.0), (0.0, 0.0, 1.0), (-1.0, 0.0, 0.0)), (2,)),
+        ),
+        system.computer,
+    )
+    for s in (system, reversed_):
+        ref, _ = sepp.system_level(s, grid, spectra, sepp.trapezoid_weights(grid))
+        att = trade.system_attitude(s, grid, spectra)
+        assert set(ref) == set(att)
+        scale = max(np.max(np.abs(v)) for v in ref.values())
+        assert scale > 0
+        assert max(np.max(np.abs(ref[k] - att[k])) for k in ref) <= 1e-12 * scale
 
 
 def test_total_adds_asymmetry_with_the_worst_sign():

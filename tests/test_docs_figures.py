@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tdfg import environment, sepp, theory
+from tdfg import environment, sepp, strapdown, theory, trade
 from tdfg import gyro as gyro_mod
 from tdfg import system as sy
 from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
@@ -133,3 +133,59 @@ def test_system_md_report_table_is_current():
         rep = report.strip()
         if ratio.strip():
             assert float(ratio) == pytest.approx(value / float(rep), abs=0.005 + 1e-9), (loop, block, mech, axis)
+
+
+def _r(samples: int, f_hz: float) -> float:
+    return float(strapdown.coning_error_ratio(np.array([2 * math.pi * f_hz]), 2e-4, samples)[0])
+
+
+def test_system_md_algorithm_ratios_are_current():
+    """docs/system.md, the default computer: r_3 at the helicopter harmonics and 100 Hz, r_1 at 52.8 Hz
+    (the closed form S-3 at T = 0.2 ms)."""
+    doc = _text("docs/system.md")
+    r3 = ", ".join(f"{_r(3, f):.1e}" for f in (4.4, 13.2, 26.4, 39.6, 52.8)) + f" ({_r(3, 100.0):.1e} at 100 Hz)"
+    assert "52.8 Hz: " + r3.replace("e-0", "e-") in doc.replace("\n", " "), r3
+    assert f"r_1 is {_r(1, 52.8):.1e} at 52.8 Hz".replace("e-0", "e-") in doc.replace("\n", " ")
+
+
+@functools.cache
+def _trade_optimum(env_name: str) -> tuple[float, float]:
+    """The optimum of `tdfg trade --env ENV --sweep bandwidth_hz=3:200:100:log`: the total drift
+    rises with bandwidth over the admissible range (docs/trade.md), so it is the narrowest loop whose
+    deflection stays within the linear range, found by bisection on the deflection (monotone in
+    the bandwidth) and evaluated there alone."""
+    env = trade.load_environment(env_name)
+    grid, spectra = trade.tabulate(env)
+    bws = np.geomspace(3.0, 200.0, 100)
+    sdg1 = gyro_mod.load("sdg1")
+
+    def system(i):
+        return sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": float(bws[i])}))
+
+    lo, hi = 0, len(bws) - 1  # infeasible at 3 Hz, feasible at 200 Hz
+    assert trade.deflection_rad(system(lo), spectra, grid) > trade.LINEAR_TILT_RAD
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if trade.deflection_rad(system(mid), spectra, grid) <= trade.LINEAR_TILT_RAD:
+            hi = mid
+        else:
+            lo = mid
+    total, _ = trade.total(trade.mechanisms(system(hi), spectra, grid))
+    total_next, _ = trade.total(trade.mechanisms(system(hi + 1), spectra, grid))
+    assert total_next > total  # rising past the boundary
+    return float(bws[hi]), total * DEG_HR_PER_RAD_S
+
+
+@pytest.mark.parametrize(
+    ("env_name", "row"),
+    [
+        ("ch46c", "| ch46c | {bw:.1f} Hz | {tot:.3f} |"),
+        ("broadband", "| broadband | {bw:.1f} Hz | {tot:.3f} |"),
+        ("harmonic", "| harmonic (one 60 Hz line) | {bw:.1f} Hz | {tot:.4f} |"),
+    ],
+)
+def test_readme_trade_optima_are_current(env_name, row):
+    """README.md's trade table: optimum bandwidth and total (the worst points need the whole sweep:
+    benchmarks and docs/trade.md's figures script)."""
+    bw, tot = _trade_optimum(env_name)
+    assert row.format(bw=bw, tot=tot) in _text("README.md")

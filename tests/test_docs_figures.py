@@ -189,3 +189,23 @@ def test_readme_trade_optima_are_current(env_name, row):
     benchmarks and docs/trade.md's figures script)."""
     bw, tot = _trade_optimum(env_name)
     assert row.format(bw=bw, tot=tot) in _text("README.md")
+
+
+def test_system_md_findings_figures_are_current():
+    """docs/system.md, "Findings checked, one by one": every 4-decimal figure (deg/hr) is, in
+    magnitude, an entry of the current prediction for the 25 Hz or the 50 Hz loop."""
+    doc = _text("docs/system.md")
+    section = doc[doc.index("Findings checked, one by one") :]
+    section = section[: section.index("\n## ")] if "\n## " in section else section
+    quoted = {float(x) for x in re.findall(r"-?\d+\.\d{4}\b", section)}
+    assert len(quoted) >= 20
+    entries = np.concatenate(
+        [
+            np.abs(v) * DEG_HR_PER_RAD_S
+            for loop in ("25hz", "50hz")
+            for rows in (_prediction(loop).sensor_drift_rad_s, _prediction(loop).system_drift_rad_s)
+            for v in rows.values()
+        ]
+    )
+    for x in sorted(quoted):
+        assert np.min(np.abs(entries - abs(x))) <= 0.5e-4 + 1e-12, f"docs/system.md quotes {x}, no current entry"

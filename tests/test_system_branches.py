@@ -9,13 +9,15 @@ Tolerances, per entry, from the runs themselves:
 * system level (the strapdown computation's rectification, exact to second order in the motion):
   four times the measured non-quadratic part |d(A) - 4 d(A/2)| of the simulated entry (a cubic
   remainder is twice that), plus twice the time-step change |d(dt) - d(dt/2)| (a first-order
-  integrator's error at dt), plus a floor of 1e-3 of the block's largest entry (what the first two
-  estimate with their own scatter);
-* sensor level (the first-order closed-form error model against the multibody gyro): the same, plus
-  5 % of the sum of the magnitudes of the motion-induced mechanism rows and 2 % of the static ones
-  (gravity on the centre-of-mass offset and the compliance), the products of mechanisms the model
-  leaves out; on this run the motion-induced parts agree to 2.9 / 1.4 / 0.2 % (x / y / z) and the
-  static parts to 0.2 % of their rows.
+  integrator's error at dt), plus a floor of 1e-3 of the block's largest entry (the estimates'
+  own scatter where an entry's remainder happens to vanish). Measured: every entry within 0.6 of
+  its tolerance;
+* sensor level (the first-order closed-form error model against the multibody gyro): the same
+  (the torquer asymmetry, first order in the level, taken out of the non-quadratic part), plus 5 %
+  of the sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones
+  (gravity on the centre-of-mass offset and the compliance): the products of mechanisms the model
+  leaves out. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z), the
+  static ones to 0.09 % of their rows.
 """
 
 from __future__ import annotations
@@ -89,9 +91,11 @@ def dark_runs(dark_system):
     return real, sim, pred
 
 
-def _tolerance(sim, block):
+def _tolerance(sim, block, linear=0.0):
+    """4 |non-quadratic part| + 2 |time-step change| + 1e-3 of the block's largest entry; `linear`,
+    a row first order in the level (the torquer asymmetry, <|M|>), is taken out of the first."""
     a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
-    nonquad = np.abs((a - z) - 4 * (h - z))
+    nonquad = np.abs((a - z - linear) - 4 * (h - z - np.multiply(0.5, linear)))
     return 4 * nonquad + 2 * np.abs(a - f) + 1e-3 * np.max(np.abs(a))
 
 
@@ -127,8 +131,8 @@ def test_dark_system_with_a_one_sample_computer(dark_runs, block):
 def test_dark_sensor_level_entry_by_entry(dark_runs):
     _, sim, pred = dark_runs
     rows_a, rows_0 = pred["A"].sensor_drift_rad_s, pred["rest"].sensor_drift_rad_s
-    model = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a) + 0.02 * sum(np.abs(v) for v in rows_0.values())
-    tol = _tolerance(sim, "sensor_drift") + model
+    model = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a) + 0.005 * sum(np.abs(v) for v in rows_0.values())
+    tol = _tolerance(sim, "sensor_drift", linear=rows_a["torquer_asymmetry"]) + model
     for level in ("A", "rest"):
         got = sim[level].as_dict()["sensor_drift"]
         want = sy.totals(pred[level])["sensor_drift"]

@@ -86,8 +86,12 @@ def dark_runs(dark_system):
     pred = {
         "A": sy.predict_lines(dark_system, real.motion()),
         "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion()),
-        "N1": sy.predict_lines(_one_sample(dark_system), real.motion()),
     }
+    # the computer changes the system rows alone: the sensor rows of N = 2, the system level for N = 1
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    att, acc = sepp.system_level(_one_sample(dark_system), w, sepp.line_spectra(u), np.ones(len(w)))
+    pred["N1"] = sepp.Prediction(pred["A"].sensor_drift_rad_s, att, acc)
     return real, sim, pred
 
 
@@ -155,13 +159,16 @@ def _as_density(real):
 QUADRATIC = ("anisoinertia", "cross_coupling", "misalignment", "mass_unbalance", "compliance")
 
 
-def test_density_path_equals_the_lines_path(dark_system, dark_runs):
+@pytest.mark.parametrize("computer", ["A", "N1"])
+def test_density_path_equals_the_lines_path(dark_system, dark_runs, computer):
     """sepp.predict takes the density into each case as T S T^T; predict_lines rotates the motion
-    (system.RotatedMotion) and evaluates the lines. The same lines through both: equal."""
+    (system.RotatedMotion) and evaluates the lines. The same lines through both: equal (the
+    2-sample computer, and the 1-sample one)."""
     real, _, pred = dark_runs
     grid, spectra = _as_density(real)
-    dens = sepp.predict(dark_system, None, grid, spectra=spectra)
-    lines = pred["A"]
+    system = dark_system if computer == "A" else _one_sample(dark_system)
+    dens = sepp.predict(system, None, grid, spectra=spectra)
+    lines = pred[computer]
     for k in QUADRATIC:
         a, b = dens.sensor_drift_rad_s[k], lines.sensor_drift_rad_s[k]
         assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b)) + 1e-18, (k, a, b)

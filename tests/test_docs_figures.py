@@ -209,3 +209,76 @@ def test_system_md_findings_figures_are_current():
     )
     for x in sorted(quoted):
         assert np.min(np.abs(entries - abs(x))) <= 0.5e-4 + 1e-12, f"docs/system.md quotes {x}, no current entry"
+
+
+@functools.cache
+def _trade_point(env_name: str, bandwidth_hz: float) -> dict[str, float]:
+    """Total and |row| per mechanism (deg/hr) of the trade's point at one design bandwidth."""
+    env = trade.load_environment(env_name)
+    grid, spectra = trade.tabulate(env)
+    rows = trade.mechanisms(
+        sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz})), spectra, grid
+    )
+    out = {k: float(np.linalg.norm(v)) * DEG_HR_PER_RAD_S for k, v in rows.items()}
+    out["total"] = trade.total(rows)[0] * DEG_HR_PER_RAD_S
+    return out
+
+
+def _damping(bandwidth_hz: float) -> float:
+    from tdfg import loopfamily
+
+    g = gyro_mod.load("sdg1")
+    return loopfamily.least_damping_ratio(g, loopfamily.member(bandwidth_hz, g))
+
+
+TRADE_MD = (
+    (
+        "0.46 at 25 Hz, 0.47 at 50 Hz, 0.26 at 100 Hz,\n0.065 at 200 Hz",
+        lambda: (
+            f"{_damping(25.0):.2f} at 25 Hz, {_damping(50.0):.2f} at 50 Hz, {_damping(100.0):.2f} at 100 Hz,\n"
+            f"{_damping(200.0):.3f} at 200 Hz"
+        ),
+    ),
+    (
+        "the 25 Hz preset (0.164 deg/hr) is\nnow barely better than the 50 Hz one (0.166)",
+        lambda: (
+            f"the 25 Hz preset ({_trade_point('ch46c', 25.0)['total']:.3f} deg/hr) is\n"
+            f"now barely better than the 50 Hz one ({_trade_point('ch46c', 50.0)['total']:.3f})"
+        ),
+    ),
+    (
+        "(ch46c 0.0077, broadband 0.062, harmonic 0.0039 at every bandwidth)",
+        lambda: (
+            f"(ch46c {_trade_point('ch46c', 25.0)['anisoinertia']:.4f}, broadband "
+            f"{_trade_point('broadband', 25.0)['anisoinertia']:.3f}, harmonic "
+            f"{_trade_point('harmonic', 25.0)['anisoinertia']:.4f} at every bandwidth)"
+        ),
+    ),
+)
+
+
+@pytest.mark.parametrize(("text", "compute"), TRADE_MD, ids=lambda x: x[:28] if isinstance(x, str) else "")
+def test_trade_md_figure_is_current(text, compute):
+    """docs/trade.md: damping ratios of the loop family, the optima, the unconstrained 3 Hz totals,
+    the presets' totals and the loop-independent anisoinertia (the worst points and the curves need
+    the whole 100-point sweep: docs/trade_figures.py)."""
+    assert text in _text("docs/trade.md"), f"docs/trade.md no longer quotes {text!r}"
+    assert compute() == text
+
+
+def test_trade_md_answer_table_is_current():
+    """docs/trade.md, T-4: per environment the optimum (feasible), its total and the unconstrained
+    point (3 Hz) and total; the within-10 % band, the worst point and their ratio need the whole
+    sweep (docs/trade_figures.py)."""
+    rows = {}
+    for line in _text("docs/trade.md").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 7 and cells[0].split()[0] in ("ch46c", "broadband", "harmonic"):
+            rows[cells[0].split()[0]] = cells
+    assert set(rows) == {"ch46c", "broadband", "harmonic"}
+    for env_name, cells in rows.items():
+        bw, tot = _trade_optimum(env_name)
+        digits = 4 if env_name == "harmonic" else 3
+        assert cells[1] == f"{bw:.1f} Hz"
+        assert cells[2].removesuffix(" deg/hr") == f"{tot:.{digits}f}"
+        assert cells[6] == f"3 Hz, {_trade_point(env_name, 3.0)['total']:.3f}"

@@ -87,6 +87,17 @@ FIGURES = (
         ),
     ),
     Figure("README.md", "tuned speed, analytic (exact linear): 628.0000 rad/s", _tuned_speed),
+    Figure(
+        "tdfg/presets/env_ch46c.toml",
+        "anisoinertia 0.000 / 0.007 / -0.003 and cross coupling -0.016 / 0.076 /\n#   0.078 deg/hr",
+        lambda: (
+            "anisoinertia "
+            + _triple(_sensor("25hz", "anisoinertia"), ".3f")
+            + " and cross coupling "
+            + _triple(_sensor("25hz", "cross_coupling"), ".3f").replace(" / 0.078", " /\n#   0.078")
+            + " deg/hr"
+        ),
+    ),
 )
 
 

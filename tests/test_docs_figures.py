@@ -1,0 +1,295 @@
+"""Figures quoted in README.md and docs/*.md, recomputed: each entry of FIGURES names a document, the
+text it quotes and the computation that gives that text now; the tables quoted whole (the sepp
+table in README.md, the report-beside-tdfg table of docs/system.md) are regenerated row by row.
+Only cheap computations (spectral predictions, closed forms, environment integrals) are here; the
+multibody and sweep figures are the benchmarks' (benchmarks/README.md) and say so beside them."""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tdfg import environment, sepp, strapdown, theory, trade
+from tdfg import gyro as gyro_mod
+from tdfg import system as sy
+from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def _prediction(loop: str) -> sepp.Prediction:
+    """`tdfg sepp --env ch46c --loop LOOP`'s prediction."""
+    env = environment.load_environment("ch46c")
+    grid = env.grid_rad_s()
+    system = sy.load_system("sdg1", loop_override=loop)
+    return sepp.predict(
+        system, None, grid, title=sy.describe(system), spectra=env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
+    )
+
+
+def _sensor(loop: str, row: str) -> np.ndarray:
+    return _prediction(loop).sensor_drift_rad_s[row] * DEG_HR_PER_RAD_S
+
+
+def _triple(values, fmt: str) -> str:
+    return " / ".join(format(float(v), fmt) for v in values)
+
+
+def _env_rates() -> str:
+    env = environment.load_environment("ch46c")
+    return _triple(np.sqrt(np.diag(env.covariance())[:3]), ".4f") + " rad/s"
+
+
+def _passed_rates() -> str:
+    """The rate rms the report's asymmetry drifts fix: drift = (a/2) sqrt(2/pi) sigma (E-8)."""
+    drift = np.array([0.065, 0.061, 0.035]) / DEG_HR_PER_RAD_S
+    return "about " + _triple(drift / (50e-6 / 2) / math.sqrt(2 / math.pi), ".3f") + " rad/s"
+
+
+def _tuned_speed() -> str:
+    return f"tuned speed, analytic (exact linear): {theory.tuned_speed_exact_rad_s(gyro_mod.load('sdg1')):.4f} rad/s"
+
+
+@dataclass(frozen=True)
+class Figure:
+    doc: str
+    text: str
+    compute: Callable[[], str]
+
+
+FIGURES = (
+    Figure(
+        "docs/environment.md",
+        "0.0182 / 0.0182\n  / 0.0092 rad/s",
+        lambda: _env_rates().replace(" / 0.0092", "\n  / 0.0092"),
+    ),
+    Figure("docs/environment.md", "about 0.016 / 0.015 / 0.009 rad/s", _passed_rates),
+    Figure(
+        "docs/environment.md",
+        "anisoinertia 0.0004 / 0.0072 / -0.0028",
+        lambda: "anisoinertia " + _triple(_sensor("25hz", "anisoinertia"), ".4f"),
+    ),
+    Figure(
+        "docs/environment.md",
+        "cross coupling -0.0156 / 0.0757 /\n  0.0783 deg/hr",
+        lambda: (
+            "cross coupling "
+            + _triple(_sensor("25hz", "cross_coupling"), ".4f").replace(" / 0.0783", " /\n  0.0783")
+            + " deg/hr"
+        ),
+    ),
+    Figure("README.md", "tuned speed, analytic (exact linear): 628.0000 rad/s", _tuned_speed),
+    Figure(
+        "tdfg/presets/env_ch46c.toml",
+        "anisoinertia 0.000 / 0.007 / -0.003 and cross coupling -0.016 / 0.076 /\n#   0.078 deg/hr",
+        lambda: (
+            "anisoinertia "
+            + _triple(_sensor("25hz", "anisoinertia"), ".3f")
+            + " and cross coupling "
+            + _triple(_sensor("25hz", "cross_coupling"), ".3f").replace(" / 0.078", " /\n#   0.078")
+            + " deg/hr"
+        ),
+    ),
+)
+
+
+def _text(doc: str) -> str:
+    return (ROOT / doc).read_text()
+
+
+@pytest.mark.parametrize("fig", FIGURES, ids=lambda f: f"{f.doc}:{f.text[:30]}")
+def test_quoted_figure_is_current(fig):
+    assert fig.text in _text(fig.doc), f"{fig.doc} no longer quotes {fig.text!r}"
+    assert fig.compute() == fig.text
+
+
+def test_readme_sepp_table_is_current():
+    """README.md's `tdfg sepp --env ch46c --loop 25hz` table, every row but the timing line."""
+    readme = _text("README.md")
+    start = readme.index("VIBRATION INDUCED ERRORS: gyro 1 sdg1/25hz")
+    quoted = readme[start : readme.index("(spectral prediction:", start)].rstrip("\n").splitlines()
+    env = environment.load_environment("ch46c")
+    table = _prediction("25hz").table(vehicle=env.description, gyro="sdg1").splitlines()
+    assert quoted == table
+
+
+_SYSTEM_ROW = re.compile(
+    r"^\| (25hz|50hz) \| (sensor|system|accel) \| (\w+) \| ([xyz]) \| ([^|]*) \| ([^|]*) \| ([^|]*) \|$"
+)
+
+
+def test_system_md_report_table_is_current():
+    """docs/system.md, "The report's tables beside tdfg": every tdfg entry (4 decimals in deg/hr,
+    2 in µg) and ratio (2 decimals) from the spectral prediction."""
+    rows = [m.groups() for m in map(_SYSTEM_ROW.match, _text("docs/system.md").splitlines()) if m]
+    assert len(rows) >= 40
+    for loop, block, mech, axis, report, quoted, ratio in rows:
+        p = _prediction(loop)
+        unit = {
+            "sensor": (p.sensor_drift_rad_s, DEG_HR_PER_RAD_S, 4),
+            "system": (p.system_drift_rad_s, DEG_HR_PER_RAD_S, 4),
+        }
+        unit["accel"] = (p.system_accel_m_s2, UG_PER_M_S2, 2)
+        table, scale, decimals = unit[block]
+        value = float(table[mech]["xyz".index(axis)] * scale)
+        assert float(quoted) == pytest.approx(value, abs=0.5 * 10**-decimals + 1e-12), (loop, block, mech, axis)
+        rep = report.strip()
+        if ratio.strip():
+            assert float(ratio) == pytest.approx(value / float(rep), abs=0.005 + 1e-9), (loop, block, mech, axis)
+
+
+def _r(samples: int, f_hz: float) -> float:
+    return float(strapdown.coning_error_ratio(np.array([2 * math.pi * f_hz]), 2e-4, samples)[0])
+
+
+def test_system_md_algorithm_ratios_are_current():
+    """docs/system.md, the default computer: r_3 at the helicopter harmonics and 100 Hz, r_1 at 52.8 Hz
+    (the closed form S-3 at T = 0.2 ms)."""
+    doc = _text("docs/system.md")
+    r3 = ", ".join(f"{_r(3, f):.1e}" for f in (4.4, 13.2, 26.4, 39.6, 52.8)) + f" ({_r(3, 100.0):.1e} at 100 Hz)"
+    assert "52.8 Hz: " + r3.replace("e-0", "e-") in doc.replace("\n", " "), r3
+    assert f"r_1 is {_r(1, 52.8):.1e} at 52.8 Hz".replace("e-0", "e-") in doc.replace("\n", " ")
+
+
+@functools.cache
+def _trade_optimum(env_name: str) -> tuple[float, float]:
+    """The optimum of `tdfg trade --env ENV --sweep bandwidth_hz=3:200:100:log`: the total drift
+    rises with bandwidth over the admissible range (docs/trade.md), so it is the narrowest loop whose
+    deflection stays within the linear range, found by bisection on the deflection (monotone in
+    the bandwidth) and evaluated there alone."""
+    env = trade.load_environment(env_name)
+    grid, spectra = trade.tabulate(env)
+    bws = np.geomspace(3.0, 200.0, 100)
+    sdg1 = gyro_mod.load("sdg1")
+
+    def system(i):
+        return sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": float(bws[i])}))
+
+    lo, hi = 0, len(bws) - 1  # infeasible at 3 Hz, feasible at 200 Hz
+    assert trade.deflection_rad(system(lo), spectra, grid) > trade.LINEAR_TILT_RAD
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if trade.deflection_rad(system(mid), spectra, grid) <= trade.LINEAR_TILT_RAD:
+            hi = mid
+        else:
+            lo = mid
+    total, _ = trade.total(trade.mechanisms(system(hi), spectra, grid))
+    total_next, _ = trade.total(trade.mechanisms(system(hi + 1), spectra, grid))
+    assert total_next > total  # rising past the boundary
+    return float(bws[hi]), total * DEG_HR_PER_RAD_S
+
+
+@pytest.mark.parametrize(
+    ("env_name", "row"),
+    [
+        ("ch46c", "| ch46c | {bw:.1f} Hz | {tot:.3f} |"),
+        ("broadband", "| broadband | {bw:.1f} Hz | {tot:.3f} |"),
+        ("harmonic", "| harmonic (one 60 Hz line) | {bw:.1f} Hz | {tot:.4f} |"),
+    ],
+)
+def test_readme_trade_optima_are_current(env_name, row):
+    """README.md's trade table: optimum bandwidth and total (the worst points need the whole sweep:
+    benchmarks and docs/trade.md's figures script)."""
+    bw, tot = _trade_optimum(env_name)
+    assert row.format(bw=bw, tot=tot) in _text("README.md")
+
+
+def test_system_md_findings_figures_are_current():
+    """docs/system.md, "Findings checked, one by one": every 4-decimal figure (deg/hr) is, in
+    magnitude, an entry of the current prediction for the 25 Hz or the 50 Hz loop."""
+    doc = _text("docs/system.md")
+    section = doc[doc.index("Findings checked, one by one") :]
+    section = section[: section.index("\n## ")] if "\n## " in section else section
+    quoted = {float(x) for x in re.findall(r"-?\d+\.\d{4}\b", section)}
+    assert len(quoted) >= 20
+    entries = np.concatenate(
+        [
+            np.abs(v) * DEG_HR_PER_RAD_S
+            for loop in ("25hz", "50hz")
+            for rows in (_prediction(loop).sensor_drift_rad_s, _prediction(loop).system_drift_rad_s)
+            for v in rows.values()
+        ]
+    )
+    for x in sorted(quoted):
+        assert np.min(np.abs(entries - abs(x))) <= 0.5e-4 + 1e-12, f"docs/system.md quotes {x}, no current entry"
+
+
+@functools.cache
+def _trade_point(env_name: str, bandwidth_hz: float) -> dict[str, float]:
+    """Total and |row| per mechanism (deg/hr) of the trade's point at one design bandwidth."""
+    env = trade.load_environment(env_name)
+    grid, spectra = trade.tabulate(env)
+    rows = trade.mechanisms(
+        sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz})), spectra, grid
+    )
+    out = {k: float(np.linalg.norm(v)) * DEG_HR_PER_RAD_S for k, v in rows.items()}
+    out["total"] = trade.total(rows)[0] * DEG_HR_PER_RAD_S
+    return out
+
+
+def _damping(bandwidth_hz: float) -> float:
+    from tdfg import loopfamily
+
+    g = gyro_mod.load("sdg1")
+    return loopfamily.least_damping_ratio(g, loopfamily.member(bandwidth_hz, g))
+
+
+TRADE_MD = (
+    (
+        "0.46 at 25 Hz, 0.47 at 50 Hz, 0.26 at 100 Hz,\n0.065 at 200 Hz",
+        lambda: (
+            f"{_damping(25.0):.2f} at 25 Hz, {_damping(50.0):.2f} at 50 Hz, {_damping(100.0):.2f} at 100 Hz,\n"
+            f"{_damping(200.0):.3f} at 200 Hz"
+        ),
+    ),
+    (
+        "the 25 Hz preset (0.164 deg/hr) is\nnow barely better than the 50 Hz one (0.166)",
+        lambda: (
+            f"the 25 Hz preset ({_trade_point('ch46c', 25.0)['total']:.3f} deg/hr) is\n"
+            f"now barely better than the 50 Hz one ({_trade_point('ch46c', 50.0)['total']:.3f})"
+        ),
+    ),
+    (
+        "(ch46c 0.0077, broadband 0.062, harmonic 0.0039 at every bandwidth)",
+        lambda: (
+            f"(ch46c {_trade_point('ch46c', 25.0)['anisoinertia']:.4f}, broadband "
+            f"{_trade_point('broadband', 25.0)['anisoinertia']:.3f}, harmonic "
+            f"{_trade_point('harmonic', 25.0)['anisoinertia']:.4f} at every bandwidth)"
+        ),
+    ),
+)
+
+
+@pytest.mark.parametrize(("text", "compute"), TRADE_MD, ids=lambda x: x[:28] if isinstance(x, str) else "")
+def test_trade_md_figure_is_current(text, compute):
+    """docs/trade.md: damping ratios of the loop family, the optima, the unconstrained 3 Hz totals,
+    the presets' totals and the loop-independent anisoinertia (the worst points and the curves need
+    the whole 100-point sweep: docs/trade_figures.py)."""
+    assert text in _text("docs/trade.md"), f"docs/trade.md no longer quotes {text!r}"
+    assert compute() == text
+
+
+def test_trade_md_answer_table_is_current():
+    """docs/trade.md, T-4: per environment the optimum (feasible), its total and the unconstrained
+    point (3 Hz) and total; the within-10 % band, the worst point and their ratio need the whole
+    sweep (docs/trade_figures.py)."""
+    rows = {}
+    for line in _text("docs/trade.md").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 7 and cells[0].split()[0] in ("ch46c", "broadband", "harmonic"):
+            rows[cells[0].split()[0]] = cells
+    assert set(rows) == {"ch46c", "broadband", "harmonic"}
+    for env_name, cells in rows.items():
+        bw, tot = _trade_optimum(env_name)
+        digits = 4 if env_name == "harmonic" else 3
+        assert cells[1] == f"{bw:.1f} Hz"
+        assert cells[2].removesuffix(" deg/hr") == f"{tot:.{digits}f}"
+        assert cells[6] == f"3 Hz, {_trade_point(env_name, 3.0)['total']:.3f}"

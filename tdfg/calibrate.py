@@ -140,7 +140,7 @@ def _sensor_functionals(system: sepp.System, grid: np.ndarray, wt: np.ndarray) -
         for ax in mg.supplies:
             c, _ = mg.case_axis(ax)
             k = 1 if c == 0 else 0  # drift_x = -(a/2)<|M_y|>/H_c, drift_y = (a/2)<|M_x|>/H_c
-            row = lambda w, k=k: sg.torque(w)[..., k, :]
+            row = lambda w, k=k, sg=sg: sg.torque(w)[..., k, :]
             dc = float(sum(np.real(row(0.0) @ cp.phasor) for cp in ctx.comps if cp.frequency_rad_s == 0))
             if abs(dc) > 0:
                 raise CalibrateError(
@@ -283,7 +283,9 @@ class ErrorTable:
                 return e
         return None
 
-    def flipped(self, blocks: tuple[str, ...] = BLOCKS, axes: tuple[int, ...] = (0, 1, 2), name: str = "") -> ErrorTable:
+    def flipped(
+        self, blocks: tuple[str, ...] = BLOCKS, axes: tuple[int, ...] = (0, 1, 2), name: str = ""
+    ) -> ErrorTable:
         """The table with the signs of the entries in `blocks` on `axes` reversed (a sign convention);
         the asymmetry entries, magnitudes, are kept."""
         out = []
@@ -810,8 +812,8 @@ def calibrate(
     _solve(stage1, solver)
     t_star = float(t.value)
     resist: dict[str, float] = {}
-    for labels, c, sc in tagged:
-        dv = c.dual_value
+    for labels, con, sc in tagged:
+        dv = con.dual_value
         if dv is None:
             continue
         lam = np.abs(np.atleast_1d(np.asarray(dv, float))) * np.broadcast_to(sc, np.shape(np.atleast_1d(dv)))
@@ -914,3 +916,148 @@ def csd_csv_text(nodes_hz: np.ndarray, csd_hz: np.ndarray, comment: str = "") ->
 def write_environment(path: str | Path, result: Result, comment: str = "") -> Path:
     """The fitted environment as a CSD CSV table, written atomically (tdfg.files)."""
     return files.write_text(path, csd_csv_text(result.nodes_hz, result.csd_hz, comment))
+
+
+# --------------------------------------------------------------------------- command line
+
+
+def _harmonics(text: str, rotor_hz: float | None) -> tuple[float, ...]:
+    """'1,3,6' or '1-22' (multiples of rotor_hz) or, without rotor_hz, frequencies in Hz."""
+    out: list[float] = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part[1:] and rotor_hz is not None:
+                a, b = part.split("-")
+                out += [float(k) for k in range(int(a), int(b) + 1)]
+            else:
+                out.append(float(part))
+        except ValueError:
+            raise CalibrateError(f"--harmonics: {part!r} is not a number or a range a-b") from None
+    if rotor_hz is not None:
+        out = [k * rotor_hz for k in out]
+    return tuple(out)
+
+
+def _range(text: str, option: str) -> tuple[float, float, int]:
+    try:
+        lo, hi, n = text.split(":")
+        return float(lo), float(hi), int(n)
+    except ValueError:
+        raise CalibrateError(f"{option}: expected LO:HI:N (Hz, Hz, nodes), got {text!r}") from None
+
+
+def add_parser(sub) -> None:
+    """Register `tdfg calibrate` on the CLI's subparsers."""
+    c = sub.add_parser(
+        "calibrate",
+        help="the environment that reproduces a table of sensor and system errors (a semidefinite program)",
+        description="Find the vibration environment (a 6 x 6 CSD on a frequency support) that reproduces a "
+        "table of sensor and system errors for a system and loop: feasibility within the printed precision, "
+        "the most plausible environment when feasible, the least misfit and the entries that resist when not. "
+        "Needs the 'calibrate' extra (cvxpy). Example: tdfg calibrate report_5_2_2 --rotor-hz 4.4 "
+        "--harmonics 1-22 --broadband 0.2:100:30 -o env.csv (docs/system.md, C-1 ... C-6)",
+    )
+    c.add_argument("table", nargs="+", help="error table(s): TOML, CSV or report_5_2_2 / report_5_2_3")
+    c.add_argument("--system", default="sdg1", help="system preset or TOML file (default sdg1)")
+    c.add_argument(
+        "--loop", action="append", default=[], help="loop of every gyro, once for all tables or once per table"
+    )
+    c.add_argument("--asymmetry", type=float, default=None, help="torquer scale-factor asymmetry (default: system's)")
+    c.add_argument("--rotor-hz", type=float, default=None, help="rotor frequency: --harmonics are its multiples")
+    c.add_argument("--harmonics", default="", help="line frequencies: 1,3,6 or 1-22 (x rotor-hz) or Hz")
+    c.add_argument("--broadband", default=None, metavar="LO:HI:N", help="broadband nodes, geometric (Hz, Hz, count)")
+    c.add_argument("--line-width", type=float, default=0.005, help="half-width of a line / its frequency")
+    c.add_argument("--objective", default="power", choices=OBJECTIVES)
+    c.add_argument(
+        "--asymmetry-factor",
+        default="1",
+        help="model / project asymmetry convention factor k, or LO:HI to leave it free in that range",
+    )
+    c.add_argument("--soft-asymmetry", action="store_true", help="let the asymmetry entries miss like the others")
+    c.add_argument("-o", "--output", default=None, help="write the environment here (CSV CSD table)")
+    c.add_argument("--json", action="store_true")
+    c.set_defaults(func=cmd_calibrate)
+
+
+def cmd_calibrate(args) -> int:
+    import json
+
+    from tdfg import system as system_mod
+
+    if args.output is not None:
+        files.check_writable(args.output)
+    tables = [load_table(t) for t in args.table]
+    loops = args.loop or [None]
+    if len(loops) not in (1, len(tables)):
+        raise CalibrateError(f"--loop: give one loop, or one per table ({len(tables)}), got {len(loops)}")
+    if len(loops) == 1:
+        loops = loops * len(tables)
+    probs = [
+        Problem(t, system_mod.load_system(args.system, loop_override=lp, asymmetry=args.asymmetry))
+        for t, lp in zip(tables, loops)
+    ]
+    if args.rotor_hz is not None and not (math.isfinite(args.rotor_hz) and args.rotor_hz > 0):
+        raise CalibrateError(f"--rotor-hz: a positive frequency, got {args.rotor_hz!r}")
+    harm = _harmonics(args.harmonics, args.rotor_hz) if args.harmonics else ()
+    bb = _range(args.broadband, "--broadband") if args.broadband else None
+    sup = support(harm, bb, args.line_width)
+    if ":" in args.asymmetry_factor:
+        try:
+            lo, hi = (float(x) for x in args.asymmetry_factor.split(":"))
+        except ValueError:
+            raise CalibrateError(f"--asymmetry-factor: K or LO:HI, got {args.asymmetry_factor!r}") from None
+        k: float | tuple[float, float] = (lo, hi)
+    else:
+        try:
+            k = float(args.asymmetry_factor)
+        except ValueError:
+            raise CalibrateError(f"--asymmetry-factor: K or LO:HI, got {args.asymmetry_factor!r}") from None
+    res = calibrate(
+        probs, sup, objective=args.objective, asymmetry_factor=k, hard=() if args.soft_asymmetry else (ASYMMETRY,)
+    )
+    if args.output is not None:
+        note = (
+            f"tdfg calibrate {' '.join(args.table)}: {'feasible' if res.feasible else f'misfit {res.misfit:.4g}'}; "
+            f"support {res.support}; objective {res.objective}; asymmetry factor {res.asymmetry_factor:.4g}"
+        )
+        write_environment(args.output, res, note)
+    if args.json:
+        print(json.dumps(res.as_dict(), indent=1))
+        return 0
+    print(format_result(res))
+    if args.output is not None:
+        print(args.output)
+    return 0
+
+
+def format_result(res: Result) -> str:
+    lines = [
+        (
+            "FEASIBLE: every entry within its printed precision"
+            if res.feasible
+            else f"INFEASIBLE: least misfit "
+            f"{res.misfit:.4f} (largest excess over the tolerance, relative to the printed value)"
+        ),
+        f"support: {res.support}; objective {res.objective}; asymmetry factor k = {res.asymmetry_factor:.4g}",
+    ]
+    if res.structural:
+        lines.append("structurally zero in the model (left out): " + ", ".join(res.structural))
+    if res.resisting:
+        lines.append(
+            "resisting entries (dual weight of the bound): " + ", ".join(f"{k} {w:.3f}" for k, w in res.resisting)
+        )
+    lines.append(f"{'entry':<46}{'printed':>10}{'model':>12}{'excess':>9}")
+    for f in res.fitted:
+        p = "—" if f["printed"] is None else f"{f['printed']:g}"
+        lines.append(f"{f['entry']:<46}{p:>10}{f['model']:12.4f}{f['excess_relative']:9.3f}")
+    lv = res.levels
+    lines.append(
+        "levels: rate rms deg/s "
+        + " / ".join(f"{x:.3f}" for x in lv["rate_rms_deg_s"])
+        + "; angular accel rms rad/s^2 "
+        + " / ".join(f"{x:.2f}" for x in lv["angular_accel_rms_rad_s2"])
+        + "; force rms g "
+        + " / ".join(f"{x:.3g}" for x in lv["force_rms_g"])
+    )
+    return "\n".join(lines)

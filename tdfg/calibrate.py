@@ -812,11 +812,11 @@ def calibrate(
     _solve(stage1, solver)
     t_star = float(t.value)
     resist: dict[str, float] = {}
-    for labels, con, sc in tagged:
+    for labels, con, dual_scale in tagged:
         dv = con.dual_value
         if dv is None:
             continue
-        lam = np.abs(np.atleast_1d(np.asarray(dv, float))) * np.broadcast_to(sc, np.shape(np.atleast_1d(dv)))
+        lam = np.abs(np.atleast_1d(np.asarray(dv, float))) * np.broadcast_to(dual_scale, np.shape(np.atleast_1d(dv)))
         for lab, x_ in zip(labels, lam):
             if x_ > 1e-6:
                 resist[lab] = resist.get(lab, 0.0) + float(x_)

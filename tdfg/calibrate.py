@@ -626,6 +626,7 @@ class Result:
     solver: str
     support: str
     levels: dict = field(default_factory=dict)
+    status: tuple[str, str] = ("optimal", "optimal")  # the solver's, stage 1 (misfit) and stage 2
 
     def environment(self, name: str = "calibrated") -> env_mod.Environment:
         return env_mod.from_csd(self.nodes_hz, self.csd_hz, name=name)
@@ -640,6 +641,7 @@ class Result:
             "objective": self.objective,
             "objective_value": self.objective_value,
             "solver": self.solver,
+            "status": list(self.status),
             "support": self.support,
             "levels": self.levels,
             "entries": self.fitted,
@@ -809,7 +811,7 @@ def calibrate(
         k_lo, k_hi = asymmetry_factor  # type: ignore[misc]
         cons += [u >= 1 / k_hi**2, u <= 1 / k_lo**2]
     stage1 = cp.Problem(cp.Minimize(t), cons)
-    _solve(stage1, solver)
+    status = _solve(stage1, solver)
     t_star = float(t.value)
     resist: dict[str, float] = {}
     for labels, con, dual_scale in tagged:
@@ -842,7 +844,7 @@ def calibrate(
     obj = row(full, 1.0) @ vec
     slack = 1e-4 * t_star + 1e-7
     stage2 = cp.Problem(cp.Minimize(obj), cons + [t <= t_star + slack])
-    _solve(stage2, solver)
+    status2 = _solve(stage2, solver)
     y_val = []
     for z in zs:
         zv = np.asarray(z.value)
@@ -879,17 +881,24 @@ def calibrate(
         solver=solver,
         support=sup.describe(),
         levels=levels(sup.nodes_hz, x, sup.harmonic),
+        status=(status, status2),
     )
 
 
-def _solve(prob, solver: str) -> None:
+def _solve(prob, solver: str) -> str:
+    """Solve; the status ('optimal', or 'optimal_inaccurate': reported with the result)."""
+    import warnings
+
     cp = _cvxpy()
     try:
-        prob.solve(solver=solver)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # an inaccurate solution is reported, not warned
+            prob.solve(solver=solver)
     except cp.error.SolverError as exc:
         raise TdfgError(f"calibrate: the solver {solver} failed: {exc}") from None
     if prob.status not in ("optimal", "optimal_inaccurate"):
         raise TdfgError(f"calibrate: the solver {solver} ended {prob.status}")
+    return str(prob.status)
 
 
 # --------------------------------------------------------------------------- output

@@ -122,6 +122,10 @@ def _environment_motion(args: argparse.Namespace):
 def cmd_env(args: argparse.Namespace) -> int:
     from tdfg import environment
 
+    if args.action == "estimate":
+        from tdfg import estimate
+
+        return estimate.cmd_estimate(args)
     env = environment.load_environment(args.environment)
     if args.action == "plot":
         if args.output is None:
@@ -518,12 +522,18 @@ def build_parser() -> argparse.ArgumentParser:
     runner_arguments(te, "OUT/.cache, or out/terms/.cache without --out")
     te.set_defaults(func=cmd_terms)
     e = sub.add_parser("env", help="inspect a vibration environment: show its rms and peaks, or plot its spectra")
-    e.add_argument("action", choices=("show", "plot"))
-    e.add_argument("environment", help="preset (ch46c, broadband) or a TOML / CSV file")
+    e.add_argument("action", choices=("show", "plot", "estimate"))
+    e.add_argument("environment", help="preset (ch46c, broadband) or a TOML / CSV file; estimate: a recording CSV")
     e.add_argument(
-        "-o", "--output", default=None, help="plot: the PNG to write (needs matplotlib: pip install 'tdfg[docs]')"
+        "-o",
+        "--output",
+        default=None,
+        help="plot: the PNG to write (needs matplotlib: pip install 'tdfg[docs]'); estimate: the CSV",
     )
     e.add_argument("--json", action="store_true", help="show: one JSON object (rms per channel in SI, peaks_hz, ...)")
+    from tdfg import estimate as estimate_mod
+
+    estimate_mod.add_options(e)
     e.set_defaults(func=cmd_env)
     sp = sub.add_parser(
         "sepp",

@@ -1,0 +1,431 @@
+"""Environments estimated from recordings: a 6-channel time history to a cross-spectral density.
+
+A recording is a CSV of time_s and the six channels of tdfg.environment (W_x, W_y, W_z rad/s,
+f_x, f_y, f_z m/s^2, vehicle axes at the IMU), uniformly sampled. Its CSD is Welch's estimate
+through scipy.signal.csd (docs/environment.md, E-9 ... E-12):
+
+* convention: scipy's csd(x, y) averages conj(X) Y, i.e. E[X_x^* X_y]; tdfg's S_ab = E[X_a X_b^*]
+  is therefore csd(x_b, x_a) = conj(csd(x_a, x_b)) (E-9; tested with a channel that leads);
+* degrees of freedom: nu = 2 K_eff, K_eff = K / (1 + 2 sum_j (1 - j/K) rho_j^2) for K segments,
+  rho_j the window's overlap correlation at a shift of j hops (Welch 1967); an auto-spectrum's
+  confidence interval is nu S^ / chi2_nu(1 -+ alpha/2), a cross-spectrum's real and imaginary parts
+  have the complex-Wishart variances (S_aa S_bb +- Re S_ab^2) / nu (E-10);
+* lines: a bin whose auto-spectrum on any channel exceeds `line_factor` times the running median
+  of that channel is a line; the bins of its window lobe are merged, the broadband floor under them
+  interpolated from the neighbouring bins, and the excess kept as a line: its band CSD (PSD by
+  projection) on a triangle narrower than a bin at the power-weighted frequency (E-11).
+
+The result is an environment in the project's CSV table format (loadable everywhere), and the
+propagated uncertainty of any linear functional of it, such as a SEPP row (E-12).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy import signal, stats
+
+from tdfg import environment as env_mod
+from tdfg.errors import TdfgValueError
+
+
+class EstimateError(TdfgValueError):
+    """An unusable recording or estimation option; the message names it."""
+
+
+HEADER = ("time_s",) + env_mod.CHANNELS
+
+
+@dataclass(frozen=True)
+class Recording:
+    time_s: np.ndarray  # (n,)
+    channels: np.ndarray  # (n, 6)
+    sample_rate_hz: float
+    source: str = ""
+
+
+def recording_from_realisation(r: env_mod.Realisation) -> Recording:
+    """The sampled IMU channels of a realisation (rate, specific force with its lever-arm terms)."""
+    return Recording(r.time_s.copy(), np.hstack([r.rate_rad_s, r.specific_force_m_s2]), r.sample_rate_hz, "realisation")
+
+
+def write_recording(path: str | Path, rec: Recording) -> Path:
+    from tdfg import files
+
+    lines = [",".join(HEADER)]
+    for t, row in zip(rec.time_s, rec.channels):
+        lines.append(",".join([f"{t:.17g}"] + [f"{v:.17g}" for v in row]))
+    return files.write_text(path, "\n".join(lines) + "\n")
+
+
+def read_recording(path: str | Path) -> Recording:
+    """A recording CSV: header time_s,W_x,W_y,W_z,f_x,f_y,f_z; uniform time steps (1e-6 relative)."""
+    p = Path(path)
+    try:
+        with open(p, newline="") as fh:
+            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
+    except OSError as exc:
+        raise EstimateError(f"recording: cannot read {str(p)!r}: {exc.strerror}") from None
+    if not rows or tuple(h.strip() for h in rows[0]) != HEADER:
+        raise EstimateError(f"recording: {p}: the header must be {','.join(HEADER)}")
+    try:
+        data = np.array([[float(c) for c in r] for r in rows[1:]])
+    except ValueError as exc:
+        raise EstimateError(f"recording: {p}: a cell is not a number ({exc})") from None
+    if data.ndim != 2 or data.shape[1] != 7 or len(data) < 64:
+        raise EstimateError(f"recording: {p}: need at least 64 rows of 7 numbers")
+    if not np.all(np.isfinite(data)):
+        raise EstimateError(f"recording: {p}: NaN or infinite samples")
+    t = data[:, 0]
+    dt = np.diff(t)
+    if np.any(dt <= 0) or np.max(np.abs(dt - dt.mean())) > 1e-6 * dt.mean():
+        raise EstimateError(f"recording: {p}: time_s must increase in uniform steps")
+    return Recording(t, data[:, 1:], 1.0 / float(dt.mean()), str(p))
+
+
+# --------------------------------------------------------------------------- Welch
+
+
+def equivalent_segments(window: np.ndarray, hop: int, segments: int) -> float:
+    """K_eff = K / (1 + 2 sum_{j>=1} (1 - j/K) rho_j^2), rho_j = sum w_n w_{n+jD} / sum w^2 (E-10)."""
+    w2 = float(np.sum(window**2))
+    acc = 0.0
+    for j in range(1, segments):
+        if j * hop >= len(window):
+            break
+        rho = float(np.sum(window[: len(window) - j * hop] * window[j * hop :])) / w2
+        acc += (1 - j / segments) * rho * rho
+    return segments / (1 + 2 * acc)
+
+
+def bin_correlation(window: np.ndarray, lag: int) -> float:
+    """|rho|^2 of two DFT bins `lag` apart for a white input: |sum w^2 e^{-2 pi i lag n / N}|^2 / (sum w^2)^2."""
+    n = np.arange(len(window))
+    w2 = window**2
+    return float(abs(np.sum(w2 * np.exp(-2j * np.pi * lag * n / len(window)))) ** 2 / np.sum(w2) ** 2)
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """Welch's estimate: frequency_hz (K,) and csd_hz (K, 6, 6) (tdfg convention, per Hz, one-sided,
+    DC left out), its degrees of freedom nu = 2 K_eff, the auto-spectra's confidence bounds at
+    `confidence`, the detected lines (frequency, band CSD (6, 6)) and the floor under them."""
+
+    frequency_hz: np.ndarray
+    csd_hz: np.ndarray
+    floor_hz: np.ndarray
+    line_bins: np.ndarray  # bool (K,): bins inside a line's lobe
+    lines: tuple[tuple[float, np.ndarray], ...]
+    line_dof: tuple[float, ...]  # per line: 2 K_line, from the segments' own line powers (E-10)
+    dof: float
+    confidence: float
+    auto_low: np.ndarray  # (K, 6)
+    auto_high: np.ndarray
+    segment: int
+    overlap: int
+    window: str
+    bin_rho2: tuple[float, ...]  # |rho|^2 of bins 1, 2, 3 apart
+    sample_rate_hz: float
+
+    @property
+    def df_hz(self) -> float:
+        return float(self.frequency_hz[1] - self.frequency_hz[0])
+
+    def cross_sd(self) -> tuple[np.ndarray, np.ndarray]:
+        """Standard deviations of Re and Im of every entry (K, 6, 6), complex Wishart (E-10)."""
+        s = self.csd_hz
+        d = np.real(np.einsum("kii->ki", s))
+        prod = d[:, :, None] * d[:, None, :]
+        re2 = np.real(s * s)
+        return np.sqrt(np.maximum(prod + re2, 0) / self.dof), np.sqrt(np.maximum(prod - re2, 0) / self.dof)
+
+    def nodes(self, line_halfwidth_bins: float = 0.25) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(nodes_hz, csd_hz per node, line mask): the floor on the bins, each line a triangle of
+        half-width line_halfwidth_bins x df at its frequency, area its band CSD (E-11)."""
+        f, floor = self.frequency_hz, self.floor_hz
+        nodes = {float(x): floor[i] for i, x in enumerate(f)}
+        is_line = {float(x): False for x in f}
+        dh = line_halfwidth_bins * self.df_hz
+        for f0, band in self.lines:
+            for x in list(nodes):
+                if abs(x - f0) <= dh * 1.001:
+                    del nodes[x], is_line[x]
+            for x in (f0 - dh, f0 + dh):
+                nodes[x] = _interp(f, floor, x)
+                is_line[x] = False
+            nodes[f0] = _interp(f, floor, f0) + band / dh
+            is_line[f0] = True
+        xs = sorted(nodes)
+        return np.array(xs), np.array([nodes[v] for v in xs]), np.array([is_line[v] for v in xs])
+
+    def environment(self, name: str = "estimated") -> env_mod.Environment:
+        x, s, _ = self.nodes()
+        return env_mod.from_csd(x, s, name=name)
+
+
+def _interp(f: np.ndarray, s: np.ndarray, x: float) -> np.ndarray:
+    i = int(np.clip(np.searchsorted(f, x) - 1, 0, len(f) - 2))
+    t = (x - f[i]) / (f[i + 1] - f[i])
+    return (1 - t) * s[i] + t * s[i + 1]
+
+
+def _psd(m: np.ndarray) -> np.ndarray:
+    h = 0.5 * (m + np.conj(m.T))
+    lam, v = np.linalg.eigh(h)
+    out = (v * np.maximum(lam, 0)) @ np.conj(v.T)
+    return 0.5 * (out + np.conj(out.T))
+
+
+def estimate(
+    rec: Recording,
+    *,
+    segment: int = 16384,
+    overlap: float = 0.5,
+    window: str = "hann",
+    max_frequency_hz: float | None = None,
+    confidence: float = 0.95,
+    line_factor: float = 30.0,
+    median_bins: int = 31,
+    lobe_bins: int = 3,
+) -> Estimate:
+    """Welch's CSD of a recording in tdfg's convention, with its degrees of freedom, confidence
+    bounds and lines (module docstring). segment: samples per segment; overlap: fraction of it."""
+    n = len(rec.time_s)
+    if not (isinstance(segment, int) and 16 <= segment <= n):
+        raise EstimateError(
+            f"segment: a whole number of samples in [16, {n}] (the recording's length), got {segment!r}"
+        )
+    if not (0 <= overlap < 1):
+        raise EstimateError(f"overlap: a fraction in [0, 1), got {overlap!r}")
+    if not (0 < confidence < 1):
+        raise EstimateError(f"confidence: a fraction in (0, 1), got {confidence!r}")
+    if not line_factor > 1:
+        raise EstimateError(f"line_factor: must exceed 1, got {line_factor!r}")
+    try:
+        win = signal.get_window(window, segment)
+    except ValueError as exc:
+        raise EstimateError(f"window: {window!r}: {exc}") from None
+    nover = int(round(overlap * segment))
+    x = rec.channels.T
+    # scipy: Pxy = <conj(X) Y>; with x (1, 6, n) and y (6, 1, n), P[i, j] = <conj(X_j) X_i> = S_ij (E-9)
+    f, p = signal.csd(
+        x[None, :, :], x[:, None, :], fs=rec.sample_rate_hz, window=win, noverlap=nover, detrend="constant"
+    )
+    s = np.moveaxis(p, -1, 0)  # (K, 6, 6)
+    keep = f > 0
+    if max_frequency_hz is not None:
+        keep &= f <= max_frequency_hz
+    if segment % 2 == 0:
+        keep &= f < rec.sample_rate_hz / 2  # the Nyquist bin is not doubled
+    f, s = f[keep], s[keep]
+    s = 0.5 * (s + np.conj(np.swapaxes(s, 1, 2)))
+    hop = segment - nover
+    k_seg = (n - nover) // hop
+    k_eff = equivalent_segments(win, hop, k_seg)
+    nu = 2 * k_eff
+    auto = np.real(np.einsum("kii->ki", s))
+    a = 1 - confidence
+    lo = nu * auto / stats.chi2.ppf(1 - a / 2, nu)
+    hi = nu * auto / stats.chi2.ppf(a / 2, nu)
+    # lines: a bin far above the running median of any channel; its lobe merged into one line
+    from scipy.ndimage import median_filter
+
+    med = median_filter(auto, size=(median_bins, 1), mode="nearest")
+    peak = np.any(auto > line_factor * np.maximum(med, 1e-300), axis=1)
+    # clusters of peak bins (gaps of one bin merged), each with lobe_bins on either side, split
+    # half-way where two lobes would meet
+    idx = np.nonzero(peak)[0]
+    clusters: list[list[int]] = []
+    for ii in idx.tolist():
+        if clusters and ii - clusters[-1][1] <= 2:
+            clusters[-1][1] = ii
+        else:
+            clusters.append([ii, ii])
+    spans: list[tuple[int, int]] = []
+    for c, (a_, b_) in enumerate(clusters):
+        lo_i = max(a_ - lobe_bins, 0)
+        hi_i = min(b_ + lobe_bins, len(f) - 1)
+        if c > 0:
+            lo_i = max(lo_i, (clusters[c - 1][1] + a_) // 2 + 1)
+        if c + 1 < len(clusters):
+            hi_i = min(hi_i, (b_ + clusters[c + 1][0]) // 2)
+        spans.append((lo_i, hi_i))
+    lobe = np.zeros(len(f), bool)
+    floor = s.copy()
+    lines = []
+    df = float(f[1] - f[0])
+    for i, j in spans:
+        lobe[i : j + 1] = True
+        a_i, b_i = max(i - 1, 0), min(j + 1, len(f) - 1)
+        for k in range(i, j + 1):
+            t = (f[k] - f[a_i]) / (f[b_i] - f[a_i]) if b_i > a_i else 0.0
+            floor[k] = (1 - t) * s[a_i] + t * s[b_i]
+        excess = (s[i : j + 1] - floor[i : j + 1]) * df
+        band = _psd(np.sum(excess, axis=0))
+        tr = np.real(np.einsum("kii->k", excess[:, :3, :3])) + np.real(np.einsum("kii->k", excess[:, 3:, 3:]))
+        w = np.maximum(tr, 0)
+        f0 = float(np.sum(w * f[i : j + 1]) / np.sum(w)) if np.sum(w) > 0 else float(f[(i + j) // 2])
+        lines.append((f0, band))
+    floor = np.array([_psd(m) for m in floor])
+    line_dof = tuple(_line_dof(rec.channels, win, hop, k_seg, i, j, auto, nu, f, rec.sample_rate_hz) for i, j in spans)
+    return Estimate(
+        frequency_hz=f,
+        csd_hz=s,
+        floor_hz=floor,
+        line_bins=lobe,
+        lines=tuple(lines),
+        line_dof=line_dof,
+        dof=nu,
+        confidence=confidence,
+        auto_low=lo,
+        auto_high=hi,
+        segment=segment,
+        overlap=nover,
+        window=window,
+        bin_rho2=tuple(bin_correlation(win, j) for j in (1, 2, 3)),
+        sample_rate_hz=rec.sample_rate_hz,
+    )
+
+
+def _line_dof(x, win, hop, k_seg, i, j, auto, nu, f, fs) -> float:
+    """2 K_line for the line on bins i..j: a line narrower than 1 / segment stays coherent over
+    several segments, so its band power has fewer independent segments than the broadband's. K_line
+    = K / (1 + 2 sum rho_j) over the sample autocorrelation of the segments' line powers (summed to
+    its first non-positive value), at most K_eff (E-10)."""
+    seg = len(win)
+    scale = 1.0 / np.maximum(np.mean(auto[i : j + 1], axis=0), 1e-300)  # weight channels equally
+    p = np.empty(k_seg)
+    for k in range(k_seg):
+        chunk = x[k * hop : k * hop + seg]
+        chunk = (chunk - chunk.mean(axis=0)) * win[:, None]
+        spec = np.fft.rfft(chunk, axis=0)[i + 1 : j + 2]  # bins of f (DC dropped)
+        p[k] = float(np.sum(np.abs(spec) ** 2 * scale))
+    p = p - p.mean()
+    if k_seg < 4 or not np.any(p):
+        return float(nu)
+    ac = np.correlate(p, p, "full")[k_seg - 1 :] / np.dot(p, p)
+    tau = 1.0
+    for r in ac[1 : k_seg // 2]:
+        if r <= 0:
+            break
+        tau += 2 * r
+    return float(min(nu, 2 * k_seg / tau))
+
+
+# --------------------------------------------------------------------------- propagated uncertainty
+
+
+def _herm(c: np.ndarray) -> np.ndarray:
+    """H with tr(H S) = Re sum C_ab S_ab for Hermitian S."""
+    return 0.5 * (np.swapaxes(c, -1, -2) + np.conj(c))
+
+
+def functional_sd(est: Estimate, coef: np.ndarray, line_halfwidth_bins: float = 0.25) -> float:
+    """Standard deviation of L = Re sum_n sum_ab C_n,ab X_n,ab over the estimate's nodes (coef on
+    est.nodes(), per Hz): tr(H S H S) / K_eff per bin with the window's bin correlations to three
+    bins apart, and each line's band CSD as one Wishart of K_eff (E-12)."""
+    x, s, is_line = est.nodes(line_halfwidth_bins)
+    k_eff = est.dof / 2
+    h = _herm(coef)
+    dh = line_halfwidth_bins * est.df_hz
+    var = 0.0
+    floor_idx = np.nonzero(~is_line)[0]
+    hs = np.einsum("nab,nbc->nac", h[floor_idx], s[floor_idx])  # H_n S_n
+    var += float(np.real(np.einsum("nab,nba->", hs, hs)))
+    for lag, r2 in enumerate(est.bin_rho2, start=1):
+        if len(hs) > lag:
+            var += 2 * r2 * float(np.real(np.einsum("nab,nba->", hs[:-lag], hs[lag:])))
+    var /= k_eff
+    for q, n in enumerate(np.nonzero(is_line)[0]):
+        band = (s[n] - 0.5 * (s[n - 1] + s[n + 1])) * dh if 0 < n < len(s) - 1 else s[n] * dh
+        hl = h[n] / dh @ band
+        var += float(np.real(np.trace(hl @ hl))) / (est.line_dof[q] / 2)
+    return math.sqrt(max(var, 0.0))
+
+
+# --------------------------------------------------------------------------- the recording as motion
+
+
+def realisation_of(rec: Recording, max_frequency_hz: float | None = None, name: str = "recording"):
+    """The recording as one period of a periodic motion (tdfg.environment.Realisation): its DFT
+    lines k / T without DC (exact for a periodic record, such as one period of a realisation; a
+    measured record has a step at its ends), up to max_frequency_hz; the specific force is taken
+    as measured at the IMU (no lever arm)."""
+    n = len(rec.time_s)
+    spec = np.fft.rfft(rec.channels, axis=0) * 2 / n  # phasors: x = sum Re(z e^{i w t})
+    k = np.arange(1, (n + 1) // 2)
+    f = k * rec.sample_rate_hz / n
+    if max_frequency_hz is not None:
+        k, f = k[f <= max_frequency_hz], f[f <= max_frequency_hz]
+    z = spec[k]
+    period = n / rec.sample_rate_hz
+    w = 2 * np.pi * f
+    zw, zf = z[:, :3], z[:, 3:]
+    x = env_mod._lines_to_time(n, k, np.concatenate([zw, 1j * w[:, None] * zw, zf], axis=1))
+    return env_mod.Realisation(
+        time_s=np.arange(n) / rec.sample_rate_hz,
+        rate_rad_s=x[:, :3],
+        angular_accel_rad_s2=x[:, 3:6],
+        specific_force_m_s2=x[:, 6:],
+        specific_force_centre_m_s2=x[:, 6:],
+        frequency_hz=f,
+        phasors=z,
+        lever_arm_m=(0.0, 0.0, 0.0),
+        period_s=period,
+        sample_rate_hz=rec.sample_rate_hz,
+        seed=0,
+        name=name,
+    )
+
+
+# --------------------------------------------------------------------------- command line
+
+
+def add_options(parser) -> None:
+    """`tdfg env estimate RECORDING.csv -o ENV.csv` options (on the env subcommand)."""
+    g = parser.add_argument_group("estimate (tdfg env estimate RECORDING.csv -o ENV.csv)")
+    g.add_argument("--segment", type=int, default=16384, help="samples per Welch segment (default 16384)")
+    g.add_argument("--overlap", type=float, default=0.5, help="segment overlap, a fraction (default 0.5)")
+    g.add_argument("--window", default="hann", help="window (scipy.signal.get_window name, default hann)")
+    g.add_argument("--max-hz", type=float, default=None, help="highest frequency kept (default: below Nyquist)")
+    g.add_argument("--line-factor", type=float, default=30.0, help="a line: this many times the running median")
+
+
+def cmd_estimate(args) -> int:
+    import json
+
+    from tdfg import calibrate, files
+
+    if args.output is None:
+        raise EstimateError("env estimate: -o ENV.csv is needed")
+    files.check_writable(args.output)
+    rec = read_recording(args.environment)
+    est = estimate(
+        rec,
+        segment=args.segment,
+        overlap=args.overlap,
+        window=args.window,
+        max_frequency_hz=args.max_hz,
+        line_factor=args.line_factor,
+    )
+    x, s, _ = est.nodes()
+    note = (
+        f"tdfg env estimate {rec.source}: Welch, {args.window} window of {est.segment} samples, overlap "
+        f"{est.overlap}, {est.dof:.1f} degrees of freedom, df = {est.df_hz:.4g} Hz; "
+        f"{len(est.lines)} lines: " + ", ".join(f"{f0:.3f}" for f0, _ in est.lines) + " Hz"
+    )
+    files.write_text(args.output, calibrate.csd_csv_text(x, s, note))
+    summary = {
+        "output": args.output,
+        "sample_rate_hz": rec.sample_rate_hz,
+        "duration_s": len(rec.time_s) / rec.sample_rate_hz,
+        "df_hz": est.df_hz,
+        "degrees_of_freedom": est.dof,
+        "lines_hz": [f0 for f0, _ in est.lines],
+    }
+    print(json.dumps(summary) if args.json else note + f"\n{args.output}")
+    return 0

@@ -1,0 +1,115 @@
+"""tdfg.estimate: Welch's CSD of a recording in tdfg's convention, its confidence bounds, lines,
+and the SEPP prediction from the estimate against the prediction from the truth.
+
+The synthetic recording is one 60 s Gaussian realisation (5 kHz) of the ch46c preset without its
+lever arm (whose quadratic term is not part of a CSD)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from tdfg import calibrate as cal
+from tdfg import environment, sepp
+from tdfg import estimate as est_mod
+from tdfg import system as system_mod
+
+
+def test_conjugation_a_leading_channel_has_positive_quad_spectrum():
+    """x_b lags x_a by tau: S_ab = E[X_a X_b^*] has phase +w tau (read_csd_csv: quad > 0 when A
+    leads B); scipy's csd(x_a, x_b) would give the conjugate."""
+    fs, n, f0, tau = 1000.0, 2**15, 50.0, 1e-3
+    rng = np.random.default_rng(0)
+    t = np.arange(n) / fs
+    x = 0.01 * rng.standard_normal((n, 6))
+    x[:, 0] += np.cos(2 * np.pi * f0 * t)
+    x[:, 3] += np.cos(2 * np.pi * f0 * (t - tau))
+    e = est_mod.estimate(est_mod.Recording(t, x, fs), segment=1024)
+    k = int(np.argmin(np.abs(e.frequency_hz - f0)))
+    assert np.angle(e.csd_hz[k, 0, 3]) == pytest.approx(2 * np.pi * f0 * tau, abs=0.02)
+    assert e.csd_hz[k, 3, 0] == np.conj(e.csd_hz[k, 0, 3])
+    assert [round(f0_) for f0_, _ in e.lines] == [50]
+    # the line's band CSD carries the tone's variance 1/2 on both channels
+    assert np.real(e.lines[0][1][0, 0]) == pytest.approx(0.5, rel=0.01)
+
+
+@pytest.fixture(scope="module")
+def synthetic():
+    env = dataclasses.replace(environment.load_environment("ch46c"), lever_arm_m=(0.0, 0.0, 0.0))
+    r = env.realise(60.0, 5000.0, seed=3, gaussian=True, max_frequency_hz=400.0)
+    rec = est_mod.recording_from_realisation(r)
+    return env, rec, est_mod.estimate(rec, segment=16384, max_frequency_hz=120.0)
+
+
+def test_estimated_csd_within_its_confidence_bounds(synthetic):
+    env, _, e = synthetic
+    assert [round(f, 1) for f, _ in e.lines] == [4.4, 13.2, 26.4, 39.6, 52.8]
+    assert 2 * 36 * 0.9 < e.dof < 2 * 36  # 36 half-overlapping Hann segments
+    off = ~e.line_bins & (e.frequency_hz > 3) & (e.frequency_hz < 90)
+    truth = env.csd_hz(e.frequency_hz[off])
+    auto = np.real(np.einsum("kii->ki", truth))
+    inside = (auto >= e.auto_low[off]) & (auto <= e.auto_high[off])
+    assert 0.92 < inside.mean() < 0.98, inside.mean()  # 95 % bounds
+    sd_re, sd_im = e.cross_sd()
+    iu = np.triu_indices(6, 1)
+    z_re = (np.real(e.csd_hz[off]) - np.real(truth))[:, iu[0], iu[1]] / sd_re[off][:, iu[0], iu[1]]
+    assert 0.92 < np.mean(np.abs(z_re) < 1.96) < 0.98
+
+
+def test_sepp_from_the_estimate_within_its_propagated_uncertainty(synthetic):
+    env, _, e = synthetic
+    sysd = system_mod.load_system("sdg1", loop_override="25hz")
+    grid = env.grid_rad_s()
+    truth = cal.apply_map(cal.grid_map(sysd, grid), env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi))
+    x, s, is_line = e.nodes()
+    nm = cal.node_map(sysd, cal.Support(x, np.ones(len(x), bool), is_line))
+    got = cal.evaluate(nm, s)
+    # the same through the written environment and sepp.predict
+    ee = e.environment()
+    g2 = ee.grid_rad_s()
+    pred = sepp.predict(sysd, ee.density_rad_s, g2, spectra=ee.csd_hz(g2 / (2 * math.pi)) / (2 * math.pi))
+    assert got[("sensor", "cross_coupling", 1)] == pytest.approx(pred.sensor_drift_rad_s["cross_coupling"][1], rel=1e-9)
+    z = {}
+    for key, c in nm.coef.items():
+        sd = est_mod.functional_sd(e, c)
+        if sd > 1e-6 * max(abs(truth[key]), 1e-300) and abs(truth[key]) * cal.BLOCK_SCALE[key[0]] > 1e-3:
+            z[key] = (got[key] - truth[key]) / sd
+    for ax, c in nm.variance.items():
+        v = float(np.real(np.sum(c * s)))
+        sd = nm.asymmetry_gain[ax] * est_mod.functional_sd(e, c) / (2 * math.sqrt(v))
+        z[("sensor", cal.ASYMMETRY, ax)] = (
+            got[("sensor", cal.ASYMMETRY, ax)] - truth[("sensor", cal.ASYMMETRY, ax)]
+        ) / sd
+    assert len(z) >= 20
+    assert max(abs(v) for v in z.values()) < 3.0, z
+    assert math.sqrt(np.mean([v * v for v in z.values()])) < 1.5
+
+
+def test_recording_csv_round_trip_and_refusals(tmp_path, synthetic):
+    _, rec, _ = synthetic
+    short = est_mod.Recording(rec.time_s[:2000], rec.channels[:2000], rec.sample_rate_hz)
+    p = est_mod.write_recording(tmp_path / "rec.csv", short)
+    back = est_mod.read_recording(p)
+    assert np.array_equal(back.channels, short.channels) and back.sample_rate_hz == pytest.approx(5000.0)
+    with pytest.raises(est_mod.EstimateError, match="segment"):
+        est_mod.estimate(back, segment=10**6)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,W_x\n0,1\n")
+    with pytest.raises(est_mod.EstimateError, match="header"):
+        est_mod.read_recording(bad)
+
+
+def test_cli_env_estimate_writes_a_loadable_environment(tmp_path, synthetic):
+    from tdfg.cli import main
+
+    _, rec, _ = synthetic
+    part = est_mod.Recording(rec.time_s[:50000], rec.channels[:50000], rec.sample_rate_hz)
+    p = est_mod.write_recording(tmp_path / "rec.csv", part)
+    out = tmp_path / "env.csv"
+    assert main(["env", "estimate", str(p), "-o", str(out), "--segment", "4096", "--max-hz", "100"]) == 0
+    env = environment.load_environment(str(out))
+    assert env.rms()["W_x"] == pytest.approx(float(np.std(part.channels[:, 0])), rel=0.1)
+    assert main(["env", "estimate", str(p)]) == 2

@@ -294,6 +294,11 @@ class ErrorTable:
             out.append(Entry(e.block, e.mechanism, e.axis, -e.value if flip else e.value, e.tolerance))  # type: ignore[operator]
         return ErrorTable(name or self.name, tuple(out), self.source)
 
+    def tightened(self, factor: float) -> ErrorTable:
+        """Every tolerance times factor (a fit that rounds to the printed digits: factor 0.5)."""
+        es = (Entry(e.block, e.mechanism, e.axis, e.value, e.tolerance * factor) for e in self.entries)
+        return ErrorTable(self.name, tuple(es), self.source)
+
 
 _MECHS = {
     "sensor": tuple(sepp.SENSOR_NAMES.values()),
@@ -593,7 +598,7 @@ def evaluate(nm: NodeMap, x_nodes: np.ndarray) -> dict[tuple[str, str, int], flo
 #: reference scales of the plausibility objective: power is sum of variance / scale^2 (C-4)
 RATE_SCALE_RAD_S = 0.01
 FORCE_SCALE_M_S2 = 1.0
-OBJECTIVES = ("power", "harmonics", "acceleration")
+OBJECTIVES = ("power", "harmonics", "acceleration", "k_low", "k_high")
 OFF_HARMONIC_PENALTY = 10.0
 
 
@@ -713,7 +718,8 @@ def calibrate(
     t* = 0: feasible. Stage 2 minimises the plausibility objective at t <= t* (1 + 1e-4) + 1e-7:
     `power` sum tr Y_n (variances over RATE_SCALE^2 and FORCE_SCALE^2), `harmonics` the same
     with the power off the line nodes counted OFF_HARMONIC_PENALTY times, `acceleration` the rate
-    block weighted by (w / 2 pi 10 Hz)^2 (angular acceleration) and the forces as in `power`."""
+    block weighted by (w / 2 pi 10 Hz)^2 (angular acceleration) and the forces as in `power`;
+    `k_low` / `k_high` (with a range of asymmetry_factor) the least / largest k at that misfit."""
     cp = _cvxpy()
     if objective not in OBJECTIVES:
         raise CalibrateError(f"objective: one of {', '.join(OBJECTIVES)}, got {objective!r}")
@@ -842,6 +848,10 @@ def calibrate(
     full = np.zeros((len(sup.nodes_hz), 6, 6), complex)
     full[free] = tr / scale_n
     obj = row(full, 1.0) @ vec
+    if objective in ("k_low", "k_high"):
+        if u is None:
+            raise CalibrateError(f"objective {objective}: needs a range of asymmetry_factor")
+        obj = u if objective == "k_high" else -u  # the extreme k (u = 1 / k^2) at that misfit
     slack = 1e-4 * t_star + 1e-7
     stage2 = cp.Problem(cp.Minimize(obj), cons + [t <= t_star + slack])
     status2 = _solve(stage2, solver)

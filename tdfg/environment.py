@@ -43,7 +43,7 @@ from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.units import STANDARD_GRAVITY_M_S2
 
 CHANNELS = ("W_x", "W_y", "W_z", "f_x", "f_y", "f_z")
-PRESETS = ("ch46c", "broadband", "harmonic")
+PRESETS = ("ch46c", "broadband", "harmonic", "ch46c_table")
 DB_PER_OCTAVE = 10.0 * math.log10(2.0)  # a PSD slope of f^1 in dB per octave
 PSD_TOLERANCE = 1e-9  # eigenvalues down to -tol x the largest count as zero
 

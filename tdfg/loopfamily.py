@@ -113,3 +113,78 @@ def closed_loop_bandwidth_hz(gyro: Gyro, loop: LoopDesign) -> float:
         if excess(hi) < 0:
             return float(brentq(excess, lo, hi, xtol=1e-9))
     return math.inf
+
+
+# --------------------------------------------------------------------------- compensated members
+
+#: an integrator's leak: its pole sits at integral_hz / INTEGRAL_LEAK (a finite DC gain, as an
+#: analogue integrator of 1972 has; it also keeps the loop's DC transfer finite for the error model)
+INTEGRAL_LEAK = 100.0
+
+
+def compensated(
+    bandwidth_hz: float,
+    gyro: Gyro,
+    damping_gain: float = DEFAULT_DAMPING_GAIN,
+    *,
+    integral_hz: float = 0.0,
+    lead_zero_hz: float | None = None,
+    lead_pole_hz: float | None = None,
+    filter_hz: float = DEFAULT_FILTER_HZ,
+    sample_rate_hz: float = 5000.0,
+    scale_factor_asymmetry: float = 0.0,
+    name: str | None = None,
+) -> LoopDesign:
+    """A family member with the compensation a rebalance loop of the time could have, on the
+    cross-axis (precession) path Fd (docs/trade.md, T-5):
+
+        Fd(s) = kd (s + w_i) / (s + w_i / INTEGRAL_LEAK) x (1 + s/w_z) / (1 + s/w_p) / (1 + s/w_f)
+
+    integral_hz (w_i / 2 pi, 0: none) is a proportional-plus-integral network, whose gain rises
+    by INTEGRAL_LEAK towards DC: it holds the rotor's deflection, and with it the rectified
+    cross-coupling H W_z theta, smaller below w_i; lead_zero_hz < lead_pole_hz is a lead network
+    (phase margin), lead_zero_hz > lead_pole_hz a lag. The damping path Fc is the family's.
+    Every member is pole-checked against the gyro (tdfg.loop.check_stability: stable, damping ratio
+    >= 0.05); a member that fails, or a parameter out of range, is refused (LoopFamilyError naming it)."""
+    base = member(
+        bandwidth_hz,
+        gyro,
+        damping_gain,
+        filter_hz=filter_hz,
+        sample_rate_hz=sample_rate_hz,
+        scale_factor_asymmetry=scale_factor_asymmetry,
+        check=False,
+    )
+    num, den = np.array(base.fd_num, float), np.array(base.fd_den, float)
+    tag = [f"bw{bandwidth_hz:g}", f"g{damping_gain:g}"]
+    if integral_hz:
+        _check_range("integral_hz", integral_hz, 0.01, bandwidth_hz)
+        wi = 2 * math.pi * integral_hz
+        num = np.polymul(num, [1.0, wi])
+        den = np.polymul(den, [1.0, wi / INTEGRAL_LEAK])
+        tag.append(f"pi{integral_hz:g}")
+    if (lead_zero_hz is None) != (lead_pole_hz is None):
+        raise LoopFamilyError("lead_zero_hz, lead_pole_hz: give both (a lead-lag network) or neither")
+    if lead_zero_hz is not None and lead_pole_hz is not None:
+        _check_range("lead_zero_hz", lead_zero_hz, 0.1, 0.45 * sample_rate_hz)
+        _check_range("lead_pole_hz", lead_pole_hz, 0.1, 0.45 * sample_rate_hz)
+        wz, wp = 2 * math.pi * lead_zero_hz, 2 * math.pi * lead_pole_hz
+        num = np.polymul(num, [1.0 / wz, 1.0])
+        den = np.polymul(den, [1.0 / wp, 1.0])
+        tag.append(f"ll{lead_zero_hz:g}-{lead_pole_hz:g}")
+    design = LoopDesign(
+        name=name or "_".join(tag),
+        fd_num=tuple(float(x) for x in num),
+        fd_den=tuple(float(x) for x in den),
+        fc_num=base.fc_num,
+        fc_den=base.fc_den,
+        sample_rate_hz=sample_rate_hz,
+        scale_factor_asymmetry=scale_factor_asymmetry,
+    )
+    try:
+        loop_mod.check_stability(gyro, design)
+    except LoopError as exc:
+        raise LoopFamilyError(
+            f"{design.name}: outside the stable, nutation-damped range for {gyro.name}: {exc}"
+        ) from None
+    return design

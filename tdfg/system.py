@@ -33,7 +33,7 @@ from tdfg import motion as mo
 from tdfg.errors import TdfgValueError
 from tdfg.model import ModelOptions
 
-PRESETS = ("sdg1",)
+PRESETS = ("sdg1", "sdg1_table")
 #: The report's torquer scale-factor asymmetry for its asymmetry row (Table 5.2-1): 50 ppm.
 REPORT_ASYMMETRY = 50e-6
 

@@ -137,3 +137,29 @@ def test_cli_calibrate_refuses_bad_options(capsys):
     assert "--broadband" in capsys.readouterr().err
     assert main(["calibrate", "nosuch.toml"]) == 2
     assert "nosuch.toml" in capsys.readouterr().err
+
+
+def test_the_ch46c_table_preset_reproduces_table_5_2_2_with_its_system():
+    """The shipped fit (docs/ch46c_table_fit.py) with sdg1_table: every printed entry of Table
+    5.2-2 within half its printed precision, as `tdfg sepp --env ch46c_table --system sdg1_table`
+    computes it; with the project's own system (sdg1) it is not."""
+    env = environment.load_environment("ch46c_table")
+    grid = env.grid_rad_s()
+    spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
+    table = cal.load_table("report_5_2_2")
+    worst = {}
+    for name in ("sdg1_table", "sdg1"):
+        pred = sepp.predict(system_mod.load_system(name), env.density_rad_s, grid, spectra=spectra)
+        rows = {"sensor": pred.sensor_drift_rad_s, "system": pred.system_drift_rad_s, "accel": pred.system_accel_m_s2}
+        excess = []
+        for e in table.entries:
+            if e.block == "sensor" and e.mechanism == "angular_acceleration_sensitivity":
+                continue  # structurally zero in a stationary environment (docs/system.md, C-5)
+            v = rows[e.block][e.mechanism][e.axis] * cal.BLOCK_SCALE[e.block]
+            target = 0.0 if e.value is None else e.value
+            if e.mechanism == cal.ASYMMETRY:
+                v, target = abs(v), abs(target)
+            excess.append(abs(v - target) / e.tolerance)
+        worst[name] = max(excess)
+    assert worst["sdg1_table"] <= 0.5 * (1 + 1e-6), worst
+    assert worst["sdg1"] > 10, worst

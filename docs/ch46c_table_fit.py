@@ -1,0 +1,55 @@
+"""The ch46c_table preset: the environment fitted to the report's Table 5.2-2 alone (docs/system.md, C-6).
+
+Table 5.2-2 as printed (no sign changed), the 25 Hz loop, gyro 1 spin -z and gyro 2 spin -x
+(tdfg/presets/system_sdg1_table.toml), lines at the 22 harmonics of 4.4 Hz to 100 Hz and a floor
+of 30 nodes over 0.2-100 Hz, the asymmetry row's factor k free in [0.3, 4], objective `harmonics`
+(power off the rotor harmonics counted ten times), every entry held within half its printed
+precision (so that the fit rounds to the printed digits). Writes tdfg/presets/env_ch46c_table.csv and
+the fitted torquer asymmetry k x 50e-6 into system_sdg1_table.toml, prints the fit.
+
+Run: PYTHONPATH=. nice python docs/ch46c_table_fit.py
+"""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+from tdfg import calibrate as cal
+from tdfg import system as system_mod
+
+ROTOR_HZ = 4.4
+
+
+def fit() -> cal.Result:
+    sysd = system_mod.load_system("sdg1_table", asymmetry=50e-6)
+    sup = cal.support(tuple(ROTOR_HZ * k for k in range(1, 23)), (0.2, 100.0, 30))
+    return cal.calibrate(
+        [cal.Problem(cal.load_table("report_5_2_2").tightened(0.5), sysd)],
+        sup,
+        objective="harmonics",
+        asymmetry_factor=(0.3, 4.0),
+    )
+
+
+def main() -> None:
+    res = fit()
+    print(cal.format_result(res))
+    presets = Path(str(resources.files("tdfg.presets")))
+    note = (
+        "ch46c_table: the environment fitted to the report's Table 5.2-2 alone (docs/ch46c_table_fit.py; "
+        f"docs/system.md C-6): {'feasible' if res.feasible else 'misfit %.4g' % res.misfit}; support {res.support}; "
+        f"objective {res.objective}; asymmetry factor k = {res.asymmetry_factor:.6g}; system sdg1_table"
+    )
+    cal.write_environment(presets / "env_ch46c_table.csv", res, note)
+    p = presets / "system_sdg1_table.toml"
+    a = 50e-6 * res.asymmetry_factor
+    text = re.sub(r"scale_factor_asymmetry = [0-9.e-]+", f"scale_factor_asymmetry = {a:.6e}", p.read_text())
+    text = text.replace("# replaced by docs/ch46c_table_fit.py with the fitted k x 50e-6", "# k x 50e-6, fitted")
+    p.write_text(text)
+    print(f"asymmetry a = {a:.6e}")
+
+
+if __name__ == "__main__":
+    main()

@@ -39,7 +39,7 @@ def main() -> None:
     presets = Path(str(resources.files("tdfg.presets")))
     note = (
         "ch46c_table: the environment fitted to the report's Table 5.2-2 alone (docs/ch46c_table_fit.py; "
-        f"docs/system.md C-6): {'feasible' if res.feasible else 'misfit %.4g' % res.misfit}; support {res.support}; "
+        f"docs/system.md C-6): {'feasible' if res.feasible else f'misfit {res.misfit:.4g}'}; support {res.support}; "
         f"objective {res.objective}; asymmetry factor k = {res.asymmetry_factor:.6g}; system sdg1_table"
     )
     cal.write_environment(presets / "env_ch46c_table.csv", res, note)

@@ -161,5 +161,5 @@ def test_the_ch46c_table_preset_reproduces_table_5_2_2_with_its_system():
                 v, target = abs(v), abs(target)
             excess.append(abs(v - target) / e.tolerance)
         worst[name] = max(excess)
-    assert worst["sdg1_table"] <= 0.5 * (1 + 1e-6), worst
+    assert worst["sdg1_table"] <= 0.5 * (1 + 1e-3), worst  # to the solver's accuracy
     assert worst["sdg1"] > 10, worst

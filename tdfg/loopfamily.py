@@ -136,7 +136,7 @@ def compensated(
     name: str | None = None,
 ) -> LoopDesign:
     """A family member with the compensation a rebalance loop of the time could have, on the
-    cross-axis (precession) path Fd (docs/trade.md, T-5):
+    cross-axis (precession) path Fd (docs/trade.md, T-7):
 
         Fd(s) = kd (s + w_i) / (s + w_i / INTEGRAL_LEAK) x (1 + s/w_z) / (1 + s/w_p) / (1 + s/w_f)
 

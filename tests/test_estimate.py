@@ -113,3 +113,16 @@ def test_cli_env_estimate_writes_a_loadable_environment(tmp_path, synthetic):
     env = environment.load_environment(str(out))
     assert env.rms()["W_x"] == pytest.approx(float(np.std(part.channels[:, 0])), rel=0.1)
     assert main(["env", "estimate", str(p)]) == 2
+
+
+def test_a_periodic_recording_as_motion_has_the_realisation_s_lines():
+    """realisation_of: the recording's DFT lines are the realisation's own (one whole period)."""
+    env = dataclasses.replace(environment.load_environment("ch46c"), lever_arm_m=(0.0, 0.0, 0.0))
+    r = env.realise(0.2, 5000.0, seed=4, max_frequency_hz=300.0)
+    back = est_mod.realisation_of(est_mod.recording_from_realisation(r), max_frequency_hz=300.0)
+    assert np.array_equal(back.frequency_hz, r.frequency_hz)
+    scale = np.max(np.abs(r.phasors), axis=0)
+    assert np.max(np.abs(back.phasors - r.phasors) / scale) < 1e-10
+    assert np.max(np.abs(back.rate_rad_s - r.rate_rad_s)) < 1e-12 * np.max(np.abs(r.rate_rad_s))
+    t = r.time_s[10:20]
+    assert np.allclose(back.interval_means(t, 2e-4), r.interval_means(t, 2e-4), rtol=0, atol=1e-10 * scale.max())

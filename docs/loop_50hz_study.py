@@ -1,0 +1,178 @@
+"""Table 5.2-3 out of sample: the report's ~50 Hz loop predicted from the environment fitted to
+Table 5.2-2 alone (docs/trade.md, T-7; docs/system.md, C-6).
+
+Two readings of the report's "bandwidth": the design bandwidth w_b of the loop family (the
+presets), or the closed-loop -3 dB bandwidth of |G_xx|. For each reading the environment is fitted
+to Table 5.2-2 with that reading's 25 Hz loop (mounting and asymmetry factor of sdg1_table, the
+rotor harmonics and a 0.2-100 Hz floor, objective `harmonics`); then every ~50 Hz member of the
+family (damping gain, integral and lead-lag compensation: tdfg.loopfamily.compensated) predicts
+Table 5.2-3 with that environment, and its misfit per entry is reported. The design reading's
+environment is the ch46c_table preset.
+
+Run: PYTHONPATH=. nice python docs/loop_50hz_study.py > out/loop_50hz.json  (about 2 minutes)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import itertools
+import json
+import math
+import sys
+
+import numpy as np
+from scipy.optimize import brentq
+
+from tdfg import calibrate as cal
+from tdfg import environment, loopfamily, sepp
+from tdfg import gyro as gyro_mod
+from tdfg import system as system_mod
+from tdfg.loop import LoopError
+
+ROTOR_HZ = 4.4
+
+
+def with_loop(system: sepp.System, loop) -> sepp.System:
+    gy = tuple(
+        dataclasses.replace(mg, loop=dataclasses.replace(loop, scale_factor_asymmetry=mg.loop.scale_factor_asymmetry))
+        for mg in system.gyros
+    )
+    return sepp.System(
+        gy, dataclasses.replace(system.computer, sub_interval_s=loop.sample_period_s), system.gravity_m_s2
+    )
+
+
+@functools.cache
+def design_for_3db(target_hz: float, gyro, damping_gain: float) -> float | None:
+    """The design bandwidth whose member has a -3 dB bandwidth of target_hz (None: out of reach)."""
+
+    def f(bw):
+        return (
+            loopfamily.closed_loop_bandwidth_hz(gyro, loopfamily.member(bw, gyro, damping_gain, check=False))
+            - target_hz
+        )
+
+    lo, hi = loopfamily.BANDWIDTH_RANGE_HZ
+    if f(lo) > 0 or f(hi) < 0:
+        return None
+    return float(brentq(f, lo, hi, xtol=1e-6))
+
+
+def predict(env, system) -> dict:
+    grid = env.grid_rad_s()
+    pred = sepp.predict(system, env.density_rad_s, grid, spectra=env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi))
+    return {"sensor": pred.sensor_drift_rad_s, "system": pred.system_drift_rad_s, "accel": pred.system_accel_m_s2}
+
+
+def misfit(rows: dict, table: cal.ErrorTable) -> list[dict]:
+    out = []
+    for e in table.entries:
+        if e.block == "sensor" and e.mechanism == "angular_acceleration_sensitivity":
+            continue  # structurally zero (C-5), and printed as dashes in Table 5.2-3
+        v = rows[e.block][e.mechanism][e.axis] * cal.BLOCK_SCALE[e.block]
+        target = 0.0 if e.value is None else e.value
+        if e.mechanism == cal.ASYMMETRY:
+            v, target = abs(v), abs(target)
+        s = max(abs(target), e.tolerance)
+        out.append(
+            {
+                "entry": e.label,
+                "printed": e.value,
+                "model": v,
+                "excess_relative": max(abs(v - target) - e.tolerance, 0) / s,
+            }
+        )
+    return out
+
+
+def summary(entries: list[dict]) -> dict:
+    x = np.array([e["excess_relative"] for e in entries])
+    return {"max": float(x.max()), "rms": float(np.sqrt(np.mean(x * x))), "within": int(np.sum(x == 0)), "n": len(x)}
+
+
+def fit_environment(system) -> environment.Environment:
+    sup = cal.support(tuple(ROTOR_HZ * k for k in range(1, 23)), (0.2, 100.0, 30))
+    res = cal.calibrate(
+        [cal.Problem(cal.load_table("report_5_2_2").tightened(0.5), system)],
+        sup,
+        objective="harmonics",
+        asymmetry_factor=(0.3, 4.0),
+    )
+    print(f"fit: feasible {res.feasible}, misfit {res.misfit:.4g}, k {res.asymmetry_factor:.4g}", file=sys.stderr)
+    env = res.environment("fit")
+    return env, res.asymmetry_factor
+
+
+def main() -> dict:
+    g = gyro_mod.load("sdg1")
+    base = system_mod.load_system("sdg1_table", asymmetry=50e-6)
+    t3 = cal.load_table("report_5_2_3")
+    out: dict = {}
+    for reading in ("design", "minus3db"):
+        if reading == "design":
+            loop25 = loopfamily.member(25.0, g, 3.0)
+        else:
+            loop25 = loopfamily.member(design_for_3db(25.0, g, 3.0), g, 3.0, name="3db25")
+        sys25 = with_loop(base, loop25)
+        env, k = fit_environment(sys25)
+        asym = 50e-6 * k
+        sys_a = system_mod.load_system("sdg1_table", asymmetry=asym)
+        rows25 = predict(env, with_loop(sys_a, loop25))
+        members = []
+        for gd, pi, ll in itertools.product(
+            (1.0, 1.5, 2.0, 3.0), (0.0, 1.0, 2.0, 5.0, 10.0, 20.0), (None, (25.0, 100.0), (50.0, 200.0), (100.0, 25.0))
+        ):
+            if reading == "design":
+                bw = 50.0
+            else:
+                bw = design_for_3db(50.0, g, gd)
+                if bw is None:
+                    continue
+            try:
+                lp = loopfamily.compensated(
+                    bw,
+                    g,
+                    gd,
+                    integral_hz=pi,
+                    lead_zero_hz=None if ll is None else ll[0],
+                    lead_pole_hz=None if ll is None else ll[1],
+                )
+            except LoopError as exc:
+                members.append(
+                    {"design_hz": bw, "damping_gain": gd, "integral_hz": pi, "lead": ll, "refused": str(exc)}
+                )
+                continue
+            ent = misfit(predict(env, with_loop(sys_a, lp)), t3)
+            members.append(
+                {
+                    "name": lp.name,
+                    "design_hz": bw,
+                    "damping_gain": gd,
+                    "integral_hz": pi,
+                    "lead": ll,
+                    "minus3db_hz": loopfamily.closed_loop_bandwidth_hz(g, lp),
+                    "least_damping": loopfamily.least_damping_ratio(g, lp),
+                    "misfit": summary(ent),
+                    "entries": ent,
+                }
+            )
+            print(reading, lp.name, members[-1]["misfit"], file=sys.stderr)
+        ok = [m for m in members if "refused" not in m]
+        ok.sort(key=lambda m: m["misfit"]["rms"])
+        plain = [m for m in ok if m["integral_hz"] == 0 and m["lead"] is None]
+        out[reading] = {
+            "loop25": loop25.name,
+            "loop25_minus3db_hz": loopfamily.closed_loop_bandwidth_hz(g, loop25),
+            "asymmetry_factor": k,
+            "table_5_2_2_check": summary(misfit(rows25, cal.load_table("report_5_2_2"))),
+            "best": ok[:5],
+            "best_uncompensated": plain[:3],
+            "refused": len(members) - len(ok),
+            "members": len(members),
+        }
+    return out
+
+
+if __name__ == "__main__":
+    print(json.dumps(main(), indent=1, default=str))

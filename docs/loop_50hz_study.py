@@ -6,8 +6,11 @@ presets), or the closed-loop -3 dB bandwidth of |G_xx|. For each reading the env
 to Table 5.2-2 with that reading's 25 Hz loop (mounting and asymmetry factor of sdg1_table, the
 rotor harmonics and a 0.2-100 Hz floor, objective `harmonics`); then every ~50 Hz member of the
 family (damping gain, integral and lead-lag compensation: tdfg.loopfamily.compensated) predicts
-Table 5.2-3 with that environment, and its misfit per entry is reported. The design reading's
-environment is the ch46c_table preset.
+Table 5.2-3 with that environment, and its misfit per entry is reported (members whose -3 dB
+bandwidth lies outside BAND_3DB_HZ are left out). The design reading's environment is the
+ch46c_table preset. Then, for the best members, both tables at once: whether any environment
+gives Table 5.2-2 with the 25 Hz loop and Table 5.2-3 with that member (a necessary condition
+that does not depend on which environment the 5.2-2 fit picked).
 
 Run: PYTHONPATH=. nice python docs/loop_50hz_study.py > out/loop_50hz.json  (about 2 minutes)
 """
@@ -31,6 +34,9 @@ from tdfg import system as system_mod
 from tdfg.loop import LoopError
 
 ROTOR_HZ = 4.4
+#: a "~50 Hz" member: its closed-loop -3 dB bandwidth in this band (a lead network can push the
+#: -3 dB crossing of a peaking response to hundreds of Hz: such a member is no 50 Hz loop)
+BAND_3DB_HZ = (20.0, 80.0)
 
 
 def with_loop(system: sepp.System, loop) -> sepp.System:
@@ -158,7 +164,7 @@ def main() -> dict:
                 }
             )
             print(reading, lp.name, members[-1]["misfit"], file=sys.stderr)
-        ok = [m for m in members if "refused" not in m]
+        ok = [m for m in members if "refused" not in m and BAND_3DB_HZ[0] <= m["minus3db_hz"] <= BAND_3DB_HZ[1]]
         ok.sort(key=lambda m: m["misfit"]["rms"])
         plain = [m for m in ok if m["integral_hz"] == 0 and m["lead"] is None]
         out[reading] = {
@@ -168,9 +174,41 @@ def main() -> dict:
             "table_5_2_2_check": summary(misfit(rows25, cal.load_table("report_5_2_2"))),
             "best": ok[:5],
             "best_uncompensated": plain[:3],
-            "refused": len(members) - len(ok),
+            "refused": sum("refused" in m for m in members),
+            "outside_band": len([m for m in members if "refused" not in m]) - len(ok),
             "members": len(members),
+            "cross_coupling_by_integral": {
+                f"{m['integral_hz']:g}": [e["model"] for e in m["entries"] if "cross_coupling" in e["entry"]]
+                for m in ok
+                if m["damping_gain"] == ok[0]["damping_gain"] and m["lead"] is None
+            },
         }
+        # both tables at once: is there any environment for Table 5.2-2 with the 25 Hz loop and
+        # Table 5.2-3 with this member (one torquer, one k)? A necessary condition, whatever the fit
+        joint = []
+        sup = cal.support(tuple(ROTOR_HZ * k for k in range(1, 23)), (0.2, 100.0, 30))
+        for m in (ok[:3] + [p for p in ok if p["integral_hz"] == 0 and p["lead"] is None][:2])[:4]:
+            lp = loopfamily.compensated(
+                m["design_hz"],
+                g,
+                m["damping_gain"],
+                integral_hz=m["integral_hz"],
+                lead_zero_hz=None if m["lead"] is None else m["lead"][0],
+                lead_pole_hz=None if m["lead"] is None else m["lead"][1],
+            )
+            res = cal.calibrate(
+                [
+                    cal.Problem(cal.load_table("report_5_2_2"), with_loop(base, loop25)),
+                    cal.Problem(t3, with_loop(base, lp)),
+                ],
+                sup,
+                asymmetry_factor=(0.3, 4.0),
+            )
+            joint.append(
+                {"member": m["name"], "feasible": res.feasible, "misfit": res.misfit, "resisting": res.resisting[:5]}
+            )
+            print(reading, "joint", joint[-1], file=sys.stderr)
+        out[reading]["joint"] = joint
     return out
 
 

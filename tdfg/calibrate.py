@@ -632,6 +632,7 @@ class Result:
     support: str
     levels: dict = field(default_factory=dict)
     status: tuple[str, str] = ("optimal", "optimal")  # the solver's, stage 1 (misfit) and stage 2
+    hard_met: bool = True  # False: the entries asked to be held hard could not be, all were soft
 
     def environment(self, name: str = "calibrated") -> env_mod.Environment:
         return env_mod.from_csd(self.nodes_hz, self.csd_hz, name=name)
@@ -647,6 +648,7 @@ class Result:
             "objective_value": self.objective_value,
             "solver": self.solver,
             "status": list(self.status),
+            "hard_met": self.hard_met,
             "support": self.support,
             "levels": self.levels,
             "entries": self.fitted,
@@ -805,7 +807,13 @@ def calibrate(
         v_expr = a_r @ vec  # V in (deg/hr)^2 at k = 1
         lo, hi = max(mag - tol_r, 0.0), mag + tol_r
         if u is not None:
-            cons += [v_expr >= lo * lo * u, v_expr <= hi * hi * u]
+            # k free: V within u [lo^2, hi^2]; a soft entry's misfit on the variance, linearised
+            # at k = 1 (s_V = 2 |printed| s), which keeps the program convex
+            sv = 0.0 if is_hard else 2 * mag * s_r
+            c_lo, c_hi = v_expr >= lo * lo * u - t * sv, v_expr <= hi * hi * u + t * sv
+            cons += [c_lo, c_hi]
+            if sv:
+                tagged += [([label], c_lo, np.array([sv])), ([label], c_hi, np.array([sv]))]
             continue
         k = float(asymmetry_factor)  # type: ignore[arg-type]
         sc = 0.0 if is_hard else s_r
@@ -817,7 +825,24 @@ def calibrate(
         k_lo, k_hi = asymmetry_factor  # type: ignore[misc]
         cons += [u >= 1 / k_hi**2, u <= 1 / k_lo**2]
     stage1 = cp.Problem(cp.Minimize(t), cons)
-    status = _solve(stage1, solver)
+    try:
+        status = _solve(stage1, solver)
+    except _Infeasible:
+        if not hard:
+            raise TdfgError("calibrate: the solver found no point at all (no entry is held hard)") from None
+        # the entries held hard cannot be met together: the same program with every entry soft
+        res = calibrate(
+            problems,
+            sup,
+            objective=objective,
+            asymmetry_factor=asymmetry_factor,
+            include_structural=include_structural,
+            hard=(),
+            solver=solver,
+            name=name,
+        )
+        res.hard_met = False
+        return res
     t_star = float(t.value)
     resist: dict[str, float] = {}
     for labels, con, dual_scale in tagged:
@@ -895,6 +920,10 @@ def calibrate(
     )
 
 
+class _Infeasible(Exception):
+    """Stage 1 has no point: the entries held hard contradict each other."""
+
+
 def _solve(prob, solver: str) -> str:
     """Solve; the status ('optimal', or 'optimal_inaccurate': reported with the result)."""
     import warnings
@@ -906,6 +935,8 @@ def _solve(prob, solver: str) -> str:
             prob.solve(solver=solver)
     except cp.error.SolverError as exc:
         raise TdfgError(f"calibrate: the solver {solver} failed: {exc}") from None
+    if prob.status in ("infeasible", "infeasible_inaccurate"):
+        raise _Infeasible(prob.status)
     if prob.status not in ("optimal", "optimal_inaccurate"):
         raise TdfgError(f"calibrate: the solver {solver} ended {prob.status}")
     return str(prob.status)
@@ -1060,6 +1091,8 @@ def format_result(res: Result) -> str:
         ),
         f"support: {res.support}; objective {res.objective}; asymmetry factor k = {res.asymmetry_factor:.4g}",
     ]
+    if not res.hard_met:
+        lines.append("the asymmetry entries cannot all be held within their precision: every entry was left free")
     if res.structural:
         lines.append("structurally zero in the model (left out): " + ", ".join(res.structural))
     if res.resisting:

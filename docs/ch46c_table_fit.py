@@ -1,8 +1,8 @@
 """The ch46c_table preset: the environment fitted to the report's Table 5.2-2 alone (docs/system.md, C-6).
 
 Table 5.2-2 as printed (no sign changed), the 25 Hz loop, gyro 1 spin -z and gyro 2 spin -x
-(tdfg/presets/system_sdg1_table.toml), lines at the 22 harmonics of 4.4 Hz to 100 Hz and a floor
-of 30 nodes over 0.2-100 Hz, the asymmetry row's factor k free in [0.3, 4], objective `harmonics`
+(tdfg/presets/system_sdg1_table.toml), lines at the rotor harmonics of the ch46c reconstruction
+(1P, 3P, 6P, 9P, 12P of 4.4 Hz) and a floor of 30 nodes over 0.2-100 Hz, the asymmetry row's factor k free in [0.3, 4], objective `harmonics`
 (power off the rotor harmonics counted ten times), every entry held within half its printed
 precision (so that the fit rounds to the printed digits). Writes tdfg/presets/env_ch46c_table.csv and
 the fitted torquer asymmetry k x 50e-6 into system_sdg1_table.toml, prints the fit.
@@ -20,11 +20,12 @@ from tdfg import calibrate as cal
 from tdfg import system as system_mod
 
 ROTOR_HZ = 4.4
+HARMONICS = (1, 3, 6, 9, 12)  # those of the ch46c reconstruction: 1P and the blade passage 3P and its multiples
 
 
 def fit() -> cal.Result:
     sysd = system_mod.load_system("sdg1_table", asymmetry=50e-6)
-    sup = cal.support(tuple(ROTOR_HZ * k for k in range(1, 23)), (0.2, 100.0, 30))
+    sup = cal.support(tuple(ROTOR_HZ * k for k in HARMONICS), (0.2, 100.0, 30))
     return cal.calibrate(
         [cal.Problem(cal.load_table("report_5_2_2").tightened(0.5), sysd)],
         sup,

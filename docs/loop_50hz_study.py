@@ -3,8 +3,8 @@ Table 5.2-2 alone (docs/trade.md, T-7; docs/system.md, C-6).
 
 Two readings of the report's "bandwidth": the design bandwidth w_b of the loop family (the
 presets), or the closed-loop -3 dB bandwidth of |G_xx|. For each reading the environment is fitted
-to Table 5.2-2 with that reading's 25 Hz loop (mounting and asymmetry factor of sdg1_table, the
-rotor harmonics and a 0.2-100 Hz floor, objective `harmonics`); then every ~50 Hz member of the
+to Table 5.2-2 with that reading's 25 Hz loop (mounting of sdg1_table, asymmetry factor free, the
+rotor harmonics 1P, 3P, 6P, 9P, 12P and a 0.2-100 Hz floor, objective `harmonics`); then every ~50 Hz member of the
 family (damping gain, integral and lead-lag compensation: tdfg.loopfamily.compensated) predicts
 Table 5.2-3 with that environment, and its misfit per entry is reported (members whose -3 dB
 bandwidth lies outside BAND_3DB_HZ are left out). The design reading's environment is the
@@ -34,6 +34,7 @@ from tdfg import system as system_mod
 from tdfg.loop import LoopError
 
 ROTOR_HZ = 4.4
+HARMONICS = (1, 3, 6, 9, 12)  # the ch46c_table preset's support (docs/ch46c_table_fit.py)
 #: a "~50 Hz" member: its closed-loop -3 dB bandwidth in this band (a lead network can push the
 #: -3 dB crossing of a peaking response to hundreds of Hz: such a member is no 50 Hz loop)
 BAND_3DB_HZ = (20.0, 80.0)
@@ -98,7 +99,7 @@ def summary(entries: list[dict]) -> dict:
 
 
 def fit_environment(system) -> environment.Environment:
-    sup = cal.support(tuple(ROTOR_HZ * k for k in range(1, 23)), (0.2, 100.0, 30))
+    sup = cal.support(tuple(ROTOR_HZ * k for k in HARMONICS), (0.2, 100.0, 30))
     res = cal.calibrate(
         [cal.Problem(cal.load_table("report_5_2_2").tightened(0.5), system)],
         sup,
@@ -186,7 +187,7 @@ def main() -> dict:
         # both tables at once: is there any environment for Table 5.2-2 with the 25 Hz loop and
         # Table 5.2-3 with this member (one torquer, one k)? A necessary condition, whatever the fit
         joint = []
-        sup = cal.support(tuple(ROTOR_HZ * k for k in range(1, 23)), (0.2, 100.0, 30))
+        sup = cal.support(tuple(ROTOR_HZ * k for k in HARMONICS), (0.2, 100.0, 30))
         for m in (ok[:3] + [p for p in ok if p["integral_hz"] == 0 and p["lead"] is None][:2])[:4]:
             lp = loopfamily.compensated(
                 m["design_hz"],
@@ -209,6 +210,45 @@ def main() -> dict:
             )
             print(reading, "joint", joint[-1], file=sys.stderr)
         out[reading]["joint"] = joint
+        # the same with Table 5.2-3's pseudo-coning x read with Table 5.2-2's sign
+        flip = cal.ErrorTable(
+            "report_5_2_3_xflip",
+            tuple(
+                cal.Entry(e.block, e.mechanism, e.axis, -e.value, e.tolerance)
+                if e.label == "system.angular_acceleration_sensitivity.x" and e.value is not None
+                else e
+                for e in t3.entries
+            ),
+        )
+        joint_flip = []
+        for m in ok[:2]:
+            lp = loopfamily.compensated(
+                m["design_hz"],
+                g,
+                m["damping_gain"],
+                integral_hz=m["integral_hz"],
+                lead_zero_hz=None if m["lead"] is None else m["lead"][0],
+                lead_pole_hz=None if m["lead"] is None else m["lead"][1],
+            )
+            res = cal.calibrate(
+                [
+                    cal.Problem(cal.load_table("report_5_2_2"), with_loop(base, loop25)),
+                    cal.Problem(flip, with_loop(base, lp)),
+                ],
+                sup,
+                asymmetry_factor=(0.3, 4.0),
+            )
+            joint_flip.append(
+                {
+                    "member": m["name"],
+                    "feasible": res.feasible,
+                    "hard_met": res.hard_met,
+                    "misfit": res.misfit,
+                    "resisting": res.resisting[:5],
+                }
+            )
+            print(reading, "joint flipped", joint_flip[-1], file=sys.stderr)
+        out[reading]["joint_flipped"] = joint_flip
     return out
 
 

@@ -2,10 +2,11 @@
 
 Table 5.2-2 as printed (no sign changed), the 25 Hz loop, gyro 1 spin -z and gyro 2 spin -x
 (tdfg/presets/system_sdg1_table.toml), lines at the rotor harmonics of the ch46c reconstruction
-(1P, 3P, 6P, 9P, 12P of 4.4 Hz) and a floor of 30 nodes over 0.2-100 Hz, the asymmetry row's factor k free in [0.3, 4], objective `harmonics`
-(power off the rotor harmonics counted ten times), every entry held within half its printed
-precision (so that the fit rounds to the printed digits). Writes tdfg/presets/env_ch46c_table.csv and
-the fitted torquer asymmetry k x 50e-6 into system_sdg1_table.toml, prints the fit.
+(1P, 3P, 6P, 9P, 12P of 4.4 Hz) and a floor of 30 nodes over 0.2-100 Hz, the asymmetry row's
+factor k free in [0.3, 4], objective `harmonics` (power off the rotor harmonics counted ten
+times), every entry held within half its printed precision (so that the fit rounds to the printed
+digits). Writes tdfg/presets/env_ch46c_table.csv and the fitted torquer asymmetry k x 50e-6 into
+system_sdg1_table.toml, prints the fit.
 
 Run: PYTHONPATH=. nice python docs/ch46c_table_fit.py
 """

@@ -210,6 +210,10 @@ def _environment_motion(args: argparse.Namespace):
 def cmd_env(args: argparse.Namespace) -> int:
     from tdfg import environment, files
 
+    if args.action == "estimate":
+        from tdfg import estimate
+
+        return estimate.cmd_estimate(args)
     if args.action == "plot":
         if args.output is None:
             raise OptionError("env plot: -o FILE.png is needed")
@@ -684,12 +688,18 @@ def build_parser() -> argparse.ArgumentParser:
     runner_arguments(te, "OUT/.cache, or out/terms/.cache without --out")
     te.set_defaults(func=cmd_terms)
     e = sub.add_parser("env", help="inspect a vibration environment: show its rms and peaks, or plot its spectra")
-    e.add_argument("action", choices=("show", "plot"))
-    e.add_argument("environment", help="preset (ch46c, broadband) or a TOML / CSV file")
+    e.add_argument("action", choices=("show", "plot", "estimate"))
+    e.add_argument("environment", help="preset (ch46c, broadband) or a TOML / CSV file; estimate: a recording CSV")
     e.add_argument(
-        "-o", "--output", default=None, help="plot: the PNG to write (needs matplotlib: pip install 'tdfg[docs]')"
+        "-o",
+        "--output",
+        default=None,
+        help="plot: the PNG to write (needs matplotlib: pip install 'tdfg[docs]'); estimate: the CSV",
     )
     e.add_argument("--json", action="store_true", help="show: one JSON object (rms per channel in SI, peaks_hz, ...)")
+    from tdfg import estimate as estimate_mod
+
+    estimate_mod.add_options(e)
     e.set_defaults(func=cmd_env)
     sp = sub.add_parser(
         "sepp",
@@ -753,6 +763,9 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--json", action="store_true", help="print one JSON object: points, optimum, multibody")
     runner_arguments(tr, "out/trade/.cache")
     tr.set_defaults(func=cmd_trade)
+    from tdfg import calibrate as calibrate_mod  # its handler lives there; cvxpy is imported on use
+
+    calibrate_mod.add_parser(sub)
     x = sub.add_parser("mjcf", help="write the MJCF models (1 and 3 gimbals) and a viewer scene")
     x.add_argument("directory", nargs="?", default="mjcf")
     x.add_argument("--gyro", default="sdg1")

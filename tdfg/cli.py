@@ -571,6 +571,9 @@ def build_parser() -> argparse.ArgumentParser:
     tr.add_argument("--json", action="store_true", help="print one JSON object: points, optimum, multibody")
     runner_arguments(tr, "out/trade/.cache")
     tr.set_defaults(func=cmd_trade)
+    from tdfg.lab import cli as lab_cli
+
+    lab_cli.add_parser(sub)
     x = sub.add_parser("mjcf", help="write the MJCF models (1 and 3 gimbals) and a viewer scene")
     x.add_argument("directory", nargs="?", default="mjcf")
     x.add_argument("--gyro", default="sdg1")

@@ -190,6 +190,7 @@ class ClosedLoop:
             wz0 = float(motion.angular_rate(np.array([0.0]))[0, 2])
             followed = followed_spin_axis_rate_at_start(motion, 2 * math.pi * self.gyro.motor.speed_loop_bandwidth_hz)
             d.qvel[sim.h.spin_dof] = spin_rate_rad_s + followed - wz0
+            self._start_sagged(motion)
             mujoco.mj_forward(m, d)
             full = np.zeros((m.nv, m.nv))
             mujoco.mj_fullM(m, d, full)
@@ -212,6 +213,23 @@ class ClosedLoop:
                 f"motion at {w / (2 * math.pi):.1f} Hz is too fast for the loop's "
                 f"{self.loop.sample_rate_hz:g} Hz sampling (need < {1 / (4 * math.pi):.2f} x)"
             )
+
+    def _start_sagged(self, motion: Motion) -> None:
+        """A sprung rotor mass starts at its static sag -K m f (rotor axes, the report's B-2) under
+        the initial specific force: released undisplaced, its undamped mode would ring for the
+        whole run, and a window that is no whole number of its periods keeps a mean of its torque
+        (-0.2 % of a static compliance drift over 0.1 s, docs/lab.md)."""
+        k = self.gyro.rotor.compliance_matrix()
+        if k is None or self.options.compliance_model != "sprung":
+            return
+        m, d = self.sim.model, self.sim.data
+        mujoco.mj_kinematics(m, d)
+        f_w = motion.linear_accel(np.array([0.0]))[0] - np.asarray(self.options.gravity_m_s2, float)
+        r_rot = d.xmat[self.sim.h.rotor_body].reshape(3, 3)
+        sag = -self.gyro.rotor.mass_kg * (k @ (r_rot.T @ f_w))
+        _, vec = np.linalg.eigh(k)
+        for j in range(3):
+            d.qpos[m.jnt_qposadr[m.joint(f"rotor_slide{j}").id]] = float(vec[:, j] @ sag)
 
     # ----------------------------------------------------------------- the run
     @property
@@ -298,6 +316,13 @@ class ClosedLoop:
             qvel, qfrc, bias = d.qvel, d.qfrc_applied, d.qfrc_bias
             m_ang, m_lin = self._m_ang, self._m_lin
 
+        # a quasi-static compliance (ModelOptions.compliance_model): the rotor mass displaced by
+        # -K m f (rotor axes, the report's B-2) puts the torque m^2 (K f) x f on the rotor, held over
+        # the loop period like the torquer's; f is the case accelerometer's, carried into world axes
+        k_qs = self.gyro.rotor.compliance_matrix() if self.options.compliance_model == "quasi_static" else None
+        m2 = self.gyro.rotor.mass_kg**2
+        xfrc_rotor = d.xfrc_applied[sim.h.rotor_body]
+
         n_settle = int(round(settle_s / T))
         n_total = n_settle + int(round(duration_s / T))
         stats = DriftStatistics()
@@ -366,6 +391,13 @@ class ClosedLoop:
                     qfrc[sv : sv + 3] = (
                         a_lin[j] + bias[sv : sv + 3] + coupling[sv : sv + 3] + m_lin @ (wc * e_lin + wi * int_lin)
                     )
+                if k_qs is not None:
+                    rc, rr = xmat_case.reshape(3, 3), xmat_rotor.reshape(3, 3)
+                    f_w = rc @ sens[acc : acc + 3]
+                    kf = rr @ (k_qs @ (rr.T @ f_w))
+                    xfrc_rotor[3] = m2 * (kf[1] * f_w[2] - kf[2] * f_w[1])
+                    xfrc_rotor[4] = m2 * (kf[2] * f_w[0] - kf[0] * f_w[2])
+                    xfrc_rotor[5] = m2 * (kf[0] * f_w[1] - kf[1] * f_w[0])
                 # physics
                 mujoco.mj_step(m, d, nstep=self.control_every)
                 mujoco.mj_kinematics(m, d)

@@ -26,6 +26,10 @@ from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
 
 PLATFORMS = ("fixed", "free", "driven")
+#: How a rotor compliance enters: "sprung" (three slide joints under the rotor mass, its modes in the
+#: model) or "quasi_static" (a rigid rotor; tdfg.closedloop applies the torque m^2 (K f) x f of the
+#: displaced mass, the report's B-2, from the case accelerometer at every loop sample).
+COMPLIANCE_MODELS = ("sprung", "quasi_static")
 TINY = 1e-6  # mass fraction of a body that only carries joints
 INTEGRATORS = {
     "RK4": mujoco.mjtIntegrator.mjINT_RK4,
@@ -74,8 +78,15 @@ class ModelOptions:
     case_mass_kg: float = 0.1
     case_inertia_kg_m2: tuple[float, float, float] = (5e-5, 5e-5, 5e-5)
     gravity_m_s2: tuple[float, float, float] = (0.0, 0.0, -9.81)
+    # A stiff suspension as sprung slides puts a mode of sqrt(1/(K m)) into the model (1.42e-9 m/N on
+    # 0.25 kg: 14 kHz, a 1.2 us step); "quasi_static" keeps the default step (docs/lab.md).
+    compliance_model: str = "sprung"
 
     def __post_init__(self) -> None:
+        if self.compliance_model not in COMPLIANCE_MODELS:
+            raise ModelError(
+                f"compliance_model: {self.compliance_model!r} unknown (known: {', '.join(COMPLIANCE_MODELS)})"
+            )
         if not (math.isfinite(self.timestep_s) and self.timestep_s > 0):
             raise ModelError(f"timestep_s: must be positive, got {self.timestep_s!r}")
         if not (math.isfinite(self.solver_tolerance) and self.solver_tolerance >= 0):
@@ -323,7 +334,7 @@ def _add_gimbal_and_rotor(
     seg_share = segment_share(options, n)
     share = 1.0 - (n - 1) * seg_share if i == 0 else seg_share
     inertia = (r.transverse_inertia_kg_m2 * share, r.transverse_inertia_kg_m2 * share, r.polar_inertia_kg_m2 * share)
-    compliance = r.compliance_matrix()
+    compliance = r.compliance_matrix() if options.compliance_model == "sprung" else None
     if compliance is None:
         _inertial(seg, r.mass_kg * share, inertia)
     elif i > 0:  # the compliant rotor mass lives on the rotor's sprung body alone

@@ -59,9 +59,10 @@ class SimulationError(TdfgError, RuntimeError):
     """Refused or diverged run; the message says why (and, on divergence, when and in what state)."""
 
 
-def fastest_rate_rad_s(gyro: Gyro, spin_rate_rad_s: float) -> float:
+def fastest_rate_rad_s(gyro: Gyro, spin_rate_rad_s: float, sprung: bool = True) -> float:
     """Fastest angular frequency the step must resolve: case-frame 2N wobble, nutation H/I,
-    shaft-frame nutation H/I + N, and a gimbal swinging alone on its hinges."""
+    shaft-frame nutation H/I + N, a gimbal swinging alone on its hinges and (`sprung`) the rotor
+    mass on its compliance."""
     nut = theory.nutation_rate_rad_s(gyro, spin_rate_rad_s)
     f, gm = gyro.flexure, gyro.gimbal
     hinge = math.sqrt(
@@ -69,11 +70,13 @@ def fastest_rate_rad_s(gyro: Gyro, spin_rate_rad_s: float) -> float:
         / min(gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2)
     )
     k = gyro.rotor.compliance_matrix()
-    sprung = 0.0 if k is None else math.sqrt(1.0 / (float(np.linalg.eigvalsh(k).min()) * gyro.rotor.mass_kg))
-    return max(2 * abs(spin_rate_rad_s), nut + abs(spin_rate_rad_s), hinge, sprung)
+    sprung_w = (
+        0.0 if k is None or not sprung else math.sqrt(1.0 / (float(np.linalg.eigvalsh(k).min()) * gyro.rotor.mass_kg))
+    )
+    return max(2 * abs(spin_rate_rad_s), nut + abs(spin_rate_rad_s), hinge, sprung_w)
 
 
-def check_timestep(gyro: Gyro, timestep_s: float, spin_rate_rad_s: float) -> None:
+def check_timestep(gyro: Gyro, timestep_s: float, spin_rate_rad_s: float, sprung: bool = True) -> None:
     """Refuse a time step too coarse for the spin and nutation frequencies, or for the spin
     motor's speed loop (its gain is integrated explicitly: 2 pi f_bw dt must stay small)."""
     gain = 2 * math.pi * gyro.motor.speed_loop_bandwidth_hz * timestep_s
@@ -82,7 +85,7 @@ def check_timestep(gyro: Gyro, timestep_s: float, spin_rate_rad_s: float) -> Non
             f"motor.speed_loop_bandwidth_hz = {gyro.motor.speed_loop_bandwidth_hz:g} Hz is too fast for "
             f"timestep_s = {timestep_s:g} s (2 pi f dt = {gain:.3g}; need <= 0.1)"
         )
-    w = fastest_rate_rad_s(gyro, spin_rate_rad_s)
+    w = fastest_rate_rad_s(gyro, spin_rate_rad_s, sprung)
     limit = 2 * math.pi / (MIN_STEPS_PER_PERIOD * w)
     if timestep_s > limit:
         raise SimulationError(
@@ -116,7 +119,7 @@ class Simulation:
         with case-frame tilt rate given; gimbal angles follow from the tilt to first order
         (alpha_i = phi . u_i, beta_i = phi . v_i, docs/theory.md). motor=False leaves the shaft free."""
         n = self.gyro.spin_rate(spin_rate_rad_s)
-        check_timestep(self.gyro, self.model.opt.timestep, n)
+        check_timestep(self.gyro, self.model.opt.timestep, n, self.options.compliance_model == "sprung")
         m, d, h = self.model, self.data, self.h
         mujoco.mj_resetData(m, d)
         phi = np.array([complex(tilt_rad).real, complex(tilt_rad).imag])

@@ -1,0 +1,112 @@
+"""`tdfg lab TEST`: the lab's tests from the command line (tdfg.cli adds this subcommand).
+
+``tdfg lab all --gyro FILE`` runs every test and writes the spec sheet (Markdown, JSON, CSV) into
+``--out`` (default out/lab); one test prints its coefficients (``--json``: one object).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+from tdfg import files, report
+from tdfg import gyro as gyro_mod
+from tdfg import loop as loop_mod
+from tdfg import runner as runner_mod
+from tdfg.lab import sheet, suite
+from tdfg.lab import station as st
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    """Add the `lab` subcommand to an argparse subparsers object."""
+    p = sub.add_parser(
+        "lab",
+        help="the virtual test lab: multi-position, rate-table ... tests and the spec sheet",
+        description="Put a gyro through the lab's tests at a station (local level, the Earth's rate, "
+        "gravity). TEST: " + ", ".join(f"{n} ({t.summary})" for n, t in suite.TESTS.items()) + "; all: every "
+        "test and the spec sheet (lab.md, lab.json, lab.csv in --out).",
+    )
+    p.add_argument("test", help=f"{', '.join(suite.TESTS)} or all")
+    p.add_argument("--gyro", default="sdg1", help="preset or TOML file (default sdg1)")
+    p.add_argument("--loop", default="25hz", help="25hz, 50hz or a loop TOML file (default 25hz)")
+    p.add_argument("--latitude", type=float, default=45.0, help="station latitude, degrees (default 45)")
+    p.add_argument("--gravity", type=float, default=st.STANDARD_GRAVITY_M_S2, help="gravity, m/s^2 (default 9.80665)")
+    p.add_argument("--window", type=float, default=None, help="measured seconds per run (default 0.1, --quick 0.05)")
+    p.add_argument("--timestep", type=float, default=st.Station.timestep_s, help="physics time step, s")
+    p.add_argument(
+        "--compliance-model",
+        default="quasi_static",
+        choices=("quasi_static", "sprung"),
+        help="how a rotor compliance enters (default quasi_static; sprung needs a step for its mode)",
+    )
+    p.add_argument("--quick", action="store_true", help="fewer positions and rates, shorter windows")
+    p.add_argument("--out", default=None, help="write the sheet here (default out/lab for 'all')")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    runner_mod.add_arguments(p, "OUT/.cache (out/lab/.cache)")
+    p.set_defaults(func=cmd_lab)
+    return p
+
+
+def cmd_lab(args: argparse.Namespace) -> int:
+    t0 = time.monotonic()
+    which = suite.names() if args.test == "all" else suite.check_names([args.test])
+    out = args.out if args.out is not None else ("out/lab" if args.test == "all" else None)
+    stem = "lab" if args.test == "all" else args.test
+    if out is not None:
+        for ext in ("md", "json", "csv"):
+            files.check_writable(Path(out) / f"{stem}.{ext}")
+    g = gyro_mod.load(args.gyro)
+    loop = loop_mod.load(args.loop, g)
+    if not math.isfinite(args.latitude) or abs(args.latitude) > 90:
+        raise st.LabError(f"--latitude: must lie in [-90, 90] degrees, got {args.latitude!r}")
+    window = args.window if args.window is not None else (0.05 if args.quick else 0.1)
+    station = st.Station(
+        latitude_rad=math.radians(args.latitude),
+        gravity_m_s2=args.gravity,
+        timestep_s=args.timestep,
+        compliance_model=args.compliance_model,
+        window_s=window,
+    )
+    cache = f"{out or 'out/lab'}/.cache"
+    with runner_mod.from_arguments(args, cache, None if not args.json else False) as r:
+        res = suite.run(g, loop, station, which, quick=args.quick, runner=r)
+        print(runner_mod.report_line(r, "lab"), file=sys.stderr)
+    conditions = {**res.conditions, "wall_time_s": time.monotonic() - t0}
+    title = f"Spec sheet: {g.name}, loop {loop.name}" if args.test == "all" else f"{args.test}: {g.name}"
+    if out is not None:
+        sheet.write(out, stem, title, conditions, res.coefficients, station.gravity_m_s2)
+    rows = sheet.rows(res.coefficients, station.gravity_m_s2)
+    if args.json:
+        print(json.dumps(report.plain({"conditions": conditions, "coefficients": rows, "details": res.details})))
+    else:
+        print(title)
+        print(
+            report.table(
+                ["symbol", "value", "unit", "std error", "closed form", "ratio", "ok"],
+                [
+                    [
+                        r_["symbol"],
+                        r_["value"],
+                        r_["unit"],
+                        r_["std_error"],
+                        "—" if r_["predicted"] is None else r_["predicted"],
+                        "—" if r_["ratio"] is None else f"{r_['ratio']:.5f}",
+                        {True: "ok", False: "NO", None: "—"}[r_["agrees"]],
+                    ]
+                    for r_ in rows
+                ],
+                ["", ".6g", "", ".2g", ".6g", "", ""],
+            )
+        )
+    bad = res.disagreements()
+    if bad:
+        print(
+            f"tdfg lab: {len(bad)} coefficient(s) outside tolerance: {', '.join(c.symbol for c in bad)}",
+            file=sys.stderr,
+        )
+        return 1
+    return 0

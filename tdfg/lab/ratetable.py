@@ -1,0 +1,248 @@
+"""Rate-table test: scale factor, its asymmetry and linearity, and the cross-axis sensitivities.
+
+Procedure (docs/lab.md): the case is mounted with one case axis (x, y, then the spin axis z) on the
+table's vertical axis and turned at constant rates of both signs, magnitudes up to a fraction of
+the linear range (the rotor deflection of a type-0 loop is about W H/kd; the rate at which it
+reaches tdfg.closedloop.LINEAR_TILT_RAD, or the torquer's limit H_c W = saturation, whichever is
+lower). The known input of each window is the table rate plus the Earth's rate in case axes
+(exact over the window: its part across the table axis turns backwards at the table rate).
+
+Estimators, per input axis a with input W (the known mean rate about a) and output y_a:
+
+    y_a = b + S W + q |W| + c W^3       (least squares over the rates)
+
+scale-factor error S - 1 (ppm), asymmetry (S+ - S-)/S = 2 q / S (ppm), cubic nonlinearity
+c W_max^2 (ppm of full scale); and for the other output axis, its slope against W (rad, shown in
+arcsec): the cross-axis sensitivity (an input-axis misalignment or a detuning spring). The closed
+form applies the same fit to tdfg.errormodel's total drift at each rate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tdfg import closedloop, errormodel, theory
+from tdfg import runner as runner_mod
+from tdfg.gyro import Gyro
+from tdfg.lab import station as st
+from tdfg.lab.sheet import Coefficient
+from tdfg.loop import LoopDesign
+
+TEST = "rate table"
+#: Fractions of the largest rate, each turned both ways.
+FRACTIONS = (0.05, 0.2, 0.5, 1.0)
+#: The largest rate as a fraction of the linear-range rate.
+FULL_SCALE_SHARE = 0.5
+
+
+def full_scale_rad_s(gyro: Gyro, loop: LoopDesign) -> float:
+    """The largest table rate: FULL_SCALE_SHARE of the lower of the linear-range rate
+    LINEAR_TILT_RAD kd/H (tdfg.errormodel: theta = -(H/kd) W, the report's 4.1-13) and the
+    torquer's limit saturation/H_c."""
+    sg = errormodel.Signals(gyro, loop)
+    kd = -float(np.real(sg.torque_dc_gain()[1, 0]))
+    w_lin = closedloop.LINEAR_TILT_RAD * kd / sg.h
+    w_sat = loop.saturation_n_m / theory.scale_factor_n_m_s(gyro)
+    return FULL_SCALE_SHARE * min(w_lin, w_sat)
+
+
+def mounts(station: st.Station) -> list[tuple[st.Position, st.Position]]:
+    """Case x, y and the spin axis z on the table's (vertical) axis, each from two starting
+    headings 180 degrees apart: the Earth rate's part across the table axis is opposite in the
+    two, and the mean of the pair cancels what is linear in it (the loop's lag of it and its
+    cross coupling with the table rate, which a window short of a whole turn does not average)."""
+    return [
+        (st.position("x on table", x="U", z="N"), st.position("x on table, turned", x="U", z="S")),
+        (st.position("y on table", x="E", z="S"), st.position("y on table, turned", x="W", z="N")),
+        (st.position("z on table", x="E", z="U"), st.position("z on table, turned", x="W", z="U")),
+    ]
+
+
+def rates(gyro: Gyro, loop: LoopDesign, fractions=FRACTIONS) -> np.ndarray:
+    full = full_scale_rad_s(gyro, loop)
+    return np.array([s * f * full for f in fractions for s in (1.0, -1.0)])
+
+
+def _runs(gyro, loop, station, fractions) -> list[tuple[st.Position, st.TableRate]]:
+    """(position, motion) per run: mount, rate, then the pair of headings (innermost)."""
+    out = []
+    for pair in mounts(station):
+        for w in rates(gyro, loop, fractions):
+            for pos in pair:
+                out.append((pos, st.table_rate(station, pos, float(w))))
+    return out
+
+
+@dataclass
+class RateTableResult:
+    coefficients: list[Coefficient]
+    full_scale_rad_s: float
+    readings: list[st.Reading]
+    conditions: dict = field(default_factory=dict)
+
+
+def tracking_error(gyro: Gyro, loop: LoopDesign, motion: st.TableRate, t0_s: float, t1_s: float) -> np.ndarray:
+    """(2,) the mean over [t0, t1] of the loop's linear tracking error (G(w) - 1) U of the Earth
+    rate's part across the table axis, which turns at the table rate (the report's 3.2-8 through
+    tdfg.loop.closed_loop_response): a lag of about H/kd, odd in the table rate, that a short
+    window would otherwise read as a cross-axis sensitivity."""
+    from tdfg import loop as loop_mod
+
+    out = np.zeros(2)
+    for w, u in motion.lines():
+        if w == 0.0:
+            continue
+        g = loop_mod.closed_loop_response(gyro, loop, w / (2 * math.pi))
+        err = (g - np.eye(2)) @ u[:2]
+        mean_phase = (np.exp(1j * w * t1_s) - np.exp(1j * w * t0_s)) / (1j * w * (t1_s - t0_s))
+        out += np.real(err * mean_phase)
+    return out
+
+
+def _drift(gyro: Gyro, loop: LoopDesign, station: st.Station, rate: np.ndarray, pos: st.Position) -> np.ndarray:
+    """(2,) the error model's total drift at the window's mean case rate, taken as constant: the
+    Earth rate's part across the table axis turns by |w| T over a window T (0.08 rad at full
+    scale over 0.1 s), so that its products with the table rate (the cross coupling H W_z theta)
+    take their value at the window's middle, not the zero mean of a whole turn."""
+    import tdfg.motion as mo
+
+    terms = errormodel.terms(
+        gyro,
+        loop,
+        mo.ConstantRate(tuple(rate)),
+        gravity_m_s2=tuple(pos.rotation.T @ station.gravity_local()),
+        only=tuple(x for x in errormodel.MECHANISMS if x != "loop_lag"),
+    )
+    return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+
+
+def _fit_axis(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    a = np.column_stack([np.ones_like(w), w, np.abs(w), w**3])
+    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+    resid = y - a @ coef
+    var = max(float((resid**2).sum()) / max(len(w) - a.shape[1], 1), float((se**2).mean()) if se is not None else 0.0)
+    cov = var * np.linalg.inv(a.T @ a)
+    return coef, np.sqrt(np.diag(cov))
+
+
+def _fit_cross(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[float, float]:
+    a = np.column_stack([np.ones_like(w), w, w * w])
+    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+    resid = y - a @ coef
+    var = max(float((resid**2).sum()) / max(len(w) - 3, 1), float((se**2).mean()) if se is not None else 0.0)
+    return float(coef[1]), float(math.sqrt(var * np.linalg.inv(a.T @ a)[1, 1]))
+
+
+#: Beyond three standard errors, the relative agreement asked (the time step's share: docs/lab.md).
+RELATIVE_TOLERANCE = 1e-3
+#: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) misses a term
+#: that grows with the speed loop's bandwidth: -1.15 ppm of -61.2 ppm at full scale (0.785 rad/s)
+#: with the SDG-1's 10 Hz speed loop, -2.48 ppm of -30.6 at 20 Hz, the same at time steps 2e-5 and
+#: 1e-5 s (docs/lab.md, "Rate table"); the nonlinearity is asked to agree within this share.
+NONLINEARITY_REMAINDER = 0.025
+
+
+def analyse(
+    gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st.Reading], fractions=FRACTIONS
+) -> RateTableResult:
+    runs = _runs(gyro, loop, station, fractions)
+    full = full_scale_rad_s(gyro, loop)
+    known_3 = np.array([m.mean_rate_rad_s(r.t0_s, r.t1_s) for (_, m), r in zip(runs, readings)])
+    track = np.array([tracking_error(gyro, loop, m, r.t0_s, r.t1_s) for (_, m), r in zip(runs, readings)])
+    known = known_3.copy()
+    known[:, :2] += track
+    ind = np.array([r.indicated_rate_rad_s for r in readings])
+    se = np.array([r.std_error_rad_s for r in readings])
+    pred = np.array([known[k, :2] + _drift(gyro, loop, station, known_3[k], p) for k, (p, _) in enumerate(runs)])
+    # the pair of headings: means (standard errors in quadrature)
+    known, ind, pred = (0.5 * (x[0::2] + x[1::2]) for x in (known, ind, pred))
+    se = 0.5 * np.sqrt(se[0::2] ** 2 + se[1::2] ** 2)
+    n = 2 * len(fractions)
+    coefs: list[Coefficient] = []
+
+    def add(quantity, symbol, kind, value, err, p, tol, note=""):
+        coefs.append(Coefficient(TEST, quantity, symbol, kind, float(value), float(err), float(p), float(tol), note))
+
+    for a, axis in enumerate("xy"):
+        sl = slice(a * n, (a + 1) * n)
+        w = known[sl, a]
+        c, e = _fit_axis(w, ind[sl, a], se[sl, a])
+        cp, _ = _fit_axis(w, pred[sl, a], None)
+        add(
+            f"scale-factor error, {axis} axis",
+            f"SF_{axis} - 1",
+            "ppm",
+            c[1] - 1.0,
+            e[1],
+            cp[1] - 1.0,
+            3 * e[1] + RELATIVE_TOLERANCE * abs(cp[1] - 1.0) + 1e-9,
+        )
+        add(
+            f"scale-factor asymmetry, {axis} axis",
+            f"A_{axis}",
+            "ppm",
+            2 * c[2] / c[1],
+            2 * e[2],
+            2 * cp[2] / cp[1],
+            6 * e[2] + RELATIVE_TOLERANCE * abs(2 * cp[2]) + 1e-9,
+        )
+        add(
+            f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
+            f"L_{axis}",
+            "ppm",
+            c[3] * full * full,
+            e[3] * full * full,
+            cp[3] * full * full,
+            3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9,
+            "closed form: the spin load alone; a term growing with the speed loop's bandwidth is missing "
+            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it, docs/lab.md)",
+        )
+        add(
+            f"bias on the table, {axis} axis",
+            f"B_{axis}",
+            "drift",
+            c[0],
+            e[0],
+            cp[0],
+            3 * e[0] + RELATIVE_TOLERANCE * abs(cp[0]) + 1e-10,
+        )
+    # cross-axis: output b against the rate about axis a (a = x, y, z)
+    for a, axis in enumerate("xyz"):
+        sl = slice(a * n, (a + 1) * n)
+        w = known[sl, a]
+        for b, out in enumerate("xy"):
+            if b == a:
+                continue
+            slope, err = _fit_cross(w, ind[sl, b] - known[sl, b], se[sl, b])
+            slope_p, _ = _fit_cross(w, pred[sl, b] - known[sl, b], None)
+            add(
+                f"cross-axis sensitivity, {out} output to rate about {axis}",
+                f"M_{out}{axis}",
+                "arcsec",
+                slope,
+                err,
+                slope_p,
+                3 * err + RELATIVE_TOLERANCE * abs(slope_p) + 1e-9,
+            )
+    return RateTableResult(coefs, full, readings, {**station.conditions(), "rates_rad_s": rates(gyro, loop, fractions)})
+
+
+def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, fractions=FRACTIONS) -> list:
+    return [st.read_task(gyro, loop, station, m) for _, m in _runs(gyro, loop, station, fractions)]
+
+
+def run(
+    gyro: Gyro,
+    loop: LoopDesign,
+    station: st.Station | None = None,
+    fractions=FRACTIONS,
+    runner: runner_mod.Runner | None = None,
+    progress: bool | None = None,
+) -> RateTableResult:
+    """The rate-table test (three mounts, the rates of :func:`rates` each)."""
+    station = station or st.Station()
+    readings = runner_mod.run(tasks(gyro, loop, station, fractions), runner, "rate table", progress)
+    return analyse(gyro, loop, station, readings, fractions)

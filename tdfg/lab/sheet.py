@@ -1,0 +1,149 @@
+"""The spec sheet: coefficients with their standard errors and closed-form predictions, written as
+Markdown, JSON and CSV with the test conditions in a header.
+
+Values are SI inside (rad/s, rad/s per m/s^2, ...); each coefficient carries the unit it is shown
+in and the factor from SI to that unit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tdfg import files, report
+from tdfg.units import DEG_HR_PER_RAD_S
+
+RAD_PER_ARCSEC = math.pi / (180 * 3600)
+
+
+def unit_factor(kind: str, gravity_m_s2: float) -> tuple[str, float]:
+    """The unit a coefficient of `kind` is shown in and the factor from its SI value. The g and g^2
+    coefficients are fitted per unit of the station's gravity (rad/s per g^k): only the rate
+    converts; `gravity_m_s2` converts the per-(m/s^2) kinds."""
+    table = {
+        "drift": ("deg/hr", DEG_HR_PER_RAD_S),
+        "g": ("deg/hr/g", DEG_HR_PER_RAD_S),
+        "g2": ("deg/hr/g^2", DEG_HR_PER_RAD_S),
+        "ppm": ("ppm", 1e6),
+        "arcsec": ("arcsec", 1.0 / RAD_PER_ARCSEC),
+        "hz": ("Hz", 1.0),
+        "deg": ("deg", 180.0 / math.pi),
+        "rad_s": ("rad/s", 1.0),
+        "n_m_per_rad": ("N m/rad", 1.0),
+        "ratio": ("", 1.0),
+        "deg_hr_per_rad_s2": ("deg/hr per rad/s^2", DEG_HR_PER_RAD_S),
+        "deg_hr_per_g2_rms": ("deg/hr per g^2", DEG_HR_PER_RAD_S * gravity_m_s2**2),
+        "deg_per_sqrt_hr": ("deg/sqrt(hr)", 180.0 / math.pi * 60.0),
+    }
+    return table[kind]
+
+
+@dataclass(frozen=True)
+class Coefficient:
+    """One row of the sheet. value, std_error and predicted are SI; predicted None where no closed
+    form applies (measured only); tolerance (SI) the agreement asked of it, None where not checked."""
+
+    test: str
+    quantity: str
+    symbol: str
+    kind: str
+    value: float
+    std_error: float
+    predicted: float | None = None
+    tolerance: float | None = None
+    note: str = ""
+
+    def ratio(self) -> float | None:
+        """value / predicted where the prediction is well above the measurement's resolution."""
+        if self.predicted is None or self.predicted == 0.0:
+            return None
+        if self.tolerance is not None and abs(self.predicted) <= self.tolerance:
+            return None
+        return self.value / self.predicted
+
+    def agrees(self) -> bool | None:
+        """|value - predicted| <= tolerance, None where unchecked."""
+        if self.predicted is None or self.tolerance is None:
+            return None
+        return abs(self.value - self.predicted) <= self.tolerance
+
+    def shown(self, gravity_m_s2: float) -> dict[str, Any]:
+        unit, f = unit_factor(self.kind, gravity_m_s2)
+        return {
+            "test": self.test,
+            "quantity": self.quantity,
+            "symbol": self.symbol,
+            "value": self.value * f,
+            "unit": unit,
+            "std_error": self.std_error * f,
+            "predicted": None if self.predicted is None else self.predicted * f,
+            "ratio": self.ratio(),
+            "tolerance": None if self.tolerance is None else self.tolerance * f,
+            "agrees": self.agrees(),
+            "note": self.note,
+        }
+
+
+HEADER = ("test", "quantity", "symbol", "value", "unit", "std_error", "predicted", "ratio", "agrees")
+
+
+def rows(coefficients: list[Coefficient], gravity_m_s2: float) -> list[dict[str, Any]]:
+    return [c.shown(gravity_m_s2) for c in coefficients]
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, bool):
+        return "yes" if v else "NO"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def markdown(title: str, conditions: dict[str, Any], coefficients: list[Coefficient], gravity_m_s2: float) -> str:
+    """The sheet as Markdown: a conditions list, then the table."""
+    lines = [f"# {title}", "", "## Test conditions", ""]
+    for k, v in conditions.items():
+        lines.append(f"- {k}: {_fmt(v) if not isinstance(v, (list, dict)) else report.json_text(v).strip()}")
+    lines += ["", "## Coefficients", ""]
+    lines.append("| " + " | ".join(HEADER) + " |")
+    lines.append("|" + "---|" * len(HEADER))
+    for r in rows(coefficients, gravity_m_s2):
+        lines.append("| " + " | ".join(_fmt(r[h]) for h in HEADER) + " |")
+    notes = [(c.symbol, c.note) for c in coefficients if c.note]
+    if notes:
+        lines += ["", "## Notes", ""]
+        lines += [f"- {s}: {n}" for s, n in notes]
+    return "\n".join(lines) + "\n"
+
+
+def csv(conditions: dict[str, Any], coefficients: list[Coefficient], gravity_m_s2: float) -> str:
+    """The sheet as CSV: '# key: value' header lines, then one row per coefficient."""
+    head = "".join(f"# {k}: {report.json_text(v).strip()}\n" for k, v in conditions.items())
+    body = report.csv_text(
+        (*HEADER, "tolerance", "note"),
+        [[r[h] for h in (*HEADER, "tolerance", "note")] for r in rows(coefficients, gravity_m_s2)],
+    )
+    return head + body
+
+
+def write(
+    out: str | Path, stem: str, title: str, conditions: dict, coefficients: list[Coefficient], gravity_m_s2: float
+) -> list[Path]:
+    """Write STEM.md, STEM.json and STEM.csv into `out`, together (tdfg.files.atomic_paths)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    texts = {
+        out / f"{stem}.md": markdown(title, conditions, coefficients, gravity_m_s2),
+        out / f"{stem}.json": report.json_text(
+            {"title": title, "conditions": conditions, "coefficients": rows(coefficients, gravity_m_s2)}
+        ),
+        out / f"{stem}.csv": csv(conditions, coefficients, gravity_m_s2),
+    }
+    with files.atomic_paths(*texts) as tmps:
+        for tmp, text in zip(tmps, texts.values()):
+            tmp.write_text(text, encoding="utf-8")
+    return list(texts)

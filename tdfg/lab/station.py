@@ -1,0 +1,341 @@
+"""The test station: a local-level frame at a latitude, the Earth's rate and gravity on the case,
+a dividing head that holds the case in orientations, a rate table and (tdfg.lab.vibration) a shaker.
+
+Frames: the MuJoCo world is the station's local-level frame, x East, y North, z Up (ENU). Gravity
+acts along -z with the stated magnitude; the Earth's rate is (0, W_E cos(lat), W_E sin(lat)) in it.
+The world is taken as inertial over a test: over a window of T seconds the local vertical turns by
+W_E T (7e-6 rad over 0.1 s), which moves a g-sensitive drift by that fraction at most.
+
+A position is the case attitude in the local-level frame, a rotation matrix whose columns are the
+case axes (x, y input axes; z the spin axis) in ENU. On the dividing head the case turns with the
+Earth: in case axes a constant rate R^T W_E, and gravity R^T g.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from tdfg import motion as mo
+from tdfg.errors import TdfgValueError
+from tdfg.model import ModelOptions
+
+#: Earth's sidereal rotation rate, rad/s (WGS 84).
+EARTH_RATE_RAD_S = 7.292115e-5
+#: Standard gravity, m/s^2 (the station's default; a test states the value it used).
+STANDARD_GRAVITY_M_S2 = 9.80665
+
+_DIRECTIONS = {
+    "E": (1.0, 0.0, 0.0),
+    "W": (-1.0, 0.0, 0.0),
+    "N": (0.0, 1.0, 0.0),
+    "S": (0.0, -1.0, 0.0),
+    "U": (0.0, 0.0, 1.0),
+    "D": (0.0, 0.0, -1.0),
+}
+
+
+class LabError(TdfgValueError):
+    """A station, position or test setting that cannot give a correct measurement."""
+
+
+@dataclass(frozen=True)
+class Station:
+    """Where the tests run: latitude (rad), gravity magnitude (m/s^2), model options (time step,
+    compliance model) and the measured window per run (s). Settle times come from the loop's
+    slowest closed-loop pole (tdfg.closedloop.ClosedLoop.default_settle_s)."""
+
+    latitude_rad: float = math.radians(45.0)
+    gravity_m_s2: float = STANDARD_GRAVITY_M_S2
+    earth_rate_rad_s: float = EARTH_RATE_RAD_S
+    timestep_s: float = 2.0e-5
+    compliance_model: str = "quasi_static"
+    window_s: float = 0.1
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.latitude_rad) and abs(self.latitude_rad) <= math.pi / 2):
+            raise LabError(f"latitude_rad: must lie in [-pi/2, pi/2], got {self.latitude_rad!r}")
+        if not (math.isfinite(self.gravity_m_s2) and 0.0 <= self.gravity_m_s2 <= 100.0):
+            raise LabError(f"gravity_m_s2: must lie in [0, 100] m/s^2, got {self.gravity_m_s2!r}")
+        if not (math.isfinite(self.earth_rate_rad_s) and abs(self.earth_rate_rad_s) < 1e-2):
+            raise LabError(f"earth_rate_rad_s: must be finite and below 1e-2 rad/s, got {self.earth_rate_rad_s!r}")
+        if not (math.isfinite(self.window_s) and self.window_s > 0):
+            raise LabError(f"window_s: must be a positive number of seconds, got {self.window_s!r}")
+        ModelOptions(timestep_s=self.timestep_s, compliance_model=self.compliance_model)  # validates both
+
+    def earth_rate_local(self) -> np.ndarray:
+        """(3,) the Earth's rate in ENU, rad/s."""
+        lat = self.latitude_rad
+        return self.earth_rate_rad_s * np.array([0.0, math.cos(lat), math.sin(lat)])
+
+    def gravity_local(self) -> np.ndarray:
+        """(3,) gravity in ENU, m/s^2 (down)."""
+        return np.array([0.0, 0.0, -self.gravity_m_s2])
+
+    def options(self) -> ModelOptions:
+        """The driven platform in this station's gravity."""
+        return ModelOptions(
+            platform="driven",
+            timestep_s=self.timestep_s,
+            gravity_m_s2=tuple(self.gravity_local()),
+            compliance_model=self.compliance_model,
+        )
+
+    def conditions(self) -> dict:
+        """The test conditions, for a report's header."""
+        return {
+            "latitude_deg": math.degrees(self.latitude_rad),
+            "gravity_m_s2": self.gravity_m_s2,
+            "earth_rate_rad_s": self.earth_rate_rad_s,
+            "frame": "local level, x East, y North, z Up",
+            "timestep_s": self.timestep_s,
+            "compliance_model": self.compliance_model,
+            "window_s": self.window_s,
+        }
+
+
+@dataclass(frozen=True)
+class Position:
+    """A case attitude on the dividing head: `matrix` (3, 3), columns the case x, y, z axes in ENU."""
+
+    name: str
+    matrix: tuple[tuple[float, ...], ...] = field(repr=False)
+
+    @property
+    def rotation(self) -> np.ndarray:
+        return np.asarray(self.matrix, float)
+
+    def quat(self) -> np.ndarray:
+        """(4,) MuJoCo (w, x, y, z) of the case attitude."""
+        q = np.zeros(4)
+        mujoco.mju_mat2Quat(q, self.rotation.flatten())
+        return q
+
+    def specific_force_case(self, station: Station) -> np.ndarray:
+        """(3,) specific force on the held case, case axes, m/s^2 (f = -g: up, +g)."""
+        return self.rotation.T @ -station.gravity_local()
+
+    def earth_rate_case(self, station: Station) -> np.ndarray:
+        """(3,) the Earth's rate in case axes, rad/s."""
+        return self.rotation.T @ station.earth_rate_local()
+
+
+def position(name: str, x: str | np.ndarray, z: str | np.ndarray) -> Position:
+    """The position with case x along `x` and the spin axis z along `z` (ENU vectors or letters
+    E, N, U, W, S, D); y = z cross x. The two must be orthogonal."""
+    xv = np.asarray(_DIRECTIONS[x] if isinstance(x, str) else x, float)
+    zv = np.asarray(_DIRECTIONS[z] if isinstance(z, str) else z, float)
+    xv, zv = xv / np.linalg.norm(xv), zv / np.linalg.norm(zv)
+    if abs(xv @ zv) > 1e-12:
+        raise LabError(f"position {name!r}: case x and spin axis z must be orthogonal, got x.z = {xv @ zv:.3g}")
+    yv = np.cross(zv, xv)
+    r = np.column_stack([xv, yv, zv])
+    return Position(name, tuple(tuple(float(v) for v in row) for row in r))
+
+
+def tilted(name: str, base: Position, case_axis: int, angle_rad: float) -> Position:
+    """`base` turned by angle_rad about its own case axis `case_axis` (0, 1, 2)."""
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    i, j = [(1, 2), (2, 0), (0, 1)][case_axis]
+    rot = np.eye(3)
+    rot[i, i], rot[i, j], rot[j, i], rot[j, j] = c, -s, s, c
+    r = base.rotation @ rot
+    return Position(name, tuple(tuple(float(v) for v in row) for row in r))
+
+
+@dataclass(frozen=True)
+class Held(mo.ConstantRate):
+    """The case held in a position, turning with the Earth: a constant rate in case axes from the
+    position's attitude (``initial_quat``)."""
+
+    quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+    label: str = ""
+
+    def initial_quat(self):
+        return np.asarray(self.quat, float)
+
+    def describe(self):
+        return f"held {self.label} (Earth rate [{self.rate_rad_s[0]:.4g}, {self.rate_rad_s[1]:.4g}, " + (
+            f"{self.rate_rad_s[2]:.4g}] rad/s)"
+        )
+
+
+def held(station: Station, pos: Position) -> Held:
+    """The motion of the case in `pos` on the dividing head."""
+    return Held(tuple(pos.earth_rate_case(station)), tuple(pos.quat()), pos.name)
+
+
+@dataclass(frozen=True)
+class TableRate(mo.Motion):
+    """The case on a rate table whose axis is the local vertical, turning at `rate_rad_s` (about
+    Up, right-handed), in `pos` at t = 0 with its case axis `table_axis` vertical, and with the
+    Earth. In case axes the rate is w e_a + R_a(-w t) u + (W_E . e_a) e_a, u the Earth rate's part
+    across the table axis at t = 0 (it turns backwards at the table rate): constant plus a line
+    at w, Re(U exp(i w t)) with U = u + i (e_a x u)."""
+
+    rate_rad_s: float = 0.0
+    table_axis: int = 0
+    quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+    earth_case_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    label: str = ""
+
+    def _parts(self):
+        e = np.zeros(3)
+        e[self.table_axis] = 1.0
+        w_e = np.asarray(self.earth_case_rad_s, float)
+        along = (w_e @ e) * e
+        u = w_e - along
+        return e, along, u, np.cross(e, u)
+
+    def angular_rate(self, t):
+        e, along, u, b = self._parts()
+        t = np.atleast_1d(np.asarray(t, float))
+        w = self.rate_rad_s
+        return (w * e + along)[None, :] + np.cos(w * t)[:, None] * u - np.sin(w * t)[:, None] * b
+
+    def angular_accel(self, t):
+        _, _, u, b = self._parts()
+        t = np.atleast_1d(np.asarray(t, float))
+        w = self.rate_rad_s
+        return -w * np.sin(w * t)[:, None] * u - w * np.cos(w * t)[:, None] * b
+
+    def initial_quat(self):
+        return np.asarray(self.quat, float)
+
+    def max_frequency_rad_s(self):
+        return abs(self.rate_rad_s)
+
+    def lines(self):
+        e, along, u, b = self._parts()
+        u0 = np.zeros(6, complex)
+        u0[:3] = self.rate_rad_s * e + along
+        out = [(0.0, u0)]
+        if self.rate_rad_s != 0.0 and np.any(u):
+            u1 = np.zeros(6, complex)
+            u1[:3] = u + 1j * b
+            out.append((abs(self.rate_rad_s), u1 if self.rate_rad_s > 0 else np.conj(u1)))
+        return out
+
+    def constant_rate_rad_s(self):
+        return None
+
+    def mean_rate_rad_s(self, t0_s: float, t1_s: float) -> np.ndarray:
+        """(3,) the exact mean case rate over [t0, t1], rad/s: the known input of a window."""
+        e, along, u, b = self._parts()
+        w = self.rate_rad_s
+        if w == 0.0:
+            return along + u
+        span = t1_s - t0_s
+        ci = (math.sin(w * t1_s) - math.sin(w * t0_s)) / (w * span)
+        si = (math.cos(w * t0_s) - math.cos(w * t1_s)) / (w * span)
+        return w * e + along + ci * u - si * b
+
+    def describe(self):
+        return f"rate table {self.rate_rad_s:.6g} rad/s about case {'xyz'[self.table_axis]} ({self.label})"
+
+
+def table_rate(station: Station, pos: Position, rate_rad_s: float) -> TableRate:
+    """The case in `pos` on the rate table turning at rate_rad_s; `pos` must hold one case axis
+    vertical (it becomes the table axis)."""
+    up = pos.rotation.T @ np.array([0.0, 0.0, 1.0])
+    axis = int(np.argmax(np.abs(up)))
+    if abs(abs(up[axis]) - 1.0) > 1e-9:
+        raise LabError(f"position {pos.name!r}: the rate table needs a case axis vertical")
+    # the table turns about Up; in case axes that is sign(up_a) e_a
+    return TableRate(
+        float(rate_rad_s * np.sign(up[axis])), axis, tuple(pos.quat()), tuple(pos.earth_rate_case(station)), pos.name
+    )
+
+
+# --------------------------------------------------------------------------- one reading
+
+#: Batches over which a window's standard error is taken (batch means: the output is correlated
+#: over the loop's time constants, shorter than a batch of a window of 0.05 s or more).
+BATCHES = 5
+
+
+@dataclass(frozen=True)
+class Reading:
+    """What one run of the gyro at the station gave over its measured window [t0, t1].
+
+    indicated_rate_rad_s (2,): mean indicated rate, case x and y (the loop's torque / H_c);
+    std_error_rad_s (2,): its standard error, from the batch means of the drift; true_rate_rad_s (3,): the mean
+    case rate read from the simulated case; specific_force_m_s2 (3,): the case accelerometer's mean."""
+
+    motion: str
+    t0_s: float
+    t1_s: float
+    indicated_rate_rad_s: np.ndarray
+    std_error_rad_s: np.ndarray
+    true_rate_rad_s: np.ndarray
+    specific_force_m_s2: np.ndarray
+    faults: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict:
+        return {
+            "motion": self.motion,
+            "window_s": [self.t0_s, self.t1_s],
+            "indicated_rate_rad_s": self.indicated_rate_rad_s.tolist(),
+            "std_error_rad_s": self.std_error_rad_s.tolist(),
+            "true_rate_rad_s": self.true_rate_rad_s.tolist(),
+            "specific_force_m_s2": self.specific_force_m_s2.tolist(),
+            "faults": list(self.faults),
+        }
+
+
+def read(
+    gyro,
+    loop,
+    station: Station,
+    motion: mo.Motion,
+    window_s: float | None = None,
+    settle_s: float | None = None,
+    output_rate_hz: float = 1000.0,
+) -> Reading:
+    """Run the gyro under its loop at the station under `motion`: settle (default: 12 time
+    constants of the slowest closed-loop pole), then measure window_s (default the station's).
+    A runner task (see :func:`read_task`)."""
+    from tdfg.closedloop import ClosedLoop
+
+    cl = ClosedLoop(gyro, loop, station.options(), output_rate_hz=output_rate_hz)
+    window = station.window_s if window_s is None else window_s
+    res = cl.run(motion, window, settle_s=settle_s, record=True, progress=False)
+    a = res.arrays()
+    t_end = a["time_s"]
+    dt = 1.0 / output_rate_hz
+    sel = t_end > res.settle_s + 0.5 * dt
+    # the standard error of the window's mean indicated rate is that of its drift (indicated - true
+    # per output interval): the input itself is deterministic and known
+    inc = (a["indicated_increment_rad"][sel] - a["true_increment_rad"][sel, :2]) / dt  # (k, 2)
+    k = (len(inc) // BATCHES) * BATCHES
+    batches = inc[:k].reshape(BATCHES, -1, 2).mean(axis=1)
+    se = batches.std(axis=0, ddof=1) / math.sqrt(BATCHES)
+    s = res.stats
+    return Reading(
+        motion.describe(),
+        float(res.settle_s),
+        float(res.settle_s + window),
+        s.mean_indicated_rate_rad_s.copy(),
+        se,
+        s.mean_true_rate_rad_s.copy(),
+        s.mean_specific_force_m_s2.copy(),
+        tuple(res.faults()),
+    )
+
+
+def read_task(gyro, loop, station: Station, motion: mo.Motion, window_s: float | None = None):
+    """The runner task of :func:`read` (tdfg.runner), its cost the simulated seconds."""
+    from tdfg import runner
+
+    return runner.task(
+        read,
+        cost=station.window_s if window_s is None else window_s,
+        gyro=gyro,
+        loop=loop,
+        station=station,
+        motion=motion,
+        window_s=window_s,
+    )

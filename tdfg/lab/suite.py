@@ -1,0 +1,138 @@
+"""The lab's tests by name, and the whole lab as one batch of runs (the spec sheet).
+
+Each test is a registered :class:`LabTest`: ``tasks(gyro, loop, station, quick)`` gives its runner
+tasks, ``analyse(gyro, loop, station, results, quick)`` its coefficients. ``run(names, ...)``
+submits every test's tasks in one map, so that the runner keeps all workers busy and a killed
+lab resumes from its store.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from tdfg import runner as runner_mod
+from tdfg.gyro import Gyro
+from tdfg.lab import multiposition, ratetable
+from tdfg.lab import station as st
+from tdfg.lab.sheet import Coefficient
+from tdfg.loop import LoopDesign
+
+
+@dataclass(frozen=True)
+class LabTest:
+    name: str
+    summary: str
+    tasks: Callable[[Gyro, LoopDesign, st.Station, bool], list]
+    analyse: Callable[[Gyro, LoopDesign, st.Station, list, bool], tuple[list[Coefficient], dict]]
+
+
+def _mp_tasks(gyro, loop, station, quick):
+    return multiposition.tasks(gyro, loop, station, multiposition.positions("short" if quick else "full"))
+
+
+def _mp_analyse(gyro, loop, station, results, quick):
+    pos = multiposition.positions("short" if quick else "full")
+    res = multiposition.analyse(gyro, loop, station, pos, results)
+    return res.coefficients, {
+        "positions": [p.name for p in pos],
+        "condition_number": res.fit.condition_number,
+        "residual_rms_rad_s": res.fit.residual_rms_rad_s,
+        "earth_rate_check_rad_s": res.earth_check_rad_s,
+        "readings": [r.to_dict() for r in results],
+    }
+
+
+QUICK_FRACTIONS = (0.2, 1.0)
+
+
+def _rt_tasks(gyro, loop, station, quick):
+    return ratetable.tasks(gyro, loop, station, QUICK_FRACTIONS if quick else ratetable.FRACTIONS)
+
+
+def _rt_analyse(gyro, loop, station, results, quick):
+    fr = QUICK_FRACTIONS if quick else ratetable.FRACTIONS
+    res = ratetable.analyse(gyro, loop, station, results, fr)
+    return res.coefficients, {
+        "full_scale_rad_s": res.full_scale_rad_s,
+        "rates_rad_s": ratetable.rates(gyro, loop, fr),
+        "readings": [r.to_dict() for r in results],
+    }
+
+
+TESTS: dict[str, LabTest] = {
+    t.name: t
+    for t in (
+        LabTest(
+            "multiposition",
+            "dividing head: bias, g- and g^2-sensitive drift per axis, least squares",
+            _mp_tasks,
+            _mp_analyse,
+        ),
+        LabTest(
+            "ratetable",
+            "rate table: scale factor, asymmetry, nonlinearity, cross-axis sensitivity",
+            _rt_tasks,
+            _rt_analyse,
+        ),
+    )
+}
+
+
+def names() -> list[str]:
+    return list(TESTS)
+
+
+def check_names(which: list[str]) -> list[str]:
+    unknown = [n for n in which if n not in TESTS]
+    if unknown:
+        raise st.LabError(f"test: unknown {', '.join(unknown)} (known: {', '.join(TESTS)}, all)")
+    return which
+
+
+@dataclass
+class LabResult:
+    gyro: str
+    loop: str
+    coefficients: list[Coefficient]
+    details: dict[str, Any]
+    conditions: dict[str, Any]
+
+    def disagreements(self) -> list[Coefficient]:
+        return [c for c in self.coefficients if c.agrees() is False]
+
+
+def run(
+    gyro: Gyro,
+    loop: LoopDesign,
+    station: st.Station | None = None,
+    which: list[str] | None = None,
+    quick: bool = False,
+    runner: runner_mod.Runner | None = None,
+    progress: bool | None = None,
+) -> LabResult:
+    """Run the named tests (default all) as one batch; their coefficients in order."""
+    station = station or st.Station()
+    which = check_names(list(which) if which is not None else names())
+    per = {n: TESTS[n].tasks(gyro, loop, station, quick) for n in which}
+    flat = [t for n in which for t in per[n]]
+    results = runner_mod.run(flat, runner, "lab", progress)
+    coefs: list[Coefficient] = []
+    details: dict[str, Any] = {}
+    k = 0
+    for n in which:
+        mine = results[k : k + len(per[n])]
+        k += len(per[n])
+        c, d = TESTS[n].analyse(gyro, loop, station, mine, quick)
+        coefs += c
+        details[n] = d
+    conditions = {
+        "gyro": gyro.name,
+        "loop": loop.name,
+        **station.conditions(),
+        "tests": which,
+        "runs": len(flat),
+        "quick": quick,
+    }
+    return LabResult(gyro.name, loop.name, coefs, details, conditions)

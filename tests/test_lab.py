@@ -1,0 +1,177 @@
+"""The virtual test lab (tdfg.lab) against closed forms: the station's frames, the quasi-static
+compliance against the sprung rotor, the multi-position and rate-table coefficients."""
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tdfg import errormodel, theory
+from tdfg import loop as loop_mod
+from tdfg import motion as mo
+from tdfg.closedloop import ClosedLoop
+from tdfg.lab import multiposition as mp
+from tdfg.lab import ratetable as rt
+from tdfg.lab import sheet
+from tdfg.lab import station as st
+from tdfg.model import ModelOptions
+from tdfg.units import DEG_HR_PER_RAD_S
+
+#: The report's Table 5.2-1: major compliance 1.42e-12 cm/dyne = 1.42e-9 m/N
+ANCHOR_COMPLIANCE_M_PER_N = 1.42e-12 * 1e-2 / 1e-5
+
+
+def test_station_frames():
+    """ENU: the Earth's rate (0, W cos lat, W sin lat); a position's case axes; f = +g up."""
+    s = st.Station(latitude_rad=math.radians(30.0))
+    w = st.EARTH_RATE_RAD_S
+    np.testing.assert_allclose(s.earth_rate_local(), [0, w * math.cos(math.radians(30)), w / 2], rtol=1e-15)
+    p = st.position("x up", x="U", z="N")  # y = z x x = N x U = E
+    np.testing.assert_allclose(p.rotation[:, 1], [1, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(p.specific_force_case(s), [s.gravity_m_s2, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(p.earth_rate_case(s), [w / 2, 0, w * math.cos(math.radians(30))], atol=1e-18)
+    with pytest.raises(st.LabError, match="orthogonal"):
+        st.position("bad", x="U", z="U")
+    with pytest.raises(st.LabError, match="latitude_rad"):
+        st.Station(latitude_rad=2.0)
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_table_rate_lines_and_window_mean(sign):
+    """The table motion's rate is its lines (constant + the Earth rate turning at -w) and its
+    exact window mean is the integral of the rate (Simpson over 2001 points)."""
+    s = st.Station()
+    m = st.table_rate(s, st.position("z up", x="E", z="U"), sign * 0.7)
+    t = np.linspace(0.3, 0.45, 2001)
+    rate = m.angular_rate(t)
+    from_lines = sum(np.real(np.outer(np.exp(1j * w * t), u[:3])) for w, u in m.lines())
+    np.testing.assert_allclose(rate, from_lines, atol=1e-17)
+    from scipy.integrate import simpson
+
+    mean = simpson(rate, x=t, axis=0) / (t[-1] - t[0])
+    np.testing.assert_allclose(m.mean_rate_rad_s(0.3, 0.45), mean, atol=1e-16)
+    np.testing.assert_allclose(np.gradient(rate, t, axis=0)[5:-5], m.angular_accel(t)[5:-5], atol=1e-11)
+
+
+def test_quasi_static_compliance_matches_sprung(sdg1):
+    """Where both run (K = diag(2, 2, 10) e-7 m/N: a 712 Hz mode, 70 steps a period at 2e-5 s), the
+    quasi-static compliance torque m^2 (K f) x f and the sprung slides give the same anisoelastic
+    drift at 45 degrees (f_x = f_z = g/sqrt 2): measured 1.4e-6 apart, and each within 2e-6 of the
+    closed form m^2 (K_a - K_r) f_x f_z / H_c. Tolerance 1e-4 (the sprung rotor starts at its sag;
+    released undisplaced it was 0.2 % off)."""
+    g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    loop = loop_mod.preset("50hz", g)
+    s = 9.80665 / math.sqrt(2)
+    grav = (-s, 0.0, -s)
+    drift = {}
+    for model in ("sprung", "quasi_static"):
+        cl = ClosedLoop(g, loop, ModelOptions(platform="driven", gravity_m_s2=grav, compliance_model=model))
+        drift[model] = cl.run(mo.Motion(), 0.05).stats.mean_drift_rad_s
+    closed = g.rotor.mass_kg**2 * 8e-7 * s * s / theory.scale_factor_n_m_s(g)
+    assert errormodel.terms(g, loop, gravity_m_s2=grav)["compliance"].drift_rad_s[0] == pytest.approx(closed, rel=1e-12)
+    assert drift["quasi_static"][0] == pytest.approx(drift["sprung"][0], rel=1e-4)
+    assert drift["quasi_static"][0] == pytest.approx(closed, rel=1e-4)
+    assert abs(drift["sprung"][1]) < 1e-4 * closed
+
+
+@pytest.fixture(scope="module")
+def unbalanced(sdg1):
+    """The SDG-1 with its rotor's centre of mass 1 um above the support and the report's major
+    compliance along the spin axis, through the short multi-position test (12 positions,
+    0.05 s windows, 50 Hz loop)."""
+    g = sdg1.replace(rotor={"com_offset_m": 1e-6, "compliance_m_per_n": (1e-15, 1e-15, ANCHOR_COMPLIANCE_M_PER_N)})
+    loop = loop_mod.preset("50hz", g)
+    station = st.Station(window_s=0.05)
+    return g, station, mp.run(g, loop, station, kind="short")
+
+
+def _coef(res, symbol):
+    return next(c for c in res.coefficients if c.symbol == symbol)
+
+
+def test_anchor_arithmetic():
+    """Table 5.2-1: m = 250 g, H = 8.84e5 g cm^2/s, K = 1.42e-12 cm/dyne 'corresponds to 0.02
+    deg/hr/g^2': m^2 K g^2 / H = 0.0199 deg/hr/g^2 (with the rotor's H; SI throughout)."""
+    m, h = 0.25, 8.84e5 * 1e-7
+    d = m * m * ANCHOR_COMPLIANCE_M_PER_N * 9.80665**2 / h * DEG_HR_PER_RAD_S
+    assert d == pytest.approx(0.0199, abs=5e-5)
+    assert round(d, 2) == 0.02
+
+
+def test_multiposition_mass_unbalance(unbalanced):
+    """D_x(x) = D_y(y) = -m dz g / H_c (the report's 4.2-3, 4.2-4): measured 1 + 8e-9; the cross
+    terms D_x(y), D_y(x) and the spin-axis terms stay at the floor."""
+    g, station, res = unbalanced
+    expect = -g.rotor.mass_kg * 1e-6 * station.gravity_m_s2 / theory.scale_factor_n_m_s(g)
+    assert expect < 0  # centre of mass above the support: f along +x gives a negative x drift
+    assert mp.explicit(g, station)["mass_unbalance_rad_s_per_g"] == pytest.approx(expect, rel=1e-14)
+    for sym in ("D_x(x)", "D_y(y)"):
+        c = _coef(res, sym)
+        assert abs(c.value - expect) <= 3 * c.std_error + 1e-4 * abs(expect), (sym, c.value, expect)
+        assert c.agrees()
+    for sym in ("D_x(y)", "D_y(x)", "D_x(z)", "D_y(z)"):
+        assert abs(_coef(res, sym).value) < 1e-5 * abs(expect), sym
+
+
+def test_multiposition_anisoelastic_anchor(unbalanced):
+    """D_x(xz) = D_y(yz) = m^2 (K_a - K_r) g^2 / H_c = 0.0198 deg/hr/g^2 (H_c with the gimbals,
+    0.8 % above the rotor's H); measured within its fit's standard error (about 1e-3 of it)."""
+    g, station, res = unbalanced
+    expect = mp.explicit(g, station)["anisoelastic_rad_s_per_g2"]
+    assert expect * DEG_HR_PER_RAD_S == pytest.approx(0.0198, abs=1e-4)
+    for sym in ("D_x(xz)", "D_y(yz)"):
+        c = _coef(res, sym)
+        assert c.std_error < 3e-3 * expect
+        assert abs(c.value - expect) <= 3 * c.std_error + 1e-3 * abs(expect), (sym, c.value, expect)
+    assert all(c.agrees() for c in res.coefficients), [c.symbol for c in res.coefficients if not c.agrees()]
+    assert res.fit.condition_number < 20
+    assert res.earth_check_rad_s < 1e-9  # the driven case turns with the Earth
+
+
+def test_positions_refuse_an_unidentifiable_set():
+    s = st.Station()
+    with pytest.raises(st.LabError, match="rank"):
+        mp.fit(mp.design_matrix(s, mp.positions("short")[:6]), np.zeros((6, 2)))
+
+
+@pytest.fixture(scope="module")
+def table(sdg1):
+    """1 % above tune, torquer asymmetry 1e-4, 50 Hz loop: two rates each way per mount."""
+    g = sdg1.replace(motor={"spin_rate_rad_s": 1.01 * sdg1.motor.spin_rate_rad_s})
+    loop = loop_mod.preset("50hz", g, scale_factor_asymmetry=1e-4)
+    station = st.Station(window_s=0.04)
+    return g, loop, rt.run(g, loop, station, fractions=(0.3, 1.0))
+
+
+def test_rate_table_asymmetry_and_misalignment(table):
+    """Asymmetry (S+ - S-)/S = -a on x, +a on y (M_act = M (1 +- a/2), measured 0.99966 of it); the
+    detuning spring
+    K = k - J N^2 reads as a cross-axis sensitivity M_yx = -M_xy (the report's 4.3-10); the rate
+    about the spin axis gives none. Each within its tolerance of the closed form."""
+    g, loop, res = table
+    a = _coef(res, "A_x")
+    assert a.value == pytest.approx(-1e-4, rel=1e-3)
+    assert _coef(res, "A_y").value == pytest.approx(1e-4, rel=1e-3)
+    mx, my = _coef(res, "M_yx"), _coef(res, "M_xy")
+    for c in (mx, my):  # measured 1.027 and 1.023 here (the fit's standard error 1.1 and 1.9 %)
+        assert c.std_error < 0.02 * abs(c.predicted) and c.agrees(), (c.symbol, c.value, c.predicted)
+    assert mx.value * my.value < 0
+    assert abs(_coef(res, "M_xz").value) < 1e-3 * abs(mx.value)
+    bad = [c.symbol for c in res.coefficients if c.agrees() is False]
+    assert not bad, bad
+
+
+def test_sheet_writes_all_three(tmp_path):
+    c = [sheet.Coefficient("t", "drift", "D", "g2", 1e-7, 1e-10, 1.0001e-7, 1e-9)]
+    paths = sheet.write(tmp_path, "s", "title", {"latitude_deg": 45.0}, c, 9.80665)
+    assert [p.name for p in paths] == ["s.md", "s.json", "s.csv"]
+    assert "deg/hr/g^2" in paths[0].read_text() and "# latitude_deg: 45.0" in paths[2].read_text()
+    assert c[0].ratio() == pytest.approx(1 / 1.0001) and c[0].agrees()
+
+
+def test_cli_refuses_unknown_test():
+    res = subprocess.run([sys.executable, "-m", "tdfg.cli", "lab", "bogus"], capture_output=True, text=True)
+    assert res.returncode == 2
+    assert res.stderr.strip().count("\n") == 0 and "bogus" in res.stderr and "multiposition" in res.stderr

@@ -29,6 +29,7 @@ def unit_factor(kind: str, gravity_m_s2: float) -> tuple[str, float]:
         "ppm": ("ppm", 1e6),
         "arcsec": ("arcsec", 1.0 / RAD_PER_ARCSEC),
         "hz": ("Hz", 1.0),
+        "rad_s_hz": ("Hz", 1.0 / (2 * math.pi)),
         "deg": ("deg", 180.0 / math.pi),
         "rad_s": ("rad/s", 1.0),
         "n_m_per_rad": ("N m/rad", 1.0),

@@ -273,6 +273,10 @@ class Reading:
     true_rate_rad_s: np.ndarray
     specific_force_m_s2: np.ndarray
     faults: tuple[str, ...] = ()
+    # (2,) indicated - true, the constant of a least-squares fit with the motion's line and its
+    # second harmonic (a window that is no whole number of periods of a line, such as the spin
+    # frequency's on the loop's sample grid, leaves part of the linear response in a plain mean)
+    drift_fit_rad_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     def to_dict(self) -> dict:
         return {
@@ -283,6 +287,7 @@ class Reading:
             "true_rate_rad_s": self.true_rate_rad_s.tolist(),
             "specific_force_m_s2": self.specific_force_m_s2.tolist(),
             "faults": list(self.faults),
+            "drift_fit_rad_s": self.drift_fit_rad_s.tolist(),
         }
 
 
@@ -310,6 +315,20 @@ def read(
     # the standard error of the window's mean indicated rate is that of its drift (indicated - true
     # per output interval): the input itself is deterministic and known
     inc = (a["indicated_increment_rad"][sel] - a["true_increment_rad"][sel, :2]) / dt  # (k, 2)
+    w_line = motion.max_frequency_rad_s()
+    if w_line > 0:
+        # the tracking error of a vibration is deterministic: its lines (and their second harmonics)
+        # are fitted out before the batches, which would otherwise hold parts of periods
+        tt = t_end[sel] - 0.5 * dt
+        basis = [np.ones_like(tt)]
+        for w in (w_line, 2 * w_line):
+            basis += [np.cos(w * tt), np.sin(w * tt)]
+        b = np.column_stack(basis)
+        coef, *_ = np.linalg.lstsq(b, inc, rcond=None)
+        inc = inc - b[:, 1:] @ coef[1:]
+        drift_fit = coef[0]
+    else:
+        drift_fit = inc.mean(axis=0)
     k = (len(inc) // BATCHES) * BATCHES
     batches = inc[:k].reshape(BATCHES, -1, 2).mean(axis=1)
     se = batches.std(axis=0, ddof=1) / math.sqrt(BATCHES)
@@ -323,19 +342,31 @@ def read(
         s.mean_true_rate_rad_s.copy(),
         s.mean_specific_force_m_s2.copy(),
         tuple(res.faults()),
+        np.asarray(drift_fit, float),
     )
 
 
-def read_task(gyro, loop, station: Station, motion: mo.Motion, window_s: float | None = None):
+def settle_time_s(gyro, loop, time_constants: float = 12.0) -> float:
+    """`time_constants` of the slowest closed-loop pole (tdfg.loop.closed_loop_poles), s: 12 is
+    the closed loop's default (a transient left at e^-12 of itself)."""
+    from tdfg import loop as loop_mod
+
+    return time_constants / float(np.min(np.abs(loop_mod.closed_loop_poles(gyro, loop).real)))
+
+
+def read_task(
+    gyro, loop, station: Station, motion: mo.Motion, window_s: float | None = None, settle_s: float | None = None
+):
     """The runner task of :func:`read` (tdfg.runner), its cost the simulated seconds."""
     from tdfg import runner
 
     return runner.task(
         read,
-        cost=station.window_s if window_s is None else window_s,
+        cost=(station.window_s if window_s is None else window_s) + (settle_s or 0.1),
         gyro=gyro,
         loop=loop,
         station=station,
         motion=motion,
         window_s=window_s,
+        settle_s=settle_s,
     )

@@ -14,7 +14,7 @@ from typing import Any
 
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
-from tdfg.lab import multiposition, ratetable
+from tdfg.lab import multiposition, ratetable, response, vibration
 from tdfg.lab import station as st
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
@@ -75,6 +75,24 @@ TESTS: dict[str, LabTest] = {
             "rate table: scale factor, asymmetry, nonlinearity, cross-axis sensitivity",
             _rt_tasks,
             _rt_analyse,
+        ),
+        LabTest(
+            "response",
+            "angular vibrator: gain and phase against frequency, the -3 dB bandwidth",
+            response.response_tasks,
+            response.response_analyse,
+        ),
+        LabTest(
+            "tuning",
+            "free precession at five speeds: tuned speed, spring rate against speed",
+            response.tuning_tasks,
+            response.tuning_analyse,
+        ),
+        LabTest(
+            "vibration",
+            "shaker and angular vibrator: rectified drift, swept through N and 2N",
+            vibration.tasks,
+            vibration.analyse,
         ),
     )
 }

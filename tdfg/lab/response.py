@@ -1,0 +1,236 @@
+"""Frequency response and bandwidth of the captured gyro, and the tuned-speed test with the spring
+rate against speed.
+
+Frequency response (docs/lab.md): the case on an angular vibrator, a rate sinusoid about case x at
+each test frequency, the gyro held spin axis up at the station. The gain and phase of the x output
+against the true case rate (the phasor of each at the vibration frequency, least squares over the
+measured window, as the bandwidth scenario reads them) against the sampled closed loop
+(tdfg.loop.closed_loop_response, the report's 3.2-8); the bandwidth is where the gain crosses
+1/sqrt 2, interpolated in the measured gains and found by root search in the closed form.
+
+Tuned speed (tdfg.tuning): the free precession of the released rotor at five spin speeds about the
+analytic tuned speed; the spring rate at each speed is K = -p H (p the precession rate), against the
+exact linear model's (tdfg.theory.precession_mode).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import optimize
+
+from tdfg import loop as loop_mod
+from tdfg import measure, theory, tuning
+from tdfg import runner as runner_mod
+from tdfg.gyro import Gyro
+from tdfg.lab import station as st
+from tdfg.lab.sheet import Coefficient
+from tdfg.loop import LoopDesign
+from tdfg.model import ModelOptions
+from tdfg.motion import AngularSine
+
+TEST_RESPONSE = "frequency response"
+TEST_TUNING = "tuned speed"
+#: Test frequencies as fractions of the loop's nominal bandwidth (its sample rate bounds them).
+FRACTIONS = (0.2, 0.5, 0.8, 1.0, 1.2, 1.6, 2.4)
+QUICK_FRACTIONS = (0.5, 1.0, 1.6)
+#: Rate amplitude, rad/s: a deflection of about W/w_b, well inside the linear range.
+AMPLITUDE_RAD_S = 0.02
+OUTPUT_RATE_HZ = 5000.0
+
+
+def nominal_bandwidth_hz(gyro: Gyro, loop: LoopDesign) -> float:
+    """The closed-loop -3 dB frequency of the x output (closed form), Hz."""
+
+    def gain(f):
+        return abs(loop_mod.closed_loop_response(gyro, loop, f)[0, 0]) - 1 / math.sqrt(2)
+
+    hi = 1.0
+    while gain(hi) > 0 and hi < loop.sample_rate_hz / 4:
+        hi *= 1.5
+    return float(optimize.brentq(gain, hi / 1.5 if hi > 1.0 else 1e-3, hi, xtol=1e-9))
+
+
+def phasor_run(gyro: Gyro, loop: LoopDesign, station: st.Station, frequency_hz: float, window_s: float) -> dict:
+    """One sinusoid about case x: the complex gain x output / true x rate, and y output / true x
+    rate (cross-axis), over the measured window (a runner task)."""
+    from tdfg.closedloop import ClosedLoop
+
+    pos = st.position("z up", x="E", z="U")
+    motion = st.held(station, pos) + AngularSine("x", AMPLITUDE_RAD_S, frequency_hz)
+    cl = ClosedLoop(gyro, loop, station.options(), output_rate_hz=OUTPUT_RATE_HZ)
+    periods = max(1, round(window_s * frequency_hz))
+    res = cl.run(motion, periods / frequency_hz, record=True, progress=False)
+    a = res.arrays()
+    t = a["time_s"] - 0.5 / OUTPUT_RATE_HZ
+    sel = t > res.settle_s
+    w = 2 * math.pi * frequency_hz
+    tru = measure.phasor(t[sel], a["true_rate_rad_s"][sel, 0], w)
+    return {
+        "frequency_hz": frequency_hz,
+        "gain_xx": measure.phasor(t[sel], a["indicated_rate_rad_s"][sel, 0], w) / tru,
+        "gain_yx": measure.phasor(t[sel], a["indicated_rate_rad_s"][sel, 1], w) / tru,
+        "faults": res.faults(),
+    }
+
+
+def frequencies_hz(gyro: Gyro, loop: LoopDesign, quick: bool) -> list[float]:
+    bw = nominal_bandwidth_hz(gyro, loop)
+    return [round(f * bw, 3) for f in (QUICK_FRACTIONS if quick else FRACTIONS)]
+
+
+def response_tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> list:
+    return [
+        runner_mod.task(
+            phasor_run,
+            cost=station.window_s,
+            gyro=gyro,
+            loop=loop,
+            station=station,
+            frequency_hz=f,
+            window_s=station.window_s,
+        )
+        for f in frequencies_hz(gyro, loop, quick)
+    ]
+
+
+#: Gain and phase agreement asked (measured within 3.5e-4 and 0.0022 deg from 5 to 50 Hz for the
+#: 25 Hz loop, README "Measured"; the lab's shorter windows: docs/lab.md).
+GAIN_TOLERANCE = 2e-3
+PHASE_TOLERANCE_RAD = math.radians(0.05)
+
+
+def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
+    coefs = []
+    freqs = [r["frequency_hz"] for r in results]
+    gains = [abs(r["gain_xx"]) for r in results]
+    for r in results:
+        f, gm = r["frequency_hz"], r["gain_xx"]
+        gt = loop_mod.closed_loop_response(gyro, loop, f)
+        coefs.append(
+            Coefficient(
+                TEST_RESPONSE,
+                f"gain |G_xx| at {f:g} Hz",
+                f"|G|({f:g} Hz)",
+                "ratio",
+                abs(gm),
+                0.0,
+                float(abs(gt[0, 0])),
+                GAIN_TOLERANCE,
+            )
+        )
+        coefs.append(
+            Coefficient(
+                TEST_RESPONSE,
+                f"phase of G_xx at {f:g} Hz",
+                f"arg G({f:g} Hz)",
+                "deg",
+                float(np.angle(gm)),
+                0.0,
+                float(np.angle(gt[0, 0])),
+                PHASE_TOLERANCE_RAD,
+            )
+        )
+        coefs.append(
+            Coefficient(
+                TEST_RESPONSE,
+                f"cross-axis gain |G_yx| at {f:g} Hz",
+                f"|G_yx|({f:g} Hz)",
+                "ratio",
+                abs(r["gain_yx"]),
+                0.0,
+                float(abs(gt[1, 0])),
+                GAIN_TOLERANCE,
+            )
+        )
+    bw_th = nominal_bandwidth_hz(gyro, loop)
+    order = np.argsort(freqs)
+    fs, gs = np.array(freqs)[order], np.array(gains)[order]
+    below = np.flatnonzero(gs >= 1 / math.sqrt(2))
+    if len(below) and below[-1] + 1 < len(fs):
+        i = below[-1]
+        # interpolate log gain in log frequency between the two points that bracket 1/sqrt 2
+        x0, x1, y0, y1 = np.log(fs[i]), np.log(fs[i + 1]), np.log(gs[i]), np.log(gs[i + 1])
+        bw = float(np.exp(x0 + (np.log(1 / math.sqrt(2)) - y0) * (x1 - x0) / (y1 - y0)))
+        # the same interpolation in the closed form's gains: its error is the interpolation's
+        gt = [abs(loop_mod.closed_loop_response(gyro, loop, f)[0, 0]) for f in (fs[i], fs[i + 1])]
+        yt0, yt1 = np.log(gt[0]), np.log(gt[1])
+        bw_interp = float(np.exp(x0 + (np.log(1 / math.sqrt(2)) - yt0) * (x1 - x0) / (yt1 - yt0)))
+        coefs.append(
+            Coefficient(
+                TEST_RESPONSE,
+                "bandwidth (-3 dB), interpolated between test frequencies",
+                "f_3dB",
+                "rad_s_hz",
+                2 * math.pi * bw,
+                0.0,
+                2 * math.pi * bw_interp,
+                2 * math.pi * 5e-3 * bw,
+                f"closed form by root search: {bw_th:.4f} Hz; interpolated as measured: {bw_interp:.4f} Hz",
+            )
+        )
+    return coefs, {"frequencies_hz": freqs, "bandwidth_closed_form_hz": bw_th, "faults": [r["faults"] for r in results]}
+
+
+TUNE_DURATION_S = 0.2
+
+
+def _tuning_options(station: st.Station) -> ModelOptions:
+    """The case held spin axis up on a fixed mount in the station's gravity: a rotor
+    centre-of-mass offset along the spin axis then feels no torque (to first order in the tilt)."""
+    return ModelOptions(
+        timestep_s=station.timestep_s,
+        gravity_m_s2=(0.0, 0.0, -station.gravity_m_s2),
+        compliance_model=station.compliance_model,
+    )
+
+
+def tuning_tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> list:
+    opts = _tuning_options(station)
+    return tuning.sweep_tasks(gyro, opts, tuning.DEFAULT_FRACTIONS, 0.05 if quick else TUNE_DURATION_S)
+
+
+#: Tuned-speed agreement of the sweep's root (README: the rates 5-10 % off tune carry errors of
+#: about 1e-5 of themselves, which move the root by about 3e-6) and the spring rate's (7e-5).
+TUNED_SPEED_TOLERANCE = 1e-5
+SPRING_RATE_TOLERANCE = 2e-4
+
+
+def tuning_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
+    opts = _tuning_options(station)
+    t = tuning_tasks(gyro, loop, station, quick)
+    rates = [dict(x.inputs)["spin_rate_rad_s"] for x in t]
+    res = tuning.sweep_result(gyro, opts, rates, results)
+    n_sim, n_th = res.tuned_speed_simulated_rad_s, res.tuned_speed_analytic_rad_s
+    coefs = [
+        Coefficient(
+            TEST_TUNING,
+            "tuned speed (free precession sweep)",
+            "N_t",
+            "rad_s_hz",
+            n_sim,
+            0.0,
+            n_th,
+            TUNED_SPEED_TOLERANCE * n_th,
+        )
+    ]
+    # near tune K -> 0: the floor is the spring change of a tuned speed off by its tolerance,
+    # dK = 2 k dN/N (K = k - J N^2)
+    k_floor = 2 * theory.mean_stiffness_n_m_per_rad(gyro) * TUNED_SPEED_TOLERANCE
+    for n, p_sim, p_th in zip(rates, res.precession_simulated_rad_s, res.precession_analytic_rad_s):
+        h = theory.angular_momentum_n_m_s(gyro, n)
+        k_sim, k_th = -p_sim * h, -p_th * h
+        coefs.append(
+            Coefficient(
+                TEST_TUNING,
+                f"spring rate at {n / n_th:.3f} x tuned speed",
+                f"K({n / n_th:.2f} N_t)",
+                "n_m_per_rad",
+                k_sim,
+                0.0,
+                k_th,
+                SPRING_RATE_TOLERANCE * abs(k_th) + k_floor,
+            )
+        )
+    return coefs, res.to_dict()

@@ -1,0 +1,145 @@
+"""Vibration tests: the rectified drift under linear vibration along case axes (and at 45 degrees
+between the spin axis and an input axis) and under angular vibration about each case axis, swept
+through frequency, the spin frequency N and twice it included.
+
+Procedure (docs/lab.md): the case spin axis up at the station, on the shaker (a sinusoidal
+acceleration of stated amplitude) or on the angular vibrator (a sinusoidal rate whose angle
+amplitude is stated); each run settles, then its window is a whole number of vibration periods.
+The drift is the indicated rate less the case's true rate (the Earth's with it), the constant of a
+least-squares fit that also takes the vibration's line and its second harmonic: at N and 2N a
+window is no whole number of periods on the loop's sample grid, and a plain mean would keep part
+of the linear response.
+
+What is predicted: tdfg.errormodel's rectified drift (the report's Ch. 4, an averaged model of the
+rotor: it holds well below the spin frequency). At N and 2N the gimbals' own dynamics, which the
+averaged model leaves out, can rectify; those rows are measured only: their "closed form" is
+the averaged model's value, shown for comparison and not checked.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tdfg import errormodel
+from tdfg import motion as mo
+from tdfg.gyro import Gyro
+from tdfg.lab import station as st
+from tdfg.lab.sheet import Coefficient
+from tdfg.loop import LoopDesign
+
+TEST = "vibration"
+#: Linear acceleration amplitude, m/s^2 (about 1 g).
+ACCEL_AMPLITUDE_M_S2 = 9.80665
+#: Angular amplitude, rad: a deflection well inside the linear range at every test frequency.
+ANGLE_AMPLITUDE_RAD = 5e-4
+#: Test frequencies that are not tied to the spin, Hz.
+PLAIN_HZ = (10.0, 40.0)
+QUICK_PLAIN_HZ = (20.0,)
+_S2 = 1 / math.sqrt(2)
+LINEAR_DIRECTIONS = {
+    "x": (1.0, 0.0, 0.0),
+    "y": (0.0, 1.0, 0.0),
+    "z": (0.0, 0.0, 1.0),
+    "xz": (_S2, 0.0, _S2),
+    "yz": (0.0, _S2, _S2),
+}
+
+
+def frequencies_hz(gyro: Gyro, quick: bool) -> list[tuple[str, float]]:
+    """(label, Hz): the plain frequencies, then N and 2N."""
+    n_hz = gyro.motor.spin_rate_rad_s / (2 * math.pi)
+    plain = QUICK_PLAIN_HZ if quick else PLAIN_HZ
+    return [(f"{f:g} Hz", f) for f in plain] + [("N", n_hz), ("2N", 2 * n_hz)]
+
+
+def _position() -> st.Position:
+    return st.position("spin axis up", x="E", z="U")  # case axes = station axes
+
+
+def _linear(direction, f_hz: float) -> mo.Motion:
+    w = 2 * math.pi * f_hz
+    amp = ACCEL_AMPLITUDE_M_S2 / (w * w)
+    parts = [mo.LinearSine("xyz"[k], amp * d, f_hz) for k, d in enumerate(direction) if d != 0.0]
+    out: mo.Motion = parts[0]
+    for p in parts[1:]:
+        out = out + p
+    return out
+
+
+def _angular(axis: str, f_hz: float) -> mo.Motion:
+    return mo.AngularSine(axis, ANGLE_AMPLITUDE_RAD * 2 * math.pi * f_hz, f_hz)
+
+
+def runs(gyro: Gyro, station: st.Station, quick: bool) -> list[tuple[str, str, str, float, mo.Motion]]:
+    """(kind, direction, frequency label, Hz, motion) of every run."""
+    held = st.held(station, _position())
+    out = []
+    for label, f in frequencies_hz(gyro, quick):
+        for d, vec in LINEAR_DIRECTIONS.items():
+            out.append(("linear", d, label, f, held + _linear(vec, f)))
+        for axis in "xyz":
+            out.append(("angular", axis, label, f, held + _angular(axis, f)))
+    return out
+
+
+def _window(station: st.Station, f_hz: float) -> float:
+    """The station's window, rounded up to whole vibration periods."""
+    return math.ceil(station.window_s * f_hz - 1e-9) / f_hz
+
+
+#: Settling, in time constants of the slowest closed-loop pole: a vibration's onset leaves a
+#: transient of the order of its rate amplitude, and at the closed loop's default (12) its tail
+#: still read 3e-8 rad/s over 0.05 s under 0.063 rad/s at 20 Hz; 2e-10 after 24, 2e-11 after 36
+#: (docs/lab.md).
+SETTLE_TIME_CONSTANTS = 36.0
+
+
+def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> list:
+    settle = st.settle_time_s(gyro, loop, SETTLE_TIME_CONSTANTS)
+    return [
+        st.read_task(gyro, loop, station, m, _window(station, f), settle) for *_, f, m in runs(gyro, station, quick)
+    ]
+
+
+#: Beyond three standard errors and the floor, the relative agreement asked below N/4, where the
+#: averaged model holds (docs/lab.md).
+RELATIVE_TOLERANCE = 5e-3
+FLOOR_RAD_S = 1e-9
+
+
+def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st.Reading], quick: bool):
+    pos = _position()
+    grav = tuple(pos.rotation.T @ station.gravity_local())
+    n_hz = gyro.motor.spin_rate_rad_s / (2 * math.pi)
+    coefs = []
+    only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
+    for (kind, d, label, f, m), r in zip(runs(gyro, station, quick), readings):
+        # indicated - true (the case's rate, the Earth's with it), the constant of a fit with the
+        # vibration's line and second harmonic: N and 2N are no whole number of loop samples a period
+        drift = r.drift_fit_rad_s
+        terms = errormodel.terms(gyro, loop, m, gravity_m_s2=grav, only=only)
+        pred = sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+        checked = f < n_hz / 4
+        if kind == "linear":
+            what = f"linear vibration {ACCEL_AMPLITUDE_M_S2 / 9.80665:.3g} g along {d}"
+        else:
+            what = f"angular vibration {ANGLE_AMPLITUDE_RAD * 1e3:g} mrad about {d}"
+        for k, axis in enumerate("xy"):
+            coefs.append(
+                Coefficient(
+                    TEST,
+                    f"{axis} drift, {what} at {label} ({f:.4g} Hz)",
+                    f"D_{axis}[{kind[:3]} {d} {label}]",
+                    "drift",
+                    float(drift[k]),
+                    float(r.std_error_rad_s[k]),
+                    float(pred[k]),
+                    3 * float(r.std_error_rad_s[k]) + RELATIVE_TOLERANCE * abs(float(pred[k])) + FLOOR_RAD_S
+                    if checked
+                    else None,
+                    "" if checked else "measured only: the averaged model's value shown, not checked",
+                )
+            )
+    return coefs, {"readings": [r.to_dict() for r in readings]}

@@ -154,8 +154,8 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
         x0, x1, y0, y1 = np.log(fs[i]), np.log(fs[i + 1]), np.log(gs[i]), np.log(gs[i + 1])
         bw = float(np.exp(x0 + (np.log(1 / math.sqrt(2)) - y0) * (x1 - x0) / (y1 - y0)))
         # the same interpolation in the closed form's gains: its error is the interpolation's
-        gt = [abs(loop_mod.closed_loop_response(gyro, loop, f)[0, 0]) for f in (fs[i], fs[i + 1])]
-        yt0, yt1 = np.log(gt[0]), np.log(gt[1])
+        g_th = [abs(loop_mod.closed_loop_response(gyro, loop, f)[0, 0]) for f in (fs[i], fs[i + 1])]
+        yt0, yt1 = np.log(g_th[0]), np.log(g_th[1])
         bw_interp = float(np.exp(x0 + (np.log(1 / math.sqrt(2)) - yt0) * (x1 - x0) / (yt1 - yt0)))
         coefs.append(
             Coefficient(

@@ -255,6 +255,7 @@ def write_rrd(
     pose_rate_hz: float | None = None,
     series_rate_hz: float = 2000.0,
     name: str = "tdfg",
+    keep_platform: bool = False,
 ) -> Path:
     """Write a replay of a closed-loop Recording (its ``arrays()``) of the simulation `sim` (its
     model, gyro and handles) to `path`, atomically (tdfg.files), as one new recording named
@@ -267,7 +268,7 @@ def write_rrd(
     if pose_rate_hz is not None and not (math.isfinite(pose_rate_hz) and pose_rate_hz > 0):
         raise ReplayError(f"pose_rate_hz: must be a positive finite rate, got {pose_rate_hz!r}")
     with files.atomic_path(path) as tmp:
-        _write(tmp, sim, data, exaggeration, pose_rate_hz, series_rate_hz, name)
+        _write(tmp, sim, data, exaggeration, pose_rate_hz, series_rate_hz, name, keep_platform)
     return Path(path)
 
 
@@ -291,10 +292,16 @@ def spin_command_rad_s(sim: Simulation, data: dict[str, np.ndarray]) -> float:
 
 
 def _poses(
-    sim: Simulation, qpos: np.ndarray, exaggeration: float, bodies: list[int], shaft_frame: bool
+    sim: Simulation,
+    qpos: np.ndarray,
+    exaggeration: float,
+    bodies: list[int],
+    shaft_frame: bool,
+    keep_platform: bool = False,
 ) -> tuple[dict[int, np.ndarray], dict[int, np.ndarray]]:
-    """Body poses for each qpos row: hinge angles exaggerated, the platform at rest (case frame),
-    and for the shaft frame the spin angle at zero."""
+    """Body poses for each qpos row: hinge angles exaggerated, the platform at rest (case frame;
+    `keep_platform`: where it was, so that the case is seen turning), and for the shaft frame the
+    spin angle at zero."""
     model, h = sim.model, sim.h
     hinge_q = _hinge_qpos(sim)
     platform_q = [
@@ -308,8 +315,9 @@ def _poses(
     for r, q in enumerate(qpos):
         scratch.qpos[:] = q
         scratch.qpos[hinge_q] *= exaggeration
-        for a, b in platform_q:
-            scratch.qpos[a:b] = model.qpos0[a:b]
+        if not keep_platform:
+            for a, b in platform_q:
+                scratch.qpos[a:b] = model.qpos0[a:b]
         if shaft_frame:
             scratch.qpos[h.spin_qpos] = 0.0
         mujoco.mj_kinematics(model, scratch)
@@ -327,6 +335,7 @@ def _write(
     pose_rate_hz: float | None,
     series_rate_hz: float,
     name: str,
+    keep_platform: bool = False,
 ) -> None:
     model, h = sim.model, sim.h
     gimbals = sim.gyro.gimbal.count
@@ -350,7 +359,7 @@ def _write(
     )
     times = [rr.TimeColumn("time", duration=t[idx])]
     for view in VIEWS:
-        trans, quats = _poses(sim, qpos[idx], exaggeration, bodies[view], view == "shaft_frame")
+        trans, quats = _poses(sim, qpos[idx], exaggeration, bodies[view], view == "shaft_frame", keep_platform)
         for b in bodies[view]:
             rec.send_columns(
                 f"{view}/{model.body(b).name}",

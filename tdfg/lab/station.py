@@ -370,3 +370,60 @@ def read_task(
         window_s=window_s,
         settle_s=settle_s,
     )
+
+
+@dataclass(frozen=True)
+class DividingHead(mo.Motion):
+    """The dividing head turning the case through a sequence of positions: from `start` (a
+    position's quaternion) it holds for hold_s, then turns by each of `turns_rad` about the case
+    axis `axis` (the axis stays put while the case turns about it), the rate a raised cosine
+    (Delta/T)(1 - cos(2 pi tau/T)) over turn_s, holding hold_s after each. The Earth's rate is left
+    out: this motion is for replays of the sequence, not for measuring."""
+
+    start: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)
+    axis: int = 1
+    turns_rad: tuple[float, ...] = ()
+    hold_s: float = 0.2
+    turn_s: float = 1.0
+
+    def _segment(self, t: np.ndarray):
+        period = self.hold_s + self.turn_s
+        k = np.floor((t - self.hold_s) / period).astype(int)
+        tau = t - self.hold_s - k * period
+        turning = (k >= 0) & (k < len(self.turns_rad)) & (tau < self.turn_s)
+        delta = np.array(self.turns_rad + (0.0,))[np.clip(k, 0, len(self.turns_rad))]
+        return turning, tau, delta
+
+    def angular_rate(self, t):
+        t = np.atleast_1d(np.asarray(t, float))
+        turning, tau, delta = self._segment(t)
+        w = np.where(turning, delta / self.turn_s * (1 - np.cos(2 * math.pi * tau / self.turn_s)), 0.0)
+        out = np.zeros((len(t), 3))
+        out[:, self.axis] = w
+        return out
+
+    def angular_accel(self, t):
+        t = np.atleast_1d(np.asarray(t, float))
+        turning, tau, delta = self._segment(t)
+        a = np.where(
+            turning, delta / self.turn_s * (2 * math.pi / self.turn_s) * np.sin(2 * math.pi * tau / self.turn_s), 0.0
+        )
+        out = np.zeros((len(t), 3))
+        out[:, self.axis] = a
+        return out
+
+    def initial_quat(self):
+        return np.asarray(self.start, float)
+
+    def max_frequency_rad_s(self):
+        return 2 * math.pi / self.turn_s
+
+    def duration_s(self) -> float:
+        return self.hold_s + len(self.turns_rad) * (self.turn_s + self.hold_s)
+
+    def peak_rate_rad_s(self) -> float:
+        return 2 * max((abs(d) for d in self.turns_rad), default=0.0) / self.turn_s
+
+    def describe(self):
+        turns = ", ".join(f"{math.degrees(d):g}" for d in self.turns_rad)
+        return f"dividing head: turns of [{turns}] deg about case {'xyz'[self.axis]}, {self.turn_s:g} s each"

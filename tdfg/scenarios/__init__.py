@@ -76,6 +76,12 @@ ALL: tuple[Scenario, ...] = (
         ("loop", "trade", "system", "closed-loop"),
         "tdfg.scenarios.bandwidth_trade",
     ),
+    Scenario(
+        "lab",
+        "the virtual test lab: multi-position, rate table, response, tuning, vibration; the spec sheet",
+        ("lab", "closed-loop"),
+        "tdfg.scenarios.lab",
+    ),
 )
 
 NAMES: tuple[str, ...] = tuple(s.name for s in ALL)

@@ -61,6 +61,7 @@ def write_outputs(
     rrd: Path | None,
     replay_source,
     quick: bool = False,
+    keep_platform: bool = False,
 ) -> None:
     """NAME.json (result, with rows keyed by header), NAME.csv (rows) and, where asked, the replay
     of replay_source: (simulation, recording arrays) into `rrd`; or, for a scenario that compares
@@ -70,7 +71,7 @@ def write_outputs(
     GYRO[: LABEL]". All together or not at all (tdfg.files.atomic_paths); the replay files are put
     in result["replay_files"] after the JSON is written. Quick output says so in every file: a
     ``quick`` flag and note in the JSON, a ``run`` column in the CSV and rows, and the replay's
-    recording names."""
+    recording names. keep_platform: the replay draws the case where it is (tdfg.replay)."""
     from tdfg import files, replay, report
 
     header = [*header, "run"]
@@ -92,7 +93,7 @@ def write_outputs(
         if runs:  # the part most likely to fail goes first
             factor = replay.auto_exaggeration([(sim, arrays) for _, sim, arrays in runs])
             for tmp, (title, sim, arrays) in zip(temps[2:], runs):
-                replay.write_rrd(tmp, sim, arrays, exaggeration=factor, name=title)
+                replay.write_rrd(tmp, sim, arrays, exaggeration=factor, name=title, keep_platform=keep_platform)
         temps[0].write_text(report.json_text(result), encoding="utf-8")
         temps[1].write_text(report.csv_text(header, rows), encoding="utf-8")
     result["replay_files"] = [str(p) for p in rrds]

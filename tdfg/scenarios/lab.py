@@ -1,0 +1,85 @@
+"""The virtual test lab: the gyro through the lab's tests (tdfg.lab) and its spec sheet, with a
+replay of the dividing head turning the case through its positions.
+
+The spec sheet (lab.md, lab.json, lab.csv besides the scenario's lab.json and lab.csv rows): every
+coefficient with its standard error, the closed form and their ratio (docs/lab.md). The replay is
+one closed-loop run of the dividing head turning the case about its y axis in 45 degree steps from
+spin axis up through x up to spin axis down, holding between turns (the Earth's rate left out): the
+case is drawn where it is (the views follow the case's attitude), the rotor deflection and the
+torquer torque show each turn's rate and the hold's g-sensitive torque.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from tdfg import gyro as gyro_mod
+from tdfg import loop as loop_mod
+from tdfg import report
+from tdfg.scenarios import _common
+
+#: Peak turning rate of the replay's dividing head, rad/s: a deflection of W/w_b = 3.2 mrad in the
+#: 25 Hz loop, inside the linear range.
+TURN_PEAK_RATE_RAD_S = 0.5
+
+
+def run(
+    out: Path, rrd: Path | None = None, gyro_spec: str = "sdg1", quick: bool = False, progress=None, runner=None
+) -> dict:
+    from tdfg import files
+    from tdfg import runner as runner_mod
+    from tdfg.closedloop import ClosedLoop
+    from tdfg.lab import sheet, suite
+    from tdfg.lab import station as st
+
+    g = gyro_mod.load(gyro_spec)
+    loop = loop_mod.preset("25hz", g)
+    station = st.Station(window_s=0.02 if quick else 0.1)
+    # quick: the short multi-position set alone (a smoke run of the lab's machinery)
+    which = ["multiposition"] if quick else None
+    res = suite.run(g, loop, station, which, quick=quick, runner=runner or runner_mod.Runner(jobs=1, progress=progress))
+    rows_shown = sheet.rows(res.coefficients, station.gravity_m_s2)
+    header = ["test", "symbol", "quantity", "value", "unit", "std_error", "predicted", "ratio", "agrees"]
+    rows = [[r[h] for h in header] for r in rows_shown]
+    for ext in ("md", "json", "csv"):
+        files.check_writable(out / f"sheet.{ext}")
+    sheet.write(
+        out, "sheet", f"Spec sheet: {g.name}, loop {loop.name}", res.conditions, res.coefficients, station.gravity_m_s2
+    )
+    replays = None
+    if rrd is not None:
+        step = math.radians(10.0) if quick else math.pi / 4
+        head = st.DividingHead(
+            start=tuple(st.position("spin axis up", x="E", z="U").quat()),
+            axis=1,
+            turns_rad=(step,) * (1 if quick else 4),
+            hold_s=0.05 if quick else 0.3,
+            turn_s=2 * step / TURN_PEAK_RATE_RAD_S,
+        )
+        cl = ClosedLoop(g, loop, station.options(), output_rate_hz=1000.0)
+        run_ = cl.run(head, head.duration_s(), settle_s=0.0, record=True, progress=progress)
+        replays = (cl.sim, run_.arrays())
+    result = {
+        "scenario": "lab",
+        "gyro": g.name,
+        "conditions": res.conditions,
+        "disagreements": [c.symbol for c in res.disagreements()],
+    }
+    _common.write_outputs(out, "lab", result, header, rows, rrd, replays, quick=quick, keep_platform=True)
+    result["table"] = report.table(
+        ["symbol", "value", "unit", "closed form", "ratio", "ok"],
+        [
+            [
+                r["symbol"],
+                r["value"],
+                r["unit"],
+                "—" if r["predicted"] is None else r["predicted"],
+                "—" if r["ratio"] is None else f"{r['ratio']:.5f}",
+                {True: "ok", False: "NO", None: "—"}[r["agrees"]],
+            ]
+            for r in rows_shown
+        ],
+        ["", ".6g", "", ".6g", "", ""],
+    )
+    return result

@@ -323,6 +323,17 @@ class ClosedLoop:
         m2 = self.gyro.rotor.mass_kg**2
         xfrc_rotor = d.xfrc_applied[sim.h.rotor_body]
 
+        # optional noise sources (Gyro.noise), white over the loop's band: a one-sided density S
+        # sampled at f_s = 1/T has the variance S f_s / 2
+        nz = self.gyro.noise
+        noisy = nz.any()
+        rng = np.random.default_rng(nz.seed)
+        sd = [
+            math.sqrt(v / (2 * T))
+            for v in (nz.pickoff_psd_rad2_per_hz, nz.torquer_psd_n2_m2_per_hz, nz.rotor_torque_psd_n2_m2_per_hz)
+        ]
+        n_pick = n_torq = n_rot = np.zeros((0, 2))
+
         n_settle = int(round(settle_s / T))
         n_total = n_settle + int(round(duration_s / T))
         stats = DriftStatistics()
@@ -341,6 +352,8 @@ class ClosedLoop:
         bar = Progress(n_total, f"run {self.gyro.name} {loop.name}", enabled=progress)
         for k0 in range(0, n_total, chunk):
             kk = np.arange(k0, min(k0 + chunk, n_total))
+            if noisy:
+                n_pick, n_torq, n_rot = (rng.standard_normal((len(kk), 2)) * sd_k for sd_k in sd)
             if driven:
                 t_mid = (kk + 0.5) * T
                 w_des = motion.angular_rate(kk * T)  # compared with the velocity now, at t_k
@@ -356,8 +369,12 @@ class ClosedLoop:
                 if th2 > max_th2:
                     max_th2 = th2
                 # 2. controller, delay, torquer
-                xs[ns] = th_x
-                xs[ns + 1] = th_y
+                if noisy:
+                    xs[ns] = th_x + n_pick[j, 0]
+                    xs[ns + 1] = th_y + n_pick[j, 1]
+                else:
+                    xs[ns] = th_x
+                    xs[ns + 1] = th_y
                 nxt = step @ xs
                 xs[:ns] = nxt[:ns]
                 if delay:
@@ -373,8 +390,12 @@ class ClosedLoop:
                     ay = min(max(ay, -sat), sat)
                 # torque -M_act on the rotor about the case axes; the torquer actuators apply it in
                 # the case frame at every physics step, and its reaction on the case
-                ctrl[tq_x] = -ax
-                ctrl[tq_y] = -ay
+                if noisy:  # the torquer's torque error is not in the commanded M that is read out
+                    ctrl[tq_x] = -ax - n_torq[j, 0]
+                    ctrl[tq_y] = -ay - n_torq[j, 1]
+                else:
+                    ctrl[tq_x] = -ax
+                    ctrl[tq_y] = -ay
                 # 4. platform driver: computed force with velocity feedback, held over the period
                 if driven:
                     e_ang = w_des[j] - qvel[bv : bv + 3]
@@ -398,6 +419,13 @@ class ClosedLoop:
                     xfrc_rotor[3] = m2 * (kf[1] * f_w[2] - kf[2] * f_w[1])
                     xfrc_rotor[4] = m2 * (kf[2] * f_w[0] - kf[0] * f_w[2])
                     xfrc_rotor[5] = m2 * (kf[0] * f_w[1] - kf[1] * f_w[0])
+                if noisy:  # a random torque on the rotor about the case x, y axes (world axes here)
+                    rc = xmat_case.reshape(3, 3)
+                    tq_w = rc[:, 0] * n_rot[j, 0] + rc[:, 1] * n_rot[j, 1]
+                    if k_qs is None:
+                        xfrc_rotor[3:6] = tq_w
+                    else:
+                        xfrc_rotor[3:6] += tq_w
                 # physics
                 mujoco.mj_step(m, d, nstep=self.control_every)
                 mujoco.mj_kinematics(m, d)

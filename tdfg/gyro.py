@@ -78,6 +78,22 @@ class Motor:
 
 
 @dataclass(frozen=True)
+class Noise:
+    """Optional random sources, each white with a one-sided power spectral density (default none):
+    the pickoff's angle reading (rad^2/Hz), the torquer's torque from its current (N^2 m^2/Hz, the
+    torque about each case axis that the commanded torque does not account for), and a torque on
+    the rotor from its bearings and windage (N^2 m^2/Hz). Sampled at the loop rate from `seed`."""
+
+    pickoff_psd_rad2_per_hz: float = 0.0
+    torquer_psd_n2_m2_per_hz: float = 0.0
+    rotor_torque_psd_n2_m2_per_hz: float = 0.0
+    seed: int = 0
+
+    def any(self) -> bool:
+        return (self.pickoff_psd_rad2_per_hz + self.torquer_psd_n2_m2_per_hz + self.rotor_torque_psd_n2_m2_per_hz) > 0
+
+
+@dataclass(frozen=True)
 class Gyro:
     """A tuned gyro: rotor, identical gimbals, flexure hinges and spin motor, SI units (frozen;
     ``replace`` and ``with_gimbal_count`` give validated copies). Load one with ``load``."""
@@ -88,6 +104,7 @@ class Gyro:
     flexure: Flexure
     motor: Motor
     source: str = field(default="", compare=False)
+    noise: Noise = field(default_factory=Noise)  # optional [noise] table: none by default
 
     def spin_rate(self, spin_rate_rad_s: float | None = None) -> float:
         """`spin_rate_rad_s`, or the gyro's nominal spin rate when None (rad/s)."""
@@ -118,7 +135,7 @@ PRESETS = ("sdg1",)
 
 def from_dict(data: dict[str, Any], source: str = "") -> Gyro:
     """Build and validate a gyro from a parsed TOML document."""
-    tomlfile.check_keys("", data, sorted({"name", *_SECTIONS}), GyroError)
+    tomlfile.check_keys("", data, sorted({"name", "noise", *_SECTIONS}), GyroError)
     name = data.get("name")
     if not isinstance(name, str) or not name:
         raise GyroError("name: required, a non-empty string")
@@ -127,6 +144,8 @@ def from_dict(data: dict[str, Any], source: str = "") -> Gyro:
         if key not in data:
             raise GyroError(f"[{key}]: required table is missing")
         sections[key] = tomlfile.section(key, cls, data[key], GyroError)
+    if "noise" in data:
+        sections["noise"] = tomlfile.section("noise", Noise, data["noise"], GyroError)
     return validate(Gyro(name=name, source=source, **sections))
 
 
@@ -217,6 +236,13 @@ def validate(gyro: Gyro) -> Gyro:
             raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be symmetric")
         if not np.all(np.linalg.eigvalsh(k) > 0):
             raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be positive definite")
+    nz = gyro.noise
+    for key in ("pickoff_psd_rad2_per_hz", "torquer_psd_n2_m2_per_hz", "rotor_torque_psd_n2_m2_per_hz"):
+        v = getattr(nz, key)
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 <= v <= 1.0):
+            raise GyroError(f"noise.{key}: must be a finite density in [0, 1], got {v!r}")
+    if not (isinstance(nz.seed, int) and 0 <= nz.seed < 2**63):
+        raise GyroError(f"noise.seed: must be a whole number >= 0, got {nz.seed!r}")
     if f.inner_stiffness_n_m_per_rad + f.outer_stiffness_n_m_per_rad <= 0.0:
         raise GyroError("flexure: inner and outer stiffness are both zero; nothing to tune")
     return gyro

@@ -14,7 +14,7 @@ from typing import Any
 
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
-from tdfg.lab import multiposition, ratetable, response, vibration
+from tdfg.lab import multiposition, noise, ratetable, response, vibration
 from tdfg.lab import station as st
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
@@ -93,6 +93,12 @@ TESTS: dict[str, LabTest] = {
             "shaker and angular vibrator: rectified drift, swept through N and 2N",
             vibration.tasks,
             vibration.analyse,
+        ),
+        LabTest(
+            "noise",
+            "random drift: Allan deviation with confidence intervals (a gyro with noise sources)",
+            noise.tasks,
+            noise.analyse,
         ),
     )
 }

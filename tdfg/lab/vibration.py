@@ -121,7 +121,10 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st
         drift = r.drift_fit_rad_s
         terms = errormodel.terms(gyro, loop, m, gravity_m_s2=grav, only=only)
         pred = sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
-        checked = f < n_hz / 4
+        # checked below N/4, and for an angular vibration only where the first-order model has a
+        # drift to check: a single-axis angular vibration rectifies at second order in it (the
+        # unbalanced gyro's 2.7e-4 deg/hr about x at 10 Hz, docs/lab.md), which it leaves out
+        checked = f < n_hz / 4 and (kind == "linear" or bool(np.any(np.abs(pred) > 10 * FLOOR_RAD_S)))
         if kind == "linear":
             what = f"linear vibration {ACCEL_AMPLITUDE_M_S2 / 9.80665:.3g} g along {d}"
         else:
@@ -139,7 +142,7 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st
                     3 * float(r.std_error_rad_s[k]) + RELATIVE_TOLERANCE * abs(float(pred[k])) + FLOOR_RAD_S
                     if checked
                     else None,
-                    "" if checked else "measured only: the averaged model's value shown, not checked",
+                    "" if checked else "measured only: the first-order (averaged) model's value shown, not checked",
                 )
             )
     return coefs, {"readings": [r.to_dict() for r in readings]}

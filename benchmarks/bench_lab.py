@@ -64,6 +64,9 @@ def main() -> None:
             for name in suite.names():
                 tasks = suite.TESTS[name].tasks(g, loop, station, a.quick)
                 sim_s = _simulated_s(tasks)
+                if not tasks:
+                    print(f"{name:>14} {0:5d}  (no runs for this gyro)")
+                    continue
                 t0 = time.perf_counter()
                 suite.run(g, loop, station, [name], quick=a.quick, runner=r)
                 wall = time.perf_counter() - t0

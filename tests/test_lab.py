@@ -187,20 +187,22 @@ def test_noise_off_by_default_and_refused_when_bad(sdg1):
 
 
 def test_random_drift_angle_random_walk(sdg1):
-    """A white torque of density S on the rotor and at the torquer reads as white rate noise
-    S / H_c^2 below the loop's bandwidth: the angle random walk sqrt(S/2)/H_c must lie in the 95 %
-    interval of the Allan deviation at 0.1 s (1 s record: about 14 degrees of freedom; a wrong
-    factor 2 in the density falls outside it). Same seed, same series, bit for bit."""
+    """A white torquer torque of density S reads as white rate noise S / H_c^2 below the loop's
+    bandwidth: the angle random walk sqrt(S/2)/H_c must lie in the 95 % interval of the Allan
+    deviation at 0.049 s (50 Hz loop, 2 s record: about 60 degrees of freedom, the interval about
+    0.85 ... 1.2 of the estimate; a factor sqrt 2 in the density falls outside it). The rotor
+    torque noise alone gives the same. Same seed, same series, bit for bit."""
     from tdfg.lab import noise
 
-    g = sdg1.replace(noise={"torquer_psd_n2_m2_per_hz": 1e-14, "rotor_torque_psd_n2_m2_per_hz": 1e-14, "seed": 5})
-    loop = loop_mod.preset("50hz", g)
-    station = st.Station()
-    y = noise.series(g, loop, station, 1.0)
-    coefs, _ = noise.analyse(g, loop, station, [y], True)
-    for c in coefs:
-        assert c.agrees(), (c.symbol, c.value, c.predicted, c.note)
-        assert c.predicted == pytest.approx(math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(g), rel=1e-12)
+    for key in ("torquer_psd_n2_m2_per_hz", "rotor_torque_psd_n2_m2_per_hz"):
+        g = sdg1.replace(noise={key: 2e-14, "seed": 5})
+        loop = loop_mod.preset("50hz", g)
+        station = st.Station()
+        y = noise.series(g, loop, station, 2.0 if key.startswith("torquer") else 1.0)
+        coefs, _ = noise.analyse(g, loop, station, [y], True)
+        for c in coefs:
+            assert c.agrees(), (key, c.symbol, c.value, c.predicted, c.note)
+            assert c.predicted == pytest.approx(math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(g), rel=1e-12)
     np.testing.assert_array_equal(noise.series(g, loop, station, 0.05), noise.series(g, loop, station, 0.05))
 
 

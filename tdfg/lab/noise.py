@@ -30,10 +30,11 @@ TEST = "random drift"
 DURATION_S = 2.0
 QUICK_DURATION_S = 1.0
 OUTPUT_RATE_HZ = 1000.0
-#: The averaging time of the checked point: many loop time constants (the loop passes the torque
-#: noise unfiltered only well below its bandwidth: at 0.01 s the 25 Hz loop's output read 0.58 of
-#: the white level, at 0.02 s 0.78), and still 20 averages in the 2 s record.
-CHECK_TAU_S = 0.1
+#: The averaging time of the checked point, in time constants of the slowest closed-loop pole: the
+#: loop passes the torque noise unfiltered only well below its bandwidth (at 0.01 s the 25 Hz
+#: loop's output read 0.58 of the white level, at 0.02 s 0.78); 12 of them are 0.097 s for the
+#: 25 Hz loop, 0.049 s for the 50 Hz loop, and still 20 averages in a 2 s record.
+CHECK_TIME_CONSTANTS = 12.0
 #: Two-sided confidence of the interval the closed form must lie in.
 CONFIDENCE = 0.95
 
@@ -87,12 +88,13 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
     n = len(y)
     taus = np.array([t for t in 2.0 ** np.arange(-9, 4) if t * OUTPUT_RATE_HZ >= 1 and t <= n / OUTPUT_RATE_HZ / 4])
     pred = predicted_arw(gyro)
+    check_tau = round(st.settle_time_s(gyro, loop, CHECK_TIME_CONSTANTS) * OUTPUT_RATE_HZ) / OUTPUT_RATE_HZ
     coefs = []
     detail: dict = {"taus_s": taus.tolist()}
     for k, axis in enumerate("xy"):
         tau, ad, lo, hi = allan(y[:, k], OUTPUT_RATE_HZ, taus)
         detail[axis] = {"taus_s": tau.tolist(), "adev_rad_s": ad.tolist(), "lo": lo.tolist(), "hi": hi.tolist()}
-        tc, adc, loc, hic = allan(y[:, k], OUTPUT_RATE_HZ, np.array([CHECK_TAU_S]))
+        tc, adc, loc, hic = allan(y[:, k], OUTPUT_RATE_HZ, np.array([check_tau]))
         arw, arw_lo, arw_hi = (float(v[0] * math.sqrt(tc[0])) for v in (adc, loc, hic))
         tol = None
         if pred is not None:
@@ -101,7 +103,7 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
         coefs.append(
             Coefficient(
                 TEST,
-                f"angle random walk, {axis} axis (Allan deviation x sqrt(tau) at tau = {CHECK_TAU_S:g} s)",
+                f"angle random walk, {axis} axis (Allan deviation x sqrt(tau) at tau = {check_tau:g} s)",
                 f"N_{axis}",
                 "deg_per_sqrt_hr",
                 arw,

@@ -84,7 +84,7 @@ def response_tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: boo
     return [
         runner_mod.task(
             phasor_run,
-            cost=station.window_s,
+            cost=station.window_s + st.settle_time_s(gyro, loop),
             gyro=gyro,
             loop=loop,
             station=station,

@@ -108,7 +108,8 @@ def markdown(title: str, conditions: dict[str, Any], coefficients: list[Coeffici
     """The sheet as Markdown: a conditions list, then the table."""
     lines = [f"# {title}", "", "## Test conditions", ""]
     for k, v in conditions.items():
-        lines.append(f"- {k}: {_fmt(v) if not isinstance(v, (list, dict)) else report.json_text(v).strip()}")
+        shown = report.json_text(v).strip() if isinstance(v, (list, dict, bool)) else _fmt(v)
+        lines.append(f"- {k}: {shown}")
     lines += ["", "## Coefficients", ""]
     lines.append("| " + " | ".join(HEADER) + " |")
     lines.append("|" + "---|" * len(HEADER))

@@ -766,6 +766,9 @@ def build_parser() -> argparse.ArgumentParser:
     from tdfg import calibrate as calibrate_mod  # its handler lives there; cvxpy is imported on use
 
     calibrate_mod.add_parser(sub)
+    from tdfg.lab import cli as lab_cli
+
+    lab_cli.add_parser(sub)
     x = sub.add_parser("mjcf", help="write the MJCF models (1 and 3 gimbals) and a viewer scene")
     x.add_argument("directory", nargs="?", default="mjcf")
     x.add_argument("--gyro", default="sdg1")

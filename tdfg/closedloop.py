@@ -190,6 +190,7 @@ class ClosedLoop:
             wz0 = float(motion.angular_rate(np.array([0.0]))[0, 2])
             followed = followed_spin_axis_rate_at_start(motion, 2 * math.pi * self.gyro.motor.speed_loop_bandwidth_hz)
             d.qvel[sim.h.spin_dof] = spin_rate_rad_s + followed - wz0
+            self._start_sagged(motion)
             mujoco.mj_forward(m, d)
             full = np.zeros((m.nv, m.nv))
             mujoco.mj_fullM(m, d, full)
@@ -212,6 +213,23 @@ class ClosedLoop:
                 f"motion at {w / (2 * math.pi):.1f} Hz is too fast for the loop's "
                 f"{self.loop.sample_rate_hz:g} Hz sampling (need < {1 / (4 * math.pi):.2f} x)"
             )
+
+    def _start_sagged(self, motion: Motion) -> None:
+        """A sprung rotor mass starts at its static sag -K m f (rotor axes, the report's B-2) under
+        the initial specific force: released undisplaced, its undamped mode would ring for the
+        whole run, and a window that is no whole number of its periods keeps a mean of its torque
+        (-0.2 % of a static compliance drift over 0.1 s, docs/lab.md)."""
+        k = self.gyro.rotor.compliance_matrix()
+        if k is None or self.options.compliance_model != "sprung":
+            return
+        m, d = self.sim.model, self.sim.data
+        mujoco.mj_kinematics(m, d)
+        f_w = motion.linear_accel(np.array([0.0]))[0] - np.asarray(self.options.gravity_m_s2, float)
+        r_rot = d.xmat[self.sim.h.rotor_body].reshape(3, 3)
+        sag = -self.gyro.rotor.mass_kg * (k @ (r_rot.T @ f_w))
+        _, vec = np.linalg.eigh(k)
+        for j in range(3):
+            d.qpos[m.jnt_qposadr[m.joint(f"rotor_slide{j}").id]] = float(vec[:, j] @ sag)
 
     # ----------------------------------------------------------------- the run
     @property
@@ -298,6 +316,24 @@ class ClosedLoop:
             qvel, qfrc, bias = d.qvel, d.qfrc_applied, d.qfrc_bias
             m_ang, m_lin = self._m_ang, self._m_lin
 
+        # a quasi-static compliance (ModelOptions.compliance_model): the rotor mass displaced by
+        # -K m f (rotor axes, the report's B-2) puts the torque m^2 (K f) x f on the rotor, held over
+        # the loop period like the torquer's; f is the case accelerometer's, carried into world axes
+        k_qs = self.gyro.rotor.compliance_matrix() if self.options.compliance_model == "quasi_static" else None
+        m2 = self.gyro.rotor.mass_kg**2
+        xfrc_rotor = d.xfrc_applied[sim.h.rotor_body]
+
+        # optional noise sources (Gyro.noise), white over the loop's band: a one-sided density S
+        # sampled at f_s = 1/T has the variance S f_s / 2
+        nz = self.gyro.noise
+        noisy = nz.any()
+        rng = np.random.default_rng(nz.seed)
+        sd = [
+            math.sqrt(v / (2 * T))
+            for v in (nz.pickoff_psd_rad2_per_hz, nz.torquer_psd_n2_m2_per_hz, nz.rotor_torque_psd_n2_m2_per_hz)
+        ]
+        n_pick = n_torq = n_rot = np.zeros((0, 2))
+
         n_settle = int(round(settle_s / T))
         n_total = n_settle + int(round(duration_s / T))
         stats = DriftStatistics()
@@ -316,6 +352,8 @@ class ClosedLoop:
         bar = Progress(n_total, f"run {self.gyro.name} {loop.name}", enabled=progress)
         for k0 in range(0, n_total, chunk):
             kk = np.arange(k0, min(k0 + chunk, n_total))
+            if noisy:
+                n_pick, n_torq, n_rot = (rng.standard_normal((len(kk), 2)) * sd_k for sd_k in sd)
             if driven:
                 t_mid = (kk + 0.5) * T
                 w_des = motion.angular_rate(kk * T)  # compared with the velocity now, at t_k
@@ -331,8 +369,12 @@ class ClosedLoop:
                 if th2 > max_th2:
                     max_th2 = th2
                 # 2. controller, delay, torquer
-                xs[ns] = th_x
-                xs[ns + 1] = th_y
+                if noisy:
+                    xs[ns] = th_x + n_pick[j, 0]
+                    xs[ns + 1] = th_y + n_pick[j, 1]
+                else:
+                    xs[ns] = th_x
+                    xs[ns + 1] = th_y
                 nxt = step @ xs
                 xs[:ns] = nxt[:ns]
                 if delay:
@@ -348,8 +390,12 @@ class ClosedLoop:
                     ay = min(max(ay, -sat), sat)
                 # torque -M_act on the rotor about the case axes; the torquer actuators apply it in
                 # the case frame at every physics step, and its reaction on the case
-                ctrl[tq_x] = -ax
-                ctrl[tq_y] = -ay
+                if noisy:  # the torquer's torque error is not in the commanded M that is read out
+                    ctrl[tq_x] = -ax - n_torq[j, 0]
+                    ctrl[tq_y] = -ay - n_torq[j, 1]
+                else:
+                    ctrl[tq_x] = -ax
+                    ctrl[tq_y] = -ay
                 # 4. platform driver: computed force with velocity feedback, held over the period
                 if driven:
                     e_ang = w_des[j] - qvel[bv : bv + 3]
@@ -366,6 +412,20 @@ class ClosedLoop:
                     qfrc[sv : sv + 3] = (
                         a_lin[j] + bias[sv : sv + 3] + coupling[sv : sv + 3] + m_lin @ (wc * e_lin + wi * int_lin)
                     )
+                if k_qs is not None:
+                    rc, rr = xmat_case.reshape(3, 3), xmat_rotor.reshape(3, 3)
+                    f_w = rc @ sens[acc : acc + 3]
+                    kf = rr @ (k_qs @ (rr.T @ f_w))
+                    xfrc_rotor[3] = m2 * (kf[1] * f_w[2] - kf[2] * f_w[1])
+                    xfrc_rotor[4] = m2 * (kf[2] * f_w[0] - kf[0] * f_w[2])
+                    xfrc_rotor[5] = m2 * (kf[0] * f_w[1] - kf[1] * f_w[0])
+                if noisy:  # a random torque on the rotor about the case x, y axes (world axes here)
+                    rc = xmat_case.reshape(3, 3)
+                    tq_w = rc[:, 0] * n_rot[j, 0] + rc[:, 1] * n_rot[j, 1]
+                    if k_qs is None:
+                        xfrc_rotor[3:6] = tq_w
+                    else:
+                        xfrc_rotor[3:6] += tq_w
                 # physics
                 mujoco.mj_step(m, d, nstep=self.control_every)
                 mujoco.mj_kinematics(m, d)

@@ -222,3 +222,93 @@ def test_refusals(system):
         sepp.MountedGyro(mg.gyro, mg.loop, sepp.IDENTITY, (2,))
     with pytest.raises(sepp.SeppError, match="grid_rad_s"):
         sepp.trapezoid_weights(np.array([1.0]))
+
+
+# --------------------------------------------------------------------------- a cone about a gyro's spin axis
+
+
+def _circular_cone(w_signed, half_angle):
+    """Line (w, U) of motion.Coning about the case (= vehicle) z axis: the oscillating rate is
+    circular on gyro 1's input axes x, y (turning with the spin for w > 0, against it for w < 0)."""
+    from tdfg import motion as mo
+
+    ((w, u),) = [(a, b) for a, b in mo.Coning(half_angle, w_signed).lines() if a > 0]
+    return w, u
+
+
+@pytest.mark.parametrize("f_hz", [7.0, 18.0])
+def test_cone_about_the_spin_axis_both_directions(system, f_hz):
+    """Undetected coning of a cone about gyro 1's spin axis: -(1 - |a -+ i b|^2) W sin^2(a)/2, with
+    G = [[a, b], [-b, a]] the rate transfer and -i b with the spin, +i b against it (docs/system.md
+    Sy-2). The two directions differ by the cross-axis part: the diagonal form misses it."""
+    alpha = 1e-3
+    mg = system.gyros[0]
+    got = {}
+    for sign in (1, -1):
+        w, u = _circular_cone(sign * 2 * math.pi * f_hz, alpha)
+        att, _ = sepp.system_level(system, np.array([w]), sepp.line_spectra(u[None]), np.ones(1))
+        g = sepp.case_transfers(mg.gyro, mg.loop, np.array([w]))["rate"][0]
+        a, b = g[0, 0], g[0, 1]
+        assert g[1, 1] == pytest.approx(a, rel=1e-12) and g[1, 0] == pytest.approx(-b, rel=1e-12)
+        true = sign * w * math.sin(alpha) ** 2 / 2
+        closed = -(1 - abs(a - sign * 1j * b) ** 2) * true
+        assert att["undetected_coning"][2] == pytest.approx(closed, rel=1e-9)
+        got[sign] = att["undetected_coning"][2] / true
+        diagonal = -(1 - abs(a) ** 2)
+        # the diagonal form is off by more than 20 % in each direction (docs/system.md, cone table)
+        assert abs(diagonal / got[sign] - 1) > 0.2
+    assert got[1] < 1.5 * got[-1]  # with the spin more is undetected (both negative ratios)
+
+
+def test_sculling_takes_the_real_part_of_the_direct_gain(system):
+    """Angle a_e sin Wt about x with A sin Wt along y: the computed frame's sculling is
+    Re(G_xx) a_e A / 2, so the undetected sculling about z is -(1 - Re G_xx) a_e A / 2 (not 1 - |G|)."""
+    mg = system.gyros[0]
+    w, a_e, amp = 2 * math.pi * 18.0, 1e-4, 0.5
+    u = np.zeros(6, complex)
+    u[0] = a_e * w  # rate a_e W cos Wt: the angle a_e sin Wt
+    u[4] = -1j * amp  # A sin Wt
+    _, acc = sepp.system_level(system, np.array([w]), sepp.line_spectra(u[None]), np.ones(1))
+    g = sepp.case_transfers(mg.gyro, mg.loop, np.array([w]))["rate"][0]
+    closed = -(1 - g[0, 0].real) * a_e * amp / 2
+    assert acc["undetected_sculling"][2] == pytest.approx(closed, rel=1e-12)
+    assert abs((1 - abs(g[0, 0])) / (1 - g[0, 0].real) - 1) > 0.2  # the modulus would be wrong here
+
+
+CONE_SIM_TOL = 3e-4  # of the true coning: benchmarks/cone_direction.py table 2 measures <= 2.3e-4
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_cone_about_the_spin_axis_multibody(system, sign):
+    """The multibody gyro under a cone about its spin axis (18.1 Hz, 25 Hz loop, 4 periods), both
+    directions: the strapdown frame from its x, y increments (perfect z) drifts about z, beyond the
+    sensor mean, by the spectral coning of its total response (undetected plus pseudo-coning rows)
+    within CONE_SIM_TOL of the true coning (benchmarks/cone_direction.py does the same per table)."""
+    from tdfg import motion as mo
+    from tdfg.closedloop import ClosedLoop
+    from tdfg.model import ModelOptions
+
+    mg, alpha = system.gyros[0], 2e-3
+    f = 1 / (92 * 3 * T_SUB)  # 18.1 Hz: a period of 92 whole updates, so the window holds whole periods
+    w, u = _circular_cone(sign * 2 * math.pi * f, alpha)
+    tr = sepp.case_transfers(mg.gyro, mg.loop, np.array([w]))
+    q = np.zeros((1, 3, 6), complex)
+    q[:, :2, :] = sum(tr.values())
+    q[:, 2, 2] = 1.0
+    truth = np.zeros((1, 3, 6), complex)
+    truth[:, :, :3] = np.eye(3)
+    s, ones = sepp.line_spectra(u[None]), np.ones(1)
+    c_true = sepp.coning_rate(truth, s, np.array([w]), ones)[2]
+    predicted = sepp.coning_rate(q, s, np.array([w]), ones)[2] - c_true
+
+    cl = ClosedLoop(mg.gyro, mg.loop, ModelOptions(platform="driven"), output_rate_hz=1 / T_SUB)
+    res = cl.run(mo.Coning(alpha, sign * w), 4 / f, record=True, progress=False)
+    assert not res.faults()
+    a = res.arrays()
+    n = 4 * 92 * 3
+    tru = a["true_increment_rad"][-n:]
+    ind = np.column_stack([a["indicated_increment_rad"][-n:], tru[:, 2]])
+    dv = np.zeros_like(tru)
+    e = sd.attitude_error_rad(sd.run(tru, dv, T_SUB, 3).quaternions[-1], sd.run(ind, dv, T_SUB, 3).quaternions[-1])
+    simulated = (e[2] - (ind - tru)[:, 2].sum()) / (n * T_SUB)
+    assert abs(simulated - predicted) <= CONE_SIM_TOL * abs(c_true), (simulated, predicted, c_true)

@@ -203,6 +203,25 @@ class Table:
         return cum[i] + seg(i, x[i], f)
 
 
+#: Points per decade of frequency on a table's segments: the transfer functions the spectrum is
+#: integrated against, not the table, set the spacing (docs/environment.md E-3, measured there).
+TABLE_POINTS_PER_DECADE = 200
+
+
+def table_grid_hz(frequency_hz: np.ndarray, per_decade: float = TABLE_POINTS_PER_DECADE) -> np.ndarray:
+    """Quadrature points (Hz) for a table with rows frequency_hz: the rows (its kinks) and, in each
+    segment [a, b], ceil(per_decade log10(b / a)) equal steps, at least two (the midpoint); a
+    segment from 0 counts as three decades. The table is linear per entry between rows, so every
+    point's S is a convex combination of two PSD rows and stays PSD."""
+    x = np.asarray(frequency_hz, float)
+    pts = [x]
+    for a, b in zip(x[:-1], x[1:]):
+        m = max(2, math.ceil(per_decade * math.log10(b / max(a, 1e-3 * b))))
+        pts.append(np.linspace(a, b, m + 1)[1:-1])
+    g = np.unique(np.concatenate(pts))
+    return g[g > 0]
+
+
 # --------------------------------------------------------------------------- the environment
 
 
@@ -269,11 +288,11 @@ class Environment:
 
     def grid_hz(self) -> np.ndarray:
         """Frequencies (Hz) that resolve every part: 10 points per peak width over +-8 widths,
-        600 log-spaced points per band and its roll-offs, and every table row with its midpoints."""
+        600 log-spaced points per band and its roll-offs, and a table's rows with each segment
+        subdivided at TABLE_POINTS_PER_DECADE (table_grid_hz)."""
         pts = [p.shape.grid_hz() for p in self.parts]
         if self.table is not None:
-            x = self.table.frequency_hz
-            pts += [x, 0.5 * (x[1:] + x[:-1])]
+            pts.append(table_grid_hz(self.table.frequency_hz))
         g = np.unique(np.concatenate(pts)) if pts else np.array([1.0])
         return g[g > 0]
 

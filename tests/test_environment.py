@@ -442,3 +442,53 @@ def test_platform_follows_the_realisation(sdg1):
         rms_err = np.sqrt(np.mean((got[keep] - want[keep]) ** 2, axis=0))
         assert np.all(rms_err < 1e-2 * rms_want), (name, rms_err / rms_want)
         assert np.sqrt(np.mean(got[keep] ** 2, axis=0)) == pytest.approx(rms_want, rel=1e-2)
+
+
+BAND_TOML = """name = "band"
+[[broadband]]
+band_hz = [5.0, 60.0]
+rate_rms_rad_s = [0.01, 0.008, 0.006]
+force_rms_m_s2 = [1.0, 0.8, 1.2]
+coherence = [
+  {pair = ["W_x", "W_y"], magnitude = 0.4, phase_rad = 0.7},
+  {pair = ["W_x", "W_z"], magnitude = 0.3, phase_rad = -1.1},
+  {pair = ["W_y", "W_z"], magnitude = 0.3, phase_rad = 2.0},
+  {pair = ["W_x", "f_y"], magnitude = 0.3, phase_rad = 0.3},
+  {pair = ["W_y", "f_x"], magnitude = 0.3, phase_rad = -0.4},
+  {pair = ["W_z", "f_x"], magnitude = 0.3, phase_rad = 1.0},
+]
+"""
+
+
+def test_coarse_table_and_toml_give_the_same_prediction(tmp_path):
+    """A flat band with sharp edges is exactly a two-row table (linear between rows, zero outside):
+    the SEPP rows from the TOML band (its own 600-point grid) and from the two-row CSV (the table
+    grid, environment.table_grid_hz) agree within 1e-3 on every entry above 1e-3 of its block's
+    largest (benchmarks/table_quadrature.py: 2.8e-5 measured; rows and midpoints alone gave 0.68)."""
+    from tdfg import sepp
+    from tdfg import system as sy
+
+    (tmp_path / "band.toml").write_text(BAND_TOML)
+    band = load_environment(tmp_path / "band.toml")
+    dens = band.band_csd_hz() / 55.0
+    cols = [(a, b) for a in range(6) for b in range(a, 6)]
+    hdr = "frequency_hz," + ",".join(f"S:{CHANNELS[a]}:{CHANNELS[b]}" for a, b in cols)
+    cells = ",".join(f"{dens[a, b].real:.17g}" + ("" if a == b else f"{dens[a, b].imag:+.17g}j") for a, b in cols)
+    table = load_environment(_csv(tmp_path, [f"5.0,{cells}", f"60.0,{cells}"], hdr))
+    assert np.allclose(table.csd_hz(np.array([5.0, 30.0, 60.0])), band.csd_hz(np.array([5.0, 30.0, 60.0])))
+    system = sy.load_system("sdg1")
+
+    def rows(env):
+        g = env.grid_hz()
+        p = sepp.predict(system, env.density_rad_s, 2 * math.pi * g, spectra=env.csd_hz(g) / (2 * math.pi))
+        return [p.sensor_drift_rad_s, p.system_drift_rad_s, p.system_accel_m_s2]
+
+    checked = 0
+    for ref_block, got_block in zip(rows(band), rows(table)):
+        floor = 1e-3 * max(np.max(np.abs(v)) for v in ref_block.values())
+        for key, ref in ref_block.items():
+            for r, g in zip(ref, got_block[key]):
+                if abs(r) > floor:
+                    assert g == pytest.approx(r, rel=1e-3), key
+                    checked += 1
+    assert checked >= 20

@@ -6,7 +6,10 @@ specific-force error (totals per block and axis) are compared with the spectral 
 same realisation's lines (tdfg.system.predict_lines) and with the ensemble prediction
 (tdfg.sepp.predict) within the spread of the line prediction over seeds (system level: 3 sd of
 the system rows over SEEDS realisations). Wall time per simulated second of the two-gyro system is
-given as a ratio to raw ``mujoco.mj_step(m, d, nstep=N)`` of the same two models.
+given as a ratio to raw ``mujoco.mj_step(m, d, nstep=N)`` of the same two models, and the work
+around the multibody runs (spectral and line predictions, the realisation, model building and the
+strapdown computation) as a share of them. First, the sensor-level error a partial last computer
+update left (system.check_whole_updates now refuses such periods).
 
 Run: PYTHONPATH=. python benchmarks/bench_system.py [--period S] [--seeds N]
 """
@@ -39,6 +42,31 @@ def raw_step_s_per_sim_s(system: sepp.System, seconds: float = 0.2) -> float:
     return total
 
 
+def partial_update_error(env, system: sepp.System, period_s: float = 1.0, seed: int = 0) -> np.ndarray:
+    """Sensor-level mean rate error (vehicle axes, rad/s) that dropping the sub-intervals of a
+    partial last update leaves, for the linear rate response of the gyros to one period of env:
+    the oscillating error (G - 1) W summed over the whole updates only (the former simulate), minus
+    its sum over the whole period (zero but for the realisation's lines at 0 Hz)."""
+    cp = system.computer
+    t = cp.sub_interval_s
+    n = int(round(period_s / t))
+    n_use = n - n % cp.samples
+    real = env.realise(
+        n * t, 1.0 / t, seed, max_frequency_hz=0.45 * system.gyros[0].loop.sample_rate_hz / (2 * math.pi)
+    )
+    w = 2 * math.pi * real.frequency_hz
+    keep = w > 0
+    w, u = w[keep], real.phasors[keep]
+    tr = sepp.vehicle_transfers(system, w)
+    q = sum(tr.values()).copy()
+    q[:, :, :3] -= np.eye(3)
+    err = np.einsum("lij,lj->li", q, u)  # (L, 3) error-rate phasors
+    g = (np.exp(1j * w * t) - 1) / (1j * w)
+    tt = t * np.arange(n)
+    inc = np.real(np.exp(1j * np.outer(tt, w)) @ (err * g[:, None]))  # (n, 3) per sub-interval
+    return inc[n - n_use :].sum(axis=0) / (n_use * t) - inc.sum(axis=0) / (n * t)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--period", type=float, default=1.2)
@@ -46,12 +74,21 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     env = environment.load_environment("ch46c")
-    grid = env.grid_rad_s()
-    spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
+    print("partial last update (the former simulate on 1 s: 4998 of 5000 sub-intervals), linear response:")
+    print("sensor-level mean rate error it leaves (deg/hr), x y z")
     for loop in ("25hz", "50hz"):
+        e = partial_update_error(env, sy.load_system("sdg1", loop_override=loop)) * units.DEG_HR_PER_RAD_S
+        print(f"  {loop}: {e[0]:8.4f} {e[1]:8.4f} {e[2]:8.4f}")
+    for loop in ("25hz", "50hz"):
+        t0 = time.monotonic()
         system = sy.load_system("sdg1", loop_override=loop)
+        grid = env.grid_rad_s()
+        spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
         ens = sy.totals(sepp.predict(system, env.density_rad_s, grid, spectra=spectra))
+        t_ens = time.monotonic() - t0
+        t0 = time.monotonic()
         real = sy.realise(env, args.period, args.seed, system)
+        t_real = time.monotonic() - t0
         t0 = time.monotonic()
         lines = sy.totals(sy.predict_lines(system, real.motion()))
         t_lines = time.monotonic() - t0
@@ -71,6 +108,13 @@ def main() -> None:
             f"wall {run.wall_s:.1f} s for {run.steps} physics steps ({run.steps * dt:.2f} gyro-seconds at {dt:g} s): "
             f"{per_s:.1f} s per simulated system second; raw mj_step of the two models {raw:.2f} s per "
             f"simulated second: ratio {per_s / raw:.2f}; line prediction {t_lines:.1f} s"
+        )
+        around = t_ens + t_real + t_lines + run.wall_s - run.multibody_s
+        print(
+            f"work around the multibody runs (the path of sepp --simulate): ensemble prediction {t_ens:.2f} s, "
+            f"realisation {t_real:.2f} s, line prediction {t_lines:.2f} s, simulate outside its runs "
+            f"{run.wall_s - run.multibody_s:.2f} s; {around:.2f} s against {run.multibody_s:.1f} s of runs: "
+            f"{100 * around / run.multibody_s:.1f} %"
         )
         print(f"{'block':14}{'axis':>5}{'simulated':>11}{'lines':>11}{'sim/lines':>10}{'ensemble':>11}{'3 sd':>9}")
         for bi, (b, _unit, f) in enumerate(

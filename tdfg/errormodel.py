@@ -550,11 +550,46 @@ def _mean_abs(row: Row, ctx: Context) -> float:
         if sd == 0:
             return abs(dc)
         return sd * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * var)) + dc * math.erf(dc / (sd * math.sqrt(2)))
+    return mean_abs_lines(dc, osc)
+
+
+def _fundamental(w: np.ndarray) -> float | None:
+    """A common fundamental w0 of the frequencies w (every w a whole multiple of w0 to 1e-9), tried
+    as the smallest frequency or spacing divided by 1 to 16; None if none is found below 2^18 w0."""
+    u = np.unique(w)
+    base = float(np.min(np.concatenate([u, np.diff(u)])))
+    for j in range(1, 17):
+        w0 = base / j
+        k = u / w0
+        if k.max() < 2**18 and np.all(np.abs(k - np.rint(k)) < 1e-9 * np.maximum(k, 1.0)):
+            return w0
+    return None
+
+
+def mean_abs_lines(dc: float, lines: list[tuple[float, complex]]) -> float:
+    """<|x|> of x(t) = dc + sum Re(p e^{i w t}) over lines (w > 0, p), rad/s and the signal's unit.
+
+    Lines on a common fundamental w0 (a realisation's bins): x is periodic in 2 pi / w0 and its mean
+    |x| is taken over one period on at least 32 samples per period of the highest line and 2^16 in
+    all (the mean of samples of a periodic function with kinks at its zero crossings: 1.3e-9
+    relative for 200 lines against 2^22 samples, where the former 400001 samples over 200 periods
+    of the lowest line gave 1.4e-4), from one inverse real FFT. Otherwise over 200 periods of the
+    lowest line on 400001 samples. Lines with p = 0 are left out."""
+    osc = [(w, p) for w, p in lines if p != 0]
     if not osc:
         return abs(dc)
     if len(osc) == 1 and abs(dc) <= 1e-12 * abs(osc[0][1]):
         return 2 / math.pi * abs(osc[0][1])
-    w_min = min(w for w, _ in osc)
-    t = np.linspace(0.0, 400 * math.pi / w_min, 400001)
-    sig = dc + sum(np.real(p * np.exp(1j * w * t)) for w, p in osc)
+    w = np.array([w for w, _ in osc])
+    p = np.array([p for _, p in osc], complex)
+    w0 = _fundamental(w)
+    if w0 is not None:
+        k = np.rint(w / w0).astype(int)
+        n = max(2**16, 1 << int(math.ceil(math.log2(32 * int(k.max()) + 2))))
+        spec = np.zeros(n // 2 + 1, complex)
+        np.add.at(spec, k, p * (n / 2))  # irfft: x_m = (2/n) Re(X_k e^{2 pi i k m / n})
+        sig = dc + np.fft.irfft(spec, n)
+        return float(np.mean(np.abs(sig)))
+    t = np.linspace(0.0, 400 * math.pi / float(w.min()), 400001)
+    sig = dc + sum(np.real(pk * np.exp(1j * wk * t)) for wk, pk in zip(w, p))
     return float(np.mean(np.abs(sig)))

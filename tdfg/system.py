@@ -251,6 +251,7 @@ class SystemRun:
     steps: int
     faults: tuple[str, ...]
     replay: tuple[Any, dict[str, np.ndarray]] | None = None  # (Simulation, arrays) of gyro 1
+    multibody_s: float = 0.0  # wall seconds inside the gyros' closed-loop runs (of wall_s)
 
     def as_dict(self) -> dict[str, np.ndarray]:
         return {
@@ -280,14 +281,15 @@ def simulate(
     period = float(realisation.period_s)
     motion = realisation.motion()
     g_v = np.asarray(system.gravity_m_s2, float)
-    n_sub = int(round(period / t_sub))
-    n_use = n_sub - n_sub % cp.samples  # whole updates (exact when period / (N T) is whole)
+    n_sub = check_whole_updates(period, system)
+    n_use = n_sub  # whole updates over the whole period: every mean exact
     ind_v = np.zeros((n_use, 3))
     true_v = np.zeros((n_use, 3))
     t_end = None
     faults: list[str] = []
     replay = None
     steps = 0
+    multibody = 0.0
     t0 = time.monotonic()
     for i, mg in enumerate(system.gyros):
         r = mg.matrix()
@@ -295,7 +297,9 @@ def simulate(
         opts = ModelOptions(platform="driven", timestep_s=timestep_s, gravity_m_s2=(gc[0], gc[1], gc[2]))
         cl = ClosedLoop(mg.gyro, mg.loop, opts, output_rate_hz=1.0 / t_sub)
         settle = cl.default_settle_s if settle_s is None else settle_s
+        t_run = time.monotonic()
         res = cl.run(in_case_axes(motion, mg), period, settle_s=settle, record=True, progress=progress)
+        multibody += time.monotonic() - t_run
         steps += int(round((res.settle_s + period) / timestep_s))
         faults += [f"gyro {i + 1}: {f}" for f in res.faults()]
         a = res.arrays()
@@ -309,7 +313,6 @@ def simulate(
             t_end = a["time_s"][-n_use:]
         if replay is None:
             replay = (cl.sim, a)
-    wall = time.monotonic() - t0
     assert t_end is not None
     dv = realisation.interval_means(t_end, t_sub)[:, 3:] * t_sub
     duration = n_use * t_sub
@@ -318,13 +321,35 @@ def simulate(
     total = strapdown.attitude_error_rad(truth.quaternions[-1], comp.quaternions[-1]) / duration
     sensor = (ind_v - true_v).sum(axis=0) / duration
     accel = (comp.velocity_increments_m_s - truth.velocity_increments_m_s).sum(axis=0) / duration
-    return SystemRun(sensor, total - sensor, accel, duration, wall, steps, tuple(faults), replay)
+    wall = time.monotonic() - t0
+    return SystemRun(sensor, total - sensor, accel, duration, wall, steps, tuple(faults), replay, multibody)
+
+
+def check_whole_updates(period_s: float, system: sepp.System) -> int:
+    """The number of computer sub-intervals in period_s; raises SystemDescriptionError, naming the
+    nearest valid periods, unless the period is a whole number of N-sample updates. A partial last
+    update would leave the sums of the indicated and true increments short of a whole period of the
+    motion: its oscillation no longer averages out (up to 0.75 deg/hr of sensor drift, several
+    times the mechanisms' totals, for 1 s of ch46c at 0.2 ms x 3: benchmarks/bench_system.py), and
+    the strapdown computation cannot use it."""
+    cp = system.computer
+    t_sub, h = cp.sub_interval_s, cp.sub_interval_s * cp.samples
+    n_sub = int(round(period_s / t_sub))
+    if abs(n_sub * t_sub - period_s) > 1e-9 * period_s or n_sub % cp.samples or n_sub == 0:
+        lo, hi = math.floor(period_s / h + 1e-9), math.ceil(period_s / h - 1e-9)
+        near = ", ".join(f"{k * h:.10g} s" for k in sorted({max(lo, 1), max(hi, 1)}))
+        raise SystemDescriptionError(
+            f"period_s (--period): {period_s:g} s is not a whole number of the computer's {cp.samples}-sample "
+            f"updates of {h * 1e3:g} ms (sub-interval {t_sub * 1e3:g} ms); nearest valid periods: {near}"
+        )
+    return n_sub
 
 
 def realise(env, period_s: float, seed: int, system: sepp.System):
     """One period of env sampled at the computer's rate, band-limited below what every loop's
-    sampling resolves (ClosedLoop refuses faster motion)."""
+    sampling resolves (ClosedLoop refuses faster motion). The period must be a whole number of
+    computer updates (check_whole_updates)."""
     rate = 1.0 / system.computer.sub_interval_s
     f_max = min(0.9 * 0.5 * mg.loop.sample_rate_hz / (2 * math.pi) for mg in system.gyros)
-    n = int(round(period_s * rate))
+    n = check_whole_updates(period_s, system)
     return env.realise(n / rate, rate, seed, max_frequency_hz=f_max)

@@ -160,3 +160,18 @@ def test_ramp_drift_is_read_at_the_ramp_zero_crossing():
     err = 1e-6 + 1.6e-4 * (t - 0.2) + 3e-5 * (t - 0.2) ** 2
     drift, _ = terms_mod._drift_and_error(t, err, [], motion.ramp_centre_s())
     assert drift == pytest.approx(1e-6, rel=1e-9)
+
+
+def test_mean_abs_of_lines_is_exact_over_a_period():
+    """<|d + A cos(w t)|> = (2/pi) (sqrt(A^2 - d^2) + d arcsin(d/A)) for |d| < A (the one-period FFT
+    path, a zero line left out), and lines on a common fundamental against a fine direct sum."""
+    from tdfg.errormodel import mean_abs_lines
+
+    d, amp, w = 0.3, 1.2, 2 * math.pi * 0.8
+    closed = 2 / math.pi * (math.sqrt(amp * amp - d * d) + d * math.asin(d / amp))
+    assert mean_abs_lines(d, [(w, amp), (3 * w, 0.0)]) == pytest.approx(closed, rel=1e-9)
+    rng = np.random.default_rng(2)
+    lines = [(k * w, complex(rng.normal(), rng.normal())) for k in (3, 7, 8, 40)]
+    t = np.arange(2**20) * (2 * math.pi / w) / 2**20
+    direct = np.mean(np.abs(0.1 + sum(np.real(p * np.exp(1j * f * t)) for f, p in lines)))
+    assert mean_abs_lines(0.1, lines) == pytest.approx(direct, rel=1e-8)

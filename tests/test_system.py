@@ -111,3 +111,17 @@ def test_breaks_are_caught_by_the_run(short_run):
     assert _within(sim, good, 0.02)
     for broken in (sign, half, bandwidth):
         assert not _within(sim, broken, 0.02)
+
+
+def test_a_period_of_partial_updates_is_refused():
+    """1 s at 0.2 ms x 3 is 5000 sub-intervals, 1666 updates and two sub-intervals over: refused with
+    the nearest whole-update periods (a partial update left up to 0.75 deg/hr of sensor drift)."""
+    system = sy.load_system("sdg1")
+    env = environment.load_environment("ch46c")
+    with pytest.raises(sy.SystemDescriptionError, match=r"--period.*nearest valid periods: 0\.9996 s, 1\.0002 s"):
+        sy.realise(env, 1.0, 0, system)
+    assert sy.check_whole_updates(0.9996, system) == 4998
+    real = env.realise(1.0, 5000.0, 0)  # made outside realise: the simulation refuses it before running
+    with pytest.raises(sy.SystemDescriptionError, match="not a whole number"):
+        sy.simulate(system, real, progress=False)
+    assert cli.main(["sepp", "--period", "1", "--simulate"]) == 2

@@ -141,11 +141,23 @@ Row = Callable[[Any], np.ndarray]  # w: a frequency (rad/s) or an array of them
 
 
 def mean_product(a: Row, b: Row, comps: list[Component]) -> float:
-    """<a b> for deterministic components."""
+    """<a b> for deterministic components: the 0 Hz ones one by one, the lines on one array of
+    their frequencies (rows take arrays, as on a spectral grid)."""
     total = 0.0
     for c in comps:
+        if c.frequency_rad_s == 0:
+            total += float(np.real((a(0.0) @ c.phasor) * np.conj(b(0.0) @ c.phasor)))
+    osc = [c for c in comps if c.frequency_rad_s != 0]
+    if len(osc) == 1:
+        c = osc[0]
         pa, pb = a(c.frequency_rad_s) @ c.phasor, b(c.frequency_rad_s) @ c.phasor
-        total += (1.0 if c.frequency_rad_s == 0 else 0.5) * float(np.real(pa * np.conj(pb)))
+        total += 0.5 * float(np.real(pa * np.conj(pb)))
+    elif osc:
+        w = np.array([c.frequency_rad_s for c in osc])
+        u = np.array([c.phasor for c in osc])
+        pa = np.sum(np.broadcast_to(a(w), u.shape) * u, axis=-1)
+        pb = np.sum(np.broadcast_to(b(w), u.shape) * u, axis=-1)
+        total += 0.5 * float(np.sum(np.real(pa * np.conj(pb))))
     return total
 
 

@@ -554,7 +554,13 @@ def _mean_abs(row: Row, ctx: Context) -> float:
     that of a Gaussian with the deterministic mean."""
     comps = ctx.comps
     dc = float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
-    osc = [(c.frequency_rad_s, row(c.frequency_rad_s) @ c.phasor) for c in comps if c.frequency_rad_s != 0]
+    lines = [c for c in comps if c.frequency_rad_s != 0]
+    osc: list[tuple[float, complex]] = []
+    if lines:  # the rows take an array of frequencies (as on a spectral grid)
+        w = np.array([c.frequency_rad_s for c in lines])
+        u = np.array([c.phasor for c in lines])
+        p = np.sum(np.broadcast_to(row(w), u.shape) * u, axis=-1)
+        osc = [(float(wk), complex(pk)) for wk, pk in zip(w, p)]
     if ctx.density is not None and ctx.grid_rad_s is not None:
         spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
         var = spectral + sum(0.5 * abs(p) ** 2 for _, p in osc)

@@ -13,6 +13,7 @@ at the loop's sample rate; the output is held too and applied `delay_samples` pe
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -142,8 +143,10 @@ def _ss(num, den):
         return signal.tf2ss(np.asarray(num, float), np.asarray(den, float))
 
 
+@functools.lru_cache(maxsize=64)
 def discretise(loop: LoopDesign) -> DiscreteLoop:
-    """Exact ZOH discretisation of Mx = Fc th_x + Fd th_y, My = -Fd th_x + Fc th_y."""
+    """Exact ZOH discretisation of Mx = Fc th_x + Fd th_y, My = -Fd th_x + Fc th_y. Cached per
+    design (frozen, hashable): each costs two matrix exponentials; callers must not modify it."""
     blocks = []
     for num, den in ((loop.fd_num, loop.fd_den), (loop.fc_num, loop.fc_den)):
         a, b, c, d = _ss(num, den)
@@ -221,6 +224,41 @@ def closed_loop_response(
     a = (i * s * s + d * s + k) * np.eye(2) + (h * s + lam) * R2
     f = loop_transfer(loop, s)
     return R2 @ f @ np.linalg.solve(a + f, hc * J2 - i * s * np.eye(2)) / hc
+
+
+def sampled_increment_response(
+    gyro: Gyro, loop: LoopDesign, frequency_hz: float, spin_rate_rad_s: float | None = None
+) -> np.ndarray:
+    """2x2 complex gain from the true case increments (x, y) over each loop sample to the indicated
+    increments R M[k - d] T / H_c, exact for the sampled-data loop (docs/system.md Sy-3): the
+    averaged rotor model driven continuously by the case rate and by the held torque, discretised
+    exactly at the sample rate, the discrete controller and the delay at z = e^{sT}. Equals
+    closed_loop_response / sinc^2(w T / 2) up to the plant's response to the held torque's images
+    (tests/test_sepp.py)."""
+    from scipy.linalg import expm
+
+    n = gyro.spin_rate(spin_rate_rad_s)
+    i, h, hc, k, d, lam = _plant_matrices(gyro, n)
+    ac = np.zeros((4, 4))
+    ac[:2, 2:] = np.eye(2)
+    ac[2:, :2] = -(k * np.eye(2) + lam * R2) / i
+    ac[2:, 2:] = -(d * np.eye(2) + h * R2) / i
+    bc = np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+    t = loop.sample_period_s
+    aug = np.zeros((6, 6))
+    aug[:4, :4], aug[:4, 4:] = ac, bc
+    e = expm(aug * t)
+    ad, bd = e[:4, :4], e[:4, 4:]  # held torque over one sample
+    s = 2j * math.pi * frequency_hz
+    z = np.exp(s * t)
+    dz = discretise(loop).transfer(z) * z ** (-loop.delay_samples)  # applied M per theta sample
+    c = np.hstack([np.eye(2), np.zeros((2, 2))])
+    # x[k+1] = Ad x[k] - Bd M_applied[k] + X e^{s t_k}: the case rate's forcing (H_c J - I s) W
+    # integrated exactly over the sample, (s - A)^-1 (z - e^{AT}) B
+    xw = np.linalg.solve(s * np.eye(4) - ac, (z * np.eye(4) - ad) @ bc) @ (hc * J2 - i * s * np.eye(2))
+    x = np.linalg.solve(z * np.eye(4) - ad + bd @ dz @ c, xw)  # (4, 2) per unit W
+    ind = R2 @ dz @ c @ x * t / hc
+    return ind / ((z - 1) / s)
 
 
 def closed_loop_poles(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None) -> np.ndarray:

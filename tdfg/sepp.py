@@ -17,8 +17,9 @@ Rows of the result (docs/system.md):
   `undetected_sculling`, pseudo-sculling per linear mechanism, `algorithm`.
 
 The indicated-rate transfer of each gyro is the closed loop of tdfg.loop.closed_loop_response,
-G = P (H_c J - I s), P = R F (A + F)^-1 / H_c, split into its parts (Sy-3); it is evaluated here on
-the whole grid at once and equals closed_loop_response at every frequency (tested).
+G = P (H_c J - I s), P = R F (A + F)^-1 / H_c, split into its parts (Sy-3), times the increments'
+1 / sinc^2(w T / 2) (increment_gain); it is evaluated here on the whole grid at once and equals
+closed_loop_response / sinc^2 at every frequency (tested).
 """
 
 from __future__ import annotations
@@ -135,10 +136,19 @@ def default_system(
 # --------------------------------------------------------------------------- transfers
 
 
+def increment_gain(loop: LoopDesign, w_rad_s: np.ndarray) -> np.ndarray:
+    """1 / sinc^2(w T / 2), T the loop's sample period: indicated increments (the held torque's
+    integral over each sample) against the fundamental-model indicated rate of closed_loop_response,
+    in units of the same rate's exact increments (docs/system.md Sy-3). Real: no phase."""
+    x = np.asarray(w_rad_s, float) * loop.sample_period_s / 2
+    return 1.0 / np.sinc(x / np.pi) ** 2
+
+
 def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray) -> dict[str, np.ndarray]:
-    """Indicated case rate (x, y) per unit motion in case axes, (n, 2, 6) per part (Sy-3):
-    rate = P0 H_c J, angular_acceleration_sensitivity = -P0 I s, mass_unbalance = -P0 m dz J (on f),
-    detuning = (P - P0)(H_c J - I s); P0 with the spring K = k - J N^2 set to zero (tuned)."""
+    """Indicated case rate (x, y) per unit motion in case axes, as the strapdown computation sees it
+    (its increments per sample), (n, 2, 6) per part (Sy-3): rate = P0 H_c J, angular_acceleration_
+    sensitivity = -P0 I s, mass_unbalance = -P0 m dz J (on f), detuning = (P - P0)(H_c J - I s);
+    P0 with the spring K = k - J N^2 set to zero (tuned); each times increment_gain."""
     w = np.asarray(w_rad_s, float)
     n = gyro.motor.spin_rate_rad_s
     i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
@@ -162,7 +172,8 @@ def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray) -> dict[st
     if k != 0.0:
         pk = p_of(k)
         out["detuning"][:, :, :2] = (pk - p0) @ (hc * loop_mod.J2 - (i * s)[:, None, None] * eye)
-    return out
+    g_inc = increment_gain(loop, w)[:, None, None]
+    return {key: v * g_inc for key, v in out.items()}
 
 
 def motion_rotation(r: np.ndarray) -> np.ndarray:

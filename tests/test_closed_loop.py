@@ -273,3 +273,48 @@ def test_driven_case_follows_the_commanded_motion(sdg1, loop25):
     t = a["time_s"][keep] - dt / 2
     wx = a["true_increment_rad"][keep, 0] / dt
     assert abs(measure.phasor(t, wx, 2 * math.pi * 10.0)) < 5e-6
+
+
+def _increment_transfer(gyro, loop, f_hz, timestep_s):
+    """(a, b, f) of G = [[a, b], [-b, a]] from the multibody increments per loop sample: a sine of
+    0.02 rad/s about x, whole periods after the default settle, both indicated axes solved against
+    both true axes (phasors by least squares)."""
+    t_sub = loop.sample_period_s
+    n_per = round(1 / (f_hz * t_sub))
+    f = 1 / (n_per * t_sub)
+    periods = max(2, math.ceil(0.2 * f))
+    cl = ClosedLoop(gyro, loop, ModelOptions(platform="driven", timestep_s=timestep_s), output_rate_hz=1 / t_sub)
+    res = cl.run(AngularSine(0, 0.02, f), periods / f, record=True, progress=False)
+    a = res.arrays()
+    n = periods * n_per
+    t = a["time_s"][-n:] - t_sub
+    w = 2 * math.pi * f
+    basis = np.column_stack([np.ones_like(t), np.cos(w * t), -np.sin(w * t)])
+
+    def ph(x):
+        c, *_ = np.linalg.lstsq(basis, x, rcond=None)
+        return c[1] + 1j * c[2]
+
+    pi, pt = ph(a["indicated_increment_rad"][-n:]), ph(a["true_increment_rad"][-n:])
+    ab = np.linalg.solve(np.array([[pt[0], pt[1]], [pt[1], -pt[0]]]), pi)
+    return ab[0], ab[1], f
+
+
+@pytest.mark.parametrize(
+    "loop_name, f_hz, timestep_s", [("25hz", 5.0, 2e-5), ("25hz", 100.0, 1e-5), ("50hz", 100.0, 1e-5)]
+)
+def test_system_path_follows_the_predicted_increment_transfer(sdg1, loop_name, f_hz, timestep_s):
+    """The increments the strapdown computation consumes follow the transfer the spectral prediction
+    uses (sepp.case_transfers: closed_loop_response / sinc^2(w T / 2)) within 1e-4 in gain and 0.02
+    deg in phase on the direct axis, and the cross-axis term within 1e-4 of the direct gain
+    (benchmarks/loop_transfer.py, 1 to 100 Hz; the remainder is the time step's, second order: at
+    100 Hz on the 50 Hz loop 1.27e-4 and 0.0185 deg at 2e-5 s, 3.5e-5 and 0.0047 deg at 1e-5 s)."""
+    from tdfg import sepp
+
+    lp = loop_mod.preset(loop_name, sdg1)
+    a, b, f = _increment_transfer(sdg1, lp, f_hz, timestep_s)
+    g = sum(sepp.case_transfers(sdg1, lp, np.array([2 * math.pi * f])).values())[0]  # all parts: G
+    q = a / g[0, 0]
+    assert abs(abs(q) - 1) <= 1e-4, abs(q) - 1
+    assert abs(math.degrees(np.angle(q))) <= 0.02
+    assert abs(b - g[0, 1]) <= 1e-4 * abs(g[0, 0])

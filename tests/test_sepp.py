@@ -28,11 +28,14 @@ def system():
 
 
 def test_transfers_equal_closed_loop_response(system):
+    """The parts add to closed_loop_response times the increments' 1 / sinc^2(w T / 2) (Sy-3)."""
     mg = system.gyros[0]
     w = 2 * math.pi * np.array([0.5, 4.4, 25.0, 53.0, 180.0])
     parts = sepp.case_transfers(mg.gyro, mg.loop, w)
+    t = mg.loop.sample_period_s
     for k, wk in enumerate(w):
         ref = loop_mod.closed_loop_response(mg.gyro, mg.loop, wk / (2 * math.pi))
+        ref = ref / (math.sin(wk * t / 2) / (wk * t / 2)) ** 2
         total = sum(p[k][:, :2] for p in parts.values())
         assert np.abs(total - ref).max() < 1e-12
 
@@ -312,3 +315,18 @@ def test_cone_about_the_spin_axis_multibody(system, sign):
     e = sd.attitude_error_rad(sd.run(tru, dv, T_SUB, 3).quaternions[-1], sd.run(ind, dv, T_SUB, 3).quaternions[-1])
     simulated = (e[2] - (ind - tru)[:, 2].sum()) / (n * T_SUB)
     assert abs(simulated - predicted) <= CONE_SIM_TOL * abs(c_true), (simulated, predicted, c_true)
+
+
+@pytest.mark.parametrize("loop_name", ["25hz", "50hz"])
+def test_increment_transfer_is_the_exact_sampled_loop(loop_name):
+    """sepp.case_transfers (closed_loop_response / sinc^2(w T / 2)) against the exact sampled-data
+    increment transfer (tdfg.loop.sampled_increment_response), 1 to 100 Hz: within 1e-5 of |G|
+    (measured 2.5e-6 / 4.0e-6 at 100 Hz, growing as f^4 from the held torque's images: 1.9e-4 /
+    3.9e-4 at 500 Hz), where leaving out the 1 / sinc^2 errs by (w T)^2 / 12 (1.3e-3 at 100 Hz)."""
+    g = gyro_mod.load("sdg1")
+    lp = loop_mod.preset(loop_name, g)
+    for f in (1.0, 5.0, 20.0, 33.0, 100.0):
+        w = 2 * math.pi * f
+        exact = loop_mod.sampled_increment_response(g, lp, f)
+        pred = sum(sepp.case_transfers(g, lp, np.array([w])).values())[0][:, :2]
+        assert np.abs(pred - exact).max() <= 1e-5 * np.abs(exact).max(), f

@@ -278,7 +278,7 @@ def test_sculling_takes_the_real_part_of_the_direct_gain(system):
     assert abs((1 - abs(g[0, 0])) / (1 - g[0, 0].real) - 1) > 0.2  # the modulus would be wrong here
 
 
-CONE_SIM_TOL = 3e-4  # of the true coning: benchmarks/cone_direction.py table 2 measures <= 2.3e-4
+CONE_SIM_TOL = 2e-4  # of the true coning: benchmarks/cone_direction.py table 2 measures <= 1.0e-4
 
 
 @pytest.mark.parametrize("sign", [1, -1])

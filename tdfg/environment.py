@@ -272,6 +272,20 @@ class Environment:
         t = np.eye(6) + (2j * np.pi * f)[:, None, None] * self._lever
         return t @ s @ np.conj(np.swapaxes(t, 1, 2))
 
+    def line_csd_hz(self, f_hz: np.ndarray) -> list[np.ndarray]:
+        """Per [[peak]] part, its CSD at the IMU, (k, 6, 6) per Hz (E-4 applied): the parts that
+        are lines, a rotor harmonic's constant amplitude with its frequency wandering over the
+        peak's width (docs/error_model.md, "Lines and a Gaussian part"). Bands and a table are the
+        Gaussian rest."""
+        f = np.atleast_1d(np.asarray(f_hz, dtype=float))
+        t = np.eye(6) + (2j * np.pi * f)[:, None, None] * self._lever
+        out = []
+        for p in self.parts:
+            if isinstance(p.shape, Peak):
+                s = p.shape.value(f)[:, None, None] * p.matrix
+                out.append(t @ s @ np.conj(np.swapaxes(t, 1, 2)) if any(self.lever_arm_m) else s)
+        return out
+
     def density_rad_s(self, w: float) -> np.ndarray:
         """One-sided CSD per rad/s at w rad/s, (6, 6): csd_hz(w / 2 pi) / 2 pi. The `density`
         convention of tdfg.errormodel.terms (<a b> = integral Re(h_a S h_b^H) dw)."""

@@ -226,6 +226,7 @@ class Context:
         self.comps = components(motion if motion is not None else mo.Motion(), gravity_m_s2)
         self.density, self.grid_rad_s = density, grid_rad_s
         self._spectra: np.ndarray | None = None  # the density tabulated on the grid, when first needed
+        self.line_spectra: tuple[np.ndarray, ...] = ()  # parts of the density that are lines
         self.dc = _dc(self.comps)  # the constant part of the motion (6,)
         self.alpha = motion.mean_angular_accel_rad_s2() if motion is not None else np.zeros(3)  # rate ramps
         r = gyro.rotor
@@ -511,6 +512,7 @@ def terms(
     gravity_m_s2=(0.0, 0.0, -9.81),
     only: tuple[str, ...] | None = None,
     spectra: np.ndarray | None = None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> dict[str, Term]:
     """Every mechanism's rectified drift (rad/s, case x and y).
 
@@ -524,6 +526,10 @@ def terms(
         gravity_m_s2: gravity (3,) in case axes.
         only: mechanism names to evaluate (default all of MECHANISMS).
         spectra: the density already tabulated on grid_rad_s, (k, 6, 6) (saves evaluating it).
+        line_spectra: the parts of the density that are lines, each (k, 6, 6) on grid_rad_s: a
+            sinusoid of constant amplitude whose frequency wanders over the part (an environment's
+            peaks, Environment.line_csd_hz); the rest is Gaussian. Only <|x|> (the torquer
+            asymmetry) tells them apart (docs/error_model.md, "Lines and a Gaussian part").
 
     Returns: {mechanism name: Term} with (2,) drifts in rad/s.
     Raises: MotionError for a motion with no closed-form components; ErrorModelError for bad input.
@@ -537,6 +543,13 @@ def terms(
     ctx = Context(gyro, loop, motion, density, grid_rad_s, spin_rate_rad_s, gravity_m_s2)
     if spectra is not None:
         ctx._spectra = np.asarray(spectra)
+    if line_spectra:
+        if density is None or grid_rad_s is None:
+            raise ErrorModelError("line_spectra: needs the density they are part of (density or spectra)")
+        n_grid = len(np.asarray(grid_rad_s))
+        ctx.line_spectra = tuple(np.asarray(x, complex) for x in line_spectra)
+        if any(x.shape != (n_grid, 6, 6) for x in ctx.line_spectra):
+            raise ErrorModelError(f"line_spectra: each must be (k, 6, 6) on the grid of {n_grid}")
     return {n: MECHANISMS[n](ctx) for n in names}
 
 
@@ -561,6 +574,12 @@ def _mean_abs(row: Row, ctx: Context) -> float:
         u = np.array([c.phasor for c in lines])
         p = np.sum(np.broadcast_to(row(w), u.shape) * u, axis=-1)
         osc = [(float(wk), complex(pk)) for wk, pk in zip(w, p)]
+    if ctx.density is not None and ctx.grid_rad_s is not None and ctx.line_spectra:
+        spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
+        var_lines = [mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, s) for s in ctx.line_spectra]
+        gauss_var = max(spectral - sum(var_lines), 0.0)
+        amps = [math.sqrt(2 * v) for v in var_lines] + [abs(p) for _, p in osc]
+        return mean_abs_mixture(dc, amps, math.sqrt(gauss_var))
     if ctx.density is not None and ctx.grid_rad_s is not None:
         spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
         var = spectral + sum(0.5 * abs(p) ** 2 for _, p in osc)
@@ -569,6 +588,38 @@ def _mean_abs(row: Row, ctx: Context) -> float:
             return abs(dc)
         return sd * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * var)) + dc * math.erf(dc / (sd * math.sqrt(2)))
     return mean_abs_lines(dc, osc)
+
+
+def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: int = 200001) -> float:
+    """E|x| of x = dc + sum_i A_i cos(phi_i) + g: sinusoids of amplitudes A_i with independent
+    uniform phases and a Gaussian g of standard deviation sigma, from the characteristic function
+    phi(u) = e^{i u dc} e^{-sigma^2 u^2 / 2} prod J0(A_i u) (docs/error_model.md, "Lines and a
+    Gaussian part"):  E|x| = (2/pi) integral_0^inf (1 - Re phi(u)) / u^2 du.
+    One line alone gives (2/pi) A, no line sqrt(2/pi) sigma (with the dc: the folded Gaussian)."""
+    from scipy.special import j0
+
+    amps = [a for a in amplitudes if a > 0]
+    if not amps:
+        if sigma == 0:
+            return abs(dc)
+        return sigma * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * sigma * sigma)) + dc * math.erf(
+            dc / (sigma * math.sqrt(2))
+        )
+    if len(amps) == 1 and sigma == 0 and dc == 0:
+        return 2 / math.pi * amps[0]
+    scale = math.sqrt(sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc)
+    # u in units of 1/scale: the integrand is 1/2 near 0 (times the variance) and falls as 1/u^2;
+    # beyond u_max the oscillating part is bounded by |phi| / u^2 and dropped, the 1/u^2 part exact
+    u_max = 400.0 / scale
+    u = np.linspace(0.0, u_max, points)[1:]
+    phi = np.cos(u * dc) * np.exp(-0.5 * (sigma * u) ** 2)
+    for a in amps:
+        phi = phi * j0(a * u)
+    f = (1 - phi) / (u * u)
+    var = sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc
+    head = var / 2 * u[0]  # integral over [0, u_1]: the integrand tends to var / 2
+    body = float(np.trapezoid(f, u))
+    return 2 / math.pi * (head + body + 1 / u_max)
 
 
 def _fundamental(w: np.ndarray) -> float | None:

@@ -329,11 +329,16 @@ def _tabulate(density: Callable[[float], np.ndarray], grid: np.ndarray) -> np.nd
 
 
 def sensor_level(
-    system: System, spectra: np.ndarray, grid_rad_s: np.ndarray, gravity_m_s2=None
+    system: System,
+    spectra: np.ndarray,
+    grid_rad_s: np.ndarray,
+    gravity_m_s2=None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> dict[str, np.ndarray]:
     """Each gyro's errormodel.terms drift with the density in its case axes, mapped to the vehicle
     axes it supplies (Sy-1). `gravity_m_s2` (vehicle axes) replaces the system's (zero: the
-    motion-induced part alone)."""
+    motion-induced part alone); `line_spectra` (each (k, 6, 6), vehicle axes) are the parts of the
+    density that are lines (errormodel.terms)."""
     out: dict[str, np.ndarray] = {}
     g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, float)
     for mg in system.gyros:
@@ -346,6 +351,7 @@ def sensor_level(
             spectra=t6 @ spectra @ t6.T,
             gravity_m_s2=tuple(r.T @ g_v),
             only=tuple(SENSOR_NAMES),
+            line_spectra=tuple(t6 @ x @ t6.T for x in line_spectra) if line_spectra else None,
         )
         for key, name in SENSOR_NAMES.items():
             row = out.setdefault(name, np.zeros(3))
@@ -361,10 +367,12 @@ def predict(
     grid_rad_s: np.ndarray,
     title: str = "",
     spectra: np.ndarray | None = None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> Prediction:
     """The SEPP table for a one-sided cross-spectral density (vehicle axes, per rad/s) on a grid;
     `spectra` (k, 6, 6), where given, is the density already tabulated on the grid (e.g.
-    Environment.csd_hz(grid / 2 pi) / 2 pi, vectorised)."""
+    Environment.csd_hz(grid / 2 pi) / 2 pi, vectorised); `line_spectra` the parts of it that are
+    lines, tabulated alike (predict_environment passes an environment's peaks)."""
     grid = np.asarray(grid_rad_s, float)
     weights = trapezoid_weights(grid)
     if spectra is None:
@@ -373,9 +381,19 @@ def predict(
         spectra = np.asarray(spectra, complex)
         if spectra.shape != (len(grid), 6, 6) or not np.all(np.isfinite(spectra)):
             raise SeppError(f"spectra: expected finite (k, 6, 6) on the grid of {len(grid)}, got {spectra.shape}")
-    sensor = sensor_level(system, spectra, grid)
+    sensor = sensor_level(system, spectra, grid, line_spectra=line_spectra)
     att, acc = system_level(system, grid, spectra, weights)
     return Prediction(sensor, att, acc, title)
+
+
+def predict_environment(system: System, env, title: str = "", lines: bool = True) -> Prediction:
+    """predict() for a tdfg.environment.Environment on its own grid, its peaks as lines (constant
+    amplitude; `lines=False`: the whole spectrum Gaussian, as before)."""
+    grid = env.grid_rad_s()
+    f = grid / (2 * math.pi)
+    spectra = env.csd_hz(f) / (2 * math.pi)
+    line = tuple(x / (2 * math.pi) for x in env.line_csd_hz(f)) if lines else None
+    return predict(system, env.density_rad_s, grid, title, spectra=spectra, line_spectra=line)
 
 
 def line_spectra(phasors: np.ndarray) -> np.ndarray:

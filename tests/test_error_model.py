@@ -175,3 +175,102 @@ def test_mean_abs_of_lines_is_exact_over_a_period():
     t = np.arange(2**20) * (2 * math.pi / w) / 2**20
     direct = np.mean(np.abs(0.1 + sum(np.real(p * np.exp(1j * f * t)) for f, p in lines)))
     assert mean_abs_lines(0.1, lines) == pytest.approx(direct, rel=1e-8)
+
+
+def test_mean_abs_of_a_mixture_of_lines_and_a_gaussian():
+    """E|dc + sum A_i cos(phi_i) + g| from the characteristic function: the folded Gaussian alone,
+    (2/pi) A for one line, the closed form of a line with an offset, and a line with a Gaussian
+    against the phase average of the folded Gaussian's mean, (1/2 pi) integral f(A cos phi) dphi."""
+    from tdfg.errormodel import mean_abs_mixture
+
+    assert mean_abs_mixture(0.0, [], 0.7) == pytest.approx(0.7 * math.sqrt(2 / math.pi), rel=1e-12)
+    assert mean_abs_mixture(0.0, [1.3], 0.0) == pytest.approx(2 / math.pi * 1.3, rel=1e-12)
+    d, amp = 0.3, 1.2
+    closed = 2 / math.pi * (math.sqrt(amp * amp - d * d) + d * math.asin(d / amp))
+    assert mean_abs_mixture(d, [amp], 0.0) == pytest.approx(closed, rel=1e-6)
+    sigma = 0.5
+    phi = np.linspace(0.0, 2 * math.pi, 20001)[:-1]
+    lvl = d + amp * np.cos(phi)
+    from scipy.special import erf
+
+    folded = sigma * math.sqrt(2 / math.pi) * np.exp(-(lvl**2) / (2 * sigma**2)) + lvl * erf(
+        lvl / (sigma * math.sqrt(2))
+    )
+    assert mean_abs_mixture(d, [amp], sigma) == pytest.approx(float(np.mean(folded)), rel=1e-6)
+
+
+def _line_band_env(line: bool, band: bool):
+    from tdfg import environment as env_mod
+
+    data: dict = {"name": "t"}
+    rates = {"rate_rms_rad_s": [0.01, 0.0, 0.0], "force_rms_m_s2": [0.0, 0.0, 0.0]}
+    if line:  # on a bin of a 1.2 s (and 0.3 s) period: one realisation line carries it whole
+        data["peak"] = [{"frequency_hz": 16 / 1.2, "width_hz": 0.01, **rates}]
+    if band:
+        data["broadband"] = [{"band_hz": [5.0, 60.0], **rates}]
+    return env_mod.from_dict(data)
+
+
+def _asymmetry(gyro, lp, env, lines=True, motion=None):
+    if motion is not None:
+        return errormodel.terms(gyro, lp, motion, gravity_m_s2=(0, 0, 0), only=("torquer_asymmetry",))[
+            "torquer_asymmetry"
+        ].drift_rad_s
+    grid = env.grid_rad_s()
+    f = grid / (2 * math.pi)
+    line_s = tuple(x / (2 * math.pi) for x in env.line_csd_hz(f)) if lines else None
+    return errormodel.terms(
+        gyro,
+        lp,
+        grid_rad_s=grid,
+        spectra=env.csd_hz(f) / (2 * math.pi),
+        line_spectra=line_s or None,
+        gravity_m_s2=(0, 0, 0),
+        only=("torquer_asymmetry",),
+    )["torquer_asymmetry"].drift_rad_s
+
+
+def test_asymmetry_of_peaks_as_lines(sdg1):
+    """The spectral asymmetry row with an environment's peaks as lines against realisations, whose
+    own one-period <|M|> is exact (benchmarks/asymmetry_lines.py: equal to the multibody's to 1e-5):
+    a line within 1e-4 (the Gaussian form is 11.4 % low), a line with a band within 3 standard
+    errors of the mean over 20 seeds plus 0.5 % (measured 0.1 % over 60; the Gaussian form 4.5 % low)."""
+    lp = loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=2e-4)
+    env = _line_band_env(True, False)
+    real = env.realise(1.2, 5000.0, 0, max_frequency_hz=358.0)
+    own = _asymmetry(sdg1, lp, env, motion=real.motion())
+    assert np.allclose(_asymmetry(sdg1, lp, env), own, rtol=1e-4)
+    assert np.all(np.abs(_asymmetry(sdg1, lp, env, lines=False) / own - 1) > 0.1)
+    env = _line_band_env(True, True)
+    vals = np.array(
+        [
+            _asymmetry(sdg1, lp, env, motion=env.realise(1.2, 5000.0, s, max_frequency_hz=358.0).motion())
+            for s in range(1, 21)
+        ]
+    )
+    mean, se = vals.mean(axis=0), vals.std(axis=0) / math.sqrt(len(vals))
+    pred = _asymmetry(sdg1, lp, env)
+    assert np.all(np.abs(pred - mean) <= 3 * se + 5e-3 * np.abs(mean)), (pred, mean, se)
+    assert abs(_asymmetry(sdg1, lp, env, lines=False)[0] / mean[0] - 1) > 0.03
+
+
+def test_asymmetry_of_a_line_multibody(sdg1):
+    """A line (0.3 s period, one realisation line) through the multibody gyro: the half difference of
+    the runs with asymmetry +a and -a within 0.5 % of the spectral prediction with the peak as a
+    line (benchmarks/asymmetry_lines.py: 0.3 % on x at 1.2 s); the Gaussian form is 11 % low."""
+    from tdfg.closedloop import ClosedLoop
+    from tdfg.model import ModelOptions
+
+    env = _line_band_env(True, False)
+    period = 0.3
+    real = env.realise(period, 5000.0, 0, max_frequency_hz=358.0)
+    drifts = []
+    for a in (2e-4, -2e-4):
+        lp = loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=a)
+        cl = ClosedLoop(sdg1, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0)), output_rate_hz=5000.0)
+        arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
+        n = int(round(period * 5000.0))
+        drifts.append((arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period)
+    sim = (drifts[0] - drifts[1]) / 2
+    pred = _asymmetry(sdg1, loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=2e-4), env)
+    assert abs(pred[0] / sim[0] - 1) <= 5e-3, (pred, sim)

@@ -33,14 +33,29 @@ def in_case_axes(env: envmod.Environment, p: np.ndarray):
     return lambda w: b @ env.density_rad_s(w) @ b.T
 
 
-def drifts_deg_hr(env: envmod.Environment, mechanism: str = "torquer_asymmetry") -> np.ndarray:
-    """The mechanism's drift on vehicle x, y (gyro 1) and z (gyro 2, its case x)."""
+def drifts_deg_hr(env: envmod.Environment, mechanism: str = "torquer_asymmetry", lines: bool = False) -> np.ndarray:
+    """The mechanism's drift on vehicle x, y (gyro 1) and z (gyro 2, its case x); lines=True takes
+    the peaks as lines of constant amplitude (docs/error_model.md, "Lines and a Gaussian part");
+    the preset is calibrated with the whole spectrum Gaussian (lines=False)."""
     g = gyro_mod.load("sdg1")
     lp = loop_mod.preset("25hz", g, scale_factor_asymmetry=50e-6)
     grid = env.grid_rad_s()
-    t1 = errormodel.terms(g, lp, density=env.density_rad_s, grid_rad_s=grid)[mechanism].drift_rad_s
-    t2 = errormodel.terms(g, lp, density=in_case_axes(env, GYRO2), grid_rad_s=grid)[mechanism].drift_rad_s
-    return np.array([t1[0], t1[1], t2[0]]) * DEG_HR
+    f = grid / (2 * math.pi)
+    spectra = env.csd_hz(f) / (2 * math.pi)
+    peaks = [x / (2 * math.pi) for x in env.line_csd_hz(f)] if lines else []
+    b = np.zeros((6, 6))
+    b[:3, :3] = b[3:, 3:] = GYRO2
+    out = []
+    for t6 in (np.eye(6), b):
+        res = errormodel.terms(
+            g,
+            lp,
+            grid_rad_s=grid,
+            spectra=t6 @ spectra @ t6.T,
+            line_spectra=tuple(t6 @ x @ t6.T for x in peaks) or None,
+        )
+        out.append(res[mechanism].drift_rad_s)
+    return np.array([out[0][0], out[0][1], out[1][0]]) * DEG_HR
 
 
 def scaled(env: envmod.Environment, scale: np.ndarray) -> envmod.Environment:
@@ -52,21 +67,23 @@ def scaled(env: envmod.Environment, scale: np.ndarray) -> envmod.Environment:
     )
 
 
-def calibrate(env: envmod.Environment, rounds: int = 4) -> np.ndarray:
-    """Scale per axis: the drift goes as the rms of the passed rate (Gaussian <|M|>), so each round
-    multiplies by target / drift; the cross-axis terms make a few rounds necessary."""
+def calibrate(env: envmod.Environment, rounds: int = 4, lines: bool = False) -> np.ndarray:
+    """Scale per axis: the drift goes as the rms of the passed rate, so each round multiplies by
+    target / drift; the cross-axis terms make a few rounds necessary."""
     scale = np.ones(3)
     for _ in range(rounds):
-        scale = scale * TARGET_DEG_HR / np.abs(drifts_deg_hr(scaled(env, scale)))
+        scale = scale * TARGET_DEG_HR / np.abs(drifts_deg_hr(scaled(env, scale), lines=lines))
     return scale
 
 
 def main_scales() -> None:
     env = envmod.load_environment("ch46c")
-    print("drift now (deg/hr):", drifts_deg_hr(env))
-    s = calibrate(env)
-    print("scale per axis:", s)
-    print("calibrated drift (deg/hr):", drifts_deg_hr(scaled(env, s)))
+    for lines in (False, True):
+        label = "peaks as lines" if lines else "Gaussian"
+        print(f"{label}: drift now (deg/hr):", drifts_deg_hr(env, lines=lines))
+        s = calibrate(env, lines=lines)
+        print(f"{label}: scale per axis:", s)
+        print(f"{label}: calibrated drift (deg/hr):", drifts_deg_hr(scaled(env, s), lines=lines))
 
 
 # --------------------------------------------------------------------------- rate-rate coherences

@@ -397,10 +397,32 @@ def acceleration_sensitivity(c: Context) -> Term:
 
 @mechanism
 def mass_unbalance(c: Context) -> Term:
-    """The report's 4.2-3, 4.2-4: e_x = -m dz f_y, e_y = m dz f_x."""
+    """The report's 4.2-3, 4.2-4: e_x = -m dz f_y, e_y = m dz f_x, over the mean specific force in
+    the case's axes, and the pendulous rotor's own tilt, e = -m dz <f_z theta> (docs/error_model.md,
+    "Mass unbalance in vibration"). The mean specific force in case axes takes the case's attitude:
+    gravity (a constant specific force) is given in case axes at t = 0, and a case oscillating with
+    attitude phasors Phi = U_w / (i w) from there sits on average at -Re sum Phi, which tilts it,
+    df = -phi_mean x f_dc; and the oscillating linear acceleration, the case origin's in world axes,
+    rectifies in case axes as -<phi x a>."""
     mdz = c.m * c.gyro.rotor.com_offset_m
-    d = _drift(-mdz * c.mean1(c.f(1)), mdz * c.mean1(c.f(0)), c.hc)
-    return Term("mass_unbalance", d, d, "")
+    approx = _drift(-mdz * c.mean1(c.f(1)), mdz * c.mean1(c.f(0)), c.hc)
+    if mdz == 0:
+        return Term("mass_unbalance", approx, approx, "")
+    f_dc = np.real(c.dc[3:])
+    lines = [cp for cp in c.comps if cp.frequency_rad_s > 0]
+    att = [cp.phasor[:3] / (1j * cp.frequency_rad_s) for cp in lines]  # attitude phasors
+    phi_mean = -np.real(sum(att, start=np.zeros(3, complex)))
+    # the linear acceleration is the case origin's in world axes: in case axes it is turned by the
+    # attitude, a mean -<phi x a> = -(1/2) Re sum Phi x conj(A)
+    turned = -0.5 * np.real(sum((np.cross(a, np.conj(cp.phasor[3:])) for a, cp in zip(att, lines)), start=np.zeros(3)))
+    f_mean = f_dc - np.cross(phi_mean, f_dc) + turned
+
+    def theta(k: int) -> Row:
+        return lambda w: c.sg.theta(w)[..., k, :]
+
+    tilt = np.array([c.mean(c.f(2), theta(0)), c.mean(c.f(2), theta(1))])
+    d = _drift(-mdz * f_mean[1] - mdz * tilt[0], mdz * f_mean[0] - mdz * tilt[1], c.hc)
+    return Term("mass_unbalance", d, approx, "approx: the mean specific force alone (4.2-3, 4.2-4)")
 
 
 @mechanism

@@ -274,3 +274,33 @@ def test_asymmetry_of_a_line_multibody(sdg1):
     sim = (drifts[0] - drifts[1]) / 2
     pred = _asymmetry(sdg1, loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=2e-4), env)
     assert abs(pred[0] / sim[0] - 1) <= 5e-3, (pred, sim)
+
+
+def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
+    """A rotor centre-of-mass offset dz in ch46c (0.3 s, seed 0; spin vertical): the change of the
+    multibody drift from dz = 0 is the mass-unbalance row, which now takes the mean specific force
+    in the case's axes (gravity tilted by the case's mean attitude, -<phi x a>) and the rotor's
+    tilt, -m dz <f_z theta>: within 3 % of the row's larger entry at 3 and 6 um on both axes, so
+    linear in dz (measured here 0.9 %; benchmarks/unbalance_vibration.py, 0.6 s: 1.2 % and 0.0 % of
+    each entry); the former row, m dz <f> of the motion's own mean, was zero here."""
+    from tdfg import environment as env_mod
+    from tdfg.closedloop import ClosedLoop
+    from tdfg.model import ModelOptions
+
+    env = env_mod.load_environment("ch46c")
+    period, grav = 0.3, (0.0, 0.0, -9.81)
+    real = env.realise(period, 5000.0, 0, max_frequency_hz=358.0)
+    n = int(round(period * 5000.0))
+
+    def sim(g):
+        cl = ClosedLoop(g, loop_mod.preset("25hz", g), ModelOptions(platform="driven", gravity_m_s2=grav), 5000.0)
+        arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
+        return (arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period
+
+    base = sim(sdg1)
+    for dz in (3e-6, 6e-6):
+        g = sdg1.replace(rotor={"com_offset_m": dz})
+        row = errormodel.terms(g, loop_mod.preset("25hz", g), real.motion(), gravity_m_s2=grav)["mass_unbalance"]
+        change = sim(g) - base
+        assert np.all(np.abs(change - row.drift_rad_s) <= 0.03 * np.max(np.abs(row.drift_rad_s))), (dz, change, row)
+        assert np.all(np.abs(row.approximation_rad_s) < 1e-3 * np.abs(row.drift_rad_s))

@@ -9,6 +9,11 @@ remainder sim - model. A remainder linear in the offset is a term m dz x (someth
 of dz): the tilt of the pendulous rotor under vertical specific force (f_z theta, with gravity a
 spring m dz g); one quadratic in it comes through the unbalance's own deflection.
 
+Then (unless --no-system) a held-out system: the report's layout (gyro 2 turned) with gyro 1
+unbalanced by 6 um, a 2-sample computer, torquer asymmetry 50e-6, one 0.6 s period of ch46c
+through tdfg.system.simulate, against predict_lines with the mass-unbalance row as it is and with
+its first-order form alone (the row before).
+
 Run: PYTHONPATH=. nice -n 10 python benchmarks/unbalance_vibration.py [--period S] [--offsets 0,3e-6,6e-6]
 """
 
@@ -40,6 +45,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--period", type=float, default=0.6)
     ap.add_argument("--offsets", default="0,3e-6,6e-6")
+    ap.add_argument("--no-system", action="store_true")
     args = ap.parse_args()
     base = gyro_mod.load("sdg1")
     env = env_mod.load_environment("ch46c")
@@ -73,6 +79,45 @@ def main() -> None:
         for k in range(2):
             c = np.polyfit(off, rem[:, k] - base_rem[k], 2)
             print(f"remainder {'xy'[k]} - remainder at 0: {c[1] * d:+.4e} deg/hr per m, {c[0] * d:+.4e} deg/hr per m^2")
+    if not args.no_system:
+        held_out_system(env, base)
+
+
+def held_out_system(env, base) -> None:
+    from tdfg import sepp
+    from tdfg import system as sy
+    from tdfg.units import UG_PER_M_S2
+
+    g1 = base.replace(rotor={"com_offset_m": 6e-6})
+    lp = loop_mod.preset("25hz", base, scale_factor_asymmetry=50e-6)
+    lp1 = loop_mod.preset("25hz", g1, scale_factor_asymmetry=50e-6)
+    system = sepp.System(
+        (
+            sepp.MountedGyro(g1, lp1, sepp.IDENTITY, (0, 1)),
+            sepp.MountedGyro(base, lp, sepp.GYRO2_CASE_TO_VEHICLE, (2,)),
+        ),
+        sepp.Computer(2e-4, 2),
+    )
+    real = sy.realise(env, 0.6, 0, system)
+    run = sy.simulate(system, real, progress=False).as_dict()
+    now = sy.totals(sy.predict_lines(system, real.motion()))
+    full = errormodel.MECHANISMS["mass_unbalance"]
+
+    def first_order(c):
+        t = full(c)
+        return errormodel.Term("mass_unbalance", t.approximation_rad_s, t.approximation_rad_s, "")
+
+    errormodel.MECHANISMS["mass_unbalance"] = first_order
+    try:
+        before = sy.totals(sy.predict_lines(system, real.motion()))
+    finally:
+        errormodel.MECHANISMS["mass_unbalance"] = full
+    print("\n# held-out system: gyro 1 unbalanced 6 um, gyro 2 turned, 2-sample computer, ch46c 0.6 s seed 0")
+    print(f"{'block':14}{'axis':>5}{'multibody':>12}{'model':>12}{'diff':>10}{'model before':>14}{'diff':>10}")
+    for b, f in (("sensor_drift", DEG_HR_PER_RAD_S), ("system_drift", DEG_HR_PER_RAD_S), ("system_accel", UG_PER_M_S2)):
+        for k in range(3):
+            sm, nw, bf = run[b][k] * f, now[b][k] * f, before[b][k] * f
+            print(f"{b if k == 0 else '':14}{'xyz'[k]:>5}{sm:12.5f}{nw:12.5f}{sm - nw:10.5f}{bf:14.5f}{sm - bf:10.5f}")
 
 
 if __name__ == "__main__":

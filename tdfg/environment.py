@@ -215,6 +215,25 @@ class Table:
         return cum[i] + seg(i, x[i], f)
 
 
+#: Points per decade of frequency on a table's segments: the transfer functions the spectrum is
+#: integrated against, not the table, set the spacing (docs/environment.md E-3, measured there).
+TABLE_POINTS_PER_DECADE = 200
+
+
+def table_grid_hz(frequency_hz: np.ndarray, per_decade: float = TABLE_POINTS_PER_DECADE) -> np.ndarray:
+    """Quadrature points (Hz) for a table with rows frequency_hz: the rows (its kinks) and, in each
+    segment [a, b], ceil(per_decade log10(b / a)) equal steps, at least two (the midpoint); a
+    segment from 0 counts as three decades. The table is linear per entry between rows, so every
+    point's S is a convex combination of two PSD rows and stays PSD."""
+    x = np.asarray(frequency_hz, float)
+    pts = [x]
+    for a, b in zip(x[:-1], x[1:]):
+        m = max(2, math.ceil(per_decade * math.log10(b / max(a, 1e-3 * b))))
+        pts.append(np.linspace(a, b, m + 1)[1:-1])
+    g = np.unique(np.concatenate(pts))
+    return g[g > 0]
+
+
 # --------------------------------------------------------------------------- the environment
 
 
@@ -265,6 +284,20 @@ class Environment:
         t = np.eye(6) + (2j * np.pi * f)[:, None, None] * self._lever
         return t @ s @ np.conj(np.swapaxes(t, 1, 2))
 
+    def line_csd_hz(self, f_hz: np.ndarray) -> list[np.ndarray]:
+        """Per [[peak]] part, its CSD at the IMU, (k, 6, 6) per Hz (E-4 applied): the parts that
+        are lines, a rotor harmonic's constant amplitude with its frequency wandering over the
+        peak's width (docs/error_model.md, "Lines and a Gaussian part"). Bands and a table are the
+        Gaussian rest."""
+        f = np.atleast_1d(np.asarray(f_hz, dtype=float))
+        t = np.eye(6) + (2j * np.pi * f)[:, None, None] * self._lever
+        out = []
+        for p in self.parts:
+            if isinstance(p.shape, Peak):
+                s = p.shape.value(f)[:, None, None] * p.matrix
+                out.append(t @ s @ np.conj(np.swapaxes(t, 1, 2)) if any(self.lever_arm_m) else s)
+        return out
+
     def density_rad_s(self, w: float) -> np.ndarray:
         """One-sided CSD per rad/s at w rad/s, (6, 6): csd_hz(w / 2 pi) / 2 pi. The `density`
         convention of tdfg.errormodel.terms (<a b> = integral Re(h_a S h_b^H) dw)."""
@@ -281,11 +314,11 @@ class Environment:
 
     def grid_hz(self) -> np.ndarray:
         """Frequencies (Hz) that resolve every part: 10 points per peak width over +-8 widths,
-        600 log-spaced points per band and its roll-offs, and every table row with its midpoints."""
+        600 log-spaced points per band and its roll-offs, and a table's rows with each segment
+        subdivided at TABLE_POINTS_PER_DECADE (table_grid_hz)."""
         pts = [p.shape.grid_hz() for p in self.parts]
         if self.table is not None:
-            x = self.table.frequency_hz
-            pts += [x, 0.5 * (x[1:] + x[:-1])]
+            pts.append(table_grid_hz(self.table.frequency_hz))
         g = np.unique(np.concatenate(pts)) if pts else np.array([1.0])
         return g[g > 0]
 

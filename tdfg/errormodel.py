@@ -141,11 +141,23 @@ Row = Callable[[Any], np.ndarray]  # w: a frequency (rad/s) or an array of them
 
 
 def mean_product(a: Row, b: Row, comps: list[Component]) -> float:
-    """<a b> for deterministic components."""
+    """<a b> for deterministic components: the 0 Hz ones one by one, the lines on one array of
+    their frequencies (rows take arrays, as on a spectral grid)."""
     total = 0.0
     for c in comps:
+        if c.frequency_rad_s == 0:
+            total += float(np.real((a(0.0) @ c.phasor) * np.conj(b(0.0) @ c.phasor)))
+    osc = [c for c in comps if c.frequency_rad_s != 0]
+    if len(osc) == 1:
+        c = osc[0]
         pa, pb = a(c.frequency_rad_s) @ c.phasor, b(c.frequency_rad_s) @ c.phasor
-        total += (1.0 if c.frequency_rad_s == 0 else 0.5) * float(np.real(pa * np.conj(pb)))
+        total += 0.5 * float(np.real(pa * np.conj(pb)))
+    elif osc:
+        w = np.array([c.frequency_rad_s for c in osc])
+        u = np.array([c.phasor for c in osc])
+        pa = np.sum(np.broadcast_to(a(w), u.shape) * u, axis=-1)
+        pb = np.sum(np.broadcast_to(b(w), u.shape) * u, axis=-1)
+        total += 0.5 * float(np.sum(np.real(pa * np.conj(pb))))
     return total
 
 
@@ -214,6 +226,7 @@ class Context:
         self.comps = components(motion if motion is not None else mo.Motion(), gravity_m_s2)
         self.density, self.grid_rad_s = density, grid_rad_s
         self._spectra: np.ndarray | None = None  # the density tabulated on the grid, when first needed
+        self.line_spectra: tuple[np.ndarray, ...] = ()  # parts of the density that are lines
         self.dc = _dc(self.comps)  # the constant part of the motion (6,)
         self.alpha = motion.mean_angular_accel_rad_s2() if motion is not None else np.zeros(3)  # rate ramps
         r = gyro.rotor
@@ -384,10 +397,32 @@ def acceleration_sensitivity(c: Context) -> Term:
 
 @mechanism
 def mass_unbalance(c: Context) -> Term:
-    """The report's 4.2-3, 4.2-4: e_x = -m dz f_y, e_y = m dz f_x."""
+    """The report's 4.2-3, 4.2-4: e_x = -m dz f_y, e_y = m dz f_x, over the mean specific force in
+    the case's axes, and the pendulous rotor's own tilt, e = -m dz <f_z theta> (docs/error_model.md,
+    "Mass unbalance in vibration"). The mean specific force in case axes takes the case's attitude:
+    gravity (a constant specific force) is given in case axes at t = 0, and a case oscillating with
+    attitude phasors Phi = U_w / (i w) from there sits on average at -Re sum Phi, which tilts it,
+    df = -phi_mean x f_dc; and the oscillating linear acceleration, the case origin's in world axes,
+    rectifies in case axes as -<phi x a>."""
     mdz = c.m * c.gyro.rotor.com_offset_m
-    d = _drift(-mdz * c.mean1(c.f(1)), mdz * c.mean1(c.f(0)), c.hc)
-    return Term("mass_unbalance", d, d, "")
+    approx = _drift(-mdz * c.mean1(c.f(1)), mdz * c.mean1(c.f(0)), c.hc)
+    if mdz == 0:
+        return Term("mass_unbalance", approx, approx, "")
+    f_dc = np.real(c.dc[3:])
+    lines = [cp for cp in c.comps if cp.frequency_rad_s > 0]
+    att = [cp.phasor[:3] / (1j * cp.frequency_rad_s) for cp in lines]  # attitude phasors
+    phi_mean = -np.real(sum(att, start=np.zeros(3, complex)))
+    # the linear acceleration is the case origin's in world axes: in case axes it is turned by the
+    # attitude, a mean -<phi x a> = -(1/2) Re sum Phi x conj(A)
+    turned = -0.5 * np.real(sum((np.cross(a, np.conj(cp.phasor[3:])) for a, cp in zip(att, lines)), start=np.zeros(3)))
+    f_mean = f_dc - np.cross(phi_mean, f_dc) + turned
+
+    def theta(k: int) -> Row:
+        return lambda w: c.sg.theta(w)[..., k, :]
+
+    tilt = np.array([c.mean(c.f(2), theta(0)), c.mean(c.f(2), theta(1))])
+    d = _drift(-mdz * f_mean[1] - mdz * tilt[0], mdz * f_mean[0] - mdz * tilt[1], c.hc)
+    return Term("mass_unbalance", d, approx, "approx: the mean specific force alone (4.2-3, 4.2-4)")
 
 
 @mechanism
@@ -499,6 +534,7 @@ def terms(
     gravity_m_s2=(0.0, 0.0, -9.81),
     only: tuple[str, ...] | None = None,
     spectra: np.ndarray | None = None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> dict[str, Term]:
     """Every mechanism's rectified drift (rad/s, case x and y).
 
@@ -512,6 +548,10 @@ def terms(
         gravity_m_s2: gravity (3,) in case axes.
         only: mechanism names to evaluate (default all of MECHANISMS).
         spectra: the density already tabulated on grid_rad_s, (k, 6, 6) (saves evaluating it).
+        line_spectra: the parts of the density that are lines, each (k, 6, 6) on grid_rad_s: a
+            sinusoid of constant amplitude whose frequency wanders over the part (an environment's
+            peaks, Environment.line_csd_hz); the rest is Gaussian. Only <|x|> (the torquer
+            asymmetry) tells them apart (docs/error_model.md, "Lines and a Gaussian part").
 
     Returns: {mechanism name: Term} with (2,) drifts in rad/s.
     Raises: MotionError for a motion with no closed-form components; ErrorModelError for bad input.
@@ -525,6 +565,13 @@ def terms(
     ctx = Context(gyro, loop, motion, density, grid_rad_s, spin_rate_rad_s, gravity_m_s2)
     if spectra is not None:
         ctx._spectra = np.asarray(spectra)
+    if line_spectra:
+        if density is None or grid_rad_s is None:
+            raise ErrorModelError("line_spectra: needs the density they are part of (density or spectra)")
+        n_grid = len(np.asarray(grid_rad_s))
+        ctx.line_spectra = tuple(np.asarray(x, complex) for x in line_spectra)
+        if any(x.shape != (n_grid, 6, 6) for x in ctx.line_spectra):
+            raise ErrorModelError(f"line_spectra: each must be (k, 6, 6) on the grid of {n_grid}")
     return {n: MECHANISMS[n](ctx) for n in names}
 
 
@@ -542,7 +589,19 @@ def _mean_abs(row: Row, ctx: Context) -> float:
     that of a Gaussian with the deterministic mean."""
     comps = ctx.comps
     dc = float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
-    osc = [(c.frequency_rad_s, row(c.frequency_rad_s) @ c.phasor) for c in comps if c.frequency_rad_s != 0]
+    lines = [c for c in comps if c.frequency_rad_s != 0]
+    osc: list[tuple[float, complex]] = []
+    if lines:  # the rows take an array of frequencies (as on a spectral grid)
+        w = np.array([c.frequency_rad_s for c in lines])
+        u = np.array([c.phasor for c in lines])
+        p = np.sum(np.broadcast_to(row(w), u.shape) * u, axis=-1)
+        osc = [(float(wk), complex(pk)) for wk, pk in zip(w, p)]
+    if ctx.density is not None and ctx.grid_rad_s is not None and ctx.line_spectra:
+        spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
+        var_lines = [mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, s) for s in ctx.line_spectra]
+        gauss_var = max(spectral - sum(var_lines), 0.0)
+        amps = [math.sqrt(2 * v) for v in var_lines] + [abs(p) for _, p in osc]
+        return mean_abs_mixture(dc, amps, math.sqrt(gauss_var))
     if ctx.density is not None and ctx.grid_rad_s is not None:
         spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
         var = spectral + sum(0.5 * abs(p) ** 2 for _, p in osc)
@@ -550,11 +609,78 @@ def _mean_abs(row: Row, ctx: Context) -> float:
         if sd == 0:
             return abs(dc)
         return sd * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * var)) + dc * math.erf(dc / (sd * math.sqrt(2)))
+    return mean_abs_lines(dc, osc)
+
+
+def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: int = 200001) -> float:
+    """E|x| of x = dc + sum_i A_i cos(phi_i) + g: sinusoids of amplitudes A_i with independent
+    uniform phases and a Gaussian g of standard deviation sigma, from the characteristic function
+    phi(u) = e^{i u dc} e^{-sigma^2 u^2 / 2} prod J0(A_i u) (docs/error_model.md, "Lines and a
+    Gaussian part"):  E|x| = (2/pi) integral_0^inf (1 - Re phi(u)) / u^2 du.
+    One line alone gives (2/pi) A, no line sqrt(2/pi) sigma (with the dc: the folded Gaussian)."""
+    from scipy.special import j0
+
+    amps = [a for a in amplitudes if a > 0]
+    if not amps:
+        if sigma == 0:
+            return abs(dc)
+        return sigma * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * sigma * sigma)) + dc * math.erf(
+            dc / (sigma * math.sqrt(2))
+        )
+    if len(amps) == 1 and sigma == 0 and dc == 0:
+        return 2 / math.pi * amps[0]
+    scale = math.sqrt(sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc)
+    # u in units of 1/scale: the integrand is 1/2 near 0 (times the variance) and falls as 1/u^2;
+    # beyond u_max the oscillating part is bounded by |phi| / u^2 and dropped, the 1/u^2 part exact
+    u_max = 400.0 / scale
+    u = np.linspace(0.0, u_max, points)[1:]
+    phi = np.cos(u * dc) * np.exp(-0.5 * (sigma * u) ** 2)
+    for a in amps:
+        phi = phi * j0(a * u)
+    f = (1 - phi) / (u * u)
+    var = sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc
+    head = var / 2 * u[0]  # integral over [0, u_1]: the integrand tends to var / 2
+    body = float(np.trapezoid(f, u))
+    return 2 / math.pi * (head + body + 1 / u_max)
+
+
+def _fundamental(w: np.ndarray) -> float | None:
+    """A common fundamental w0 of the frequencies w (every w a whole multiple of w0 to 1e-9), tried
+    as the smallest frequency or spacing divided by 1 to 16; None if none is found below 2^18 w0."""
+    u = np.unique(w)
+    base = float(np.min(np.concatenate([u, np.diff(u)])))
+    for j in range(1, 17):
+        w0 = base / j
+        k = u / w0
+        if k.max() < 2**18 and np.all(np.abs(k - np.rint(k)) < 1e-9 * np.maximum(k, 1.0)):
+            return w0
+    return None
+
+
+def mean_abs_lines(dc: float, lines: list[tuple[float, complex]]) -> float:
+    """<|x|> of x(t) = dc + sum Re(p e^{i w t}) over lines (w > 0, p), rad/s and the signal's unit.
+
+    Lines on a common fundamental w0 (a realisation's bins): x is periodic in 2 pi / w0 and its mean
+    |x| is taken over one period on at least 32 samples per period of the highest line and 2^16 in
+    all (the mean of samples of a periodic function with kinks at its zero crossings: 1.3e-9
+    relative for 200 lines against 2^22 samples, where the former 400001 samples over 200 periods
+    of the lowest line gave 1.4e-4), from one inverse real FFT. Otherwise over 200 periods of the
+    lowest line on 400001 samples. Lines with p = 0 are left out."""
+    osc = [(w, p) for w, p in lines if p != 0]
     if not osc:
         return abs(dc)
     if len(osc) == 1 and abs(dc) <= 1e-12 * abs(osc[0][1]):
         return 2 / math.pi * abs(osc[0][1])
-    w_min = min(w for w, _ in osc)
-    t = np.linspace(0.0, 400 * math.pi / w_min, 400001)
-    sig = dc + sum(np.real(p * np.exp(1j * w * t)) for w, p in osc)
+    w = np.array([w for w, _ in osc])
+    p = np.array([p for _, p in osc], complex)
+    w0 = _fundamental(w)
+    if w0 is not None:
+        k = np.rint(w / w0).astype(int)
+        n = max(2**16, 1 << int(math.ceil(math.log2(32 * int(k.max()) + 2))))
+        spec = np.zeros(n // 2 + 1, complex)
+        np.add.at(spec, k, p * (n / 2))  # irfft: x_m = (2/n) Re(X_k e^{2 pi i k m / n})
+        sig = dc + np.fft.irfft(spec, n)
+        return float(np.mean(np.abs(sig)))
+    t = np.linspace(0.0, 400 * math.pi / float(w.min()), 400001)
+    sig = dc + sum(np.real(pk * np.exp(1j * wk * t)) for wk, pk in zip(w, p))
     return float(np.mean(np.abs(sig)))

@@ -17,8 +17,9 @@ Rows of the result (docs/system.md):
   `undetected_sculling`, pseudo-sculling per linear mechanism, `algorithm`.
 
 The indicated-rate transfer of each gyro is the closed loop of tdfg.loop.closed_loop_response,
-G = P (H_c J - I s), P = R F (A + F)^-1 / H_c, split into its parts (Sy-3); it is evaluated here on
-the whole grid at once and equals closed_loop_response at every frequency (tested).
+G = P (H_c J - I s), P = R F (A + F)^-1 / H_c, split into its parts (Sy-3), times the increments'
+1 / sinc^2(w T / 2) (increment_gain); it is evaluated here on the whole grid at once and equals
+closed_loop_response / sinc^2 at every frequency (tested).
 """
 
 from __future__ import annotations
@@ -137,10 +138,19 @@ def default_system(
 # --------------------------------------------------------------------------- transfers
 
 
+def increment_gain(loop: LoopDesign, w_rad_s: np.ndarray) -> np.ndarray:
+    """1 / sinc^2(w T / 2), T the loop's sample period: indicated increments (the held torque's
+    integral over each sample) against the fundamental-model indicated rate of closed_loop_response,
+    in units of the same rate's exact increments (docs/system.md Sy-3). Real: no phase."""
+    x = np.asarray(w_rad_s, float) * loop.sample_period_s / 2
+    return 1.0 / np.sinc(x / np.pi) ** 2
+
+
 def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray) -> dict[str, np.ndarray]:
-    """Indicated case rate (x, y) per unit motion in case axes, (n, 2, 6) per part (Sy-3):
-    rate = P0 H_c J, angular_acceleration_sensitivity = -P0 I s, mass_unbalance = -P0 m dz J (on f),
-    detuning = (P - P0)(H_c J - I s); P0 with the spring K = k - J N^2 set to zero (tuned)."""
+    """Indicated case rate (x, y) per unit motion in case axes, as the strapdown computation sees it
+    (its increments per sample), (n, 2, 6) per part (Sy-3): rate = P0 H_c J, angular_acceleration_
+    sensitivity = -P0 I s, mass_unbalance = -P0 m dz J (on f), detuning = (P - P0)(H_c J - I s);
+    P0 with the spring K = k - J N^2 set to zero (tuned); each times increment_gain."""
     w = np.asarray(w_rad_s, float)
     n = gyro.motor.spin_rate_rad_s
     i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
@@ -164,7 +174,8 @@ def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray) -> dict[st
     if k != 0.0:
         pk = p_of(k)
         out["detuning"][:, :, :2] = (pk - p0) @ (hc * loop_mod.J2 - (i * s)[:, None, None] * eye)
-    return out
+    g_inc = increment_gain(loop, w)[:, None, None]
+    return {key: v * g_inc for key, v in out.items()}
 
 
 def motion_rotation(r: np.ndarray) -> np.ndarray:
@@ -320,11 +331,16 @@ def _tabulate(density: Callable[[float], np.ndarray], grid: np.ndarray) -> np.nd
 
 
 def sensor_level(
-    system: System, spectra: np.ndarray, grid_rad_s: np.ndarray, gravity_m_s2=None
+    system: System,
+    spectra: np.ndarray,
+    grid_rad_s: np.ndarray,
+    gravity_m_s2=None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> dict[str, np.ndarray]:
     """Each gyro's errormodel.terms drift with the density in its case axes, mapped to the vehicle
     axes it supplies (Sy-1). `gravity_m_s2` (vehicle axes) replaces the system's (zero: the
-    motion-induced part alone)."""
+    motion-induced part alone); `line_spectra` (each (k, 6, 6), vehicle axes) are the parts of the
+    density that are lines (errormodel.terms)."""
     out: dict[str, np.ndarray] = {}
     g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, float)
     for mg in system.gyros:
@@ -337,6 +353,7 @@ def sensor_level(
             spectra=t6 @ spectra @ t6.T,
             gravity_m_s2=tuple(r.T @ g_v),
             only=tuple(SENSOR_NAMES),
+            line_spectra=tuple(t6 @ x @ t6.T for x in line_spectra) if line_spectra else None,
         )
         for key, name in SENSOR_NAMES.items():
             row = out.setdefault(name, np.zeros(3))
@@ -352,10 +369,12 @@ def predict(
     grid_rad_s: np.ndarray,
     title: str = "",
     spectra: np.ndarray | None = None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> Prediction:
     """The SEPP table for a one-sided cross-spectral density (vehicle axes, per rad/s) on a grid;
     `spectra` (k, 6, 6), where given, is the density already tabulated on the grid (e.g.
-    Environment.csd_hz(grid / 2 pi) / 2 pi, vectorised)."""
+    Environment.csd_hz(grid / 2 pi) / 2 pi, vectorised); `line_spectra` the parts of it that are
+    lines, tabulated alike (predict_environment passes an environment's peaks)."""
     grid = np.asarray(grid_rad_s, float)
     weights = trapezoid_weights(grid)
     if spectra is None:
@@ -368,9 +387,19 @@ def predict(
         environment.check_spectra("spectra", spectra, [f" at {w:g} rad/s" for w in grid])
     except environment.EnvError as exc:
         raise SeppError(str(exc)) from None
-    sensor = sensor_level(system, spectra, grid)
+    sensor = sensor_level(system, spectra, grid, line_spectra=line_spectra)
     att, acc = system_level(system, grid, spectra, weights)
     return Prediction(sensor, att, acc, title)
+
+
+def predict_environment(system: System, env, title: str = "", lines: bool = True) -> Prediction:
+    """predict() for a tdfg.environment.Environment on its own grid, its peaks as lines (constant
+    amplitude; `lines=False`: the whole spectrum Gaussian, as before)."""
+    grid = env.grid_rad_s()
+    f = grid / (2 * math.pi)
+    spectra = env.csd_hz(f) / (2 * math.pi)
+    line = tuple(x / (2 * math.pi) for x in env.line_csd_hz(f)) if lines else None
+    return predict(system, env.density_rad_s, grid, title, spectra=spectra, line_spectra=line)
 
 
 def line_spectra(phasors: np.ndarray) -> np.ndarray:

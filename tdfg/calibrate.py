@@ -18,7 +18,7 @@ the same grid (tested to 1e-12 relative).
 
 The support is a set of frequency nodes of a piecewise-linear CSD (the project's CSV table,
 tdfg.environment.read_csd_csv): the prediction from a table is the trapezoid rule on the table's
-rows and midpoints (Environment.grid_hz), so the map onto the nodes is exact for the environment
+rows with each segment subdivided (Environment.grid_hz), so the map onto the nodes is exact for the environment
 file written (C-3). cvxpy and its conic solvers are an optional extra (``pip install
 'tdfg[calibrate]'``), imported only by `calibrate`.
 """
@@ -546,10 +546,9 @@ def support(
 
 
 def environment_grid_hz(nodes_hz: np.ndarray) -> np.ndarray:
-    """The grid an environment tabulated on these nodes is predicted on (Environment.grid_hz)."""
-    x = np.asarray(nodes_hz, float)
-    g = np.unique(np.concatenate([x, 0.5 * (x[1:] + x[:-1])]))
-    return g[g > 0]
+    """The grid an environment tabulated on these nodes is predicted on (Environment.grid_hz: the
+    rows and each segment subdivided, environment.table_grid_hz), so that the map is exact for it."""
+    return env_mod.table_grid_hz(np.asarray(nodes_hz, float))
 
 
 @dataclass(frozen=True)

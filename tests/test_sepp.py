@@ -51,7 +51,8 @@ def _coning_line(axis_pair, w, half_angle):
 def test_undetected_coning_single_frequency(system, f_hz):
     """Coning about vehicle x (y from gyro 1, z from gyro 2): -(1 - |G|^2) W (1 - cos a), G the rate
     response without the acceleration-sensitivity part: the closed loop G_cl = P (H_c J - I s) of
-    tdfg.loop (the tuned preset, K = 0) gives G = G_cl (H_c J - I s)^-1 H_c J."""
+    tdfg.loop (the tuned preset, K = 0), over the increments' sinc^2(w T / 2), gives
+    G = G_cl (H_c J - I s)^-1 H_c J."""
     w, a = 2 * math.pi * f_hz, 1e-3
     att, _ = sepp.system_level(system, np.array([w]), sepp.line_spectra(_coning_line((1, 2), w, a)[None]), np.ones(1))
     from tdfg import theory
@@ -61,6 +62,8 @@ def test_undetected_coning_single_frequency(system, f_hz):
     hc_j = theory.scale_factor_n_m_s(mg.gyro) * loop_mod.J2
     i_s = theory.transverse_inertia_kg_m2(mg.gyro) * 1j * w * np.eye(2)
     g_cl = loop_mod.closed_loop_response(mg.gyro, mg.loop, f_hz)  # case axes; both gyros alike
+    x = w * mg.loop.sample_period_s / 2
+    g_cl = g_cl / (math.sin(x) / x) ** 2  # the increments the computer integrates (Sy-3)
     g = g_cl @ np.linalg.solve(hc_j - i_s, hc_j)
     assert abs(g[0, 0]) == pytest.approx(abs(g[1, 1]), rel=1e-12)  # y from gyro 1's case y, z from gyro 2's case x
     closed = -(1 - abs(g[1, 1]) ** 2) * w * (1 - math.cos(a))

@@ -171,7 +171,11 @@ def test_density_path_equals_the_lines_path(dark_system, dark_runs, computer):
     lines = pred[computer]
     for k in QUADRATIC:
         a, b = dens.sensor_drift_rad_s[k], lines.sensor_drift_rad_s[k]
-        assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b)) + 1e-18, (k, a, b)
+        # the lines of one realisation also carry its mean attitude (-Re sum Phi, which tilts gravity)
+        # and -<phi x a> in the mass-unbalance row (docs/error_model.md, "Mass unbalance in
+        # vibration"); a stationary density has neither: 6e-4 of the row here
+        rel = 2e-3 if k == "mass_unbalance" else 1e-9
+        assert np.max(np.abs(a - b)) <= rel * np.max(np.abs(b)) + 1e-18, (k, a, b)
     for blk in ("system_drift_rad_s", "system_accel_m_s2"):
         for k, b in getattr(lines, blk).items():
             a = getattr(dens, blk)[k]
@@ -212,6 +216,7 @@ def test_transfer_parts_of_the_detuned_gyro(dark_gyro):
     assert np.max(np.abs(parts["detuning"])) > 1e-6  # the detuning is resolved
     for k, f in enumerate(f_hz):
         ref = loop_mod.closed_loop_response(dark_gyro, lp, float(f))
+        ref = ref * float(sepp.increment_gain(lp, np.array([2 * math.pi * f]))[0])  # the computer's increments
         assert np.max(np.abs(sum(p[k][:, :2] for p in parts.values()) - ref)) < 1e-13
     grav = np.array([3.0, 2.0, -9.0])
     static = errormodel.terms(dark_gyro, lp, None, gravity_m_s2=tuple(grav), only=("mass_unbalance",))

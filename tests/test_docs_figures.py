@@ -58,6 +58,54 @@ def _tuned_speed() -> str:
     return f"tuned speed, analytic (exact linear): {theory.tuned_speed_exact_rad_s(gyro_mod.load('sdg1')):.4f} rad/s"
 
 
+@functools.cache
+def _lab_unbalanced_closed_forms() -> np.ndarray:
+    """docs/lab.md's closed-form column: the multi-position fit applied to the error model's drift
+    in each of the 28 positions, docs/lab_unbalanced.toml, 25 Hz loop (deg/hr per g^k, (2, 9))."""
+    from tdfg import loop as loop_mod
+    from tdfg.lab import multiposition as mp
+    from tdfg.lab import station as st
+
+    g = gyro_mod.load(str(ROOT / "docs/lab_unbalanced.toml"))
+    station, pos = st.Station(), mp.positions("full")
+    loop = loop_mod.preset("25hz", g)
+    drift = np.array([mp.predicted_drift(g, loop, station, p) for p in pos])
+    return mp.fit(mp.design_matrix(station, pos), drift).coefficients * DEG_HR_PER_RAD_S
+
+
+def _lab_anisoelastic_hc() -> str:
+    from tdfg.lab import multiposition as mp
+    from tdfg.lab import station as st
+
+    g = gyro_mod.load(str(ROOT / "docs/lab_unbalanced.toml"))
+    d = mp.explicit(g, st.Station())["anisoelastic_rad_s_per_g2"] * DEG_HR_PER_RAD_S
+    return f"(0.8 % above the rotor's H): {d:.5f}"
+
+
+def _lab_condition_numbers() -> str:
+    from tdfg.lab import multiposition as mp
+    from tdfg.lab import station as st
+
+    c = [np.linalg.cond(mp.design_matrix(st.Station(), mp.positions(k))) for k in ("full", "short")]
+    return f"condition number is reported ({c[0]:.1f} for the 28\npositions, {c[1]:.1f} for the 12 of `--quick`"
+
+
+def _lab_sdg1_25hz() -> tuple[float, float]:
+    """Full scale of the rate table (rad/s) and the closed-form -3 dB frequency (Hz), SDG-1, 25 Hz."""
+    from tdfg import loop as loop_mod
+    from tdfg.lab import ratetable, response
+
+    g = gyro_mod.load("sdg1")
+    loop = loop_mod.preset("25hz", g)
+    return ratetable.full_scale_rad_s(g, loop), response.nominal_bandwidth_hz(g, loop)
+
+
+def _lab_arw() -> str:
+    """N = sqrt(S/2)/H_c for torquer and rotor torque densities 1e-14 N^2 m^2/Hz each, deg/sqrt(hr)."""
+    n = math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(gyro_mod.load("sdg1"))
+    return f"0.00351 deg/√hr on x and y against {math.degrees(n) * 60:.5f}"
+
+
 @dataclass(frozen=True)
 class Figure:
     doc: str
@@ -66,6 +114,17 @@ class Figure:
 
 
 FIGURES = (
+    Figure("docs/lab.md", "(0.8 % above the rotor's H): 0.01981", _lab_anisoelastic_hc),
+    Figure(
+        "docs/lab.md",
+        "condition number is reported (5.7 for the 28\npositions, 8.2 for the 12 of `--quick`",
+        _lab_condition_numbers,
+    ),
+    Figure("docs/lab.md", "0.00351 deg/√hr on x and y against 0.00387", _lab_arw),
+    Figure(
+        "docs/lab.md", "0.785 rad/s\nfor the 25 Hz loop", lambda: f"{_lab_sdg1_25hz()[0]:.3f} rad/s\nfor the 25 Hz loop"
+    ),
+    Figure("docs/lab.md", "(20.533 Hz by root search", lambda: f"({_lab_sdg1_25hz()[1]:.3f} Hz by root search"),
     Figure(
         "docs/environment.md",
         "0.0182 / 0.0182\n  / 0.0092 rad/s",
@@ -293,3 +352,18 @@ def test_trade_md_answer_table_is_current():
         assert cells[1] == f"{bw:.1f} Hz"
         assert cells[2].removesuffix(" deg/hr") == f"{tot:.{digits}f}"
         assert cells[6] == f"3 Hz, {_trade_point(env_name, 3.0)['total']:.3f}"
+
+
+_LAB_ROW = re.compile(r"^\| (D_[xy]\((?:x|y|xz|yz)\)) deg/hr/g²? \| [^|]* \| [^|]* \| ([^|]*) \| [^|]* \|$")
+
+
+def test_lab_md_closed_form_column_is_current():
+    """docs/lab.md, the unbalanced gyro's table: the closed-form column (the measured column is
+    `tdfg lab all --gyro docs/lab_unbalanced.toml`'s, held to it by tests/test_lab.py)."""
+    rows = [m.groups() for m in map(_LAB_ROW.match, _text("docs/lab.md").splitlines()) if m]
+    assert [r[0] for r in rows] == ["D_x(x)", "D_y(y)", "D_x(xz)", "D_y(yz)"]
+    c = _lab_unbalanced_closed_forms()
+    where = {"D_x(x)": (0, 1, 6), "D_y(y)": (1, 2, 6), "D_x(xz)": (0, 4, 7), "D_y(yz)": (1, 5, 7)}
+    for symbol, quoted in rows:
+        i, j, digits = where[symbol]
+        assert quoted.strip().replace("−", "-") == f"{c[i, j]:.{digits}f}", symbol

@@ -106,6 +106,32 @@ def _lab_arw() -> str:
     return f"0.00351 deg/√hr on x and y against {math.degrees(n) * 60:.5f}"
 
 
+def _gimbal_anisoinertia_share(scale: float) -> float:
+    """(H_c/N - I)/(C_r - A_r) - 1 = sum(C_g - B_g)/2 / (C_r - A_r), gimbal inertias x scale, SDG-1."""
+    g = gyro_mod.load("sdg1")
+    r, gb = g.rotor, g.gimbal
+    return (
+        scale
+        * gb.count
+        * (gb.polar_inertia_kg_m2 - gb.outer_axis_inertia_kg_m2)
+        / 2
+        / (r.polar_inertia_kg_m2 - r.transverse_inertia_kg_m2)
+    )
+
+
+@functools.cache
+def _spin_load_scale_factor(loop: str, rate_rad_s: float) -> float:
+    """errormodel.spin_load's scale-factor error under a constant rate about x, SDG-1."""
+    from tdfg import errormodel
+    from tdfg import loop as loop_mod
+    from tdfg.motion import ConstantRate
+
+    g = gyro_mod.load("sdg1")
+    motion = ConstantRate((rate_rad_s, 0.0, 0.0))
+    term = errormodel.terms(g, loop_mod.preset(loop, g), motion, only=("spin_load",))["spin_load"]
+    return float(term.drift_rad_s[0]) / rate_rad_s
+
+
 @dataclass(frozen=True)
 class Figure:
     doc: str
@@ -114,6 +140,28 @@ class Figure:
 
 
 FIGURES = (
+    Figure(
+        "docs/error_model.md",
+        "+0.49 % for the SDG-1",
+        lambda: f"+{100 * _gimbal_anisoinertia_share(1.0):.2f} % for the SDG-1",
+    ),
+    Figure(
+        "docs/error_model.md",
+        "The ×10 gyro predicts +4.95 %",
+        lambda: f"The ×10 gyro predicts +{100 * _gimbal_anisoinertia_share(10.0):.2f} %",
+    ),
+    Figure(
+        "docs/error_model.md",
+        "against −3.975e-6 predicted",
+        lambda: f"against {_spin_load_scale_factor('25hz', 0.2) * 1e6:.3f}".replace("-", "−") + "e-6 predicted",
+    ),
+    Figure(
+        "docs/error_model.md",
+        "−2.5e-5 at 0.5 rad/s in the 25 Hz loop",
+        lambda: (
+            f"{_spin_load_scale_factor('25hz', 0.5) * 1e5:.1f}".replace("-", "−") + "e-5 at 0.5 rad/s in the 25 Hz loop"
+        ),
+    ),
     Figure("docs/lab.md", "(0.8 % above the rotor's H): 0.01981", _lab_anisoelastic_hc),
     Figure(
         "docs/lab.md",
@@ -367,3 +415,16 @@ def test_lab_md_closed_form_column_is_current():
     for symbol, quoted in rows:
         i, j, digits = where[symbol]
         assert quoted.strip().replace("−", "-") == f"{c[i, j]:.{digits}f}", symbol
+
+
+_SPIN_LOAD_ROW = re.compile(r"^\| (25|50) Hz \| (0\.\d) \| [^|]* \| (−\d\.\d{4})e-(\d) \| [^|]* \|$")
+
+
+def test_error_model_md_spin_load_model_column_is_current():
+    """docs/error_model.md, the spin-load table: the model column (errormodel.spin_load; the
+    simulated column is tests/test_closed_loop.py::test_second_order_scale_factor's)."""
+    rows = [m.groups() for m in map(_SPIN_LOAD_ROW.match, _text("docs/error_model.md").splitlines()) if m]
+    assert len(rows) == 6
+    for loop, rate, mantissa, exponent in rows:
+        value = _spin_load_scale_factor(f"{loop}hz", float(rate)) * 10 ** int(exponent)
+        assert f"{value:.4f}".replace("-", "−") == mantissa, (loop, rate, value)

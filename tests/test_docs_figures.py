@@ -428,3 +428,70 @@ def test_error_model_md_spin_load_model_column_is_current():
     for loop, rate, mantissa, exponent in rows:
         value = _spin_load_scale_factor(f"{loop}hz", float(rate)) * 10 ** int(exponent)
         assert f"{value:.4f}".replace("-", "−") == mantissa, (loop, rate, value)
+
+
+def _theory_tuned_speed_table() -> list[tuple[int, float, float, str, str]]:
+    doc = _text("docs/theory.md")
+    rows = re.findall(r"^\| (\d) \| (\de-5) \| ([\d.]+e-\d) \| (−[\d.]+e-\d) \| (−[\d.]+e-\d) \|$", doc, re.M)
+    return [(int(n), float(dt), float(tilt), root, refined) for n, dt, tilt, root, refined in rows]
+
+
+def test_theory_md_tuned_speed_table_is_the_benchmarks():
+    """docs/theory.md, "The tuned-speed residual": each row is `convergence.py remainders`' output
+    as benchmarks/README.md records it, to the digits shown; the tilt coefficient −7.9 θ0² and the
+    time-step errors the text quotes follow from the rows."""
+    bench = _text("benchmarks/README.md")
+    recorded = {
+        (int(n), float(dt), float(tilt)): (float(root), float(refined))
+        for n, dt, tilt, root, refined in re.findall(
+            r"^ +(\d) +(\de-05) +(\d\.\de-\d\d) +([-+]\d\.\d\de-\d\d) +([-+]\d\.\d\de-\d\d)$", bench, re.M
+        )
+    }
+    rows = _theory_tuned_speed_table()
+    assert len(rows) == 10
+    for n, dt, tilt, root, refined in rows:
+        want = recorded[(n, dt, tilt)]
+        for quoted, value in ((root, want[0]), (refined, want[1])):
+            mantissa = quoted.replace("−", "-").split("e")[0]
+            digits = len(mantissa.split(".")[1]) if "." in mantissa else 0
+            assert f"{value:.{digits}e}".replace("e-0", "e-") == quoted.replace("−", "-"), (n, dt, tilt)
+    tilts = [(t, recorded[(3, 2e-5, t)][1]) for t in (5e-5, 1e-4, 2e-4, 4e-4, 1e-3)]
+    c, a = np.polyfit([t * t for t, _ in tilts], [r for _, r in tilts], 1)
+    doc = _text("docs/theory.md")
+    assert f"**a nonlinear precession** {c:.1f} θ0²".replace("-", "−") in doc
+    step_1e5 = recorded[(3, 1e-5, 1e-4)][1] - c * 1e-8
+    assert f"{a:.1e} at 2e-5 s and {step_1e5:.0e} at 1e-5 s".replace("-", "−").replace("e−0", "e−") in doc.replace(
+        "e-", "e−"
+    ), (a, step_1e5)
+    assert f"−{abs(c) * 1e-8:.0e} at the tests' 1e-4 rad".replace("e-0", "e-") in doc
+
+
+def test_theory_md_two_gimbal_wobble_is_current():
+    """docs/theory.md, "do two gimbals suffice?": the 2N band relative to the slow precession for two
+    gimbals at 90° and three at 60°, at θ0 = 1e-3 and 1e-2 rad (split rotor, 0.1 s, 2e-5 s)."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    from conftest import spaced
+
+    from tdfg import measure
+    from tdfg.sim import Simulation
+
+    sdg1 = gyro_mod.load("sdg1")
+    split = sdg1.replace(rotor={"polar_inertia_kg_m2": 1.95 * sdg1.rotor.transverse_inertia_kg_m2})
+
+    def band(g, tilt):
+        n = theory.tuned_speed_exact_rad_s(g)
+        sim = Simulation(g)
+        sim.reset(n, tilt)
+        t, th = sim.record_tilt(0.1, sample_every=10)
+        freqs = np.array([c.frequency_rad_s for c in theory.linear_response(theory.shaft_frame_model(g, n), tilt, 0.0)])
+        fit = measure.fit_components(t, th, freqs)
+        return abs(fit[np.argmin(abs(freqs - 2 * n))]) / abs(fit[np.argmin(abs(freqs))])
+
+    two, three = spaced(split, (0, 90)), spaced(split, (0, 60, 120))
+    text = (
+        f"it is {band(two, 1e-3):.1e} / {band(two, 1e-2):.1e} for two gimbals and "
+        f"{band(three, 1e-3):.1e} / {band(three, 1e-2):.1e} for three"
+    ).replace("e-0", "e-")
+    assert text in _text("docs/theory.md").replace("\n", " "), text

@@ -132,6 +132,20 @@ def _spin_load_scale_factor(loop: str, rate_rad_s: float) -> float:
     return float(term.drift_rad_s[0]) / rate_rad_s
 
 
+def _tilt_precession() -> tuple[str, str]:
+    """docs/relations.md: N θ0²/4 at 1e-4 rad, and the precession the measured tuned-speed shift
+    −7.9 θ0² (docs/theory.md, checked against the benchmark above) gives: 7.9 N dp/dN θ0²."""
+    g = gyro_mod.load("sdg1")
+    n = theory.tuned_speed_exact_rad_s(g)
+    eps = 1e-4
+    dp_dn = (theory.precession_rate_rad_s(g, n * (1 + eps)) - theory.precession_rate_rad_s(g, n * (1 - eps))) / (
+        2 * eps * n
+    )
+    p = 7.9 * n * dp_dn
+    assert 25 < (n / 4) / p < 35  # "a thirtieth"
+    return f"({n * 1e-8 / 4:.1e}".replace("e-06", "e-6"), f"about\n{p:.0f} θ0² rad/s at tune"
+
+
 @dataclass(frozen=True)
 class Figure:
     doc: str
@@ -140,6 +154,12 @@ class Figure:
 
 
 FIGURES = (
+    Figure(
+        "docs/relations.md",
+        "(1.6e-6 rad/s for the SDG-1 at 1e-4 rad)",
+        lambda: _tilt_precession()[0] + " rad/s for the SDG-1 at 1e-4 rad)",
+    ),
+    Figure("docs/relations.md", "about\n5 θ0² rad/s at tune", lambda: _tilt_precession()[1]),
     Figure(
         "docs/error_model.md",
         "+0.49 % for the SDG-1",

@@ -515,3 +515,112 @@ def test_theory_md_two_gimbal_wobble_is_current():
         f"{band(three, 1e-3):.1e} / {band(three, 1e-2):.1e} for three"
     ).replace("e-0", "e-")
     assert text in _text("docs/theory.md").replace("\n", " "), text
+
+
+@functools.cache
+def _trade_rows(env_name: str, bandwidth_hz: float) -> dict[str, np.ndarray]:
+    """Signed rows per mechanism (deg/hr, vehicle x y z) of the trade's point at one bandwidth."""
+    env = trade.load_environment(env_name)
+    grid, spectra = trade.tabulate(env)
+    system = sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz}))
+    return {k: np.asarray(v) * DEG_HR_PER_RAD_S for k, v in trade.mechanisms(system, spectra, grid).items()}
+
+
+_BANDWIDTHS_HZ = np.geomspace(3.0, 200.0, 100)
+
+
+def _curve(env_name: str, mechanism: str, digits: int, digits_200: int | None = None) -> str:
+    """The text "A → B" of one mechanism's |row| from 3 Hz to 200 Hz."""
+    a, b = (_trade_point(env_name, bw)[mechanism] for bw in (3.0, 200.0))
+    return f"{a:.{digits}f} → {b:.{digits if digits_200 is None else digits_200}f}"
+
+
+def test_trade_md_curve_ends_are_current():
+    """docs/trade.md, "Why, mechanism by mechanism": each row's |vector| at 3 Hz and at 200 Hz, and
+    the rows that cancel at 3 Hz (the curves between are docs/trade_figures.py's)."""
+    doc = _text("docs/trade.md").replace("\n  ", " ").replace("\n", " ")
+    quoted = [
+        f"ch46c {_curve('ch46c', 'torquer_asymmetry', 3)} deg/hr, broadband "
+        f"{_curve('broadband', 'torquer_asymmetry', 3)}, harmonic {_curve('harmonic', 'torquer_asymmetry', 4, 3)}",
+        f"broadband {_curve('broadband', 'cross_coupling', 3)}, harmonic {_curve('harmonic', 'cross_coupling', 3)}",
+        f"dips from {_trade_point('ch46c', 3.0)['cross_coupling']:.3f} at 3 Hz",
+        f"falls to {_trade_point('ch46c', 200.0)['cross_coupling']:.3f} at 200 Hz",
+        f"(broadband {_curve('broadband', 'undetected_coning', 3)}, "
+        f"harmonic {_curve('harmonic', 'undetected_coning', 3)})",
+        f"falls from {_trade_point('ch46c', 3.0)['undetected_coning']:.3f} at 3 Hz",
+        f"falls to {_trade_point('ch46c', 200.0)['undetected_coning']:.3f} at 200 Hz",
+        f"ch46c {_curve('ch46c', 'pseudo_coning_angular_acceleration_sensitivity', 3)}, broadband "
+        f"{_curve('broadband', 'pseudo_coning_angular_acceleration_sensitivity', 3)}, harmonic "
+        f"{_curve('harmonic', 'pseudo_coning_angular_acceleration_sensitivity', 4, 3)}",
+        f"ch46c {_curve('ch46c', 'misalignment', 3)}, broadband {_curve('broadband', 'misalignment', 3)}, "
+        f"harmonic {_curve('harmonic', 'misalignment', 3)}",
+    ]
+    missing = [text for text in quoted if text.replace("-", "−") not in doc]
+    assert not missing, missing
+    for env_name, axis, digits in (("harmonic", 2, 4), ("broadband", 1, 3), ("ch46c", 0, 3)):
+        rows = _trade_rows(env_name, 3.0)
+        cc, uc = rows["cross_coupling"][axis], rows["undetected_coning"][axis]
+        pair = f"{cc:+.{digits}f} and {uc:+.{digits}f} on {'xyz'[axis]}".replace("-", "−")
+        assert pair in doc, pair
+    at_50 = sum(v for k, v in _trade_rows("ch46c", 50.0).items() if k != "torquer_asymmetry")
+    assert f"the signed rows on y ({at_50[1]:+.3f} at 50 Hz" in doc
+
+
+def test_trade_md_band_and_worst_values_are_current():
+    """docs/trade.md T-4 and README.md's trade table: the within-10 % band's upper edge (scanned up
+    the 100-point grid from the optimum), the total at the quoted worst point and worst/optimum.
+    That the quoted point is the worst needs the whole sweep (docs/trade_figures.py)."""
+    readme = _text("README.md")
+    rows = {}
+    for line in _text("docs/trade.md").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 7 and cells[0].split()[0] in ("ch46c", "broadband", "harmonic"):
+            rows[cells[0].split()[0]] = cells
+    assert set(rows) == {"ch46c", "broadband", "harmonic"}
+    for env_name, cells in rows.items():
+        bw, tot = _trade_optimum(env_name)
+        i = int(np.argmin(abs(_BANDWIDTHS_HZ - bw)))
+        while _trade_point(env_name, float(_BANDWIDTHS_HZ[i + 1]))["total"] <= 1.1 * tot:
+            i += 1
+        assert cells[3] == f"{bw:.1f}–{_BANDWIDTHS_HZ[i]:.1f} Hz", env_name
+        worst_hz = float(cells[4].split(" Hz")[0])
+        j = int(np.argmin(abs(_BANDWIDTHS_HZ - worst_hz)))
+        assert f"{_BANDWIDTHS_HZ[j]:.0f}" == f"{worst_hz:.0f}"
+        worst = _trade_point(env_name, float(_BANDWIDTHS_HZ[j]))["total"]
+        assert cells[4] == f"{worst_hz:.0f} Hz, {worst:.3f}", env_name
+        assert cells[5] == f"{worst / tot:.2f}", env_name
+        assert f"| {worst_hz:.0f} Hz, {worst / tot:.2f} × |" in readme, env_name
+
+
+def test_trade_md_loop_family_figures_are_current():
+    """docs/trade.md T-1 and T-7: −3 dB bandwidths (closed form, root search) and least damping
+    ratios of family and compensated members, and the refused member's pole."""
+    from tdfg import loop as loop_mod
+    from tdfg import loopfamily as lf
+    from tdfg.lab import response
+
+    g = gyro_mod.load("sdg1")
+    doc = _text("docs/trade.md").replace("\n", " ")
+    bw25 = response.nominal_bandwidth_hz(g, loop_mod.preset("25hz", g))
+    bw50 = response.nominal_bandwidth_hz(g, loop_mod.preset("50hz", g))
+    assert f'−3 dB at {bw25:.1f} Hz for the "25 Hz" loop, {bw50:.1f} Hz for the "50 Hz" one' in doc
+    c5 = lf.compensated(25.0, g, 3.0, integral_hz=5.0)
+    c20 = lf.compensated(25.0, g, 3.0, integral_hz=20.0)
+    m = {
+        "m25": lf.least_damping_ratio(g, lf.member(25.0, g)),
+        "c5": lf.least_damping_ratio(g, c5),
+        "c20": lf.least_damping_ratio(g, c20),
+        "m50_1": lf.least_damping_ratio(g, lf.member(50.0, g, 1.0)),
+    }
+    assert f"design 25 Hz, g_d = 3: −3 dB {bw25:.1f} Hz, least damping {m['m25']:.3f}" in doc
+    assert f"integral 23.6 Hz, {m['c5']:.3f}; with 20 Hz " in doc
+    assert f"{response.nominal_bandwidth_hz(g, c20):.1f} Hz, {m['c20']:.3f}" in doc
+    assert f"damping {m['m50_1']:.3f}" in doc
+    with pytest.raises(lf.LoopFamilyError) as err:
+        lf.compensated(50.0, g, 3.0, integral_hz=20.0)
+    pole = re.search(r"s = (-[\d.]+) \+([\d.]+)j rad/s has damping ratio ([\d.]+)", str(err.value))
+    assert pole, str(err.value)
+    re_, im, zeta = (float(x) for x in pole.groups())
+    assert f"(a pole at −{-re_:.2f} + {im:.1f}i rad/s, {im / (2 * math.pi):.1f} Hz, damped {zeta:.3f})" in doc
+    with pytest.raises(lf.LoopFamilyError, match="unstable"):
+        lf.member(100.0, g, 8.0)  # "g_d = 8 fails at 100 Hz"

@@ -616,6 +616,13 @@ def test_trade_md_loop_family_figures_are_current():
     assert f"integral 23.6 Hz, {m['c5']:.3f}; with 20 Hz " in doc
     assert f"{response.nominal_bandwidth_hz(g, c20):.1f} Hz, {m['c20']:.3f}" in doc
     assert f"damping {m['m50_1']:.3f}" in doc
+    m50_1 = lf.member(50.0, g, 1.0)
+    system_md = _text("docs/system.md")
+    bw50_1 = response.nominal_bandwidth_hz(g, m50_1)
+    row = f"| design | bw50_g1 (best) | 50 | 1 | — | — | {bw50_1:.1f} | {m['m50_1']:.3f} |"
+    assert row in system_md, row
+    row = f"| design | `50hz` preset (bw50_g3) | 50 | 3 | — | — | {bw50:.1f} | {_damping(50.0):.2f} |"
+    assert row in system_md, row
     with pytest.raises(lf.LoopFamilyError) as err:
         lf.compensated(50.0, g, 3.0, integral_hz=20.0)
     pole = re.search(r"s = (-[\d.]+) \+([\d.]+)j rad/s has damping ratio ([\d.]+)", str(err.value))
@@ -624,3 +631,139 @@ def test_trade_md_loop_family_figures_are_current():
     assert f"(a pole at −{-re_:.2f} + {im:.1f}i rad/s, {im / (2 * math.pi):.1f} Hz, damped {zeta:.3f})" in doc
     with pytest.raises(lf.LoopFamilyError, match="unstable"):
         lf.member(100.0, g, 8.0)  # "g_d = 8 fails at 100 Hz"
+
+
+def _printed(value: float, like: str) -> str:
+    """value printed with as many decimals as the quoted text `like` has."""
+    decimals = len(like.split(".")[1]) if "." in like else 0
+    return f"{value:.{decimals}f}"
+
+
+def test_system_md_strapdown_studies_are_current():
+    """docs/system.md S-2 and S-3: the classical-coning residual over its leading order (400
+    updates, W = 2π 10 rad/s) for every N, a and Wh of the table, the full quaternion chain over 20
+    cone periods, and the sculling residual and r_N over their leading order at Wh = 0.5."""
+    omega = 2 * math.pi * 10.0
+    doc = _text("docs/system.md")
+    rows = re.findall(r"^\| ([123]) \| (0\.\d+) \|((?: [-\d.]+ \|){7})$", doc, re.M)
+    assert len(rows) == 4
+    whs = (0.5, 0.3, 0.2, 0.15, 0.1, 0.05, 0.02)
+    for n_str, a_str, cells in rows:
+        n, a = int(n_str), float(a_str)
+        for x, quoted in zip(whs, cells.strip(" |").split(" | ")):
+            drift = strapdown.classical_coning_drift(a, omega, x / omega / n, n, updates=400)
+            ratio = drift / (-strapdown.RESIDUAL_COEFFICIENT[n] * a * a * omega * x ** (2 * n))
+            assert _printed(ratio, quoted) == quoted, (n, a, x, ratio)
+    chain = []
+    for x in (0.5, 0.3, 0.2, 0.1, 0.05):
+        n, a, t = 3, 0.02, x / omega / 3
+        updates = int(20 * 2 * math.pi / x)
+        r = strapdown.run(strapdown.classical_coning_increments(a, omega, t, n * updates), None, t, n)
+        q_true = strapdown.classical_coning_attitude(a, omega, n * t * np.arange(updates + 1))
+        err = strapdown.rotation_vector_from_quat(
+            strapdown.quat_multiply(r.quaternions[-1], strapdown.quat_conjugate(q_true[-1]))
+        )
+        chain.append(err[0] / (updates * n * t) / (-strapdown.RESIDUAL_COEFFICIENT[n] * a * a * omega * x ** (2 * n)))
+    text = ", ".join(f"{c:.4f}" for c in chain[:-1]) + f", {chain[-1]:.3f} at Wh = 0.5, 0.3, 0.2, 0.1, 0.05"
+    assert text in doc.replace("\n", " "), text
+    import sys
+
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_strapdown import _sculling
+
+    measured, predicted = [], []
+    for n in (1, 2, 3):
+        err, scale = _sculling(n, 0.5)
+        lead = -strapdown.RESIDUAL_COEFFICIENT[n] * 0.5 ** (2 * n)
+        measured.append(err / (scale * lead))
+        predicted.append(strapdown.coning_error_ratio(np.array([omega]), 0.5 / omega / n, n)[0] / (2 * lead))
+    text = (
+        ", ".join(f"{m:.4f}" for m in measured)
+        + " for N = 1, 2, 3 (r_N predicts "
+        + ", ".join(f"{p:.4f}" for p in predicted)
+    )
+    assert text in doc.replace("\n", " "), text
+
+
+def _bench_system_record() -> dict[tuple[str, str, str], tuple[float, ...]]:
+    """benchmarks/README.md's `bench_system.py` output: (loop, block, axis) -> (simulated, lines,
+    simulated/lines, ensemble[, 3 sd])."""
+    bench = _text("benchmarks/README.md")
+    out, loop, block = {}, None, None
+    for line in bench[bench.index("## The two-gyro strapdown system") :].splitlines():
+        if m := re.match(r"^(25hz|50hz): one", line):
+            loop = m.group(1)
+        elif m := re.match(r"^(sensor_drift|system_drift|system_accel)? +([xyz]) +(.*)$", line):
+            block = m.group(1) or block
+            nums = [float(v) for v in m.group(3).split()]
+            out[(loop, block, m.group(2))] = tuple(nums)
+        elif line.startswith("## ") and out:
+            break
+    return out
+
+
+def test_system_md_benchmark_table_is_the_benchmarks_record():
+    """docs/system.md Sy-5 and README.md: the multibody-against-lines table is bench_system.py's
+    recorded output (benchmarks/README.md), the differences follow from it, and the ensemble
+    figures quoted are the record's."""
+    rec = _bench_system_record()
+    assert len(rec) == 18
+    blocks = {"sensor drift (deg/hr)": "sensor_drift", "system drift (deg/hr)": "system_drift"}
+    blocks["specific force (ug)"] = "system_accel"
+    doc = _text("docs/system.md")
+    rows = re.findall(r"^\| (25hz|50hz) \| ([a-z ]+ \((?:deg/hr|ug)\)) \|(.*)\|$", doc, re.M)
+    assert len(rows) == 6
+    worst = {}
+    for loop, label, cells in rows:
+        for axis, cell in zip("xyz", cells.split("|")):
+            m = re.fullmatch(r" (-?[\d.]+) / (-?[\d.]+) \(([\d.]+) %\) ", cell)
+            assert m, cell
+            sim, lines, pct = m.groups()
+            r_sim, r_lines, ratio, *_ = rec[(loop, blocks[label], axis)]
+            assert (_printed(r_sim, sim), _printed(r_lines, lines)) == (sim, lines), (loop, label, axis)
+            rel = abs(ratio - 1) * 100
+            assert _printed(rel, pct) == pct, (loop, label, axis, rel)
+            worst[(loop, blocks[label], axis)] = rel
+    big = {k for k, v in worst.items() if v > 0.2}
+    assert big == {("50hz", "system_drift", "x"), ("50hz", "system_accel", "y")}
+    s, _, _, e, sd3 = rec[("25hz", "system_drift", "z")]
+    text = f"{s:.3f} against {e:.3f}, 3 sd = {sd3:.3f}\ndeg/hr"
+    assert text in doc, text
+    s, _, _, e, sd3 = rec[("25hz", "system_accel", "x")]
+    assert f"specific force x: {s:.1f} against {e:.1f}, 3 sd = {sd3:.1f} ug" in doc
+    readme = _text("README.md")
+    top = {loop: max(v for k, v in worst.items() if k[0] == loop) for loop in ("25hz", "50hz")}
+    assert top["25hz"] < 0.2
+    assert f"every entry within 0.2 % for the 25 Hz loop, and within {top['50hz']:.1f} % for the 50 Hz loop" in readme
+    assert f"simulated against predicted totals for one realisation (every entry within {top['50hz']:.1f} %" in readme
+
+
+def test_system_md_fitted_environment_levels_are_current():
+    """docs/system.md C-6: rate, angular-acceleration and specific-force rms per axis of ch46c and
+    ch46c_table (environment integrals; the rate variance by line is docs/ch46c_table_fit.py's)."""
+    doc = _text("docs/system.md")
+    cells = {}
+    for name in ("ch46c", "ch46c_table"):
+        env = environment.load_environment(name)
+        c = env.covariance()
+        cells[name] = (
+            _triple(np.degrees(np.sqrt(np.diag(c)[:3])), ".2f"),
+            _triple(np.sqrt(np.diag(env.angular_accel_covariance())), ".2f"),
+            _triple(np.sqrt(np.diag(c)[3:]) / 9.80665, ".2f"),
+        )
+    labels = ("rate rms x / y / z (deg/s)", "angular acceleration rms (rad/s²)", "specific force rms (g)")
+    for i, label in enumerate(labels):
+        row = f"| {label} | {cells['ch46c'][i]} | {cells['ch46c_table'][i]} |"
+        assert row in doc, row
+
+
+def test_system_md_findings_sculling_figures_are_current():
+    """docs/system.md, "Findings checked": the undetected sculling at 25 and 50 Hz (1 decimal, µg)
+    and the pseudo-sculling at 25 Hz (2 decimals)."""
+    doc = _text("docs/system.md").replace("\n   ", " ")
+    a25 = _prediction("25hz").system_accel_m_s2["undetected_sculling"] * UG_PER_M_S2
+    a50 = _prediction("50hz").system_accel_m_s2["undetected_sculling"] * UG_PER_M_S2
+    text = ", ".join(f"{ax} {u:.1f} -> {v:.1f}" for ax, u, v in zip("xyz", a25, a50)) + " ug"
+    assert f"Cuts undetected sculling: yes ({text}" in doc, text
+    p = _prediction("25hz").system_accel_m_s2["angular_acceleration_sensitivity"] * UG_PER_M_S2
+    assert f"pseudo-sculling {_triple(p, '.2f')} against" in doc

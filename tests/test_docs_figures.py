@@ -767,3 +767,26 @@ def test_system_md_findings_sculling_figures_are_current():
     assert f"Cuts undetected sculling: yes ({text}" in doc, text
     p = _prediction("25hz").system_accel_m_s2["angular_acceleration_sensitivity"] * UG_PER_M_S2
     assert f"pseudo-sculling {_triple(p, '.2f')} against" in doc
+
+
+def test_environment_md_estimate_constants_are_current():
+    """docs/environment.md E-10: the Hann window's bin correlations (16384 samples), and E-8: the
+    rate-rate coherences the preset carries (docs/ch46c_calibration.py writes them)."""
+    from fractions import Fraction
+
+    from scipy import signal
+
+    from tdfg import estimate
+
+    w = signal.get_window("hann", 16384)
+    rho2 = [estimate.bin_correlation(w, k) for k in (1, 2)]
+    one, two = (Fraction(r).limit_denominator(100) for r in rho2)
+    assert abs(float(one) - rho2[0]) < 1e-6 and abs(float(two) - rho2[1]) < 1e-6
+    doc = _text("docs/environment.md").replace("\n  ", " ").replace("\n", " ")
+    assert f"|ρ|² = {one} one bin apart, {two} two apart" in doc
+    toml = (ROOT / "tdfg/presets/env_ch46c.toml").read_text()
+    pattern = r'\{ pair = \["(W_\w)", "(W_\w)"\], magnitude = ([\d.]+), phase_rad = (-?[\d.]+) \}'
+    coherences = re.findall(pattern, toml)
+    assert len(coherences) >= 3
+    for a, b, mag, phase in coherences:
+        assert f"{a}-{b} {mag} at {phase} rad" in doc, (a, b, mag, phase)

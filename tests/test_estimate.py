@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,6 +17,9 @@ from tdfg import calibrate as cal
 from tdfg import environment, sepp
 from tdfg import estimate as est_mod
 from tdfg import system as system_mod
+
+#: docs/environment.md E-10 and E-12 quote this recording's figures; the tests below check them.
+_DOC = (Path(__file__).resolve().parents[1] / "docs" / "environment.md").read_text().replace("\n", " ")
 
 
 def test_conjugation_a_leading_channel_has_positive_quad_spectrum():
@@ -57,6 +61,15 @@ def test_estimated_csd_within_its_confidence_bounds(synthetic):
     iu = np.triu_indices(6, 1)
     z_re = (np.real(e.csd_hz[off]) - np.real(truth))[:, iu[0], iu[1]] / sd_re[off][:, iu[0], iu[1]]
     assert 0.92 < np.mean(np.abs(z_re) < 1.96) < 0.98
+    quoted = (
+        f"95 % bounds: {100 * inside.mean():.1f} % of {inside.size} (bin, channel) pairs;",
+        f"within 1.96 sd: {100 * np.mean(np.abs(z_re) < 1.96):.1f} % of {z_re.size};",
+        f"ν = {', '.join(f'{d:.1f}' for d in e.line_dof)} (1P … 12P) against the floor's {e.dof:.1f}",
+        f"for 36 Hann segments at half overlap ν = {e.dof:.1f} (not 72)",
+        f"(df {e.df_hz:.3f} Hz)",
+    )
+    for text in quoted:
+        assert text in _DOC, text
 
 
 def test_sepp_from_the_estimate_within_its_propagated_uncertainty(synthetic):
@@ -86,6 +99,12 @@ def test_sepp_from_the_estimate_within_its_propagated_uncertainty(synthetic):
     assert len(z) >= 20
     assert max(abs(v) for v in z.values()) < 3.0, z
     assert math.sqrt(np.mean([v * v for v in z.values()])) < 1.5
+    top = max(z, key=lambda k: abs(z[k]))
+    text = (
+        f"{len(z)} rows, largest |z| {abs(z[top]):.2f} ({top[1].replace('_', ' ')} {'xyz'[top[2]]}), "
+        f"rms z {math.sqrt(np.mean([v * v for v in z.values()])):.2f}"
+    )
+    assert text in _DOC, text  # docs/environment.md E-12
 
 
 def test_recording_csv_round_trip_and_refusals(tmp_path, synthetic):

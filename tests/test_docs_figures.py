@@ -790,3 +790,42 @@ def test_environment_md_estimate_constants_are_current():
     assert len(coherences) >= 3
     for a, b, mag, phase in coherences:
         assert f"{a}-{b} {mag} at {phase} rad" in doc, (a, b, mag, phase)
+
+
+def test_error_model_md_tables_are_the_benchmarks_record():
+    """docs/error_model.md: the "now" columns of the gimbal-terms table, the misalignment
+    identification and ramp tables and the ramp row against the gimbal count are
+    `convergence.py remainders`' output as benchmarks/README.md records it."""
+    bench = _text("benchmarks/README.md")
+    bench = bench[bench.index("## Remainders") : bench.index("## Environment synthesis")]
+    doc = _text("docs/error_model.md")
+    terms = {
+        (who, mech, exc.split(",")[0].split(" ")[0]): float(high)
+        for who, mech, exc, high in re.findall(
+            r"^ +(SDG-1|x10) (anisoinertia|cross_coupling) +(.+?) +[\d.]+ ([\d.]+)$", bench, re.M
+        )
+    }
+    rows = {
+        "anisoinertia, constant rate": ("anisoinertia", "constant"),
+        "anisoinertia, 5 Hz": ("anisoinertia", "W_y"),
+        "anisoinertia, random 2–10 Hz band": ("anisoinertia", "random"),
+        "cross coupling, constant rate": ("cross_coupling", "constant"),
+    }
+    for label, (mech, exc) in rows.items():
+        line = next(x for x in doc.splitlines() if x.startswith(f"| {label} |"))
+        now, now10 = (c.strip() for c in line.strip("|").split("|")[3:5])
+        assert (now, now10) == (f"{terms[('SDG-1', mech, exc)]:.4f}", f"{terms[('x10', mech, exc)]:.4f}"), label
+    ident = re.findall(r"^ +([\d.]+) Hz +needed ([+-][\d.]+) +term ([+-][\d.]+) +ratio ([\d.]+)$", bench, re.M)
+    assert len(terms) == 12 and len(ident) == 3
+    for hz, needed, term, ratio in ident:
+        assert f"| {float(hz):.0f} | {needed} | {term} | {ratio} |" in doc, hz
+    ramps = re.findall(
+        r"^ ([\d.]+) +simulated ([+-][\d.]+) +analytic ([+-][\d.]+) +term ([+-][\d.]+) +ratio ([\d.]+)$", bench, re.M
+    )
+    assert len(ramps) == 6
+    for ca, sim, ana, term, ratio in ramps:
+        row = f"| {float(ca):.1f} | {sim} | {ana} | {term} | {ratio} |".replace("-", "−")
+        assert row in doc, row
+    counts = re.findall(r"^ +(\d) gimbals [\d.]+ ([\d.]+)$", bench, re.M)
+    assert len(counts) == 5
+    assert "| simulated / analytic, now | " + " | ".join(r for _, r in counts) + " |" in doc

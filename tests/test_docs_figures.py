@@ -292,8 +292,7 @@ def _trade_optimum(env_name: str) -> tuple[float, float]:
     rises with bandwidth over the admissible range (docs/trade.md), so it is the narrowest loop whose
     deflection stays within the linear range, found by bisection on the deflection (monotone in
     the bandwidth) and evaluated there alone."""
-    env = trade.load_environment(env_name)
-    grid, spectra = trade.tabulate(env)
+    grid, spectra = _tabulated(env_name)
     bws = np.geomspace(3.0, 200.0, 100)
     sdg1 = gyro_mod.load("sdg1")
 
@@ -308,8 +307,8 @@ def _trade_optimum(env_name: str) -> tuple[float, float]:
             hi = mid
         else:
             lo = mid
-    total, _ = trade.total(trade.mechanisms(system(hi), spectra, grid))
-    total_next, _ = trade.total(trade.mechanisms(system(hi + 1), spectra, grid))
+    total, _ = trade.total(_trade_rows_rad_s(env_name, float(bws[hi])))
+    total_next, _ = trade.total(_trade_rows_rad_s(env_name, float(bws[hi + 1])))
     assert total_next > total  # rising past the boundary
     return float(bws[hi]), total * DEG_HR_PER_RAD_S
 
@@ -350,13 +349,22 @@ def test_system_md_findings_figures_are_current():
 
 
 @functools.cache
+def _tabulated(env_name: str):
+    return trade.tabulate(trade.load_environment(env_name))
+
+
+@functools.cache
+def _trade_rows_rad_s(env_name: str, bandwidth_hz: float) -> dict:
+    """trade.mechanisms of the trade's point at one design bandwidth (rad/s, vehicle x y z)."""
+    grid, spectra = _tabulated(env_name)
+    system = sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz}))
+    return trade.mechanisms(system, spectra, grid)
+
+
+@functools.cache
 def _trade_point(env_name: str, bandwidth_hz: float) -> dict[str, float]:
     """Total and |row| per mechanism (deg/hr) of the trade's point at one design bandwidth."""
-    env = trade.load_environment(env_name)
-    grid, spectra = trade.tabulate(env)
-    rows = trade.mechanisms(
-        sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz})), spectra, grid
-    )
+    rows = _trade_rows_rad_s(env_name, bandwidth_hz)
     out = {k: float(np.linalg.norm(v)) * DEG_HR_PER_RAD_S for k, v in rows.items()}
     out["total"] = trade.total(rows)[0] * DEG_HR_PER_RAD_S
     return out
@@ -520,10 +528,7 @@ def test_theory_md_two_gimbal_wobble_is_current():
 @functools.cache
 def _trade_rows(env_name: str, bandwidth_hz: float) -> dict[str, np.ndarray]:
     """Signed rows per mechanism (deg/hr, vehicle x y z) of the trade's point at one bandwidth."""
-    env = trade.load_environment(env_name)
-    grid, spectra = trade.tabulate(env)
-    system = sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz}))
-    return {k: np.asarray(v) * DEG_HR_PER_RAD_S for k, v in trade.mechanisms(system, spectra, grid).items()}
+    return {k: np.asarray(v) * DEG_HR_PER_RAD_S for k, v in _trade_rows_rad_s(env_name, bandwidth_hz).items()}
 
 
 _BANDWIDTHS_HZ = np.geomspace(3.0, 200.0, 100)
@@ -567,9 +572,10 @@ def test_trade_md_curve_ends_are_current():
 
 
 def test_trade_md_band_and_worst_values_are_current():
-    """docs/trade.md T-4 and README.md's trade table: the within-10 % band's upper edge (scanned up
-    the 100-point grid from the optimum), the total at the quoted worst point and worst/optimum.
-    That the quoted point is the worst needs the whole sweep (docs/trade_figures.py)."""
+    """docs/trade.md T-4 and README.md's trade table: the within-10 % band's upper edge (its grid
+    point within 10 % of the optimum, the next one not), the total at the quoted worst point and
+    worst/optimum. That the band is contiguous and the quoted point the worst needs the whole sweep
+    (docs/trade_figures.py)."""
     readme = _text("README.md")
     rows = {}
     for line in _text("docs/trade.md").splitlines():
@@ -579,10 +585,12 @@ def test_trade_md_band_and_worst_values_are_current():
     assert set(rows) == {"ch46c", "broadband", "harmonic"}
     for env_name, cells in rows.items():
         bw, tot = _trade_optimum(env_name)
-        i = int(np.argmin(abs(_BANDWIDTHS_HZ - bw)))
-        while _trade_point(env_name, float(_BANDWIDTHS_HZ[i + 1]))["total"] <= 1.1 * tot:
-            i += 1
-        assert cells[3] == f"{bw:.1f}–{_BANDWIDTHS_HZ[i]:.1f} Hz", env_name
+        lo_hz, hi_hz = (float(x) for x in cells[3].removesuffix(" Hz").split("–"))
+        assert lo_hz == round(bw, 1), env_name
+        i = int(np.argmin(abs(_BANDWIDTHS_HZ - hi_hz)))
+        assert f"{_BANDWIDTHS_HZ[i]:.1f}" == f"{hi_hz:.1f}", env_name
+        assert _trade_point(env_name, float(_BANDWIDTHS_HZ[i]))["total"] <= 1.1 * tot, env_name
+        assert _trade_point(env_name, float(_BANDWIDTHS_HZ[i + 1]))["total"] > 1.1 * tot, env_name
         worst_hz = float(cells[4].split(" Hz")[0])
         j = int(np.argmin(abs(_BANDWIDTHS_HZ - worst_hz)))
         assert f"{_BANDWIDTHS_HZ[j]:.0f}" == f"{worst_hz:.0f}"
@@ -601,7 +609,7 @@ def test_trade_md_loop_family_figures_are_current():
 
     g = gyro_mod.load("sdg1")
     doc = _text("docs/trade.md").replace("\n", " ")
-    bw25 = response.nominal_bandwidth_hz(g, loop_mod.preset("25hz", g))
+    bw25 = _lab_sdg1_25hz()[1]
     bw50 = response.nominal_bandwidth_hz(g, loop_mod.preset("50hz", g))
     assert f'−3 dB at {bw25:.1f} Hz for the "25 Hz" loop, {bw50:.1f} Hz for the "50 Hz" one' in doc
     c5 = lf.compensated(25.0, g, 3.0, integral_hz=5.0)

@@ -733,17 +733,19 @@ def test_system_md_benchmark_table_is_the_benchmarks_record():
             assert _printed(rel, pct) == pct, (loop, label, axis, rel)
             worst[(loop, blocks[label], axis)] = rel
     big = {k for k, v in worst.items() if v > 0.2}
-    assert big == {("50hz", "system_drift", "x"), ("50hz", "system_accel", "y")}
+    assert big == {("25hz", "sensor_drift", "z"), ("50hz", "sensor_drift", "z")}  # README: "but the smallest"
+    flat = " ".join(doc.split())
     s, _, _, e, sd3 = rec[("25hz", "system_drift", "z")]
-    text = f"{s:.3f} against {e:.3f}, 3 sd = {sd3:.3f}\ndeg/hr"
-    assert text in doc, text
+    text = f"{s:.3f} against {e:.3f}, 3 sd = {sd3:.3f} deg/hr"
+    assert text in flat, text
     s, _, _, e, sd3 = rec[("25hz", "system_accel", "x")]
-    assert f"specific force x: {s:.1f} against {e:.1f}, 3 sd = {sd3:.1f} ug" in doc
-    readme = _text("README.md")
-    top = {loop: max(v for k, v in worst.items() if k[0] == loop) for loop in ("25hz", "50hz")}
-    assert top["25hz"] < 0.2
-    assert f"every entry within 0.2 % for the 25 Hz loop, and within {top['50hz']:.1f} % for the 50 Hz loop" in readme
-    assert f"simulated against predicted totals for one realisation (every entry within {top['50hz']:.1f} %" in readme
+    assert f"specific force x: {s:.1f} against {e:.1f}, 3 sd = {sd3:.1f} ug" in flat
+    readme = " ".join(_text("README.md").split())
+    rest = max(v for k, v in worst.items() if k not in big)
+    assert rest < 0.2
+    z25, z50 = worst[("25hz", "sensor_drift", "z")], worst[("50hz", "sensor_drift", "z")]
+    assert f"the sensor drift about z ({z25:.1f} % and {z50:.1f} % of" in readme
+    assert f"every entry within 0.2 % but the sensor drift about z, {max(z25, z50):.1f} %" in readme
 
 
 def test_system_md_fitted_environment_levels_are_current():

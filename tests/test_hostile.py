@@ -993,3 +993,71 @@ def test_fuzz_the_band_found_before_synthesis_is_the_realised_one(samples, rate,
     real = env.realise(samples / rate, rate, seed=0, max_frequency_hz=f_max)
     before = environment.realisable_fraction(env, samples / rate, rate, f_max)
     assert np.array_equal(before, environment.realised_fraction(env, real))
+
+
+# ----------------------------------------------------------------------------- tdfg lab
+
+LAB_CASES = [
+    (["lab", "bogus"], "bogus"),
+    (["lab", "multiposition", "--latitude", "nan"], "--latitude"),
+    (["lab", "multiposition", "--latitude", "91"], "--latitude"),
+    (["lab", "multiposition", "--latitude", "-1e300"], "--latitude"),
+    (["lab", "multiposition", "--gravity", "0"], "--gravity"),
+    (["lab", "multiposition", "--gravity", "-9.8"], "--gravity"),
+    (["lab", "multiposition", "--gravity", "1e9"], "--gravity"),
+    (["lab", "multiposition", "--gravity", "inf"], "--gravity"),
+    (["lab", "ratetable", "--window", "0"], "--window"),
+    (["lab", "ratetable", "--window", "-0.1"], "--window"),
+    (["lab", "ratetable", "--window", "0.001"], "--window"),
+    (["lab", "ratetable", "--window", "1e300"], "--window"),
+    (["lab", "ratetable", "--window", "nan"], "--window"),
+    (["lab", "vibration", "--timestep", "1e-12"], "--timestep"),
+    (["lab", "vibration", "--timestep", "nan"], "--timestep"),
+    (["lab", "vibration", "--timestep", "-2e-5"], "--timestep"),
+    (["lab", "multiposition", "--gyro", "missing.toml"], "missing.toml"),
+    (["lab", "multiposition", "--loop", "missing.toml"], "missing.toml"),
+    (["lab", "multiposition", "--compliance-model", "soft"], "--compliance-model"),
+    (["lab", "multiposition", "--jobs", "0"], "jobs"),
+    (["lab", "all", "--out", "afile"], "afile"),
+    (["lab", "all", "--out", "adir", "--cache", "afile"], "--cache"),
+    (["lab", "multiposition", "--out", "linkdir"], "symbolic link"),
+    (["lab", "multiposition", "--out", "fifodir"], "fifo"),
+]
+
+
+@pytest.fixture
+def never_computes(monkeypatch):
+    """A lab refusal comes before any run: the runner is not reached."""
+    from tdfg import runner
+
+    def never(*args, **kwargs):
+        raise AssertionError("the lab computed before refusing")
+
+    monkeypatch.setattr(runner, "run", never)
+
+
+@pytest.mark.parametrize("argv, names", LAB_CASES, ids=[" ".join(a[1:])[:40] for a, _ in LAB_CASES])
+def test_lab_refusals_are_one_line_before_computing(here, capsys, never_computes, argv, names):
+    """Bad station options, test names, gyro and loop files and unsafe outputs: one line naming the
+    option, nothing written, no run started."""
+    (here / "linkdir").mkdir()
+    (here / "linkdir" / "multiposition.md").symlink_to(here / "afile")
+    (here / "fifodir").mkdir()
+    _pipe(here / "fifodir" / "multiposition.json")
+    before = listing(here)
+    rc, _, err = call(argv, capsys)
+    assert_refused(rc, err, names)
+    assert listing(here) == before and (here / "afile").read_text() == "x"
+
+
+@pytest.mark.parametrize("replace, names", BAD_GYROS[:5], ids=[n for _, n in BAD_GYROS[:5]])
+def test_lab_bad_gyro_file_is_one_line(here, capsys, never_computes, replace, names):
+    path = gyro_file(here, **replace)
+    rc, _, err = call(["lab", "ratetable", "--gyro", path], capsys)
+    assert_refused(rc, err, names)
+
+
+def test_lab_bad_loop_file_is_one_line(here, capsys, never_computes):
+    (here / "l.toml").write_bytes(b"fd_num = [1.0]\nfd_den = [1.0]\nfc_num = [1.0]\nfc_den = [1.0]\nbogus = 1\n")
+    rc, _, err = call(["lab", "multiposition", "--loop", here / "l.toml"], capsys)
+    assert_refused(rc, err, "bogus")

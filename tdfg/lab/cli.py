@@ -51,6 +51,27 @@ def add_parser(sub) -> argparse.ArgumentParser:
     return p
 
 
+#: Bounds of the station's options on the command line (the library's Station checks its own).
+WINDOW_RANGE_S = (0.01, 10.0)  # a reading's five batches need ten output intervals at least
+TIMESTEP_RANGE_S = (1e-7, 1e-3)  # below, a lab run is millions of steps; above, no loop sample fits
+GRAVITY_RANGE_M_S2 = (0.0, 100.0)  # open below: without gravity the g-terms have no design matrix
+
+
+def check_options(args: argparse.Namespace) -> None:
+    """Refuse a station option outside its range, naming the option, before any file is read."""
+
+    def within(name, value, lo, hi, unit, open_below=False):
+        if not (math.isfinite(value) and (lo < value if open_below else lo <= value) and value <= hi):
+            bracket = "(" if open_below else "["
+            raise st.LabError(f"{name}: must lie in {bracket}{lo:g}, {hi:g}] {unit}, got {value!r}")
+
+    within("--latitude", args.latitude, -90.0, 90.0, "degrees")
+    within("--gravity", args.gravity, *GRAVITY_RANGE_M_S2, "m/s^2", open_below=True)
+    if args.window is not None:
+        within("--window", args.window, *WINDOW_RANGE_S, "s")
+    within("--timestep", args.timestep, *TIMESTEP_RANGE_S, "s")
+
+
 def cmd_lab(args: argparse.Namespace) -> int:
     t0 = time.monotonic()
     which = suite.names() if args.test == "all" else suite.check_names([args.test])
@@ -59,10 +80,9 @@ def cmd_lab(args: argparse.Namespace) -> int:
     if out is not None:
         for ext in ("md", "json", "csv"):
             files.check_writable(Path(out) / f"{stem}.{ext}")
+    check_options(args)
     g = gyro_mod.load(args.gyro)
     loop = loop_mod.load(args.loop, g)
-    if not math.isfinite(args.latitude) or abs(args.latitude) > 90:
-        raise st.LabError(f"--latitude: must lie in [-90, 90] degrees, got {args.latitude!r}")
     window = args.window if args.window is not None else (0.05 if args.quick else 0.1)
     station = st.Station(
         latitude_rad=math.radians(args.latitude),

@@ -242,3 +242,36 @@ def test_frequency_response_point(sdg1):
     g_th = loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]
     assert abs(out["gain_xx"]) == pytest.approx(abs(g_th), abs=response.GAIN_TOLERANCE)
     assert abs(np.angle(out["gain_xx"]) - np.angle(g_th)) < response.PHASE_TOLERANCE_RAD
+
+
+@pytest.fixture(scope="module")
+def rate_step(sdg1):
+    """A rate step of 0.05 of full scale (0.039 rad/s) about case x, 25 Hz loop, read 0.1 s (12 time
+    constants of the slowest closed-loop pole)."""
+    from tdfg.lab import step
+
+    loop = loop_mod.preset("25hz", sdg1)
+    w = step.STEP_SHARE * rt.full_scale_rad_s(sdg1, loop)
+    return w, step.run_step(sdg1, loop, st.Station(), w, st.settle_time_s(sdg1, loop), 0.1)
+
+
+def test_rate_step_against_the_sampled_closed_loop(rate_step):
+    """Rise time, overshoot, 2 % settling and final value of the simulated step against the sampled
+    closed loop of the averaged rotor model (tdfg.lab.step.linear_response). Measured: rise 15.721
+    against 15.713 ms (+7.2 us), overshoot 0.5849 against 0.5939 %, settling +21 us, final -2.3e-5,
+    the largest difference 7.8e-4 of the step during the table's 2 ms ramp; each the same at time
+    steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale (docs/lab.md). Tolerances: 1e-3 of the
+    rise, 2e-4 in overshoot, 5e-5 s (a quarter of a loop sample) in settling, 1e-4 in the final
+    value, 2e-3 of the step in the largest difference. Breaks caught: H_c +1 % in the read-out or in
+    the gyroscopic input H_c J W (final value), one loop sample more delay, the -I W' term left out
+    (rise time); the transverse inertia +1 % is not (the response is set by H and the loop)."""
+    w, out = rate_step
+    sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
+    assert not out["faults"]
+    assert lm["final"] == pytest.approx(w, rel=1e-4)  # scale factor one; the slowest pole's tail: -1.8e-5
+    assert sm["final"] == pytest.approx(lm["final"], rel=1e-4)
+    assert sm["rise_s"] == pytest.approx(lm["rise_s"], rel=1e-3)
+    assert 1e-3 < lm["overshoot"] < 0.05 and abs(sm["overshoot"] - lm["overshoot"]) < 2e-4
+    assert abs(sm["settling_s"] - lm["settling_s"]) < 5e-5
+    sel = out["time_s"] >= out["time_s"][0] + 0.097
+    assert np.max(np.abs(out["simulated"][sel] - out["closed_form"][sel])) < 2e-3 * w

@@ -34,6 +34,7 @@ def unit_factor(kind: str, gravity_m_s2: float) -> tuple[str, float]:
         "rad_s": ("rad/s", 1.0),
         "n_m_per_rad": ("N m/rad", 1.0),
         "ratio": ("", 1.0),
+        "s": ("s", 1.0),
         "deg_hr_per_rad_s2": ("deg/hr per rad/s^2", DEG_HR_PER_RAD_S),
         "deg_hr_per_g2_rms": ("deg/hr per g^2", DEG_HR_PER_RAD_S * gravity_m_s2**2),
         "deg_per_sqrt_hr": ("deg/sqrt(hr)", 180.0 / math.pi * 60.0),  # rad/sqrt(s) -> deg/sqrt(hr)

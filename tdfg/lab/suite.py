@@ -14,7 +14,7 @@ from typing import Any
 
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
-from tdfg.lab import multiposition, noise, ratetable, response, vibration
+from tdfg.lab import multiposition, noise, ratetable, response, step, vibration
 from tdfg.lab import station as st
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
@@ -75,6 +75,12 @@ TESTS: dict[str, LabTest] = {
             "rate table: scale factor, asymmetry, nonlinearity, cross-axis sensitivity",
             _rt_tasks,
             _rt_analyse,
+        ),
+        LabTest(
+            "step",
+            "rate table step: rise time, overshoot, settling against the sampled closed loop",
+            step.tasks,
+            step.analyse,
         ),
         LabTest(
             "response",

@@ -1,0 +1,259 @@
+"""Rate-table step: the captured gyro's response to a step of rate about an input axis.
+
+Procedure (docs/lab.md, "Rate-table step"): the case is mounted with case x on the table's vertical
+axis (as the rate-table test's first mount), held until the loop has settled, then the table steps
+to a rate W; the step is a raised cosine of duration STEP_RISE_S, short against the loop's time
+constants (the table's own acceleration limit). The indicated x rate, read every loop sample, is
+normalised by its final value; rise time (10 to 90 %), overshoot (peak over final, less one) and
+the 2 % settling time are read from it by linear interpolation between samples.
+
+Closed form: the same input through the sampled closed loop of the averaged rotor model, the plant
+I th'' + D th' + H R th' + K th + lam R th = -M + H_c J W - I W' (docs/relations.md B, as
+tdfg.loop._plant_matrices; the report's 3.2-8 in the time domain), integrated exactly between
+samples for a forcing held over sub-intervals of a loop sample, the discrete controller and its
+delay as the simulation applies them, and the indicated rate R M / H_c. Its step response's metrics
+are the closed form of the measured ones (a second-order estimate from the least damped closed-loop
+pole pair is no substitute: the loop's zeros make the 25 Hz loop's overshoot 0.6 %, where the pair
+alone gives 19 %).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import linalg
+
+from tdfg import loop as loop_mod
+from tdfg import motion as mo
+from tdfg import theory
+from tdfg.gyro import Gyro
+from tdfg.lab import station as st
+from tdfg.loop import LoopDesign
+
+#: The table's step: a raised cosine of this duration, s (the 25 Hz loop's time constant is 8 ms; the
+#: closed loop asks a motion to stay below 0.08 of its 5 kHz sampling: 1.25 ms at least).
+STEP_RISE_S = 2e-3
+#: The step's size as a fraction of the rate table's full scale: small, so that the response is the
+#: linear one (the cross coupling H W theta grows with W^2).
+STEP_SHARE = 0.05
+#: Sub-intervals of a loop sample over which the closed form holds the forcing constant.
+SUBSTEPS = 40
+SETTLING_BAND = 0.02
+
+
+@dataclass(frozen=True)
+class RateStep(mo.Motion):
+    """A rate step about case axis `axis`: 0 before start_s, rate_rad_s after start_s + rise_s,
+    a raised cosine (1 - cos(pi tau / rise_s)) / 2 between."""
+
+    rate_rad_s: float = 0.0
+    axis: int = 0
+    start_s: float = 0.0
+    rise_s: float = STEP_RISE_S
+
+    def _tau(self, t):
+        return np.clip((np.atleast_1d(np.asarray(t, float)) - self.start_s) / self.rise_s, 0.0, 1.0)
+
+    def angular_rate(self, t):
+        out = np.zeros((np.size(t), 3))
+        out[:, self.axis] = self.rate_rad_s * 0.5 * (1 - np.cos(math.pi * self._tau(t)))
+        return out
+
+    def angular_accel(self, t):
+        tau = self._tau(t)
+        inside = (tau > 0) & (tau < 1)
+        out = np.zeros((np.size(t), 3))
+        out[:, self.axis] = np.where(inside, self.rate_rad_s * 0.5 * math.pi / self.rise_s * np.sin(math.pi * tau), 0.0)
+        return out
+
+    def max_frequency_rad_s(self):
+        return math.pi / self.rise_s
+
+    def describe(self):
+        return f"rate step {self.rate_rad_s:.6g} rad/s about case {'xyz'[self.axis]} at {self.start_s:g} s"
+
+
+def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: int) -> np.ndarray:
+    """(n_samples, 2) the indicated rate R M / H_c over each loop sample of the averaged rotor model
+    in the sampled closed loop, from rest, under the case rate of `motion` (its x, y components):
+    the plant's state (th, th') propagated exactly over SUBSTEPS sub-intervals per sample with the
+    forcing H_c J W - I W' at each sub-interval's middle held constant."""
+    n = gyro.spin_rate()
+    i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
+    r2, j2 = loop_mod.R2, loop_mod.J2
+    ac = np.zeros((4, 4))
+    ac[:2, 2:] = np.eye(2)
+    ac[2:, :2] = -(k * np.eye(2) + lam * r2) / i
+    ac[2:, 2:] = -(d * np.eye(2) + h * r2) / i
+    bc = np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+    t_s = loop.sample_period_s
+    hsub = t_s / SUBSTEPS
+    big = np.zeros((6, 6))  # exact ZOH of (ac, bc) over one sub-interval
+    big[:4, :4], big[:4, 4:] = ac * hsub, bc * hsub
+    e = linalg.expm(big)
+    ad, bd = e[:4, :4], e[:4, 4:]
+    dl = loop_mod.discretise(loop)
+    ns = dl.nstate
+    xs = np.zeros(ns + 2)
+    delay = [np.zeros(2) for _ in range(loop.delay_samples)]
+    x = np.zeros(4)
+    out = np.zeros((n_samples, 2))
+    for kk in range(n_samples):
+        xs[ns:] = x[:2]
+        nxt = dl.step @ xs
+        xs[:ns] = nxt[:ns]
+        if delay:
+            delay.append(nxt[ns:])
+            m = delay.pop(0)
+        else:
+            m = nxt[ns:]
+        tm = kk * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub
+        w = motion.angular_rate(tm)[:, :2]
+        wd = motion.angular_accel(tm)[:, :2]
+        for j in range(SUBSTEPS):
+            force = hc * (j2 @ w[j]) - i * wd[j] - m
+            x = ad @ x + bd @ force
+        out[kk] = r2 @ m / hc
+    return out
+
+
+def metrics(t_s: np.ndarray, y: np.ndarray, start_s: float, step_rad_s: float) -> dict:
+    """Rise time (10 to 90 %), overshoot and 2 % settling time (s from start_s) of a step response
+    y normalised by the step step_rad_s, interpolated linearly between samples; `final` is the
+    mean of its last tenth."""
+    final = float(np.mean(y[-max(len(y) // 10, 1) :]))
+    u = y / step_rad_s
+    sel = t_s >= start_s
+    t, u = t_s[sel] - start_s, u[sel]
+
+    def crossing(level):
+        k = int(np.argmax(u >= level))
+        return float(t[k - 1] + (level - u[k - 1]) / (u[k] - u[k - 1]) * (t[k] - t[k - 1]))
+
+    outside = np.nonzero(np.abs(u - 1) > SETTLING_BAND)[0]
+    if len(outside) == 0 or outside[-1] + 1 >= len(u):
+        settle = float("nan") if len(outside) else 0.0
+    else:
+        k = outside[-1]
+        lvl = 1 + math.copysign(SETTLING_BAND, u[k] - 1)
+        settle = float(t[k] + (lvl - u[k]) / (u[k + 1] - u[k]) * (t[k + 1] - t[k]))
+    return {
+        "final": final,
+        "rise_s": crossing(0.9) - crossing(0.1),
+        "overshoot": float(u.max() - 1.0),
+        "settling_s": settle,
+    }
+
+
+def step_motion(gyro: Gyro, loop: LoopDesign, station: st.Station, rate_rad_s: float, start_s: float):
+    """The held case with case x vertical (the Earth's rate constant over the run: it turns with the
+    table by W t, 5e-3 rad over 0.1 s at 0.04 rad/s, a change of 4e-7 rad/s at most) plus the step."""
+    pos = st.position("x on table", x="U", z="N")
+    return st.held(station, pos) + RateStep(rate_rad_s, 0, start_s)
+
+
+def run_step(
+    gyro: Gyro, loop: LoopDesign, station: st.Station, rate_rad_s: float, settle_s: float, after_s: float
+) -> dict:
+    """Simulate the step (from rest at the station, settled for settle_s, then after_s after the
+    step) and the closed form; returns both responses on the loop's samples and their metrics."""
+    from tdfg.closedloop import ClosedLoop
+
+    motion = step_motion(gyro, loop, station, rate_rad_s, settle_s)
+    cl = ClosedLoop(gyro, loop, station.options(), output_rate_hz=loop.sample_rate_hz)
+    res = cl.run(motion, settle_s + after_s, settle_s=0.0, record=True, progress=False)
+    a = res.arrays()
+    t_end = a["time_s"]
+    ind = a["indicated_rate_rad_s"][:, 0]
+    base = float(np.mean(ind[(t_end > 0.5 * settle_s) & (t_end <= settle_s + 1e-12)]))
+    sim_y = ind - base
+    t_start = t_end - loop.sample_period_s  # the sample's start: M[k] is computed at it
+    lin = linear_response(gyro, loop, RateStep(rate_rad_s, 0, settle_s), len(t_end))[:, 0]
+    return {
+        "time_s": t_start,
+        "simulated": sim_y,
+        "closed_form": lin,
+        "simulated_metrics": metrics(t_start, sim_y, settle_s, rate_rad_s),
+        "closed_form_metrics": metrics(t_start, lin, settle_s, rate_rad_s),
+        "step_rad_s": rate_rad_s,
+        "scale_factor_n_m_s": theory.scale_factor_n_m_s(gyro),
+        "faults": res.faults(),
+    }
+
+
+TEST = "rate step"
+#: Seconds read after the step: 12 time constants of the slowest closed-loop pole at least.
+AFTER_TIME_CONSTANTS = 12.0
+#: Agreement asked of the simulated step with the closed form (measured on the preset, 25 Hz loop:
+#: rise +7.2 us of 15.7 ms, overshoot -9e-5, settling +21 us, final -2.3e-5 of the step, the same at
+#: time steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale, docs/lab.md).
+RISE_RELATIVE_TOLERANCE = 1e-3
+OVERSHOOT_TOLERANCE = 2e-4
+SETTLING_TOLERANCE_S = 5e-5
+FINAL_RELATIVE_TOLERANCE = 1e-4
+
+
+def _signs(quick: bool) -> tuple[float, ...]:
+    return (1.0,) if quick else (1.0, -1.0)
+
+
+def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> list:
+    from tdfg import runner
+    from tdfg.lab import ratetable
+
+    w = STEP_SHARE * ratetable.full_scale_rad_s(gyro, loop)
+    settle = st.settle_time_s(gyro, loop)
+    after = st.settle_time_s(gyro, loop, AFTER_TIME_CONSTANTS)
+    return [
+        runner.task(
+            run_step,
+            cost=settle + after,
+            gyro=gyro,
+            loop=loop,
+            station=station,
+            rate_rad_s=sign * w,
+            settle_s=settle,
+            after_s=after,
+        )
+        for sign in _signs(quick)
+    ]
+
+
+def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
+    """Rise time, overshoot, settling time and final value of each step against the closed form."""
+    from tdfg.lab.sheet import Coefficient
+
+    coefs = []
+    for sign, out in zip(_signs(quick), results):
+        sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
+        tag = "+" if sign > 0 else "-"
+        rows = [
+            ("rise time 10-90 %", "t_r", "s", sm["rise_s"], lm["rise_s"], RISE_RELATIVE_TOLERANCE * lm["rise_s"]),
+            ("overshoot", "OS", "ratio", sm["overshoot"], lm["overshoot"], OVERSHOOT_TOLERANCE),
+            ("2 % settling time", "t_s", "s", sm["settling_s"], lm["settling_s"], SETTLING_TOLERANCE_S),
+            (
+                "final value / step",
+                "y_f",
+                "ratio",
+                sm["final"] / out["step_rad_s"],
+                lm["final"] / out["step_rad_s"],
+                FINAL_RELATIVE_TOLERANCE,
+            ),
+        ]
+        for quantity, symbol, kind, value, pred, tol in rows:
+            coefs.append(
+                Coefficient(
+                    TEST,
+                    f"{quantity}, step {tag}{abs(out['step_rad_s']):.3g} rad/s about x",
+                    f"{symbol}[{tag}x]",
+                    kind,
+                    float(value),
+                    0.0,
+                    float(pred),
+                    float(tol),
+                    "closed form: the sampled closed loop of the averaged rotor model (docs/lab.md)",
+                )
+            )
+    return coefs, {"steps": [{k: v for k, v in r.items() if "metrics" in k or k == "step_rad_s"} for r in results]}

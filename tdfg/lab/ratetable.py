@@ -140,11 +140,17 @@ def _fit_cross(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.
 
 #: Beyond three standard errors, the relative agreement asked (the time step's share: docs/lab.md).
 RELATIVE_TOLERANCE = 1e-3
-#: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) misses a term
-#: that grows with the speed loop's bandwidth: -1.15 ppm of -61.2 ppm at full scale (0.785 rad/s)
-#: with the SDG-1's 10 Hz speed loop, -2.48 ppm of -30.6 at 20 Hz, the same at time steps 2e-5 and
-#: 1e-5 s (docs/lab.md, "Rate table"); the nonlinearity is asked to agree within this share.
-NONLINEARITY_REMAINDER = 0.025
+#: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) leaves a
+#: remainder that is second order in the rate (its share of the cubic the same at 0.5 and 1 of full
+#: scale and at time steps 2e-5 and 1e-5 s) and depends on the speed loop's bandwidth, not
+#: monotonically: at full scale, 25 Hz loop, +4.7 ppm of -122.5 at 5 Hz, -1.11 of -61.2 at 10 Hz,
+#: -2.44 of -30.6 at 20 Hz, -4.70 of -15.3 at 40 Hz; the 50 Hz loop at 10 Hz -0.88 of -122.5
+#: (docs/lab.md, "Rate table"). It is checked where it was measured, at the SDG-1's 10 Hz speed
+#: loop, within this share of the closed form (measured 1.8 % in the 25 Hz loop, 0.7 % in the 50);
+#: at another bandwidth the closed form is shown, not checked.
+NONLINEARITY_REMAINDER = 0.022
+#: The speed-loop bandwidth at which the remainder above is bounded, Hz (within 1 %).
+NONLINEARITY_CHECKED_SPEED_LOOP_HZ = 10.0
 #: The tuned preset shows a cross-axis sensitivity of -4.2e-7 rad (-0.087 arcsec), the same at a
 #: twentieth of full scale and at full scale, even in the starting heading, which the closed form
 #: (zero at tune) has not; not identified (docs/lab.md, "Rate table"). The slope is asked to agree
@@ -196,16 +202,26 @@ def analyse(
             2 * cp[2] / cp[1],
             6 * e[2] + RELATIVE_TOLERANCE * abs(2 * cp[2]) + 1e-9,
         )
-        add(
-            f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
-            f"L_{axis}",
-            "ppm",
-            c[3] * full * full,
-            e[3] * full * full,
-            cp[3] * full * full,
-            3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9,
-            "closed form: the spin load alone; a term growing with the speed loop's bandwidth is missing "
-            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it, docs/lab.md)",
+        bounded = abs(gyro.motor.speed_loop_bandwidth_hz / NONLINEARITY_CHECKED_SPEED_LOOP_HZ - 1.0) <= 0.01
+        coefs.append(
+            Coefficient(
+                TEST,
+                f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
+                f"L_{axis}",
+                "ppm",
+                float(c[3] * full * full),
+                float(e[3] * full * full),
+                float(cp[3] * full * full),
+                float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9)
+                if bounded
+                else None,
+                "closed form: the spin load alone; its remainder depends on the speed loop's bandwidth "
+                + (
+                    f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it at 10 Hz, docs/lab.md)"
+                    if bounded
+                    else "and is bounded only at 10 Hz: shown, not checked (docs/lab.md)"
+                ),
+            )
         )
         add(
             f"bias on the table, {axis} axis",

@@ -278,3 +278,43 @@ def test_rate_step_against_the_sampled_closed_loop(rate_step):
     assert abs(sm["settling_s"] - lm["settling_s"]) < 5e-5
     sel = out["time_s"] >= out["time_s"][0] + 0.097
     assert np.max(np.abs(out["simulated"][sel] - out["closed_form"][sel])) < 2e-3 * w
+
+
+def test_vibration_sweep_frequencies(sdg1):
+    """The sweep rises through N and 2N, each of them included; --quick keeps N and 2N."""
+    from tdfg.lab import vibration
+
+    n_hz = sdg1.motor.spin_rate_rad_s / (2 * math.pi)
+    full = vibration.frequencies_hz(sdg1, False)
+    hz = [f for _, f in full]
+    assert hz == sorted(hz) and hz[0] < n_hz / 4 and hz[-1] > 2 * n_hz
+    assert ("N", n_hz) in full and ("2N", 2 * n_hz) in full and ("0.9N", 0.9 * n_hz) in full
+    assert [lab for lab, _ in vibration.frequencies_hz(sdg1, True)] == ["20 Hz", "N", "2N"]
+    s = st.Station()
+    assert vibration.case_fixed_linear_torque(sdg1, s)
+    assert not vibration.case_fixed_linear_torque(sdg1.replace(rotor={"com_offset_m": 1e-7}), s)
+    assert not vibration.case_fixed_linear_torque(sdg1.replace(rotor={"compliance_m_per_n": (1e-9, 2e-9, 1e-7)}), s)
+    assert not vibration.case_fixed_linear_torque(sdg1, st.Station(compliance_model="sprung"))
+
+
+@pytest.mark.parametrize("of_n", [1.0, 2.0])
+def test_vibration_compliance_at_n_and_2n(sdg1, of_n):
+    """At N and 2N a linear vibration still reaches an axisymmetric compliant rotor without a
+    centre-of-mass offset only through the case-fixed torque m^2 (K_a - K_r) f_z (f_y, -f_x): the
+    averaged model's m^2 dK <f_x f_z> / H_c holds (tdfg.lab.vibration.case_fixed_linear_torque).
+    1 g at 45 degrees in x-z, 50 Hz loop, 12 loop time constants, 2 ... 4 periods: measured
+    1 - 2.2e-4 at N, 1 - 1.1e-4 at 2N (standard error 1.5e-5; the same share at compliances 5e-8,
+    1e-7, 2e-7 m/N, so linear in it); held to 5e-4 beyond three standard errors."""
+    from tdfg.lab import vibration
+
+    g = sdg1.replace(rotor={"compliance_m_per_n": (1e-15, 1e-15, 1e-7)})
+    loop = loop_mod.preset("50hz", g)
+    station = st.Station()
+    f = of_n * g.motor.spin_rate_rad_s / (2 * math.pi)
+    m = st.held(station, st.position("up", x="E", z="U")) + vibration._linear(vibration.LINEAR_DIRECTIONS["xz"], f)
+    r = st.read(g, loop, station, m, round(0.02 * f) / f, st.settle_time_s(g, loop))
+    only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
+    pred = sum(t.drift_rad_s for t in errormodel.terms(g, loop, m, gravity_m_s2=(0, 0, -9.80665), only=only).values())
+    assert pred[0] > 1e-6
+    assert abs(r.drift_fit_rad_s[0] - pred[0]) <= 3 * r.std_error_rad_s[0] + 5e-4 * pred[0]
+    assert abs(r.drift_fit_rad_s[1]) < 1e-4 * pred[0]

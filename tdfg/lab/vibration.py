@@ -47,11 +47,25 @@ LINEAR_DIRECTIONS = {
 }
 
 
-def frequencies_hz(gyro: Gyro, quick: bool) -> list[tuple[str, float]]:
-    """(label, Hz): the plain frequencies, then N and 2N."""
+#: The sweep through the spin frequency, in multiples of N: either side of N and 2N, and between.
+SWEEP_OF_N = (0.5, 0.9, 1.0, 1.1, 1.5, 1.9, 2.0, 2.1)
+QUICK_SWEEP_OF_N = (1.0, 2.0)
+
+
+def _label(k: float) -> str:
+    return {1.0: "N", 2.0: "2N"}.get(k, f"{k:g}N")
+
+
+def frequencies_hz(
+    gyro: Gyro, quick: bool, plain_hz: tuple[float, ...] | None = None, of_n: tuple[float, ...] | None = None
+) -> list[tuple[str, float]]:
+    """(label, Hz) in rising frequency: the plain frequencies, then the sweep through N and 2N
+    (multiples of the spin frequency N; default SWEEP_OF_N, --quick N and 2N only)."""
     n_hz = gyro.motor.spin_rate_rad_s / (2 * math.pi)
-    plain = QUICK_PLAIN_HZ if quick else PLAIN_HZ
-    return [(f"{f:g} Hz", f) for f in plain] + [("N", n_hz), ("2N", 2 * n_hz)]
+    plain = plain_hz if plain_hz is not None else (QUICK_PLAIN_HZ if quick else PLAIN_HZ)
+    sweep = of_n if of_n is not None else (QUICK_SWEEP_OF_N if quick else SWEEP_OF_N)
+    out = [(f"{f:g} Hz", float(f)) for f in plain] + [(_label(k), k * n_hz) for k in sweep]
+    return sorted(out, key=lambda x: x[1])
 
 
 def _position() -> st.Position:
@@ -72,11 +86,14 @@ def _angular(axis: str, f_hz: float) -> mo.Motion:
     return mo.AngularSine(axis, ANGLE_AMPLITUDE_RAD * 2 * math.pi * f_hz, f_hz)
 
 
-def runs(gyro: Gyro, station: st.Station, quick: bool) -> list[tuple[str, str, str, float, mo.Motion]]:
-    """(kind, direction, frequency label, Hz, motion) of every run."""
+def runs(
+    gyro: Gyro, station: st.Station, quick: bool, frequencies: list[tuple[str, float]] | None = None
+) -> list[tuple[str, str, str, float, mo.Motion]]:
+    """(kind, direction, frequency label, Hz, motion) of every run (`frequencies`: (label, Hz) pairs,
+    default :func:`frequencies_hz`)."""
     held = st.held(station, _position())
     out = []
-    for label, f in frequencies_hz(gyro, quick):
+    for label, f in frequencies if frequencies is not None else frequencies_hz(gyro, quick):
         for d, vec in LINEAR_DIRECTIONS.items():
             out.append(("linear", d, label, f, held + _linear(vec, f)))
         for axis in "xyz":
@@ -96,11 +113,27 @@ def _window(station: st.Station, f_hz: float) -> float:
 SETTLE_TIME_CONSTANTS = 36.0
 
 
-def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> list:
+def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool, frequencies: list | None = None) -> list:
     settle = st.settle_time_s(gyro, loop, SETTLE_TIME_CONSTANTS)
     return [
-        st.read_task(gyro, loop, station, m, _window(station, f), settle) for *_, f, m in runs(gyro, station, quick)
+        st.read_task(gyro, loop, station, m, _window(station, f), settle)
+        for *_, f, m in runs(gyro, station, quick, frequencies)
     ]
+
+
+def case_fixed_linear_torque(gyro: Gyro, station: st.Station) -> bool:
+    """True where a linear vibration reaches the rotor only through a torque fixed in the case, so
+    that the averaged model's rectified drift holds at every frequency, N and 2N included: no
+    centre-of-mass offset, and a compliance (if any) that is axisymmetric (K_x = K_y) in the
+    quasi-static model. Then the torque m^2 (K f) x f = m^2 (K_a - K_r) f_z (f_y, -f_x, 0) (the
+    report's B-2) does not depend on the spin angle: its mean, m^2 (K_a - K_r) <f_x f_z> (and f_y f_z),
+    is a constant torque the loop answers as at any frequency, and its line at twice the vibration
+    frequency is a tilt oscillation, which rectifies only at second order in the compliance
+    (docs/lab.md, "Vibration"). A sprung compliance has its own mode and is left out."""
+    r = gyro.rotor
+    k = r.compliance_m_per_n
+    axisymmetric = not k or (len(k) == 3 and k[0] == k[1])
+    return r.com_offset_m == 0.0 and axisymmetric and station.compliance_model == "quasi_static"
 
 
 #: Beyond three standard errors and the floor, the relative agreement asked below N/4, where the
@@ -109,13 +142,21 @@ RELATIVE_TOLERANCE = 5e-3
 FLOOR_RAD_S = 1e-9
 
 
-def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st.Reading], quick: bool):
+def analyse(
+    gyro: Gyro,
+    loop: LoopDesign,
+    station: st.Station,
+    readings: list[st.Reading],
+    quick: bool,
+    frequencies: list | None = None,
+):
     pos = _position()
+    fixed = case_fixed_linear_torque(gyro, station)
     grav = tuple(pos.rotation.T @ station.gravity_local())
     n_hz = gyro.motor.spin_rate_rad_s / (2 * math.pi)
     coefs = []
     only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
-    for (kind, d, label, f, m), r in zip(runs(gyro, station, quick), readings):
+    for (kind, d, label, f, m), r in zip(runs(gyro, station, quick, frequencies), readings):
         # indicated - true (the case's rate, the Earth's with it), the constant of a fit with the
         # vibration's line and second harmonic: N and 2N are no whole number of loop samples a period
         drift = r.drift_fit_rad_s
@@ -124,7 +165,11 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st
         # checked below N/4, and for an angular vibration only where the first-order model has a
         # drift to check: a single-axis angular vibration rectifies at second order in it (the
         # unbalanced gyro's 2.7e-4 deg/hr about x at 10 Hz, docs/lab.md), which it leaves out
-        checked = f < n_hz / 4 and (kind == "linear" or bool(np.any(np.abs(pred) > 10 * FLOOR_RAD_S)))
+        # a linear vibration that reaches the rotor only through a case-fixed torque is checked at
+        # every frequency (case_fixed_linear_torque)
+        checked = (kind == "linear" and fixed) or (
+            f < n_hz / 4 and (kind == "linear" or bool(np.any(np.abs(pred) > 10 * FLOOR_RAD_S)))
+        )
         if kind == "linear":
             what = f"linear vibration {ACCEL_AMPLITUDE_M_S2 / 9.80665:.3g} g along {d}"
         else:

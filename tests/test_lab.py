@@ -155,11 +155,11 @@ def test_rate_table_asymmetry_and_misalignment(table):
     assert a.value == pytest.approx(-1e-4, rel=1e-3)
     assert _coef(res, "A_y").value == pytest.approx(1e-4, rel=1e-3)
     mx, my = _coef(res, "M_yx"), _coef(res, "M_xy")
-    for c in (mx, my):  # measured 1.0054 here (the fit's standard error 2.8 %)
+    for c in (mx, my):  # measured 1.0007, 1.0008 here (standard error 5.6 %)
         assert c.ratio() == pytest.approx(1.0, abs=0.02) and c.agrees(), (c.symbol, c.value, c.predicted)
     assert mx.value * my.value < 0
     assert abs(_coef(res, "M_xz").value) < 1e-3 * abs(mx.value)
-    for sym in ("L_x", "L_y"):  # the spin load's cubic at the 10 Hz speed loop: 1.0048, 1.0029
+    for sym in ("L_x", "L_y"):  # the spin load's cubic, 10 Hz speed loop: 1.0049, 1.0040 (se 0.6 %)
         c = _coef(res, sym)
         assert c.tolerance is not None and c.agrees(), (sym, c.value, c.predicted)
     bad = [c.symbol for c in res.coefficients if c.agrees() is False]

@@ -141,21 +141,20 @@ def _fit_cross(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.
 #: Beyond three standard errors, the relative agreement asked (the time step's share: docs/lab.md).
 RELATIVE_TOLERANCE = 1e-3
 #: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) leaves a
-#: remainder that is second order in the rate (its share of the cubic the same at 0.5 and 1 of full
-#: scale and at time steps 2e-5 and 1e-5 s) and depends on the speed loop's bandwidth, not
-#: monotonically: at full scale, 25 Hz loop, +4.7 ppm of -122.5 at 5 Hz, -1.11 of -61.2 at 10 Hz,
-#: -2.44 of -30.6 at 20 Hz, -4.70 of -15.3 at 40 Hz; the 50 Hz loop at 10 Hz -0.88 of -122.5
-#: (docs/lab.md, "Rate table"). It is checked where it was measured, at the SDG-1's 10 Hz speed
-#: loop, within this share of the closed form (measured 1.8 % in the 25 Hz loop, 0.7 % in the 50);
-#: at another bandwidth the closed form is shown, not checked.
+#: remainder proportional to the speed loop's gain kv, second order in the rate: settled, -0.116 to
+#: -0.120 ppm per Hz of speed loop at full scale in the 25 Hz loop (5 ... 40 Hz), -0.058 in the 50 Hz
+#: loop, about -74 s^-1 kv theta^2 / kd; not derived (docs/lab.md, "Rate table"). Its share grows
+#: as kv^2, so it is checked where it was measured, at the SDG-1's 10 Hz speed loop, within this
+#: share of the closed form (measured 1.9 % in the 25 Hz loop, 0.5 % in the 50 Hz one); at another
+#: bandwidth the closed form is shown, not checked.
 NONLINEARITY_REMAINDER = 0.022
 #: The speed-loop bandwidth at which the remainder above is bounded, Hz (within 1 %).
 NONLINEARITY_CHECKED_SPEED_LOOP_HZ = 10.0
-#: The tuned preset shows a cross-axis sensitivity of -4.2e-7 rad (-0.087 arcsec), the same at a
-#: twentieth of full scale and at full scale, even in the starting heading, which the closed form
-#: (zero at tune) has not; not identified (docs/lab.md, "Rate table"). The slope is asked to agree
-#: within this much beyond its standard errors.
-CROSS_AXIS_REMAINDER_RAD = 5e-7
+#: Beyond three standard errors, the cross-axis slope's allowance, rad. The tuned preset's slope
+#: read -4.2e-7 rad (-0.086 arcsec) while the runs settled for the loop's time constants only; with
+#: the speed loop settled too (settle_s) it reads +0.0018 +- 0.025 arcsec against zero at tune
+#: (docs/lab.md): the allowance is the time step's share.
+CROSS_AXIS_REMAINDER_RAD = 5e-8
 
 
 def analyse(
@@ -250,9 +249,7 @@ def analyse(
                 err,
                 slope_p,
                 3 * err + RELATIVE_TOLERANCE * abs(slope_p) + CROSS_AXIS_REMAINDER_RAD,
-                "beyond 3 standard errors, a remainder of 0.10 arcsec the closed form has not (docs/lab.md)"
-                if a < 2
-                else "",
+                "beyond 3 standard errors, an allowance of 0.01 arcsec (docs/lab.md)" if a < 2 else "",
             )
             if a < 2:
                 cubic, cubic_err, cubic_p = cm[3] * full**2, em[3] * full**2, cpr[3] * full**2
@@ -273,8 +270,23 @@ def analyse(
     return RateTableResult(coefs, full, readings, {**station.conditions(), "rates_rad_s": rates(gyro, loop, fractions)})
 
 
+#: Time constants 1/w_s of the spin motor's speed loop a run settles for at least: the spin load's
+#: speed change dN settles at that rate, and the loop's 12 time constants (0.097 s in the 25 Hz loop)
+#: are 6.1 of the SDG-1's 10 Hz speed loop (the cubic then read 0.15 % short) and 3.0 of a 5 Hz one
+#: (3.9 % short; docs/lab.md). After 8 the shortfall is 3e-4 of it.
+SPEED_LOOP_TIME_CONSTANTS = 8.0
+
+
+def settle_s(gyro: Gyro, loop: LoopDesign) -> float:
+    """The rate table's settling: the loop's default (12 time constants of its slowest pole) or
+    SPEED_LOOP_TIME_CONSTANTS of the speed loop, whichever is longer, s."""
+    speed_bw_rad_s = 2 * math.pi * gyro.motor.speed_loop_bandwidth_hz
+    return max(st.settle_time_s(gyro, loop), SPEED_LOOP_TIME_CONSTANTS / speed_bw_rad_s)
+
+
 def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, fractions=FRACTIONS) -> list:
-    return [st.read_task(gyro, loop, station, m) for _, m in _runs(gyro, loop, station, fractions)]
+    settle = settle_s(gyro, loop)
+    return [st.read_task(gyro, loop, station, m, settle_s=settle) for _, m in _runs(gyro, loop, station, fractions)]
 
 
 def run(

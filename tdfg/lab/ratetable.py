@@ -143,7 +143,9 @@ RELATIVE_TOLERANCE = 1e-3
 #: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) leaves a
 #: remainder proportional to the speed loop's gain kv, second order in the rate: settled, -0.116 to
 #: -0.120 ppm per Hz of speed loop at full scale in the 25 Hz loop (5 ... 40 Hz), -0.058 in the 50 Hz
-#: loop, about -74 s^-1 kv theta^2 / kd; not derived (docs/lab.md, "Rate table"). Its share grows
+#: loop, about -74 s^-1 kv theta^2 / kd: the spin motor (a velocity actuator) damps the hinge's 2N
+#: rate ripple 0.974 N theta^2 / 2 under the tilt, and that torque, tipped by the tilt, rectifies;
+#: its coefficient is not derived (docs/lab.md, "Rate table"). Its share grows
 #: as kv^2, so it is checked where it was measured, at the SDG-1's 10 Hz speed loop, within this
 #: share of the closed form (measured 1.9 % in the 25 Hz loop, 0.5 % in the 50 Hz one); at another
 #: bandwidth the closed form is shown, not checked.

@@ -155,10 +155,13 @@ def test_rate_table_asymmetry_and_misalignment(table):
     assert a.value == pytest.approx(-1e-4, rel=1e-3)
     assert _coef(res, "A_y").value == pytest.approx(1e-4, rel=1e-3)
     mx, my = _coef(res, "M_yx"), _coef(res, "M_xy")
-    for c in (mx, my):  # measured 1.0054 here (the fit's standard error 2.8 %)
+    for c in (mx, my):  # measured 1.0007, 1.0008 here (standard error 5.6 %)
         assert c.ratio() == pytest.approx(1.0, abs=0.02) and c.agrees(), (c.symbol, c.value, c.predicted)
     assert mx.value * my.value < 0
     assert abs(_coef(res, "M_xz").value) < 1e-3 * abs(mx.value)
+    for sym in ("L_x", "L_y"):  # the spin load's cubic, 10 Hz speed loop: 1.0049, 1.0040 (se 0.6 %)
+        c = _coef(res, sym)
+        assert c.tolerance is not None and c.agrees(), (sym, c.value, c.predicted)
     bad = [c.symbol for c in res.coefficients if c.agrees() is False]
     assert not bad, bad
 
@@ -242,3 +245,76 @@ def test_frequency_response_point(sdg1):
     g_th = loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]
     assert abs(out["gain_xx"]) == pytest.approx(abs(g_th), abs=response.GAIN_TOLERANCE)
     assert abs(np.angle(out["gain_xx"]) - np.angle(g_th)) < response.PHASE_TOLERANCE_RAD
+
+
+@pytest.fixture(scope="module")
+def rate_step(sdg1):
+    """A rate step of 0.05 of full scale (0.039 rad/s) about case x, 25 Hz loop, read 0.1 s (12 time
+    constants of the slowest closed-loop pole)."""
+    from tdfg.lab import step
+
+    loop = loop_mod.preset("25hz", sdg1)
+    w = step.STEP_SHARE * rt.full_scale_rad_s(sdg1, loop)
+    return w, step.run_step(sdg1, loop, st.Station(), w, st.settle_time_s(sdg1, loop), 0.1)
+
+
+def test_rate_step_against_the_sampled_closed_loop(rate_step):
+    """Rise time, overshoot, 2 % settling and final value of the simulated step against the sampled
+    closed loop of the averaged rotor model (tdfg.lab.step.linear_response). Measured: rise 15.721
+    against 15.713 ms (+7.2 us), overshoot 0.5849 against 0.5939 %, settling +21 us, final -2.3e-5,
+    the largest difference 7.8e-4 of the step during the table's 2 ms ramp; each the same at time
+    steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale (docs/lab.md). Tolerances: 1e-3 of the
+    rise, 2e-4 in overshoot, 5e-5 s (a quarter of a loop sample) in settling, 1e-4 in the final
+    value, 2e-3 of the step in the largest difference. Breaks caught: H_c +1 % in the read-out or in
+    the gyroscopic input H_c J W (final value), one loop sample more delay, the -I W' term left out
+    (rise time); the transverse inertia +1 % is not (the response is set by H and the loop)."""
+    w, out = rate_step
+    sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
+    assert not out["faults"]
+    assert lm["final"] == pytest.approx(w, rel=1e-4)  # scale factor one; the slowest pole's tail: -1.8e-5
+    assert sm["final"] == pytest.approx(lm["final"], rel=1e-4)
+    assert sm["rise_s"] == pytest.approx(lm["rise_s"], rel=1e-3)
+    assert 1e-3 < lm["overshoot"] < 0.05 and abs(sm["overshoot"] - lm["overshoot"]) < 2e-4
+    assert abs(sm["settling_s"] - lm["settling_s"]) < 5e-5
+    sel = out["time_s"] >= out["time_s"][0] + 0.097
+    assert np.max(np.abs(out["simulated"][sel] - out["closed_form"][sel])) < 2e-3 * w
+
+
+def test_vibration_sweep_frequencies(sdg1):
+    """The sweep rises through N and 2N, each of them included; --quick keeps N and 2N."""
+    from tdfg.lab import vibration
+
+    n_hz = sdg1.motor.spin_rate_rad_s / (2 * math.pi)
+    full = vibration.frequencies_hz(sdg1, False)
+    hz = [f for _, f in full]
+    assert hz == sorted(hz) and hz[0] < n_hz / 4 and hz[-1] > 2 * n_hz
+    assert ("N", n_hz) in full and ("2N", 2 * n_hz) in full and ("0.9N", 0.9 * n_hz) in full
+    assert [lab for lab, _ in vibration.frequencies_hz(sdg1, True)] == ["20 Hz", "N", "2N"]
+    s = st.Station()
+    assert vibration.case_fixed_linear_torque(sdg1, s)
+    assert not vibration.case_fixed_linear_torque(sdg1.replace(rotor={"com_offset_m": 1e-7}), s)
+    assert not vibration.case_fixed_linear_torque(sdg1.replace(rotor={"compliance_m_per_n": (1e-9, 2e-9, 1e-7)}), s)
+    assert not vibration.case_fixed_linear_torque(sdg1, st.Station(compliance_model="sprung"))
+
+
+@pytest.mark.parametrize("of_n", [1.0, 2.0])
+def test_vibration_compliance_at_n_and_2n(sdg1, of_n):
+    """At N and 2N a linear vibration still reaches an axisymmetric compliant rotor without a
+    centre-of-mass offset only through the case-fixed torque m^2 (K_a - K_r) f_z (f_y, -f_x): the
+    averaged model's m^2 dK <f_x f_z> / H_c holds (tdfg.lab.vibration.case_fixed_linear_torque).
+    1 g at 45 degrees in x-z, 50 Hz loop, 12 loop time constants, 2 ... 4 periods: measured
+    1 - 2.2e-4 at N, 1 - 1.1e-4 at 2N (standard error 1.5e-5; the same share at compliances 5e-8,
+    1e-7, 2e-7 m/N, so linear in it); held to 5e-4 beyond three standard errors."""
+    from tdfg.lab import vibration
+
+    g = sdg1.replace(rotor={"compliance_m_per_n": (1e-15, 1e-15, 1e-7)})
+    loop = loop_mod.preset("50hz", g)
+    station = st.Station()
+    f = of_n * g.motor.spin_rate_rad_s / (2 * math.pi)
+    m = st.held(station, st.position("up", x="E", z="U")) + vibration._linear(vibration.LINEAR_DIRECTIONS["xz"], f)
+    r = st.read(g, loop, station, m, round(0.02 * f) / f, st.settle_time_s(g, loop))
+    only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
+    pred = sum(t.drift_rad_s for t in errormodel.terms(g, loop, m, gravity_m_s2=(0, 0, -9.80665), only=only).values())
+    assert pred[0] > 1e-6
+    assert abs(r.drift_fit_rad_s[0] - pred[0]) <= 3 * r.std_error_rad_s[0] + 5e-4 * pred[0]
+    assert abs(r.drift_fit_rad_s[1]) < 1e-4 * pred[0]

@@ -140,16 +140,23 @@ def _fit_cross(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.
 
 #: Beyond three standard errors, the relative agreement asked (the time step's share: docs/lab.md).
 RELATIVE_TOLERANCE = 1e-3
-#: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) misses a term
-#: that grows with the speed loop's bandwidth: -1.15 ppm of -61.2 ppm at full scale (0.785 rad/s)
-#: with the SDG-1's 10 Hz speed loop, -2.48 ppm of -30.6 at 20 Hz, the same at time steps 2e-5 and
-#: 1e-5 s (docs/lab.md, "Rate table"); the nonlinearity is asked to agree within this share.
-NONLINEARITY_REMAINDER = 0.025
-#: The tuned preset shows a cross-axis sensitivity of -4.2e-7 rad (-0.087 arcsec), the same at a
-#: twentieth of full scale and at full scale, even in the starting heading, which the closed form
-#: (zero at tune) has not; not identified (docs/lab.md, "Rate table"). The slope is asked to agree
-#: within this much beyond its standard errors.
-CROSS_AXIS_REMAINDER_RAD = 5e-7
+#: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) leaves a
+#: remainder proportional to the speed loop's gain kv, second order in the rate: settled, -0.116 to
+#: -0.120 ppm per Hz of speed loop at full scale in the 25 Hz loop (5 ... 40 Hz), -0.058 in the 50 Hz
+#: loop, about -74 s^-1 kv theta^2 / kd: the spin motor (a velocity actuator) damps the hinge's 2N
+#: rate ripple 0.974 N theta^2 / 2 under the tilt, and that torque, tipped by the tilt, rectifies;
+#: its coefficient is not derived (docs/lab.md, "Rate table"). Its share grows
+#: as kv^2, so it is checked where it was measured, at the SDG-1's 10 Hz speed loop, within this
+#: share of the closed form (measured 1.9 % in the 25 Hz loop, 0.5 % in the 50 Hz one); at another
+#: bandwidth the closed form is shown, not checked.
+NONLINEARITY_REMAINDER = 0.022
+#: The speed-loop bandwidth at which the remainder above is bounded, Hz (within 1 %).
+NONLINEARITY_CHECKED_SPEED_LOOP_HZ = 10.0
+#: Beyond three standard errors, the cross-axis slope's allowance, rad. The tuned preset's slope
+#: read -4.2e-7 rad (-0.086 arcsec) while the runs settled for the loop's time constants only; with
+#: the speed loop settled too (settle_s) it reads +0.0018 +- 0.025 arcsec against zero at tune
+#: (docs/lab.md): the allowance is the time step's share.
+CROSS_AXIS_REMAINDER_RAD = 5e-8
 
 
 def analyse(
@@ -196,16 +203,26 @@ def analyse(
             2 * cp[2] / cp[1],
             6 * e[2] + RELATIVE_TOLERANCE * abs(2 * cp[2]) + 1e-9,
         )
-        add(
-            f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
-            f"L_{axis}",
-            "ppm",
-            c[3] * full * full,
-            e[3] * full * full,
-            cp[3] * full * full,
-            3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9,
-            "closed form: the spin load alone; a term growing with the speed loop's bandwidth is missing "
-            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it, docs/lab.md)",
+        bounded = abs(gyro.motor.speed_loop_bandwidth_hz / NONLINEARITY_CHECKED_SPEED_LOOP_HZ - 1.0) <= 0.01
+        coefs.append(
+            Coefficient(
+                TEST,
+                f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
+                f"L_{axis}",
+                "ppm",
+                float(c[3] * full * full),
+                float(e[3] * full * full),
+                float(cp[3] * full * full),
+                float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9)
+                if bounded
+                else None,
+                "closed form: the spin load alone; its remainder depends on the speed loop's bandwidth "
+                + (
+                    f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it at 10 Hz, docs/lab.md)"
+                    if bounded
+                    else "and is bounded only at 10 Hz: shown, not checked (docs/lab.md)"
+                ),
+            )
         )
         add(
             f"bias on the table, {axis} axis",
@@ -234,9 +251,7 @@ def analyse(
                 err,
                 slope_p,
                 3 * err + RELATIVE_TOLERANCE * abs(slope_p) + CROSS_AXIS_REMAINDER_RAD,
-                "beyond 3 standard errors, a remainder of 0.10 arcsec the closed form has not (docs/lab.md)"
-                if a < 2
-                else "",
+                "beyond 3 standard errors, an allowance of 0.01 arcsec (docs/lab.md)" if a < 2 else "",
             )
             if a < 2:
                 cubic, cubic_err, cubic_p = cm[3] * full**2, em[3] * full**2, cpr[3] * full**2
@@ -257,8 +272,23 @@ def analyse(
     return RateTableResult(coefs, full, readings, {**station.conditions(), "rates_rad_s": rates(gyro, loop, fractions)})
 
 
+#: Time constants 1/w_s of the spin motor's speed loop a run settles for at least: the spin load's
+#: speed change dN settles at that rate, and the loop's 12 time constants (0.097 s in the 25 Hz loop)
+#: are 6.1 of the SDG-1's 10 Hz speed loop (the cubic then read 0.15 % short) and 3.0 of a 5 Hz one
+#: (3.9 % short; docs/lab.md). After 8 the shortfall is 3e-4 of it.
+SPEED_LOOP_TIME_CONSTANTS = 8.0
+
+
+def settle_s(gyro: Gyro, loop: LoopDesign) -> float:
+    """The rate table's settling: the loop's default (12 time constants of its slowest pole) or
+    SPEED_LOOP_TIME_CONSTANTS of the speed loop, whichever is longer, s."""
+    speed_bw_rad_s = 2 * math.pi * gyro.motor.speed_loop_bandwidth_hz
+    return max(st.settle_time_s(gyro, loop), SPEED_LOOP_TIME_CONSTANTS / speed_bw_rad_s)
+
+
 def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, fractions=FRACTIONS) -> list:
-    return [st.read_task(gyro, loop, station, m) for _, m in _runs(gyro, loop, station, fractions)]
+    settle = settle_s(gyro, loop)
+    return [st.read_task(gyro, loop, station, m, settle_s=settle) for _, m in _runs(gyro, loop, station, fractions)]
 
 
 def run(

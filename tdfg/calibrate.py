@@ -413,6 +413,7 @@ def load_table(spec: str | Path) -> ErrorTable:
     p = Path(spec)
     if isinstance(spec, str) and spec in TABLE_PRESETS:
         return table_from_dict(tomllib.loads(TABLE_PRESETS[spec]), source=f"preset:{spec}")
+    files.check_input(p, "table", CalibrateError)  # a FIFO would block the read
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

@@ -64,12 +64,14 @@ def write_recording(path: str | Path, rec: Recording) -> Path:
 
 def read_recording(path: str | Path) -> Recording:
     """A recording CSV: header time_s,W_x,W_y,W_z,f_x,f_y,f_z; uniform time steps (1e-6 relative)."""
-    p = Path(path)
+    from tdfg import files
+
+    p = files.check_input(path, "recording", EstimateError)  # a FIFO would block the read
     try:
-        with open(p, newline="") as fh:
+        with open(p, newline="", encoding="utf-8") as fh:
             rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-    except OSError as exc:
-        raise EstimateError(f"recording: cannot read {str(p)!r}: {exc.strerror}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise EstimateError(f"recording: cannot read {str(p)!r}: {getattr(exc, 'strerror', None) or exc}") from None
     if not rows or tuple(h.strip() for h in rows[0]) != HEADER:
         raise EstimateError(f"recording: {p}: the header must be {','.join(HEADER)}")
     try:

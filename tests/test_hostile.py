@@ -838,6 +838,20 @@ def test_a_fifo_named_by_a_description_is_refused(here, capsys):
         assert_refused(rc, err, "fifo.toml")
 
 
+def test_inputs_of_the_identification_commands_are_checked_before_reading(here, capsys):
+    """`tdfg env estimate RECORDING` and `tdfg calibrate TABLE`: a FIFO, a folder, a missing file or
+    non-UTF-8 bytes are refused on one line, never read (a FIFO would block forever)."""
+    _pipe(here / "fifo.csv")
+    (here / "latin1.csv").write_bytes(b"time_s,W_x,W_y,W_z,f_x,f_y,f_z\n# \xe9\n")
+    cases = {"fifo.csv": "FIFO", "": "folder", "missing.csv": "no such file", "latin1.csv": "cannot read"}
+    for name, why in cases.items():
+        rc, _, err = call(["env", "estimate", here / name, "-o", here / "out.csv"], capsys)
+        assert_refused(rc, err, why)
+        rc, _, err = call(["calibrate", here / name], capsys)
+        assert_refused(rc, err, why)
+    assert not (here / "out.csv").exists()
+
+
 def test_many_peaks_are_refused_over_the_limit(here, capsys):
     from tdfg import environment
 

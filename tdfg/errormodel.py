@@ -412,9 +412,23 @@ def mass_unbalance(c: Context) -> Term:
     lines = [cp for cp in c.comps if cp.frequency_rad_s > 0]
     att = [cp.phasor[:3] / (1j * cp.frequency_rad_s) for cp in lines]  # attitude phasors
     phi_mean = -np.real(sum(att, start=np.zeros(3, complex)))
+
     # the linear acceleration is the case origin's in world axes: in case axes it is turned by the
-    # attitude, a mean -<phi x a> = -(1/2) Re sum Phi x conj(A)
-    turned = -0.5 * np.real(sum((np.cross(a, np.conj(cp.phasor[3:])) for a, cp in zip(att, lines)), start=np.zeros(3)))
+    # attitude, a mean -<phi x a> (lines: -(1/2) Re sum Phi x conj(A)); a stationary product, so
+    # taken through c.mean on the lines and the random part alike
+    def phi(k: int) -> Row:
+        def row(w):
+            wa = np.asarray(w, float)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out = c.w(k)(w) / (1j * wa)[..., None]
+            return np.where((wa == 0)[..., None], 0.0, out)
+
+        return row
+
+    def pa(i: int, j: int) -> float:
+        return c.mean(phi(i), c.f(j))
+
+    turned = -np.array([pa(1, 2) - pa(2, 1), pa(2, 0) - pa(0, 2), pa(0, 1) - pa(1, 0)])
     f_mean = f_dc - np.cross(phi_mean, f_dc) + turned
 
     def theta(k: int) -> Row:

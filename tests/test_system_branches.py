@@ -172,9 +172,9 @@ def test_density_path_equals_the_lines_path(dark_system, dark_runs, computer):
     for k in QUADRATIC:
         a, b = dens.sensor_drift_rad_s[k], lines.sensor_drift_rad_s[k]
         # the lines of one realisation also carry its mean attitude (-Re sum Phi, which tilts gravity)
-        # and -<phi x a> in the mass-unbalance row (docs/error_model.md, "Mass unbalance in
-        # vibration"); a stationary density has neither: 6e-4 of the row here
-        rel = 2e-3 if k == "mass_unbalance" else 1e-9
+        # in the mass-unbalance row (docs/error_model.md, "Mass unbalance in vibration"); a
+        # stationary density has none: 6.5e-4 of the row here (-<phi x a> both paths carry)
+        rel = 1e-3 if k == "mass_unbalance" else 1e-9
         assert np.max(np.abs(a - b)) <= rel * np.max(np.abs(b)) + 1e-18, (k, a, b)
     for blk in ("system_drift_rad_s", "system_accel_m_s2"):
         for k, b in getattr(lines, blk).items():

@@ -37,15 +37,20 @@ def check_writable(path: str | Path) -> Path:
         if not stat.S_ISREG(mode):
             kind = "a folder" if stat.S_ISDIR(mode) else "not a regular file"
             raise OutputError(f"{path}: is {kind}; outputs replace only regular files")
-    parent = path.parent
-    probe = parent
+    _check_can_make(path.parent, str(path))
+    return path
+
+
+def _check_can_make(folder: Path, label: str) -> None:
+    """Refuse unless the nearest existing ancestor of `folder` (itself included) is a writable
+    folder, so that `folder` exists or can be made; `label` starts the message."""
+    probe = folder
     while not probe.exists():
         probe = probe.parent
     if not probe.is_dir():
-        raise OutputError(f"{path}: {probe} is not a folder")
+        raise OutputError(f"{label}: {probe} is not a folder")
     if not os.access(probe, os.W_OK | os.X_OK):
-        raise OutputError(f"{path}: folder {probe} is not writable")
-    return path
+        raise OutputError(f"{label}: folder {probe} is not writable")
 
 
 @contextlib.contextmanager
@@ -121,13 +126,7 @@ def check_folder(path: str | Path, option: str) -> Path:
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise OutputError(f"{option} {str(path)!r}: exists and is not a folder")
-    probe = p
-    while not probe.exists():
-        probe = probe.parent
-    if not probe.is_dir():
-        raise OutputError(f"{option} {str(path)!r}: {probe} is not a folder")
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise OutputError(f"{option} {str(path)!r}: folder {probe} is not writable")
+    _check_can_make(p, f"{option} {str(path)!r}")
     return p
 
 

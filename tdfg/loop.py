@@ -189,6 +189,27 @@ R2 = np.array([[0.0, 1.0], [-1.0, 0.0]])
 J2 = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
+def plant_state_space(gyro: Gyro, spin_rate_rad_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """(A (4, 4), B (4, 2)) of _plant_matrices' model in the state x = (th, th'), input T_rotor."""
+    i, h, hc, k, d, lam = _plant_matrices(gyro, spin_rate_rad_s)
+    ac = np.zeros((4, 4))
+    ac[:2, 2:] = np.eye(2)
+    ac[2:, :2] = -(k * np.eye(2) + lam * R2) / i
+    ac[2:, 2:] = -(d * np.eye(2) + h * R2) / i
+    return ac, np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+
+
+def zoh(ac: np.ndarray, bc: np.ndarray, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact zero-order-hold discretisation (e^{A t}, integral_0^t e^{A u} du B) over t_s."""
+    from scipy.linalg import expm
+
+    n, m = bc.shape
+    aug = np.zeros((n + m, n + m))
+    aug[:n, :n], aug[:n, n:] = ac * t_s, bc * t_s
+    e = expm(aug)
+    return e[:n, :n], e[:n, n:]
+
+
 def loop_transfer(loop: LoopDesign, s: complex, discrete: DiscreteLoop | None = None) -> np.ndarray:
     """Effective continuous 2x2 theta -> M transfer of the sampled loop at s = j w:
     D(e^{sT}) (1 - e^{-sT})/(sT) e^{-s d T}, the fundamental of the sampled-data loop (ZOH output).
@@ -239,20 +260,11 @@ def sampled_increment_response(
     exactly at the sample rate, the discrete controller and the delay at z = e^{sT}. Equals
     closed_loop_response / sinc^2(w T / 2) up to the plant's response to the held torque's images
     (tests/test_sepp.py)."""
-    from scipy.linalg import expm
-
     n = gyro.spin_rate(spin_rate_rad_s)
     i, h, hc, k, d, lam = _plant_matrices(gyro, n)
-    ac = np.zeros((4, 4))
-    ac[:2, 2:] = np.eye(2)
-    ac[2:, :2] = -(k * np.eye(2) + lam * R2) / i
-    ac[2:, 2:] = -(d * np.eye(2) + h * R2) / i
-    bc = np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+    ac, bc = plant_state_space(gyro, n)
     t = loop.sample_period_s
-    aug = np.zeros((6, 6))
-    aug[:4, :4], aug[:4, 4:] = ac, bc
-    e = expm(aug * t)
-    ad, bd = e[:4, :4], e[:4, 4:]  # held torque over one sample
+    ad, bd = zoh(ac, bc, t)  # held torque over one sample
     s = 2j * math.pi * frequency_hz
     z = np.exp(s * t)
     dz = discretise(loop).transfer(z) * z ** (-loop.delay_samples)  # applied M per theta sample
@@ -269,13 +281,7 @@ def closed_loop_poles(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | Non
     """Continuous-equivalent poles s = ln(z)/T of the sampled closed loop: the averaged rotor model
     discretised by ZOH at the loop rate, the discrete controller, and the delay line."""
     n = gyro.spin_rate(spin_rate_rad_s)
-    i, h, hc, k, d, lam = _plant_matrices(gyro, n)
-    # plant: x = (th, th'), input T_rotor (2), output th
-    ac = np.zeros((4, 4))
-    ac[:2, 2:] = np.eye(2)
-    ac[2:, :2] = -(k * np.eye(2) + lam * R2) / i
-    ac[2:, 2:] = -(d * np.eye(2) + h * R2) / i
-    bc = np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+    ac, bc = plant_state_space(gyro, n)  # x = (th, th'), input T_rotor (2), output th
     t = loop.sample_period_s
     ap, bp, *_ = signal.cont2discrete((ac, bc, np.eye(4), np.zeros((4, 2))), t, method="zoh")
     dl = discretise(loop)

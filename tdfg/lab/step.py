@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import linalg
 
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
@@ -83,17 +82,10 @@ def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: 
     n = gyro.spin_rate()
     i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
     r2, j2 = loop_mod.R2, loop_mod.J2
-    ac = np.zeros((4, 4))
-    ac[:2, 2:] = np.eye(2)
-    ac[2:, :2] = -(k * np.eye(2) + lam * r2) / i
-    ac[2:, 2:] = -(d * np.eye(2) + h * r2) / i
-    bc = np.vstack([np.zeros((2, 2)), np.eye(2) / i])
+    ac, bc = loop_mod.plant_state_space(gyro, n)
     t_s = loop.sample_period_s
     hsub = t_s / SUBSTEPS
-    big = np.zeros((6, 6))  # exact ZOH of (ac, bc) over one sub-interval
-    big[:4, :4], big[:4, 4:] = ac * hsub, bc * hsub
-    e = linalg.expm(big)
-    ad, bd = e[:4, :4], e[:4, 4:]
+    ad, bd = loop_mod.zoh(ac, bc, hsub)  # exact over one sub-interval
     dl = loop_mod.discretise(loop)
     ns = dl.nstate
     xs = np.zeros(ns + 2)

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tdfg import environment, sepp, strapdown, theory, trade
+from tdfg import environment, loopfamily, sepp, strapdown, theory, trade
 from tdfg import gyro as gyro_mod
 from tdfg import system as sy
 from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
@@ -93,11 +93,11 @@ def _lab_condition_numbers() -> str:
 def _lab_sdg1_25hz() -> tuple[float, float]:
     """Full scale of the rate table (rad/s) and the closed-form -3 dB frequency (Hz), SDG-1, 25 Hz."""
     from tdfg import loop as loop_mod
-    from tdfg.lab import ratetable, response
+    from tdfg.lab import ratetable
 
     g = gyro_mod.load("sdg1")
     loop = loop_mod.preset("25hz", g)
-    return ratetable.full_scale_rad_s(g, loop), response.nominal_bandwidth_hz(g, loop)
+    return ratetable.full_scale_rad_s(g, loop), loopfamily.closed_loop_bandwidth_hz(g, loop)
 
 
 def _lab_arw() -> str:
@@ -605,12 +605,11 @@ def test_trade_md_loop_family_figures_are_current():
     ratios of family and compensated members, and the refused member's pole."""
     from tdfg import loop as loop_mod
     from tdfg import loopfamily as lf
-    from tdfg.lab import response
 
     g = gyro_mod.load("sdg1")
     doc = _text("docs/trade.md").replace("\n", " ")
     bw25 = _lab_sdg1_25hz()[1]
-    bw50 = response.nominal_bandwidth_hz(g, loop_mod.preset("50hz", g))
+    bw50 = loopfamily.closed_loop_bandwidth_hz(g, loop_mod.preset("50hz", g))
     assert f'−3 dB at {bw25:.1f} Hz for the "25 Hz" loop, {bw50:.1f} Hz for the "50 Hz" one' in doc
     c5 = lf.compensated(25.0, g, 3.0, integral_hz=5.0)
     c20 = lf.compensated(25.0, g, 3.0, integral_hz=20.0)
@@ -622,11 +621,11 @@ def test_trade_md_loop_family_figures_are_current():
     }
     assert f"design 25 Hz, g_d = 3: −3 dB {bw25:.1f} Hz, least damping {m['m25']:.3f}" in doc
     assert f"integral 23.6 Hz, {m['c5']:.3f}; with 20 Hz " in doc
-    assert f"{response.nominal_bandwidth_hz(g, c20):.1f} Hz, {m['c20']:.3f}" in doc
+    assert f"{loopfamily.closed_loop_bandwidth_hz(g, c20):.1f} Hz, {m['c20']:.3f}" in doc
     assert f"damping {m['m50_1']:.3f}" in doc
     m50_1 = lf.member(50.0, g, 1.0)
     system_md = _text("docs/system.md")
-    bw50_1 = response.nominal_bandwidth_hz(g, m50_1)
+    bw50_1 = loopfamily.closed_loop_bandwidth_hz(g, m50_1)
     row = f"| design | bw50_g1 (best) | 50 | 1 | — | — | {bw50_1:.1f} | {m['m50_1']:.3f} |"
     assert row in system_md, row
     row = f"| design | `50hz` preset (bw50_g3) | 50 | 3 | — | — | {bw50:.1f} | {_damping(50.0):.2f} |"

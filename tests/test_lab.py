@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 
-from tdfg import errormodel, theory
+from tdfg import errormodel, loopfamily, theory
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
 from tdfg.closedloop import ClosedLoop
@@ -239,7 +239,7 @@ def test_frequency_response_point(sdg1):
     from tdfg.lab import response
 
     loop = loop_mod.preset("50hz", sdg1)
-    f = response.nominal_bandwidth_hz(sdg1, loop)
+    f = loopfamily.closed_loop_bandwidth_hz(sdg1, loop)
     assert abs(loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]) == pytest.approx(1 / math.sqrt(2), rel=1e-9)
     out = response.phasor_run(sdg1, loop, st.Station(), f, 0.05)
     g_th = loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]

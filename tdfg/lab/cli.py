@@ -104,24 +104,7 @@ def cmd_lab(args: argparse.Namespace) -> int:
         print(json.dumps(report.plain({"conditions": conditions, "coefficients": rows, "details": res.details})))
     else:
         print(title)
-        print(
-            report.table(
-                ["symbol", "value", "unit", "std error", "closed form", "ratio", "ok"],
-                [
-                    [
-                        r_["symbol"],
-                        r_["value"],
-                        r_["unit"],
-                        r_["std_error"],
-                        "—" if r_["predicted"] is None else r_["predicted"],
-                        "—" if r_["ratio"] is None else f"{r_['ratio']:.5f}",
-                        {True: "ok", False: "NO", None: "—"}[r_["agrees"]],
-                    ]
-                    for r_ in rows
-                ],
-                ["", ".6g", "", ".2g", ".6g", "", ""],
-            )
-        )
+        print(sheet.console_table(rows))
     bad = res.disagreements()
     if bad:
         print(

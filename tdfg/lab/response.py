@@ -18,10 +18,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import optimize
 
 from tdfg import loop as loop_mod
-from tdfg import measure, theory, tuning
+from tdfg import loopfamily, measure, theory, tuning
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
@@ -38,18 +37,6 @@ QUICK_FRACTIONS = (0.5, 1.0, 1.6)
 #: Rate amplitude, rad/s: a deflection of about W/w_b, well inside the linear range.
 AMPLITUDE_RAD_S = 0.02
 OUTPUT_RATE_HZ = 5000.0
-
-
-def nominal_bandwidth_hz(gyro: Gyro, loop: LoopDesign) -> float:
-    """The closed-loop -3 dB frequency of the x output (closed form), Hz."""
-
-    def gain(f):
-        return abs(loop_mod.closed_loop_response(gyro, loop, f)[0, 0]) - 1 / math.sqrt(2)
-
-    hi = 1.0
-    while gain(hi) > 0 and hi < loop.sample_rate_hz / 4:
-        hi *= 1.5
-    return float(optimize.brentq(gain, hi / 1.5 if hi > 1.0 else 1e-3, hi, xtol=1e-9))
 
 
 def phasor_run(gyro: Gyro, loop: LoopDesign, station: st.Station, frequency_hz: float, window_s: float) -> dict:
@@ -76,7 +63,7 @@ def phasor_run(gyro: Gyro, loop: LoopDesign, station: st.Station, frequency_hz: 
 
 
 def frequencies_hz(gyro: Gyro, loop: LoopDesign, quick: bool) -> list[float]:
-    bw = nominal_bandwidth_hz(gyro, loop)
+    bw = loopfamily.closed_loop_bandwidth_hz(gyro, loop)
     return [round(f * bw, 3) for f in (QUICK_FRACTIONS if quick else FRACTIONS)]
 
 
@@ -144,7 +131,7 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
                 GAIN_TOLERANCE,
             )
         )
-    bw_th = nominal_bandwidth_hz(gyro, loop)
+    bw_th = loopfamily.closed_loop_bandwidth_hz(gyro, loop)
     order = np.argsort(freqs)
     fs, gs = np.array(freqs)[order], np.array(gains)[order]
     below = np.flatnonzero(gs >= 1 / math.sqrt(2))

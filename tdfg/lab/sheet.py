@@ -95,6 +95,28 @@ def rows(coefficients: list[Coefficient], gravity_m_s2: float) -> list[dict[str,
     return [c.shown(gravity_m_s2) for c in coefficients]
 
 
+def console_table(rows_: list[dict[str, Any]], std_error: bool = True) -> str:
+    """The terminal table of rows() (tdfg.report.table): symbol, value, unit, [std error,] closed
+    form, ratio, ok; a dash where a coefficient has no closed form."""
+    cols = ["symbol", "value", "unit", "std error", "closed form", "ratio", "ok"]
+    fmts = ["", ".6g", "", ".2g", ".6g", "", ""]
+    table = [
+        [
+            r["symbol"],
+            r["value"],
+            r["unit"],
+            r["std_error"],
+            "—" if r["predicted"] is None else r["predicted"],
+            "—" if r["ratio"] is None else f"{r['ratio']:.5f}",
+            {True: "ok", False: "NO", None: "—"}[r["agrees"]],
+        ]
+        for r in rows_
+    ]
+    if not std_error:
+        cols, fmts, table = cols[:3] + cols[4:], fmts[:3] + fmts[4:], [t[:3] + t[4:] for t in table]
+    return report.table(cols, table, fmts)
+
+
 def _fmt(v: Any) -> str:
     if v is None:
         return "—"

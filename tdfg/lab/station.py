@@ -22,11 +22,11 @@ import numpy as np
 from tdfg import motion as mo
 from tdfg.errors import TdfgValueError
 from tdfg.model import ModelOptions
+from tdfg.units import STANDARD_GRAVITY_M_S2
 
 #: Earth's sidereal rotation rate, rad/s (WGS 84).
 EARTH_RATE_RAD_S = 7.292115e-5
 #: Standard gravity, m/s^2 (the station's default; a test states the value it used).
-STANDARD_GRAVITY_M_S2 = 9.80665
 
 _DIRECTIONS = {
     "E": (1.0, 0.0, 0.0),

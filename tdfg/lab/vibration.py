@@ -28,10 +28,11 @@ from tdfg.gyro import Gyro
 from tdfg.lab import station as st
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
+from tdfg.units import STANDARD_GRAVITY_M_S2
 
 TEST = "vibration"
 #: Linear acceleration amplitude, m/s^2 (about 1 g).
-ACCEL_AMPLITUDE_M_S2 = 9.80665
+ACCEL_AMPLITUDE_M_S2 = STANDARD_GRAVITY_M_S2
 #: Angular amplitude, rad: a deflection well inside the linear range at every test frequency.
 ANGLE_AMPLITUDE_RAD = 5e-4
 #: Test frequencies that are not tied to the spin, Hz.
@@ -171,7 +172,7 @@ def analyse(
             f < n_hz / 4 and (kind == "linear" or bool(np.any(np.abs(pred) > 10 * FLOOR_RAD_S)))
         )
         if kind == "linear":
-            what = f"linear vibration {ACCEL_AMPLITUDE_M_S2 / 9.80665:.3g} g along {d}"
+            what = f"linear vibration {ACCEL_AMPLITUDE_M_S2 / STANDARD_GRAVITY_M_S2:.3g} g along {d}"
         else:
             what = f"angular vibration {ANGLE_AMPLITUDE_RAD * 1e3:g} mrad about {d}"
         for k, axis in enumerate("xy"):

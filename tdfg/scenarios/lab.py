@@ -16,7 +16,6 @@ from pathlib import Path
 
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
-from tdfg import report
 from tdfg.scenarios import _common
 
 #: Peak turning rate of the replay's dividing head, rad/s: a deflection of W/w_b = 3.2 mrad in the
@@ -38,12 +37,12 @@ def run(
     station = st.Station(window_s=0.02 if quick else 0.1)
     # quick: the short multi-position set alone (a smoke run of the lab's machinery)
     which = ["multiposition"] if quick else None
+    for ext in ("md", "json", "csv"):
+        files.check_writable(out / f"sheet.{ext}")
     res = suite.run(g, loop, station, which, quick=quick, runner=runner or runner_mod.Runner(jobs=1, progress=progress))
     rows_shown = sheet.rows(res.coefficients, station.gravity_m_s2)
     header = ["test", "symbol", "quantity", "value", "unit", "std_error", "predicted", "ratio", "agrees"]
     rows = [[r[h] for h in header] for r in rows_shown]
-    for ext in ("md", "json", "csv"):
-        files.check_writable(out / f"sheet.{ext}")
     sheet.write(
         out, "sheet", f"Spec sheet: {g.name}, loop {loop.name}", res.conditions, res.coefficients, station.gravity_m_s2
     )
@@ -67,19 +66,5 @@ def run(
         "disagreements": [c.symbol for c in res.disagreements()],
     }
     _common.write_outputs(out, "lab", result, header, rows, rrd, replays, quick=quick, keep_platform=True)
-    result["table"] = report.table(
-        ["symbol", "value", "unit", "closed form", "ratio", "ok"],
-        [
-            [
-                r["symbol"],
-                r["value"],
-                r["unit"],
-                "—" if r["predicted"] is None else r["predicted"],
-                "—" if r["ratio"] is None else f"{r['ratio']:.5f}",
-                {True: "ok", False: "NO", None: "—"}[r["agrees"]],
-            ]
-            for r in rows_shown
-        ],
-        ["", ".6g", "", ".6g", "", ""],
-    )
+    result["table"] = sheet.console_table(rows_shown, std_error=False)
     return result

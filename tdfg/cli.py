@@ -481,7 +481,6 @@ def cmd_sepp(args: argparse.Namespace) -> int:
     )
     if args.simulate:  # the simulation's work, estimated before any of it (or the prediction) starts
         period = 1.2 if args.period is None else args.period
-        system_mod.check_simulable(sysd, period, "--period")
         g0 = sysd.gyros[0].gyro
         sim_mod.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
         limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
@@ -491,6 +490,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         if not any(fraction > 0):
             raise OptionError(f"--period: {period:g} s realises no line the loops resolve (too short)")
         _band_check(fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
+        system_mod.check_simulable(sysd, period, "--period")  # whole updates, before the prediction
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
     pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)
     spectral_s = time.monotonic() - t0

@@ -281,11 +281,9 @@ def simulate(
     cp = system.computer
     t_sub = cp.sub_interval_s
     period = float(realisation.period_s)
-    check_simulable(system, period)
+    n_use = check_simulable(system, period)  # whole updates over the whole period: every mean exact
     motion = realisation.motion()
     g_v = np.asarray(system.gravity_m_s2, float)
-    n_sub = check_whole_updates(period, system)
-    n_use = n_sub  # whole updates over the whole period: every mean exact
     ind_v = np.zeros((n_use, 3))
     true_v = np.zeros((n_use, 3))
     t_end = None
@@ -339,7 +337,7 @@ def simulate(
     return SystemRun(sensor, total - sensor, accel, duration, wall, steps, tuple(faults), replay, multibody)
 
 
-def check_whole_updates(period_s: float, system: sepp.System) -> int:
+def check_whole_updates(period_s: float, system: sepp.System, name: str = "period_s (--period)") -> int:
     """The number of computer sub-intervals in period_s; raises SystemDescriptionError, naming the
     nearest valid periods, unless the period is a whole number of N-sample updates. A partial last
     update would leave the sums of the indicated and true increments short of a whole period of the
@@ -353,16 +351,16 @@ def check_whole_updates(period_s: float, system: sepp.System) -> int:
         lo, hi = math.floor(period_s / h + 1e-9), math.ceil(period_s / h - 1e-9)
         near = ", ".join(f"{k * h:.10g} s" for k in sorted({max(lo, 1), max(hi, 1)}))
         raise SystemDescriptionError(
-            f"period_s (--period): {period_s:g} s is not a whole number of the computer's {cp.samples}-sample "
+            f"{name}: {period_s:g} s is not a whole number of the computer's {cp.samples}-sample "
             f"updates of {h * 1e3:g} ms (sub-interval {t_sub * 1e3:g} ms); nearest valid periods: {near}"
         )
     return n_sub
 
 
-def check_simulable(system: sepp.System, period_s: float, name: str = "period_s") -> None:
+def check_simulable(system: sepp.System, period_s: float, name: str = "period_s (--period)") -> int:
     """Refuse, before any work, a system whose computer cannot read its gyros' samples (the
-    sub-interval a whole number of every loop's sample periods) or a period without one whole
-    update of the computer."""
+    sub-interval a whole number of every loop's sample periods) or a period that is not a whole
+    number of the computer's updates (check_whole_updates); returns its number of sub-intervals."""
     t_sub = system.computer.sub_interval_s
     for i, mg in enumerate(system.gyros):
         ratio = t_sub / mg.loop.sample_period_s
@@ -371,12 +369,7 @@ def check_simulable(system: sepp.System, period_s: float, name: str = "period_s"
                 f"computer.sub_interval_s: {t_sub:g} s is not a whole number of gyro {i + 1}'s loop "
                 f"samples ({mg.loop.sample_period_s:g} s): the multibody system cannot be simulated"
             )
-    need = t_sub * system.computer.samples
-    if not period_s >= need:
-        raise SystemDescriptionError(
-            f"{name}: {period_s:g} s is shorter than one update of the computer "
-            f"({system.computer.samples} x {t_sub:g} s)"
-        )
+    return check_whole_updates(period_s, system, name)
 
 
 def realise(env, period_s: float, seed: int, system: sepp.System):

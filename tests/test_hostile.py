@@ -558,6 +558,16 @@ def test_sepp_simulate_refuses_a_realisation_that_loses_content(here, capsys, no
     assert_refused(rc, err, "variance")
 
 
+def test_sepp_simulate_refuses_partial_updates_before_predicting(capsys, monkeypatch):
+    """A period that is not a whole number of computer updates is refused before the spectral
+    prediction runs, with the nearest valid periods."""
+    from tdfg import sepp
+
+    monkeypatch.setattr(sepp, "predict", lambda *a, **k: (_ for _ in ()).throw(AssertionError("predicted")))
+    rc, _, err = call(["sepp", "--simulate", "--period", "1.0001"], capsys)
+    assert_refused(rc, err, "nearest valid periods: 0.9996 s, 1.0002 s")
+
+
 # --- silent wrong answers: absurd but finite values
 
 

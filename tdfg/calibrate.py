@@ -38,7 +38,7 @@ import numpy as np
 from tdfg import environment as env_mod
 from tdfg import errormodel, files, sepp, strapdown
 from tdfg.errors import TdfgError, TdfgValueError
-from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
+from tdfg.units import DEG_HR_PER_RAD_S, STANDARD_GRAVITY_M_S2, UG_PER_M_S2
 
 
 class CalibrateError(TdfgValueError):
@@ -686,7 +686,7 @@ def levels(nodes_hz: np.ndarray, x: np.ndarray, harmonic: np.ndarray | None = No
         "rate_rms_rad_s": rate.tolist(),
         "rate_rms_deg_s": np.degrees(rate).tolist(),
         "angular_accel_rms_rad_s2": np.sqrt(np.maximum(np.diag(acc), 0)).tolist(),
-        "force_rms_g": (np.sqrt(np.maximum(np.diag(cov)[3:], 0)) / 9.80665).tolist(),
+        "force_rms_g": (np.sqrt(np.maximum(np.diag(cov)[3:], 0)) / STANDARD_GRAVITY_M_S2).tolist(),
     }
     if harmonic is not None and np.any(harmonic):
         w = Support(np.asarray(nodes_hz), np.ones(len(nodes_hz), bool), harmonic).widths_hz()
@@ -759,8 +759,8 @@ def calibrate(
     asym: list[tuple[str, np.ndarray, float, float, float, bool]] = []
     entry_of: list[tuple[int, Entry, float, float]] = []
     structural: list[str] = []
-    for pi, prob in enumerate(problems):
-        nm = node_map(prob.system, sup)
+    maps = [node_map(p.system, sup) for p in problems]  # each rebuilds the error model on the grid: once
+    for pi, (prob, nm) in enumerate(zip(problems, maps)):
         tag = "" if len(problems) == 1 else f"[{prob.table.name}] "
         for e in prob.table.entries:
             label = tag + e.label
@@ -888,7 +888,6 @@ def calibrate(
     x[free] = _psd_project(np.array(y_val) * scale_n)
     k_val = float(asymmetry_factor) if u is None else 1 / math.sqrt(max(float(u.value), 1e-300))  # type: ignore[arg-type]
     fitted = []
-    maps = [node_map(p.system, sup) for p in problems]
     vals = [evaluate(nm, x) for nm in maps]
     for pi, e, s_r, target in entry_of:
         v = vals[pi][e.key] * BLOCK_SCALE[e.block] * (k_val if e.mechanism == ASYMMETRY else 1.0)

@@ -502,8 +502,8 @@ def band_loss(fraction: np.ndarray, what: str) -> str | None:
     if np.all(fraction >= 1.0 - MATERIAL_LOSS):
         return None
     worst = int(np.argmin(fraction))
-    each = ", ".join(f"{c} {100 * x:.1f} %" for c, x in zip(CHANNELS, fraction))
-    return f"{what} carries only {100 * fraction[worst]:.1f} % of {CHANNELS[worst]}'s variance ({each})"
+    share = f"{100 * fraction[worst]:.1f} % of {CHANNELS[worst]}'s variance"
+    return f"{what} carries only {share} ({format_fraction(fraction)})"
 
 
 def format_fraction(fraction: np.ndarray) -> str:

@@ -41,10 +41,3 @@ def check_memory(nbytes: float, what: str) -> None:
             f"{what}: needs about {nbytes / 1e9:.3g} GB of memory, above the limit of {limit / 1e9:.3g} GB "
             "(TDFG_MAX_MEMORY_GB to raise it)"
         )
-
-
-def positive_finite(option: str, value: float) -> float:
-    """A positive finite number, or a refusal naming `option`."""
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise LimitError(f"{option}: must be a positive finite number, got {value!r}")
-    return float(value)

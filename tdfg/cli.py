@@ -191,7 +191,7 @@ def _environment_motion(args: argparse.Namespace):
     if math.isfinite(args.duration) and math.isfinite(args.timestep) and args.timestep > 0:
         settle = args.settle if args.settle is not None and math.isfinite(args.settle) else 0.0
         sim.check_run_length(g, args.timestep, args.duration + max(settle, 0.0), args.max_steps)
-    f_max = 0.9 * 0.5 * sample_rate / (2 * math.pi)  # ClosedLoop's limit, w T <= 0.5, with a margin
+    f_max = loop_mod.max_motion_frequency_hz(sample_rate)  # ClosedLoop's limit, with a margin
     rate = sample_rate / 2  # realisation samples: Nyquist well above f_max
     if not period * rate >= 8:
         raise OptionError(
@@ -458,6 +458,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
     import time
 
     from tdfg import environment, sepp
+    from tdfg import loop as loop_mod
     from tdfg import system as system_mod
 
     if args.period is not None and not (math.isfinite(args.period) and args.period > 0):
@@ -484,7 +485,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         g0 = sysd.gyros[0].gyro
         sim_mod.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
         limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
-        f_max = min(0.9 * 0.5 * mg.loop.sample_rate_hz / (2 * math.pi) for mg in sysd.gyros)
+        f_max = min(loop_mod.max_motion_frequency_hz(mg.loop.sample_rate_hz) for mg in sysd.gyros)
         n = round(period / t_sub)
         fraction = environment.realisable_fraction(env, n * t_sub, 1.0 / t_sub, f_max)
         if not any(fraction > 0):

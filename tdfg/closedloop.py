@@ -23,7 +23,7 @@ import numpy as np
 
 from tdfg import theory
 from tdfg.gyro import Gyro
-from tdfg.loop import LoopDesign, LoopError, check_stability, discretise
+from tdfg.loop import MAX_MOTION_W_T, LoopDesign, LoopError, check_stability, discretise
 from tdfg.measure import DriftStatistics
 from tdfg.model import ModelOptions
 from tdfg.motion import Motion, MotionError
@@ -208,7 +208,7 @@ class ClosedLoop:
             )
         # the motion must be resolved by the loop's sampling
         w = motion.max_frequency_rad_s()
-        if w * self.loop.sample_period_s > 0.5:
+        if w * self.loop.sample_period_s > MAX_MOTION_W_T:
             raise LoopError(
                 f"motion at {w / (2 * math.pi):.1f} Hz is too fast for the loop's "
                 f"{self.loop.sample_rate_hz:g} Hz sampling (need < {1 / (4 * math.pi):.2f} x)"

@@ -185,6 +185,16 @@ def _plant_matrices(gyro: Gyro, spin_rate_rad_s: float):
     return i, h, hc, k, ds, ds * spin_rate_rad_s
 
 
+#: the fastest motion a loop follows: w T at most this (ClosedLoop refuses faster motion)
+MAX_MOTION_W_T = 0.5
+
+
+def max_motion_frequency_hz(sample_rate_hz: float, margin: float = 0.9) -> float:
+    """The highest line (Hz) a motion realised for a loop sampled at sample_rate_hz may carry:
+    w T <= MAX_MOTION_W_T, times a margin."""
+    return margin * MAX_MOTION_W_T * sample_rate_hz / (2 * math.pi)
+
+
 R2 = np.array([[0.0, 1.0], [-1.0, 0.0]])
 J2 = np.array([[0.0, -1.0], [1.0, 0.0]])
 

@@ -377,6 +377,6 @@ def realise(env, period_s: float, seed: int, system: sepp.System):
     sampling resolves (ClosedLoop refuses faster motion). The period must be a whole number of
     computer updates (check_whole_updates)."""
     rate = 1.0 / system.computer.sub_interval_s
-    f_max = min(0.9 * 0.5 * mg.loop.sample_rate_hz / (2 * math.pi) for mg in system.gyros)
+    f_max = min(loop_mod.max_motion_frequency_hz(mg.loop.sample_rate_hz) for mg in system.gyros)
     n = check_whole_updates(period_s, system)
     return env.realise(n / rate, rate, seed, max_frequency_hz=f_max)

@@ -417,7 +417,7 @@ def multibody_fraction(
     _, loop = build(gyro, values)
     rate = loop.sample_rate_hz / 2
     period = realisation_period_s(environment, period_s, rate)
-    f_max = 0.9 * 0.5 * loop.sample_rate_hz / (2 * math.pi)
+    f_max = loop_mod.max_motion_frequency_hz(loop.sample_rate_hz)
     return env_mod.realisable_fraction(environment, period, rate, f_max)
 
 
@@ -433,7 +433,7 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     environment = load_environment(task.environment)
     rate = loop.sample_rate_hz / 2
     period = realisation_period_s(environment, task.period_s, rate)
-    f_max = 0.9 * 0.5 * loop.sample_rate_hz / (2 * math.pi)  # the loop sampling's limit, with a margin
+    f_max = loop_mod.max_motion_frequency_hz(loop.sample_rate_hz)
     real = environment.realise(period, rate, task.seed, max_frequency_hz=f_max)
     motion = real.motion()
     options = ModelOptions(platform="driven", timestep_s=task.timestep_s)

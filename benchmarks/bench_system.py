@@ -4,7 +4,8 @@ For each loop (25 Hz, 50 Hz): one 1.2 s period of the ch46c environment (seed 0)
 two-gyro system (tdfg.system.simulate); the simulated sensor drift, system drift and processed
 specific-force error (totals per block and axis) are compared with the spectral prediction for the
 same realisation's lines (tdfg.system.predict_lines) and with the ensemble prediction
-(tdfg.sepp.predict) within the spread of the line prediction over seeds (system level: 3 sd of
+(tdfg.sepp.predict_environment, the peaks as lines, as tdfg sepp) within the spread of the line
+prediction over seeds (system level: 3 sd of
 the system rows over SEEDS realisations). Wall time per simulated second of the two-gyro system is
 given as a ratio to raw ``mujoco.mj_step(m, d, nstep=N)`` of the same two models, and the work
 around the multibody runs (spectral and line predictions, the realisation, model building and the
@@ -82,9 +83,7 @@ def main() -> None:
     for loop in ("25hz", "50hz"):
         t0 = time.monotonic()
         system = sy.load_system("sdg1", loop_override=loop)
-        grid = env.grid_rad_s()
-        spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-        ens = sy.totals(sepp.predict(system, env.density_rad_s, grid, spectra=spectra))
+        ens = sy.totals(sepp.predict_environment(system, env))  # as tdfg sepp: the peaks as lines
         t_ens = time.monotonic() - t0
         t0 = time.monotonic()
         real = sy.realise(env, args.period, args.seed, system)

@@ -3,8 +3,10 @@
 The preset fixes the shape of the environment (rotor harmonics, relative levels, coherences,
 lever arm); this script finds the one overall angular-rate scale per vehicle axis that makes the
 closed-form torquer-asymmetry drift (tdfg.errormodel, SDG-1 preset, 25 Hz loop, scale-factor
-asymmetry 50e-6) equal Table 5.2-2's 0.065 / 0.061 / 0.035 deg/hr on x / y / z
-(docs/environment.md, E-8). Gyro 1 has case axes = vehicle axes (it instruments x and y);
+asymmetry 50e-6; the peaks as lines of constant amplitude, the floor Gaussian, as tdfg sepp reads
+them) equal Table 5.2-2's 0.065 / 0.061 / 0.035 deg/hr on x / y / z (docs/environment.md, E-8).
+The preset was made by: the scales, then the rate-rate coherences on the scaled preset, then the
+scales again. Gyro 1 has case axes = vehicle axes (it instruments x and y);
 gyro 2 instruments z with case (x, y, z) = vehicle (z, x, y).
 
 Run: PYTHONPATH=. python docs/ch46c_calibration.py  (prints the scales and the drifts)
@@ -33,10 +35,10 @@ def in_case_axes(env: envmod.Environment, p: np.ndarray):
     return lambda w: b @ env.density_rad_s(w) @ b.T
 
 
-def drifts_deg_hr(env: envmod.Environment, mechanism: str = "torquer_asymmetry", lines: bool = False) -> np.ndarray:
+def drifts_deg_hr(env: envmod.Environment, mechanism: str = "torquer_asymmetry", lines: bool = True) -> np.ndarray:
     """The mechanism's drift on vehicle x, y (gyro 1) and z (gyro 2, its case x); lines=True takes
-    the peaks as lines of constant amplitude (docs/error_model.md, "Lines and a Gaussian part");
-    the preset is calibrated with the whole spectrum Gaussian (lines=False)."""
+    the peaks as lines of constant amplitude (docs/error_model.md, "Lines and a Gaussian part"),
+    the form the preset is calibrated in; lines=False reads the whole spectrum as Gaussian."""
     g = gyro_mod.load("sdg1")
     lp = loop_mod.preset("25hz", g, scale_factor_asymmetry=50e-6)
     grid = env.grid_rad_s()
@@ -67,7 +69,7 @@ def scaled(env: envmod.Environment, scale: np.ndarray) -> envmod.Environment:
     )
 
 
-def calibrate(env: envmod.Environment, rounds: int = 4, lines: bool = False) -> np.ndarray:
+def calibrate(env: envmod.Environment, rounds: int = 4, lines: bool = True) -> np.ndarray:
     """Scale per axis: the drift goes as the rms of the passed rate, so each round multiplies by
     target / drift; the cross-axis terms make a few rounds necessary."""
     scale = np.ones(3)
@@ -78,8 +80,8 @@ def calibrate(env: envmod.Environment, rounds: int = 4, lines: bool = False) -> 
 
 def main_scales() -> None:
     env = envmod.load_environment("ch46c")
-    for lines in (False, True):
-        label = "peaks as lines" if lines else "Gaussian"
+    for lines in (True, False):
+        label = "peaks as lines (the preset's form)" if lines else "all Gaussian"
         print(f"{label}: drift now (deg/hr):", drifts_deg_hr(env, lines=lines))
         s = calibrate(env, lines=lines)
         print(f"{label}: scale per axis:", s)

@@ -493,7 +493,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         _band_check(fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
         system_mod.check_simulable(sysd, period, "--period")  # whole updates, before the prediction
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)
+    pred = sepp.predict_environment(sysd, env, title=system_mod.describe(sysd))  # the peaks as lines
     spectral_s = time.monotonic() - t0
     faults = trade.linear_range_faults(sysd, spectra, grid)
     u = pred.in_units()

@@ -626,12 +626,13 @@ def _mean_abs(row: Row, ctx: Context) -> float:
     return mean_abs_lines(dc, osc)
 
 
-def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: int = 200001) -> float:
+def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: int = 8001) -> float:
     """E|x| of x = dc + sum_i A_i cos(phi_i) + g: sinusoids of amplitudes A_i with independent
     uniform phases and a Gaussian g of standard deviation sigma, from the characteristic function
     phi(u) = e^{i u dc} e^{-sigma^2 u^2 / 2} prod J0(A_i u) (docs/error_model.md, "Lines and a
     Gaussian part"):  E|x| = (2/pi) integral_0^inf (1 - Re phi(u)) / u^2 du.
     One line alone gives (2/pi) A, no line sqrt(2/pi) sigma (with the dc: the folded Gaussian)."""
+    from scipy.integrate import simpson
     from scipy.special import j0
 
     amps = [a for a in amplitudes if a > 0]
@@ -644,18 +645,20 @@ def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: i
     if len(amps) == 1 and sigma == 0 and dc == 0:
         return 2 / math.pi * amps[0]
     scale = math.sqrt(sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc)
-    # u in units of 1/scale: the integrand is 1/2 near 0 (times the variance) and falls as 1/u^2;
-    # beyond u_max the oscillating part is bounded by |phi| / u^2 and dropped, the 1/u^2 part exact
+    # u in units of 1/scale: the integrand tends to var / 2 at 0 (its value there) and falls as
+    # 1/u^2; beyond u_max the oscillating part is bounded by |phi| / u^2 and dropped, the 1/u^2
+    # part exact. Simpson's rule on 8001 points: the integrand is smooth (J0 and the Gaussian), and
+    # 4001 points already agree with a 2e6-point trapezoid rule to 3e-12 (its own error).
     u_max = 400.0 / scale
-    u = np.linspace(0.0, u_max, points)[1:]
+    u = np.linspace(0.0, u_max, points)
     phi = np.cos(u * dc) * np.exp(-0.5 * (sigma * u) ** 2)
     for a in amps:
         phi = phi * j0(a * u)
-    f = (1 - phi) / (u * u)
     var = sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc
-    head = var / 2 * u[0]  # integral over [0, u_1]: the integrand tends to var / 2
-    body = float(np.trapezoid(f, u))
-    return 2 / math.pi * (head + body + 1 / u_max)
+    f = np.empty_like(u)
+    f[0] = var / 2
+    f[1:] = (1 - phi[1:]) / (u[1:] * u[1:])
+    return 2 / math.pi * (float(simpson(f, x=u)) + 1 / u_max)
 
 
 def _fundamental(w: np.ndarray) -> float | None:

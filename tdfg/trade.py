@@ -134,11 +134,15 @@ def _mean(a: np.ndarray, b: np.ndarray, s: np.ndarray, wt: np.ndarray) -> float:
 
 
 def fast_sensor_level(
-    system: sepp.System, spectra: np.ndarray, grid_rad_s: np.ndarray, gravity_m_s2=None
+    system: sepp.System,
+    spectra: np.ndarray,
+    grid_rad_s: np.ndarray,
+    gravity_m_s2=None,
+    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> dict[str, np.ndarray]:
     """tdfg.sepp.sensor_level on a tabulated spectrum (the error model evaluates its rows on the
-    whole grid at once)."""
-    return sepp.sensor_level(system, spectra, np.asarray(grid_rad_s, float), gravity_m_s2)
+    whole grid at once); `line_spectra` the parts of it that are lines (line_parts)."""
+    return sepp.sensor_level(system, spectra, np.asarray(grid_rad_s, float), gravity_m_s2, line_spectra=line_spectra)
 
 
 def fast_prediction(system: sepp.System, spectra: np.ndarray, grid_rad_s: np.ndarray) -> sepp.Prediction:
@@ -153,6 +157,14 @@ def tabulate(environment: env_mod.Environment) -> tuple[np.ndarray, np.ndarray]:
     """(grid rad/s, spectra (n, 6, 6) per rad/s): environment.density_rad_s on its own grid, at once."""
     grid = environment.grid_rad_s()
     return grid, environment.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
+
+
+def line_parts(environment: env_mod.Environment) -> tuple[np.ndarray, ...]:
+    """The environment's peaks as lines (constant amplitude), each (n, 6, 6) per rad/s on its own
+    grid: the torquer asymmetry's <|M|> of a line is (2/pi) A, not the Gaussian sqrt(2/pi) sigma
+    (docs/error_model.md, "Lines and a Gaussian part"); as sepp.predict_environment."""
+    grid = environment.grid_rad_s()
+    return tuple(x / (2 * math.pi) for x in environment.line_csd_hz(grid / (2 * math.pi)))
 
 
 def system_attitude(system: sepp.System, w_rad_s: np.ndarray, spectra: np.ndarray) -> dict[str, np.ndarray]:
@@ -192,9 +204,12 @@ def system_attitude(system: sepp.System, w_rad_s: np.ndarray, spectra: np.ndarra
     return att
 
 
-def mechanisms(system: sepp.System, spectra: np.ndarray, grid: np.ndarray) -> dict[str, np.ndarray]:
-    """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2)."""
-    sensor = fast_sensor_level(system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0))
+def mechanisms(
+    system: sepp.System, spectra: np.ndarray, grid: np.ndarray, line_spectra: tuple[np.ndarray, ...] | None = None
+) -> dict[str, np.ndarray]:
+    """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2);
+    `line_spectra` the parts of the spectra that are lines (line_parts)."""
+    sensor = fast_sensor_level(system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0), line_spectra=line_spectra)
     out = dict(sensor)
     for k, v in system_attitude(system, grid, spectra).items():
         out[k if k in ("undetected_coning", "algorithm") else f"pseudo_coning_{k}"] = v
@@ -317,13 +332,14 @@ def sweep(
             raise TradeError(f"{k}: no values to sweep")
     t0 = time.monotonic()
     grid, spectra = tabulate(environment)
+    lines = line_parts(environment)
     points = []
     keys = tuple(axes)
     for combo in itertools.product(*(axes[k] for k in keys)):
         values = {**fixed, **dict(zip(keys, (float(x) for x in combo)))}
         g, loop = build(gyro, values)
         system = sepp.default_system(g, loop)
-        rows = mechanisms(system, spectra, grid)
+        rows = mechanisms(system, spectra, grid, lines)
         tot, per_axis = total(rows)
         theta = deflection_rad(system, spectra, grid, manoeuvre_rate_rad_s)
         points.append(
@@ -466,7 +482,9 @@ def ensemble_sensor_gyro1(environment: env_mod.Environment, gyro: Gyro, values: 
     g, loop = build(gyro, values)
     grid, spectra = tabulate(environment)
     system = sepp.default_system(g, loop)
-    sensor = fast_sensor_level(system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0))
+    sensor = fast_sensor_level(
+        system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0), line_spectra=line_parts(environment)
+    )
     tot = sum((sensor[k] for k in SENSOR_ROWS), start=np.zeros(3))
     return (tot[:2] * DEG_HR_PER_RAD_S).tolist()
 

@@ -26,13 +26,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @functools.cache
 def _prediction(loop: str) -> sepp.Prediction:
-    """`tdfg sepp --env ch46c --loop LOOP`'s prediction."""
+    """`tdfg sepp --env ch46c --loop LOOP`'s prediction (the peaks as lines)."""
     env = environment.load_environment("ch46c")
-    grid = env.grid_rad_s()
     system = sy.load_system("sdg1", loop_override=loop)
-    return sepp.predict(
-        system, None, grid, title=sy.describe(system), spectra=env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    )
+    return sepp.predict_environment(system, env, title=sy.describe(system))
 
 
 def _sensor(loop: str, row: str) -> np.ndarray:
@@ -52,6 +49,16 @@ def _passed_rates() -> str:
     """The rate rms the report's asymmetry drifts fix: drift = (a/2) sqrt(2/pi) sigma (E-8)."""
     drift = np.array([0.065, 0.061, 0.035]) / DEG_HR_PER_RAD_S
     return "about " + _triple(drift / (50e-6 / 2) / math.sqrt(2 / math.pi), ".3f") + " rad/s"
+
+
+def _gaussian_reading() -> str:
+    """E-8: the ch46c asymmetry row read all-Gaussian, and how far under the report's it falls."""
+    env = environment.load_environment("ch46c")
+    system = sy.load_system("sdg1", loop_override="25hz")
+    row = np.abs(sepp.predict_environment(system, env, lines=False).sensor_drift_rad_s["torquer_asymmetry"])
+    d = row * DEG_HR_PER_RAD_S
+    short = (1 - d / np.array([0.065, 0.061, 0.035])) * 100
+    return f"asymmetry drifts of {_triple(d, '.4f')} deg/hr, {short[0]:.1f} %\n  / {short[1]:.1f} % / {short[2]:.1f} %"
 
 
 def _tuned_speed() -> str:
@@ -195,33 +202,43 @@ FIGURES = (
     Figure("docs/lab.md", "(20.533 Hz by root search", lambda: f"({_lab_sdg1_25hz()[1]:.3f} Hz by root search"),
     Figure(
         "docs/environment.md",
-        "0.0182 / 0.0182\n  / 0.0092 rad/s",
-        lambda: _env_rates().replace(" / 0.0092", "\n  / 0.0092"),
+        "0.0171 / 0.0172\n  / 0.0091 rad/s",
+        lambda: _env_rates().replace(" / 0.0091", "\n  / 0.0091"),
     ),
     Figure("docs/environment.md", "about 0.016 / 0.015 / 0.009 rad/s", _passed_rates),
     Figure(
         "docs/environment.md",
-        "anisoinertia 0.0004 / 0.0072 / -0.0028",
+        "anisoinertia 0.0007 / 0.0062 / -0.0025",
         lambda: "anisoinertia " + _triple(_sensor("25hz", "anisoinertia"), ".4f"),
     ),
     Figure(
         "docs/environment.md",
-        "cross coupling -0.0156 / 0.0757 /\n  0.0783 deg/hr",
+        "cross coupling -0.0119 / 0.0708 /\n  0.0788 deg/hr",
         lambda: (
             "cross coupling "
-            + _triple(_sensor("25hz", "cross_coupling"), ".4f").replace(" / 0.0783", " /\n  0.0783")
+            + _triple(_sensor("25hz", "cross_coupling"), ".4f").replace(" / 0.0788", " /\n  0.0788")
             + " deg/hr"
         ),
     ),
     Figure("README.md", "tuned speed, analytic (exact linear): 628.0000 rad/s", _tuned_speed),
     Figure(
+        "README.md",
+        "(8.7 Hz optimum, 0.130 deg/hr",
+        lambda: "({:.1f} Hz optimum, {:.3f} deg/hr".format(*_trade_optimum("ch46c")),
+    ),
+    Figure(
+        "docs/environment.md",
+        "asymmetry drifts of 0.0610 / 0.0574 / 0.0339 deg/hr, 6.1 %\n  / 5.9 % / 3.2 %",
+        _gaussian_reading,
+    ),
+    Figure(
         "tdfg/presets/env_ch46c.toml",
-        "anisoinertia 0.000 / 0.007 / -0.003 and cross coupling -0.016 / 0.076 /\n#   0.078 deg/hr",
+        "anisoinertia 0.001 / 0.006 / -0.002 and cross coupling -0.012 / 0.071 /\n#   0.079 deg/hr",
         lambda: (
             "anisoinertia "
             + _triple(_sensor("25hz", "anisoinertia"), ".3f")
             + " and cross coupling "
-            + _triple(_sensor("25hz", "cross_coupling"), ".3f").replace(" / 0.078", " /\n#   0.078")
+            + _triple(_sensor("25hz", "cross_coupling"), ".3f").replace(" / 0.079", " /\n#   0.079")
             + " deg/hr"
         ),
     ),
@@ -358,7 +375,12 @@ def _trade_rows_rad_s(env_name: str, bandwidth_hz: float) -> dict:
     """trade.mechanisms of the trade's point at one design bandwidth (rad/s, vehicle x y z)."""
     grid, spectra = _tabulated(env_name)
     system = sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz}))
-    return trade.mechanisms(system, spectra, grid)
+    return trade.mechanisms(system, spectra, grid, _lines(env_name))
+
+
+@functools.cache
+def _lines(env_name: str):
+    return trade.line_parts(trade.load_environment(env_name))
 
 
 @functools.cache
@@ -386,14 +408,14 @@ TRADE_MD = (
         ),
     ),
     (
-        "the 25 Hz preset (0.164 deg/hr) is\nnow barely better than the 50 Hz one (0.166)",
+        "the 25 Hz preset (0.156 deg/hr) is\nnow barely better than the 50 Hz one (0.157)",
         lambda: (
             f"the 25 Hz preset ({_trade_point('ch46c', 25.0)['total']:.3f} deg/hr) is\n"
             f"now barely better than the 50 Hz one ({_trade_point('ch46c', 50.0)['total']:.3f})"
         ),
     ),
     (
-        "(ch46c 0.0077, broadband 0.062, harmonic 0.0039 at every bandwidth)",
+        "(ch46c 0.0067, broadband 0.062, harmonic 0.0039 at every bandwidth)",
         lambda: (
             f"(ch46c {_trade_point('ch46c', 25.0)['anisoinertia']:.4f}, broadband "
             f"{_trade_point('broadband', 25.0)['anisoinertia']:.3f}, harmonic "
@@ -732,7 +754,10 @@ def test_system_md_benchmark_table_is_the_benchmarks_record():
             assert _printed(rel, pct) == pct, (loop, label, axis, rel)
             worst[(loop, blocks[label], axis)] = rel
     big = {k for k, v in worst.items() if v > 0.2}
-    assert big == {("25hz", "sensor_drift", "z"), ("50hz", "sensor_drift", "z")}  # README: "but the smallest"
+    for loop, block, axis in big:  # each the smallest entry of its loop and block
+        sizes = {a: abs(rec[(loop, block, a)][1]) for a in "xyz"}
+        assert sizes[axis] == min(sizes.values()), (loop, block, axis)
+    assert big == {("25hz", "system_drift", "x"), ("50hz", "system_accel", "y")}  # README, system.md
     flat = " ".join(doc.split())
     s, _, _, e, sd3 = rec[("25hz", "system_drift", "z")]
     text = f"{s:.3f} against {e:.3f}, 3 sd = {sd3:.3f} deg/hr"
@@ -742,9 +767,14 @@ def test_system_md_benchmark_table_is_the_benchmarks_record():
     readme = " ".join(_text("README.md").split())
     rest = max(v for k, v in worst.items() if k not in big)
     assert rest < 0.2
-    z25, z50 = worst[("25hz", "sensor_drift", "z")], worst[("50hz", "sensor_drift", "z")]
-    assert f"the sensor drift about z ({z25:.1f} % and {z50:.1f} % of" in readme
-    assert f"every entry within 0.2 % but the sensor drift about z, {max(z25, z50):.1f} %" in readme
+    sx, ay = worst[("25hz", "system_drift", "x")], worst[("50hz", "system_accel", "y")]
+    size_x, size_y = abs(rec[("25hz", "system_drift", "x")][1]), abs(rec[("50hz", "system_accel", "y")][1])
+    assert f"system drift about x at 25 Hz ({sx:.2f} % of {size_x:.4f} deg/hr)" in readme
+    assert f"specific force along y at 50 Hz ({ay:.2f} % of {size_y:.2f} µg)" in readme
+    assert (
+        f"at 25 Hz ({size_x:.4f} deg/hr, {sx:.2f} %) and the specific force along y at 50 Hz ({size_y:.2f} µg," in flat
+    )
+    assert f"every entry within 0.2 % but the smallest of its block, {max(sx, ay):.2f} % at most" in readme
 
 
 def test_system_md_fitted_environment_levels_are_current():

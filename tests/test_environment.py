@@ -15,8 +15,6 @@ import numpy as np
 import pytest
 
 from tdfg import environment as envmod
-from tdfg import errormodel
-from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg.environment import CHANNELS, EnvError, load_environment
 from tdfg.errors import TdfgValueError
@@ -113,19 +111,19 @@ def test_lever_arm_enters_the_csd_linearly(broadband):
 
 def test_ch46c_reproduces_table_5_2_2_asymmetry(ch46c):
     """The ch46c angular levels were inferred from Table 5.2-2's rebalance-loop asymmetry drifts
-    (0.065 / 0.061 / 0.035 deg/hr; E-8): the closed form gives them back within 1 %."""
-    g = gyro_mod.load("sdg1")
-    lp = loop_mod.preset("25hz", g, scale_factor_asymmetry=50e-6)
-    grid = ch46c.grid_rad_s()
+    (0.065 / 0.061 / 0.035 deg/hr; E-8) with the peaks as lines, the floor Gaussian: the report's
+    system (gyro 1 -> x, y; gyro 2 -> z) gives them back within 0.3 % (the levels carry 5
+    significant digits). Read all-Gaussian the same preset gives 6.1 / 5.9 / 3.2 % less: the
+    calibration is in the lines form, not the Gaussian one."""
+    from tdfg import sepp
+    from tdfg import system as system_mod
+
+    system = system_mod.load_system("sdg1", loop_override="25hz", asymmetry=50e-6)
     deg_hr = 180 / math.pi * 3600
-    d1 = errormodel.terms(g, lp, density=ch46c.density_rad_s, grid_rad_s=grid)["torquer_asymmetry"]
-    p = np.zeros((6, 6))
-    p[:3, :3] = p[3:, 3:] = [[0, 0, 1], [1, 0, 0], [0, 1, 0]]  # gyro 2: case = (z, x, y) vehicle
-    d2 = errormodel.terms(g, lp, density=lambda w: p @ ch46c.density_rad_s(w) @ p.T, grid_rad_s=grid)[
-        "torquer_asymmetry"
-    ]
-    got = np.abs([d1.drift_rad_s[0], d1.drift_rad_s[1], d2.drift_rad_s[0]]) * deg_hr
-    assert got == pytest.approx([0.065, 0.061, 0.035], rel=1e-2)
+    lines = sepp.predict_environment(system, ch46c).sensor_drift_rad_s["torquer_asymmetry"]
+    assert np.abs(lines) * deg_hr == pytest.approx([0.065, 0.061, 0.035], rel=3e-3)
+    gauss = sepp.predict_environment(system, ch46c, lines=False).sensor_drift_rad_s["torquer_asymmetry"]
+    assert np.abs(gauss) * deg_hr == pytest.approx([0.0610, 0.0574, 0.0339], abs=5e-5)
 
 
 BASE = {

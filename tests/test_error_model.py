@@ -187,7 +187,8 @@ def test_mean_abs_of_a_mixture_of_lines_and_a_gaussian():
     assert mean_abs_mixture(0.0, [1.3], 0.0) == pytest.approx(2 / math.pi * 1.3, rel=1e-12)
     d, amp = 0.3, 1.2
     closed = 2 / math.pi * (math.sqrt(amp * amp - d * d) + d * math.asin(d / amp))
-    assert mean_abs_mixture(d, [amp], 0.0) == pytest.approx(closed, rel=1e-6)
+    # sigma = 0: |phi| falls only as u^-1/2, and the oscillating tail beyond u_max is dropped (2.4e-8)
+    assert mean_abs_mixture(d, [amp], 0.0) == pytest.approx(closed, rel=1e-7)
     sigma = 0.5
     phi = np.linspace(0.0, 2 * math.pi, 20001)[:-1]
     lvl = d + amp * np.cos(phi)
@@ -196,7 +197,8 @@ def test_mean_abs_of_a_mixture_of_lines_and_a_gaussian():
     folded = sigma * math.sqrt(2 / math.pi) * np.exp(-(lvl**2) / (2 * sigma**2)) + lvl * erf(
         lvl / (sigma * math.sqrt(2))
     )
-    assert mean_abs_mixture(d, [amp], sigma) == pytest.approx(float(np.mean(folded)), rel=1e-6)
+    # with a Gaussian part the integrand is smooth and Simpson's rule exact to rounding (5e-16)
+    assert mean_abs_mixture(d, [amp], sigma) == pytest.approx(float(np.mean(folded)), rel=1e-12)
 
 
 def _line_band_env(line: bool, band: bool):

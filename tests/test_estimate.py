@@ -105,6 +105,8 @@ def test_sepp_from_the_estimate_within_its_propagated_uncertainty(synthetic):
         f"rms z {math.sqrt(np.mean([v * v for v in z.values()])):.2f}"
     )
     assert text in _DOC, text  # docs/environment.md E-12
+    readme = " ".join((Path(__file__).resolve().parents[1] / "README.md").read_text().split())
+    assert f"the estimate lie within {abs(z[top]):.1f} sd of its propagated uncertainty" in readme
 
 
 def test_recording_csv_round_trip_and_refusals(tmp_path, synthetic):

@@ -63,15 +63,13 @@ def test_description_unknown_key_and_file(tmp_path):
 
 
 def test_sepp_cli_json_is_the_prediction(capsys):
-    """The command composes the API: its JSON rows are sepp.predict's for the preset system with
-    the 25 Hz loops on the environment's own grid, in deg/hr and µg, every row and axis."""
+    """The command composes the API: its JSON rows are sepp.predict_environment's (the peaks as
+    lines) for the preset system with the 25 Hz loops on the environment's own grid, in deg/hr and
+    µg, every row and axis."""
     assert cli.main(["sepp", "--env", "ch46c", "--loop", "25hz", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     env = environment.load_environment("ch46c")
-    grid = env.grid_rad_s()
-    pred = sepp.predict(
-        sy.load_system("sdg1", loop_override="25hz"), None, grid, spectra=env.csd_hz(grid / (2 * np.pi)) / (2 * np.pi)
-    )
+    pred = sepp.predict_environment(sy.load_system("sdg1", loop_override="25hz"), env)
     u = pred.in_units()
     for blk, ref in (
         ("sensor_drift_deg_hr", u["sensor_deg_hr"]),

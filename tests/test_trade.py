@@ -112,11 +112,14 @@ def test_two_parameter_sweep(sdg1):
             if k != "torquer_asymmetry":
                 assert zero[k] == some[k], k
     grid, spectra = trade.tabulate(env)
-    half = trade.mechanisms(
-        sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": 40.0, "asymmetry": 50e-6})), spectra, grid
-    )
+    system = sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": 40.0, "asymmetry": 50e-6}))
+    half = trade.mechanisms(system, spectra, grid, trade.line_parts(env))
     want = 2 * half["torquer_asymmetry"] * DEG_HR_PER_RAD_S  # the drift is (a/2) <|M|> / H_c
     np.testing.assert_allclose(by[(40.0, 1e-4)]["system_drift_deg_hr"]["torquer_asymmetry"], want, rtol=1e-9)
+    # the sweep reads the 60 Hz line as a line: <|M|> = (2/pi) A, sqrt(4/pi) times the Gaussian
+    # sqrt(2/pi) sigma of the same variance (the environment is that line alone)
+    gauss = trade.mechanisms(system, spectra, grid)["torquer_asymmetry"]
+    np.testing.assert_allclose(half["torquer_asymmetry"], math.sqrt(4 / math.pi) * gauss, rtol=1e-6)
     for p in res.points:
         rows = {k: np.asarray(v) for k, v in p["system_drift_deg_hr"].items()}
         det = sum(v for k, v in rows.items() if k != "torquer_asymmetry")

@@ -91,14 +91,14 @@ REPORT_ASYMMETRY_DEG_HR = (0.065, 0.061, 0.035)
 
 def test_sepp_cli_numbers(capsys):
     """`tdfg sepp --env ch46c --loop 25hz`: the asymmetry row is the report's (the calibration's
-    target, 0.3 %); the printed cross coupling z (0.078) is that of the calibration's fit (the
-    report: 0.081); and the JSON's rows are sepp.predict's in deg/hr."""
+    target, 0.3 %, with the peaks as lines); the printed cross coupling z (0.079) is that of the
+    calibration's fit (the report: 0.081)."""
     assert cli.main(["sepp", "--env", "ch46c", "--loop", "25hz", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     asym = np.asarray(out["sensor_drift_deg_hr"]["torquer_asymmetry"])
     np.testing.assert_allclose(np.abs(asym), REPORT_ASYMMETRY_DEG_HR, rtol=3e-3)
     assert asym[0] < 0 < asym[1] and asym[2] < 0  # -a on gyro 1's x; gyro 2's case x supplies z
-    assert out["sensor_drift_deg_hr"]["cross_coupling"][2] == pytest.approx(0.078, abs=5e-4)
+    assert out["sensor_drift_deg_hr"]["cross_coupling"][2] == pytest.approx(0.079, abs=5e-4)
 
 
 def _t2_total(rows):
@@ -108,18 +108,17 @@ def _t2_total(rows):
 
 
 def test_trade_cli_total_is_t2_of_the_prediction(capsys, sdg1):
-    """`tdfg trade --env ch46c --sweep bandwidth_hz=25`: the total is T-2 of sepp.predict's rows of the
-    same system without gravity (motion-induced only): 0.164 deg/hr."""
+    """`tdfg trade --env ch46c --sweep bandwidth_hz=25`: the total is T-2 of sepp.predict_environment's
+    rows (the peaks as lines) of the same system without gravity (motion-induced only): 0.156 deg/hr."""
     assert cli.main(["trade", "--env", "ch46c", "--sweep", "bandwidth_hz=25", "--json"]) == 0
     point = json.loads(capsys.readouterr().out)["points"][0]
     env = trade.load_environment("ch46c")
-    grid, spectra = trade.tabulate(env)
     g, loop = trade.build(sdg1, {"bandwidth_hz": 25.0})
     system = dataclasses.replace(sepp.default_system(g, loop), gravity_m_s2=(0.0, 0.0, 0.0))
-    p = sepp.predict(system, None, grid, spectra=spectra)
+    p = sepp.predict_environment(system, env)
     rows = {**p.sensor_drift_rad_s, **p.system_drift_rad_s}
     assert point["total_deg_hr"] == pytest.approx(_t2_total(rows) * DEG_HR_PER_RAD_S, rel=1e-9)
-    assert point["total_deg_hr"] == pytest.approx(0.164, abs=5e-4)
+    assert point["total_deg_hr"] == pytest.approx(0.156, abs=5e-4)
 
 
 # --------------------------------------------------------------------------- trade: the constraint

@@ -52,9 +52,55 @@ def write_csv(path: str | Path, header: Sequence[str], rows: Sequence[Sequence[A
     return files.write_text(path, csv_text(header, rows))
 
 
-def table(header: Sequence[str], rows: Sequence[Sequence[Any]], formats: Sequence[str] | None = None) -> str:
-    """A fixed-width text table; formats are format specs per column (default '.6g')."""
-    formats = formats or [".6g"] * len(header)
+def table(
+    header: Sequence[str],
+    rows: Sequence[Sequence[Any]],
+    formats: Sequence[str] | None = None,
+    *,
+    widths: Sequence[int] | None = None,
+    align: str | None = None,
+    sep: str = "  ",
+    notes: Sequence[str] | None = None,
+) -> str:
+    """A fixed-width text table: the one formatter of every table tdfg prints.
+
+    Parameters
+    ----------
+    header : sequence of str
+        The column titles.
+    rows : sequence of sequences
+        The cells, row by row; a number is formatted by its column's format, anything else by
+        ``str``. A row may be shorter than the header: its line ends after its last cell.
+    formats : sequence of str, optional
+        A format spec per column for numbers (default ``'.6g'`` for every column).
+    widths : sequence of int, optional
+        The least width of each column (default 0: each column is as wide as its widest cell or
+        title).
+    align : str, optional
+        One character per column, ``'>'`` (right, the default) or ``'<'`` (left).
+    sep : str, optional
+        What stands between two columns (default two spaces).
+    notes : sequence of str, optional
+        One text per row, appended as it is after the row's last cell (``''``: none).
+
+    Returns
+    -------
+    str
+        The title line and one line per row, joined by newlines (no final newline).
+
+    Raises
+    ------
+    ValueError
+        When `formats`, `widths` or `align` do not give one entry per column, or `notes` one per row.
+    """
+    n = len(header)
+    formats = list(formats) if formats is not None else [".6g"] * n
+    least = list(widths) if widths is not None else [0] * n
+    sides = align if align is not None else ">" * n
+    if not (len(formats) == len(least) == len(sides) == n) or set(sides) - {"<", ">"}:
+        raise ValueError(f"table: formats, widths and align need one entry per column ({n})")
+    if notes is not None and len(notes) != len(rows):
+        raise ValueError(f"table: notes need one entry per row ({len(rows)}), got {len(notes)}")
     cells = [
         [
             f"{v:{f}}" if isinstance(v, (float, int, np.floating)) and not isinstance(v, bool) else str(v)
@@ -62,7 +108,11 @@ def table(header: Sequence[str], rows: Sequence[Sequence[Any]], formats: Sequenc
         ]
         for r in rows
     ]
-    widths = [max(len(h), *(len(c[i]) for c in cells)) if cells else len(h) for i, h in enumerate(header)]
-    lines = ["  ".join(h.rjust(w) for h, w in zip(header, widths))]
-    lines += ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in cells]
+    width = [max(least[i], len(h), *(len(c[i]) for c in cells if i < len(c))) for i, h in enumerate(header)]
+
+    def line(texts: Sequence[str]) -> str:
+        return sep.join(t.ljust(w) if a == "<" else t.rjust(w) for t, w, a in zip(texts, width, sides))
+
+    lines = [line(header)]
+    lines += [line(c) + (notes[k] if notes is not None else "") for k, c in enumerate(cells)]
     return "\n".join(lines)

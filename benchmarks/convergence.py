@@ -31,7 +31,7 @@ import time
 import mujoco
 import numpy as np
 
-from tdfg import closedloop, measure, runner, sim, theory
+from tdfg import closedloop, crossrun, measure, runner, sim, theory
 from tdfg import crosscheck as cc
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
@@ -326,7 +326,7 @@ def remainders(jobs: int | None) -> None:
             for sign in (1, -1):
                 m = AngularSine("y", 0.2, f) + AngularSine("z", sign * 0.2, f, math.pi / 2)
                 runs.append(cc.Setup(rod, loop, m))
-            out = r.map([runner.task(cc._simulate, cost=2 / f, st=st, duration_s=max(0.2, 2 / f)) for st in runs])
+            out = r.map([runner.task(crossrun._simulate, cost=2 / f, st=st, duration_s=max(0.2, 2 / f)) for st in runs])
             (sp, tp), (sn, tn) = out
             sim = (sp[1][0] - sn[1][0]) / 2
             total = sum((tp[k].drift_rad_s[1] - tn[k].drift_rad_s[1]) / 2 for k in tp)

@@ -6,73 +6,41 @@ symmetry separates the mechanism from what else the motion excites (the pair's h
 a term odd in the flipped quantity survives, scale-factor and other even terms cancel). The
 simulated drift is compared with the analytic total on that axis (all mechanisms, so that what is
 not isolated is still accounted for), and the measured scaling exponent with the expected one.
-
-Tolerance: Check.rel_tol of the analytic value (1 %, the first-order model's validity, unless a
-measured remainder is documented with the check) plus three standard errors of the simulated
-drift, the standard error taken from the spread, over five equal segments, of the
-residual of a least-squares fit (constant, ramp, the motion's and the spin's frequencies and second
-harmonics; for a rate ramp also its square, and the constant read at the ramp's zero crossing);
-for a run that is one whole period of a many-line realisation, rel_tol alone.
+How a run's drift, its standard error and the tolerance are found: tdfg.crossrun.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from tdfg import errormodel
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
 from tdfg.closedloop import ClosedLoop
+from tdfg.crossrun import COLUMNS, HEADER, Check, CheckResult, CrossCheckError, Setup, simulate_run, table
 from tdfg.gyro import Gyro
-from tdfg.loop import LoopDesign
 from tdfg.model import ModelOptions
-from tdfg.units import DEG_HR_PER_RAD_S
 
-SEGMENTS = 5
-
-
-@dataclass(frozen=True)
-class Setup:
-    """What one run of a check simulates. With `density` (a one-sided cross-spectral density per
-    rad/s, 6 x 6, and its frequency grid) the analytic side is the spectral prediction, and the
-    motion is one realisation of it."""
-
-    gyro: Gyro
-    loop: LoopDesign
-    motion: mo.Motion
-    options: ModelOptions = field(default_factory=lambda: ModelOptions(platform="driven"))
-    spin_rate_rad_s: float | None = None
-    density: Callable[[float], np.ndarray] | None = None
-    grid_rad_s: np.ndarray | None = None
-
-
-@dataclass(frozen=True)
-class Check:
-    """One mechanism's excitation. `setup(base_gyro, level, sign, duration_s)` returns a Setup; the
-    drift used is (run(+1) - run(-1)) / 2 when `paired`, else run(+1)."""
-
-    mechanism: str
-    axis: int
-    excitation: str
-    levels: tuple[float, float]
-    exponent: float
-    setup: Callable
-    duration_s: float = 0.2
-    paired: bool = True
-    note: str = ""
-    baseline: bool = False  # subtract a run at level 0 (e.g. torquer asymmetry a = 0)
-    # The run is one whole period of a realisation with many lines: the window mean is exact and
-    # the segment spread (dominated by intermodulation the fit cannot remove) is no error estimate.
-    whole_period: bool = False
-    # The model's validity for this check: what it leaves out, relative to the analytic total
-    # (second-order products).
-    rel_tol: float = 0.01
+__all__ = [
+    "CHECKS",
+    "COLUMNS",
+    "HEADER",
+    "Check",
+    "CheckResult",
+    "CrossCheckError",
+    "Runs",
+    "Setup",
+    "band_density",
+    "checks",
+    "realisation",
+    "rod_gyro",
+    "run_all",
+    "run_check",
+    "simulate_run",
+    "table",
+]
 
 
 def _anisoinertia_low(base, level, sign, duration_s):
@@ -222,51 +190,51 @@ def _asymmetry(base, level, sign, duration_s):
 
 CHECKS = (
     Check(
-        "anisoinertia",
-        1,
-        "constant W_y = +-W_z = W rad/s",
-        (0.02, 0.2),
-        2.0,
-        _anisoinertia_low,
+        mechanism="anisoinertia",
+        axis=1,
+        excitation="constant W_y = +-W_z = W rad/s",
+        levels=(0.02, 0.2),
+        exponent=2.0,
+        setup=_anisoinertia_low,
         note="low frequency: the rotor follows W_z; (C - A) W_y W_z",
     ),
     Check(
-        "cross_coupling",
-        0,
-        "constant W_y = +-W_z = W rad/s",
-        (0.02, 0.2),
-        2.0,
-        _anisoinertia_low,
+        mechanism="cross_coupling",
+        axis=0,
+        excitation="constant W_y = +-W_z = W rad/s",
+        levels=(0.02, 0.2),
+        exponent=2.0,
+        setup=_anisoinertia_low,
         note="H W_z theta_y, theta from the loop",
     ),
     Check(
-        "anisoinertia",
-        1,
-        "W_y, +-W_z: W rad/s at 5 Hz, speed loop 1 Hz, 50 Hz loop",
-        (0.02, 0.2),
-        2.0,
-        _anisoinertia_high,
+        mechanism="anisoinertia",
+        axis=1,
+        excitation="W_y, +-W_z: W rad/s at 5 Hz, speed loop 1 Hz, 50 Hz loop",
+        levels=(0.02, 0.2),
+        exponent=2.0,
+        setup=_anisoinertia_high,
         duration_s=0.4,
         note="high frequency: the rotor keeps its spin, C drops out; sign reversed; the shaft starts in the"
         " speed loop's steady state (its 0.16 s transient was +2.9 %; docs/error_model.md, 'Remainders')",
     ),
     Check(
-        "cross_coupling",
-        0,
-        "W_y, +-W_z: W rad/s at 10 Hz, 25 Hz loop",
-        (0.02, 0.2),
-        2.0,
-        _cross_coupling_dynamic,
+        mechanism="cross_coupling",
+        axis=0,
+        excitation="W_y, +-W_z: W rad/s at 10 Hz, 25 Hz loop",
+        levels=(0.02, 0.2),
+        exponent=2.0,
+        setup=_cross_coupling_dynamic,
         duration_s=0.3,
         note="theta through the loop at 10 Hz (Q1, Q2 of 4.1-7, not their DC limit); misalignment in the total",
     ),
     Check(
-        "cross_coupling",
-        0,
-        "random 2-40 Hz band, W_z correlated with W_y (spectrum), W rms",
-        (0.02, 0.2),
-        2.0,
-        _random_band,
+        mechanism="cross_coupling",
+        axis=0,
+        excitation="random 2-40 Hz band, W_z correlated with W_y (spectrum), W rms",
+        levels=(0.02, 0.2),
+        exponent=2.0,
+        setup=_random_band,
         duration_s=1.0,
         whole_period=True,
         note="analytic: the integral over the cross-spectral density; simulated: one realisation; misalignment"
@@ -276,46 +244,46 @@ CHECKS = (
         rel_tol=3e-4,
     ),
     Check(
-        "anisoinertia",
-        1,
-        "random 2-10 Hz band, W_z = 0.7 W_y (spectrum), W rms, 50 Hz loop",
-        (0.02, 0.2),
-        2.0,
-        _random_band_aniso,
+        mechanism="anisoinertia",
+        axis=1,
+        excitation="random 2-10 Hz band, W_z = 0.7 W_y (spectrum), W rms, 50 Hz loop",
+        levels=(0.02, 0.2),
+        exponent=2.0,
+        setup=_random_band_aniso,
         duration_s=1.0,
         whole_period=True,
         note="analytic: the integral over the cross-spectral density; simulated: one realisation; in phase and"
         " inside the loop's bandwidth, so that the cross coupling shows on x",
     ),
     Check(
-        "misalignment",
-        0,
-        "W_x = 0.1 rad/s, W_z ramp +-a rad/s^2 centred, speed loop 200 Hz, C_r = 0.8 A_r",
-        (0.2, 2.0),
-        1.0,
-        _misalignment,
+        mechanism="misalignment",
+        axis=0,
+        excitation="W_x = 0.1 rad/s, W_z ramp +-a rad/s^2 centred, speed loop 200 Hz, C_r = 0.8 A_r",
+        levels=(0.2, 2.0),
+        exponent=1.0,
+        setup=_misalignment,
         note="(C_r/2 - A_r) theta_x W_z' for a ramp (zero for a flat rotor) with the loop's lag of the ramping"
         " anisoinertia torque and the speed loop's ramp lag in the total; the drift read at the ramp's zero"
         " crossing (docs/error_model.md, 'Remainders')",
     ),
     Check(
-        "misalignment",
-        1,
-        "W_y, +-W_z at 10 Hz, W_z 117.5 deg ahead, speed loop 200 Hz, C_r = 0.8 A_r",
-        (0.03, 0.3),
-        2.0,
-        _misalignment_vibration,
+        mechanism="misalignment",
+        axis=1,
+        excitation="W_y, +-W_z at 10 Hz, W_z 117.5 deg ahead, speed loop 200 Hz, C_r = 0.8 A_r",
+        levels=(0.03, 0.3),
+        exponent=2.0,
+        setup=_misalignment_vibration,
         duration_s=0.3,
         note="stationary: the tilt-rate terms turn the ramp's C_r/2 - A_r into about I - H/2N (the report's C - A"
         " has the wrong sign here)",
     ),
     Check(
-        "acceleration_sensitivity",
-        1,
-        "W_x ramp +-a rad/s^2, centred",
-        (0.02, 0.2),
-        1.0,
-        _accel_sensitivity,
+        mechanism="acceleration_sensitivity",
+        axis=1,
+        excitation="W_x ramp +-a rad/s^2, centred",
+        levels=(0.02, 0.2),
+        exponent=1.0,
+        setup=_accel_sensitivity,
         duration_s=0.1,
         note="(I/H_c) W_x' on y",
         # measured remainder 5.5e-4 (half duration) and 5.0e-4 (full), the same at both levels: twice
@@ -323,126 +291,57 @@ CHECKS = (
         rel_tol=1e-3,
     ),
     Check(
-        "mass_unbalance",
-        0,
-        "specific force 9.81 m/s^2 along -x, rotor offset +-d m",
-        (1e-7, 1e-6),
-        1.0,
-        _mass_unbalance,
+        mechanism="mass_unbalance",
+        axis=0,
+        excitation="specific force 9.81 m/s^2 along -x, rotor offset +-d m",
+        levels=(1e-7, 1e-6),
+        exponent=1.0,
+        setup=_mass_unbalance,
         duration_s=0.1,
         note="m dz f on the cross axis (+1.3 % at MuJoCo's default solver tolerance, 1e-8: ModelOptions)",
     ),
     Check(
-        "compliance",
-        1,
-        "vibration along y and z (+-phase), d m at 20 Hz",
-        (1e-4, 1e-3),
-        2.0,
-        _compliance,
+        mechanism="compliance",
+        axis=1,
+        excitation="vibration along y and z (+-phase), d m at 20 Hz",
+        levels=(1e-4, 1e-3),
+        exponent=2.0,
+        setup=_compliance,
         duration_s=0.25,
         note="m^2 (K_zz - K_yy) f_y f_z",
     ),
     Check(
-        "compliance",
-        0,
-        "vibration along x and z (+-phase), d m at 20 Hz, full 3x3 K",
-        (1e-4, 1e-3),
-        2.0,
-        _compliance_full,
+        mechanism="compliance",
+        axis=0,
+        excitation="vibration along x and z (+-phase), d m at 20 Hz, full 3x3 K",
+        levels=(1e-4, 1e-3),
+        exponent=2.0,
+        setup=_compliance_full,
         duration_s=0.25,
         note="rotor-axes K with off-diagonal terms: the spin averages them out",
     ),
     Check(
-        "detuning",
-        1,
-        "W_x = 0.1 rad/s, spin (1 +- d) x tuned",
-        (0.005, 0.05),
-        1.0,
-        _detuning,
+        mechanism="detuning",
+        axis=1,
+        excitation="W_x = 0.1 rad/s, spin (1 +- d) x tuned",
+        levels=(0.005, 0.05),
+        exponent=1.0,
+        setup=_detuning,
         duration_s=0.1,
         note="K theta on the cross axis",
     ),
     Check(
-        "torquer_asymmetry",
-        0,
-        "W_x = 0.5 rad/s sin 4 Hz, asymmetry a",
-        (5e-6, 50e-6),
-        1.0,
-        _asymmetry,
+        mechanism="torquer_asymmetry",
+        axis=0,
+        excitation="W_x = 0.5 rad/s sin 4 Hz, asymmetry a",
+        levels=(5e-6, 50e-6),
+        exponent=1.0,
+        setup=_asymmetry,
         duration_s=0.5,
         paired=False,
         baseline=True,
     ),
 )
-
-
-@dataclass
-class CheckResult:
-    check: Check
-    levels: list = field(default_factory=list)
-    simulated_rad_s: list = field(default_factory=list)
-    std_error_rad_s: list = field(default_factory=list)
-    analytic_rad_s: list = field(default_factory=list)  # total of all mechanisms, on the check's axis
-    mechanism_rad_s: list = field(default_factory=list)  # the checked mechanism alone
-
-    @property
-    def ratio(self) -> float:
-        return self.simulated_rad_s[-1] / self.analytic_rad_s[-1]
-
-    @property
-    def share(self) -> float:
-        """The checked mechanism's share of the analytic axis total (at the higher level)."""
-        return self.mechanism_rad_s[-1] / self.analytic_rad_s[-1]
-
-    @property
-    def exponent_simulated(self) -> float:
-        s0, s1 = self.simulated_rad_s
-        l0, l1 = self.levels
-        return math.log(abs(s1 / s0)) / math.log(l1 / l0)
-
-    def within_tolerance(self) -> bool:
-        k = 0.0 if self.check.whole_period else 3.0
-        return all(
-            abs(s - a) <= self.check.rel_tol * abs(a) + k * e
-            for s, a, e in zip(self.simulated_rad_s, self.analytic_rad_s, self.std_error_rad_s)
-        )
-
-    def row(self) -> list:
-        c = self.check
-        return [
-            c.mechanism,
-            "xy"[c.axis],
-            c.excitation,
-            self.levels[-1],
-            self.analytic_rad_s[-1] * DEG_HR_PER_RAD_S,
-            self.mechanism_rad_s[-1] * DEG_HR_PER_RAD_S,
-            self.share,
-            self.simulated_rad_s[-1] * DEG_HR_PER_RAD_S,
-            self.std_error_rad_s[-1] * DEG_HR_PER_RAD_S,
-            self.simulated_rad_s[0] / self.analytic_rad_s[0],
-            self.ratio,
-            c.exponent,
-            self.exponent_simulated,
-            "ok" if self.within_tolerance() else "FAIL",
-        ]
-
-
-HEADER = [
-    "mechanism",
-    "axis",
-    "excitation",
-    "level",
-    "analytic_total_deg_hr",
-    "analytic_term_deg_hr",
-    "share",
-    "simulated_deg_hr",
-    "sim_std_error_deg_hr",
-    "ratio_low_level",
-    "ratio",
-    "exponent_expected",
-    "exponent_simulated",
-    "verdict",
-]
 
 
 class Runs:
@@ -506,74 +405,6 @@ class _KeysNeeded(Runs):
         return 1.0, 1.0, 1.0, 1.0
 
 
-def simulate_run(
-    setup: Callable, base: Gyro, level: float, sign: int, duration_s: float, timestep_s: float | None = None
-):
-    """One run of a check, from what keys it (a runner task): ``_simulate`` of ``setup(base, level,
-    sign, duration_s)``, at `timestep_s` when given."""
-    st = setup(base, level, sign, duration_s)
-    if timestep_s is not None:
-        st = dataclasses.replace(st, options=dataclasses.replace(st.options, timestep_s=timestep_s))
-    return _simulate(st, duration_s)
-
-
-def _simulate(st: Setup, duration_s: float):
-    cl = ClosedLoop(st.gyro, st.loop, st.options)
-    res = cl.run(st.motion, duration_s, spin_rate_rad_s=st.spin_rate_rad_s, record=True)
-    a = res.arrays()
-    keep = a["time_s"] > res.settle_s + 1e-12
-    dt = float(np.median(np.diff(a["time_s"])))
-    t = a["time_s"][keep] - dt / 2
-    rate_err = (a["indicated_increment_rad"][keep] - a["true_increment_rad"][keep, :2]) / dt
-    grav = st.options.gravity_m_s2
-    freqs = [c.frequency_rad_s for c in st.motion.components(grav) if c.frequency_rad_s > 0]
-    # and the spin frequency (with its second harmonic, the 2N wobble), where the output resolves it
-    spin = st.gyro.spin_rate(st.spin_rate_rad_s)
-    if 2 * spin < math.pi / dt:
-        freqs.append(spin)
-    t_ref = st.motion.ramp_centre_s()
-    sim = [_drift_and_error(t, rate_err[:, k], freqs, t_ref) for k in (0, 1)]
-    if st.density is not None:  # predict from the spectrum, not from the realisation that was simulated
-        terms = errormodel.terms(
-            st.gyro,
-            st.loop,
-            None,
-            density=st.density,
-            grid_rad_s=st.grid_rad_s,
-            spin_rate_rad_s=st.spin_rate_rad_s,
-            gravity_m_s2=grav,
-        )
-    else:
-        terms = errormodel.terms(st.gyro, st.loop, st.motion, spin_rate_rad_s=st.spin_rate_rad_s, gravity_m_s2=grav)
-    return sim, terms
-
-
-def _drift_and_error(
-    t: np.ndarray, err: np.ndarray, freqs: list[float], t_ref: float | None = None
-) -> tuple[float, float]:
-    """The drift as the constant of a least-squares fit err = c + d (t - t_ref) + cos and sin terms
-    at the motion's and the spin's frequencies and their second harmonics (the mean for whole periods, and
-    unbiased otherwise), and its standard error from the residual's spread over SEGMENTS segments.
-    t_ref is the window's mean time, or for a rate ramp its zero crossing, where the closed form
-    gives the drift: the recorded window starts at the first output sample after the settling, up
-    to one output interval off the ramp's centre, and a ramping error read at the window's mean
-    would carry its slope times that offset (0.013 deg/hr on the misalignment ramp row). A ramp
-    also gets a quadratic term: the products of the growing rate with itself, which the pair of
-    runs cancels but which would otherwise dominate each run's residual and its standard error."""
-    t0 = t.mean() if t_ref is None else t_ref
-    cols = [np.ones_like(t), t - t0]  # a linear term absorbs what a rate ramp makes ramp
-    if t_ref is not None:  # and a quadratic one what it makes grow as its square (even in the ramp)
-        cols.append((t - t0) ** 2)
-    for w in freqs:
-        for k in (1, 2):
-            cols += [np.cos(k * w * t), np.sin(k * w * t)]
-    basis = np.stack(cols, axis=1)
-    coef, *_ = np.linalg.lstsq(basis, err, rcond=None)
-    resid = err - basis @ coef
-    seg = np.array([s.mean() for s in np.array_split(resid, SEGMENTS)])
-    return float(coef[0]), float(seg.std(ddof=1) / math.sqrt(SEGMENTS))
-
-
 def run_check(check: Check, gyro: Gyro | None = None, quick: bool = False, runs: Runs | None = None) -> CheckResult:
     """Both levels of one check (half the duration when quick) on `gyro` (default: the SDG-1).
     `runs` shares simulations between checks of one session (a fresh one when None)."""
@@ -600,6 +431,30 @@ def run_check(check: Check, gyro: Gyro | None = None, quick: bool = False, runs:
     return out
 
 
+def checks(only: str | None = None) -> list[Check]:
+    """The checks of mechanism `only` (every check when None).
+
+    Parameters
+    ----------
+    only : str, optional
+        A mechanism name, one of those of CHECKS; None: every check.
+
+    Returns
+    -------
+    list of Check
+        The checks, in CHECKS's order.
+
+    Raises
+    ------
+    CrossCheckError
+        When `only` is no mechanism of CHECKS; the message lists those that are.
+    """
+    known = list(dict.fromkeys(c.mechanism for c in CHECKS))
+    if only is not None and only not in known:
+        raise CrossCheckError(f"only: unknown mechanism {only!r}; known: {', '.join(known)}")
+    return [c for c in CHECKS if only is None or c.mechanism == only]
+
+
 def run_all(
     gyro: Gyro | None = None,
     quick: bool = False,
@@ -608,16 +463,46 @@ def run_all(
     runner=None,
     timestep_s: float | None = None,
 ) -> list[CheckResult]:
-    """Every check (or those of mechanism `only`), sharing runs between them. The distinct runs
-    all checks need are computed first, as tasks of `runner` (a tdfg.runner.Runner: processes,
-    Ray, a result store; None: serially here, with a progress bar when `progress`), then each
-    check is assembled from them. `timestep_s` overrides the physics time step of every run."""
+    """Cross-check the closed-form error model against the multibody gyro, mechanism by mechanism.
+
+    The distinct runs all checks need are computed first, as tasks of `runner`, then each check
+    is assembled from them (runs are shared between checks with the same excitation).
+
+    Parameters
+    ----------
+    gyro : tdfg.gyro.Gyro, optional
+        The base gyro every check modifies (default: the SDG-1 preset).
+    quick : bool, optional
+        Half-length runs (default False).
+    progress : bool, optional
+        Show a progress bar on stderr when `runner` is None (None: when stderr is a terminal).
+    only : str, optional
+        Only the checks of this mechanism (a name of CHECKS; None: all).
+    runner : tdfg.runner.Runner, optional
+        Where the runs go (processes, Ray, a result store); None: serially in this process.
+    timestep_s : float, optional
+        Physics time step of every run, s (None: each check's own, ModelOptions' default).
+
+    Returns
+    -------
+    list of CheckResult
+        One result per check, in CHECKS's order; ``within_tolerance()`` gives its verdict.
+
+    Raises
+    ------
+    CrossCheckError
+        When `only` is no mechanism of CHECKS, or `timestep_s` is not a positive finite number.
+    tdfg.sim.SimulationError
+        When a run diverges.
+    """
     from tdfg import runner as runner_mod
 
+    selected = checks(only)
+    if timestep_s is not None and not (math.isfinite(timestep_s) and timestep_s > 0):
+        raise CrossCheckError(f"timestep_s: must be a positive finite number of seconds, got {timestep_s!r}")
     g = gyro if gyro is not None else gyro_mod.load("sdg1")
-    checks = [c for c in CHECKS if only is None or c.mechanism == only]
     needed = _KeysNeeded()
-    for c in checks:
+    for c in selected:
         run_check(c, g, quick, needed)
     runs = Runs(timestep_s)
     if runner is None:
@@ -625,43 +510,4 @@ def run_all(
             runs.prefetch(needed.keys, r)
     else:
         runs.prefetch(needed.keys, runner)
-    return [run_check(c, g, quick, runs) for c in checks]
-
-
-def table(results: list[CheckResult]) -> str:
-    from tdfg import report
-
-    return report.table(
-        [
-            "term",
-            "axis",
-            "excitation",
-            "level",
-            "analytic deg/hr",
-            "(term alone)",
-            "share",
-            "simulated deg/hr",
-            "ratio (low)",
-            "ratio",
-            "scaling",
-            "verdict",
-        ],
-        [
-            [
-                r.check.mechanism,
-                "xy"[r.check.axis],
-                r.check.excitation,
-                r.levels[-1],
-                r.analytic_rad_s[-1] * DEG_HR_PER_RAD_S,
-                r.mechanism_rad_s[-1] * DEG_HR_PER_RAD_S,
-                r.share,
-                r.simulated_rad_s[-1] * DEG_HR_PER_RAD_S,
-                r.simulated_rad_s[0] / r.analytic_rad_s[0],
-                r.ratio,
-                f"{r.exponent_simulated:.3f} (exp. {r.check.exponent:g})",
-                "ok" if r.within_tolerance() else "FAIL",
-            ]
-            for r in results
-        ],
-        ["", "", "", ".3g", ".4f", ".4f", ".3f", ".4f", ".4f", ".4f", "", ""],
-    )
+    return [run_check(c, g, quick, runs) for c in selected]

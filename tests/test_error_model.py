@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from tdfg import crosscheck as terms_mod
-from tdfg import errormodel
+from tdfg import crossrun, errormodel
 from tdfg import loop as loop_mod
 from tdfg.motion import AngularSine, ConstantRate, LinearSine
 
@@ -158,7 +158,7 @@ def test_ramp_drift_is_read_at_the_ramp_zero_crossing():
     assert ConstantRate((0.1, 0.0, 0.0)).ramp_centre_s() is None
     t = np.arange(0.1004, 0.3, 1e-3)  # a window 0.4 ms off the centre
     err = 1e-6 + 1.6e-4 * (t - 0.2) + 3e-5 * (t - 0.2) ** 2
-    drift, _ = terms_mod._drift_and_error(t, err, [], motion.ramp_centre_s())
+    drift, _ = crossrun._drift_and_error(t, err, [], motion.ramp_centre_s())
     assert drift == pytest.approx(1e-6, rel=1e-9)
 
 

@@ -464,11 +464,12 @@ def mjcf_files(gyro: Gyro, options: ModelOptions = ModelOptions()) -> dict[str, 
 
 
 def write_mjcf(directory: Path, gyro: Gyro, options: ModelOptions = ModelOptions()) -> list[Path]:
-    directory.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, text in mjcf_files(gyro, options).items():
-        paths.append(files.write_text(directory / name, text))
-    return paths
+    texts = mjcf_files(gyro, options)
+    files.check_folder(directory, "directory")  # and every file, before any is written
+    for name in texts:
+        files.check_writable(Path(directory) / name)
+    Path(directory).mkdir(parents=True, exist_ok=True)
+    return [files.write_text(Path(directory) / name, text) for name, text in texts.items()]
 
 
 @dataclass(frozen=True)

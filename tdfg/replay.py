@@ -247,6 +247,29 @@ def blueprint(exaggeration: float, gimbals: int) -> rrb.Blueprint:
     )
 
 
+def check_exaggeration(exaggeration: float) -> float:
+    """Refuse a deflection factor that would draw a wrong picture (zero, negative, nan, inf).
+
+    Parameters
+    ----------
+    exaggeration : float
+        Factor on every flexure-hinge angle in the replay, dimensionless.
+
+    Returns
+    -------
+    float
+        `exaggeration`, checked.
+
+    Raises
+    ------
+    ReplayError
+        When `exaggeration` is not a positive finite number.
+    """
+    if not (math.isfinite(exaggeration) and exaggeration > 0):
+        raise ReplayError(f"exaggeration: must be a positive finite factor, got {exaggeration!r}")
+    return float(exaggeration)
+
+
 def write_rrd(
     path: str | Path,
     sim: Simulation,
@@ -257,16 +280,50 @@ def write_rrd(
     name: str = "tdfg",
     keep_platform: bool = False,
 ) -> Path:
-    """Write a replay of a closed-loop Recording (its ``arrays()``) of the simulation `sim` (its
-    model, gyro and handles) to `path`, atomically (tdfg.files), as one new recording named
-    `name`. exaggeration None: auto_exaggeration of this run. (One recording per file: the 0.41
-    viewer shows only the first recording of a file that holds several.)"""
-    if exaggeration is None:
-        exaggeration = auto_exaggeration([(sim, data)])
-    if not (math.isfinite(exaggeration) and exaggeration > 0):
-        raise ReplayError(f"exaggeration: must be a positive finite factor, got {exaggeration!r}")
-    if pose_rate_hz is not None and not (math.isfinite(pose_rate_hz) and pose_rate_hz > 0):
-        raise ReplayError(f"pose_rate_hz: must be a positive finite rate, got {pose_rate_hz!r}")
+    """Write a Rerun replay of one recorded closed-loop run, atomically, as one new recording.
+
+    One recording per file: the viewer (0.41) shows only the first recording of a file that holds
+    several. The file is written through a temporary file and a rename (tdfg.files).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The ``.rrd`` file to write (replaced if it exists).
+    sim : tdfg.sim.Simulation
+        The simulation that made the run: its model, gyro and handles give the geometry and the
+        hinge joints.
+    data : dict of str to ndarray
+        The run's recorded series (``RunResult.arrays()``): ``time_s`` (n,) s, ``qpos`` (n, nq),
+        ``tilt_rad`` (n, 2) rad, ``indicated_rate_rad_s`` (n, 2) and ``true_rate_rad_s`` (n, 3)
+        rad/s, ``torque_n_m`` (n, 2) N m, ``spin_rate_rad_s`` (n,) rad/s.
+    exaggeration : float, optional
+        Factor on every flexure-hinge angle in the drawing; None: :func:`auto_exaggeration` of
+        this run.
+    pose_rate_hz : float, optional
+        Poses sent per second of run time, Hz; None: every recorded sample.
+    series_rate_hz : float, optional
+        Highest rate of the time series sent, Hz (default 2000; decimated above it).
+    name : str, optional
+        The recording's name in the viewer.
+    keep_platform : bool, optional
+        Draw the case frame with the platform's motion kept (default: removed).
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+
+    Raises
+    ------
+    ReplayError
+        When `exaggeration`, `pose_rate_hz` or `series_rate_hz` is not a positive finite number.
+    tdfg.files.OutputError
+        When `path` cannot be written (a folder, a symbolic link, a folder that is not writable).
+    """
+    exaggeration = check_exaggeration(auto_exaggeration([(sim, data)]) if exaggeration is None else exaggeration)
+    for key, rate in (("pose_rate_hz", pose_rate_hz), ("series_rate_hz", series_rate_hz)):
+        if rate is not None and not (math.isfinite(rate) and rate > 0):
+            raise ReplayError(f"{key}: must be a positive finite rate, got {rate!r}")
     with files.atomic_path(path) as tmp:
         _write(tmp, sim, data, exaggeration, pose_rate_hz, series_rate_hz, name, keep_platform)
     return Path(path)

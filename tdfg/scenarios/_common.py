@@ -9,21 +9,15 @@ import sys
 import time
 from pathlib import Path
 
-from tdfg import runner
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (exit 2), like every other refusal of the command line."""
-
-    def error(self, message: str):
-        self.exit(2, f"tdfg: error: {self.prog}: {message}\n")
+from tdfg import cli_parser, runner
 
 
 def parser(name: str, doc: str) -> argparse.ArgumentParser:
-    p = _Parser(prog=f"tdfg scenario {name}", description=doc)
+    """The command line of scenario `name` (tdfg.cli_parser's one-line errors and shared options)."""
+    p = cli_parser.Parser(prog=f"tdfg scenario {name}", description=doc)
     p.add_argument("--out", type=Path, default=Path("out") / name, help=f"output folder (default out/{name})")
     p.add_argument("--rrd", type=Path, default=None, help="replay path (default OUT/NAME.rrd)")
-    p.add_argument("--gyro", default="sdg1", help="preset or TOML file (default sdg1)")
+    cli_parser.gyro_option(p)
     p.add_argument("--quick", action="store_true", help="short runs: a smoke test, not a measurement")
     p.add_argument("--no-progress", action="store_true")
     runner.add_arguments(p, "OUT/.cache")

@@ -30,6 +30,7 @@ import dataclasses
 import enum
 import hashlib
 import math
+import numbers
 import os
 import pickle
 import struct
@@ -88,7 +89,29 @@ class Task:
 
 
 def task(fn: Callable[..., Any], /, cost: float = 1.0, **inputs: Any) -> Task:
-    """A Task for ``fn(**inputs)``; `fn` must be a module-level function (workers import it by name)."""
+    """One independent computation, ``fn(**inputs)``, for a Runner.
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function (workers import it by its qualified name).
+    cost : float, optional
+        Any unit, larger first: orders the submission to parallel workers so that long tasks do not
+        finish last (default 1). Not an input: it does not enter the task's key.
+    **inputs
+        The keyword inputs of `fn`: picklable values (numbers, strings, arrays, frozen dataclasses);
+        they and the code version make the task's key (module docstring).
+
+    Returns
+    -------
+    Task
+        The task, its inputs sorted by name.
+
+    Raises
+    ------
+    RunnerError
+        When `fn` is not a module-level function (a lambda, a nested function).
+    """
     qual = getattr(fn, "__qualname__", "")
     if "<" in qual or not getattr(fn, "__module__", None):
         raise RunnerError(f"{fn!r}: a task needs a module-level function (workers import it by name)")
@@ -248,14 +271,39 @@ class MapStats:
 
 
 class Runner:
-    """Runs lists of tasks (module docstring). Use as a context manager, or call close(), to stop
-    its worker processes; a runner with jobs=1 and no cluster has none.
+    """Runs lists of independent tasks, in parallel and resumable, results in submission order.
 
-    Args:
-        jobs: worker processes (or Ray CPUs for a local Ray cluster); None: as many as cores.
-        cluster: None (local processes), "ray" (a local Ray cluster) or "ray://HOST:PORT".
-        cache: folder of stored results (None: no store, everything computed).
-        progress: show tasks done / total with an ETA on stderr (None: when stderr is a terminal).
+    Use it as a context manager, or call :meth:`close`, to stop its worker processes; a runner
+    with ``jobs=1`` and no cluster has none. Parallel results are bit for bit the serial ones
+    (module docstring).
+
+    Parameters
+    ----------
+    jobs : int or None, optional
+        Worker processes (or Ray CPUs for a local Ray cluster), a whole number >= 1; None: as many
+        as this process may use cores. Default 1: in this process, one task after the other.
+    cluster : str or None, optional
+        None (local processes), ``"ray"`` (a local Ray cluster) or ``"ray://HOST:PORT"`` (a running
+        one, through Ray Client).
+    cache : str or pathlib.Path or None, optional
+        Folder of stored results, made when needed (None: no store, everything computed).
+    progress : bool or None, optional
+        Show tasks done / total with an ETA on stderr (None: when stderr is a terminal).
+
+    Attributes
+    ----------
+    last : MapStats
+        What the last :meth:`map` did (tasks, results read from the store, tasks computed, wall s).
+    total : MapStats
+        The same summed over every map of this runner.
+
+    Raises
+    ------
+    RunnerError
+        When `jobs` is not a whole number >= 1, or `cluster` is neither ``"ray"`` nor
+        ``"ray://HOST:PORT"``.
+    tdfg.files.OutputError
+        When `cache` names something that is not a folder, or a folder that cannot be written.
     """
 
     def __init__(
@@ -265,11 +313,13 @@ class Runner:
         cache: str | Path | None = None,
         progress: bool | None = None,
     ):
-        if jobs is not None and jobs < 1:
-            raise RunnerError(f"jobs: must be >= 1, got {jobs}")
+        if jobs is not None and not (isinstance(jobs, numbers.Integral) and not isinstance(jobs, bool) and jobs >= 1):
+            raise RunnerError(f"jobs: must be a whole number >= 1, got {jobs!r}")
         if cluster is not None and not (cluster == "ray" or cluster.startswith("ray://")):
             raise RunnerError(f"cluster: expected 'ray' or 'ray://HOST:PORT', got {cluster!r}")
-        self.jobs = jobs if jobs is not None else default_jobs()
+        if cache is not None:
+            files.check_folder(cache, "cache")
+        self.jobs = int(jobs) if jobs is not None else default_jobs()
         self.cluster = cluster
         self.cache = Cache(cache) if cache is not None else None
         self.progress = progress
@@ -285,21 +335,45 @@ class Runner:
         self.close()
 
     def close(self) -> None:
+        """Stop the worker processes (if any); the runner starts new ones if it maps again."""
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
     @property
     def backend(self) -> str:
+        """Where the tasks run, in words: "serial", "N processes" or the cluster's address."""
         if self.cluster is not None:
             return self.cluster
         return "serial" if self.jobs == 1 else f"{self.jobs} processes"
 
     # ---------------------------------------------------------------- map
     def map(self, tasks: Sequence[Task], label: str = "runs") -> list:
-        """Results of `tasks`, in their order. Stored results are read, not recomputed; each
-        computed result is stored as soon as its task finishes. The first task to raise stops the
-        map (the others are cancelled) and its exception propagates."""
+        """Compute `tasks` and return their results in their order.
+
+        Stored results are read, not recomputed; equal tasks run once; each computed result is
+        stored as soon as its task finishes. The first task to raise stops the map (the others
+        are cancelled) and its exception propagates.
+
+        Parameters
+        ----------
+        tasks : sequence of Task
+            The tasks (see :func:`task`).
+        label : str, optional
+            What the progress bar calls them (default "runs").
+
+        Returns
+        -------
+        list
+            One result per task, in the order of `tasks`.
+
+        Raises
+        ------
+        RunnerError
+            When Ray is asked for and not installed.
+        Exception
+            The first exception a task raises (e.g. tdfg.sim.SimulationError), unchanged.
+        """
         t0 = time.monotonic()
         tasks = list(tasks)
         keys = [t.key for t in tasks]

@@ -88,10 +88,19 @@ def test_tune_sweep_refuses_a_bad_duration(duration_s):
         tuning.tune_sweep(gyro.load("sdg1"), duration_s=duration_s)
 
 
-@pytest.mark.parametrize("kw, key", [({"jobs": 0}, "jobs"), ({"cluster": "dask"}, "cluster")])
+@pytest.mark.parametrize(
+    "kw, key",
+    [({"jobs": 0}, "jobs"), ({"jobs": 2.5}, "jobs"), ({"jobs": True}, "jobs"), ({"cluster": "dask"}, "cluster")],
+)
 def test_runner_refuses_bad_settings(kw, key):
     with pytest.raises(runner.RunnerError, match=key):
         runner.Runner(**kw)
+
+
+def test_runner_refuses_a_file_for_its_store(tmp_path):
+    (tmp_path / "afile").write_text("")
+    with pytest.raises(TdfgError, match="cache"):
+        runner.Runner(cache=tmp_path / "afile")
 
 
 def test_runner_task_refuses_a_local_function():

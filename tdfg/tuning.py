@@ -38,6 +38,43 @@ class TuningError(TdfgValueError):
 
 @dataclass(frozen=True)
 class TuneResult:
+    """What a tuning sweep measured (tune_sweep): precession rates against spin rate, and the tuned speeds.
+
+    Parameters
+    ----------
+    gyro : str
+        The gyro's name.
+    gimbals : int
+        Its gimbal count.
+    timestep_s : float
+        The physics time step of the runs, s.
+    spin_rates_rad_s : list of float
+        The sweep's spin rates, rad/s (fractions of the analytic tuned speed).
+    precession_simulated_rad_s : list of float
+        The simulated free precession rate at each spin rate, rad/s.
+    precession_analytic_rad_s : list of float
+        The exact linear theory's precession rate at each, rad/s (tdfg.theory.precession_mode).
+    tuned_speed_simulated_rad_s : float
+        The root of the line through (N^2, p N) of the refining speeds (or of the sweep, when not
+        refined), rad/s.
+    tuned_speed_analytic_rad_s : float
+        The exact linear tuned speed, rad/s (tdfg.theory.tuned_speed_exact_rad_s; equals the
+        averaged one for two or more gimbals).
+    tuned_speed_averaged_rad_s : float
+        sqrt(k / J), the report's 2.2-7, rad/s.
+    warning : str, optional
+        Why the tuned speed is not well defined (one gimbal with C_r ~ 2 A_r), or empty.
+    refined_spin_rates_rad_s : list of float, optional
+        The two speeds +-REFINE_FRACTION about the sweep's root, rad/s (empty: not refined).
+    refined_precession_rad_s : list of float, optional
+        Their simulated precession rates, rad/s.
+
+    Raises
+    ------
+    TypeError
+        When a field is missing (the dataclass's constructor; the values are not validated).
+    """
+
     gyro: str
     gimbals: int
     timestep_s: float
@@ -48,8 +85,6 @@ class TuneResult:
     tuned_speed_analytic_rad_s: float  # exact linear theory (= averaged for n >= 2)
     tuned_speed_averaged_rad_s: float  # sqrt(k / J), the report's 2.2-7
     warning: str = ""
-    # the two speeds +-REFINE_FRACTION about the sweep's root and their precession rates (empty when
-    # not refined: the simulated tuned speed is then the sweep's root)
     refined_spin_rates_rad_s: list[float] = field(default_factory=list)
     refined_precession_rad_s: list[float] = field(default_factory=list)
 
@@ -60,9 +95,17 @@ class TuneResult:
 
     @property
     def tuned_speed_error(self) -> float:
+        """The simulated tuned speed's error relative to the analytic one (dimensionless)."""
         return self.tuned_speed_simulated_rad_s / self.tuned_speed_analytic_rad_s - 1.0
 
     def to_dict(self) -> dict:
+        """The result as JSON-ready data, with the relative error of the tuned speed.
+
+        Returns
+        -------
+        dict
+            Every field, plus ``tuned_speed_relative_error``.
+        """
         d = asdict(self)
         d["tuned_speed_relative_error"] = self.tuned_speed_error
         return d
@@ -94,17 +137,49 @@ def tune_sweep(
     runner=None,
     refine: bool = True,
 ) -> TuneResult:
-    """Simulate the free precession at spin rates `fractions` x the analytic tuned speed, each for
-    `duration_s` seconds from a tilt of `tilt_rad`, and fit the simulated tuned speed; with `refine`,
+    """Measure the tuned speed: the free precession of the released rotor over a spin-speed sweep.
+
+    The precession rate p at spin rates `fractions` x the analytic tuned speed gives the
+    simulated tuned speed as the root of a least-squares line through (N^2, p N); with `refine`,
     two more runs +-REFINE_FRACTION about the sweep's root give it (module docstring). The speeds
-    are independent tasks of `runner` (tdfg.runner.Runner; None: serially here).
+    are independent tasks of `runner`.
 
-    Returns: TuneResult (spin rates, simulated and analytic precession rates in rad/s, the tuned
-        speeds in rad/s). Raises: TuningError when the sweep shows no zero crossing; SimulationError
-        on divergence or a time step too coarse for the spin and nutation frequencies.
+    Parameters
+    ----------
+    gyro : tdfg.gyro.Gyro
+        The gyro (its gimbal count included).
+    options : tdfg.model.ModelOptions, optional
+        Model options of every run (its ``timestep_s``, s, among them).
+    fractions : sequence of float, optional
+        Spin rates as fractions of the exact linear tuned speed (default 0.9, 0.95, 1, 1.05, 1.1).
+    duration_s : float, optional
+        Free precession simulated per speed, s (default 0.2; at least MIN_DURATION_S).
+    tilt_rad : float, optional
+        The rotor's initial tilt, rad (default 1e-4). Keep it small: a tilted rotor's tuned speed
+        moves by about -7.9 theta^2 (relative, the SDG-1; docs/theory.md), -8e-8 at 1e-4 rad.
+    progress : bool, optional
+        Show a progress bar on stderr when `runner` is None (None: when stderr is a terminal).
+    max_steps : float, optional
+        Refuse a sweep of more physics steps in all (default tdfg.sim.MAX_STEPS).
+    runner : tdfg.runner.Runner, optional
+        Where the runs go; None: serially in this process.
+    refine : bool, optional
+        Refine the root with two runs near it (default True).
 
-    tilt_rad stays small: a tilted rotor's tuned speed moves by about -7.9 theta^2 (relative, the
-    SDG-1; docs/theory.md), -8e-8 at 1e-4 rad."""
+    Returns
+    -------
+    TuneResult
+        Spin rates, simulated and analytic precession rates (rad/s) and the tuned speeds (rad/s).
+
+    Raises
+    ------
+    TuningError
+        When `duration_s` is not finite or shorter than MIN_DURATION_S, or the sweep's precession
+        rate does not rise through zero with spin speed (no tuned speed).
+    tdfg.sim.SimulationError
+        When the sweep exceeds `max_steps`, a run diverges, or the time step is too coarse for
+        the spin and nutation frequencies.
+    """
     if not math.isfinite(duration_s):
         raise TuningError(f"duration_s: must be a finite number of seconds, got {duration_s!r}")
     if not duration_s >= MIN_DURATION_S:

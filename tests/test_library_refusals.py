@@ -167,3 +167,33 @@ def test_table_layout():
         "long name    -2.25",
         "z          (no value)",
     ]
+
+
+@pytest.mark.parametrize(
+    "fn",
+    [
+        "angular_momentum_n_m_s",
+        "scale_factor_n_m_s",
+        "spring_rate_n_m_per_rad",
+        "precession_rate_rad_s",
+        "nutation_rate_rad_s",
+        "shaft_frame_model",
+        "tuning_determinant",
+    ],
+)
+@pytest.mark.parametrize("spin", [math.nan, math.inf])
+def test_theory_refuses_a_non_finite_spin_rate(fn, spin):
+    from tdfg import theory
+
+    with pytest.raises(theory.TheoryError, match="spin_rate_rad_s"):
+        getattr(theory, fn)(gyro.load("sdg1"), spin)
+
+
+def test_scenarios_refuse_an_unknown_name_and_tag():
+    from tdfg import scenarios
+
+    with pytest.raises(scenarios.ScenarioError, match="coning"):
+        scenarios.load("conning")
+    with pytest.raises(scenarios.ScenarioError, match="^tag: .*closed-loop"):
+        scenarios.names("closed_loop")
+    assert "coning" in scenarios.names("coning")

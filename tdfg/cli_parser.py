@@ -110,12 +110,16 @@ def max_steps_option(p: argparse.ArgumentParser, what: str) -> None:
     p.add_argument("--max-steps", type=limit, default=MAX_STEPS, help=what.format(default=f"{MAX_STEPS:.0e}"))
 
 
-def allow_saturation_option(p: argparse.ArgumentParser, help: str) -> None:
-    p.add_argument("--allow-saturation", action="store_true", help=help)
-
-
 def allow_band_loss_option(p: argparse.ArgumentParser) -> None:
     p.add_argument("--allow-band-loss", action="store_true", help=BAND_LOSS_HELP)
+
+
+def guard_options(p: argparse.ArgumentParser, steps: str, saturation: str) -> None:
+    """The guards of a simulating command: --max-steps (help `steps`), --allow-saturation (help
+    `saturation`) and --allow-band-loss."""
+    max_steps_option(p, steps)
+    p.add_argument("--allow-saturation", action="store_true", help=saturation)
+    allow_band_loss_option(p)
 
 
 def seed_option(p: argparse.ArgumentParser, default: int, what: str) -> None:
@@ -195,11 +199,11 @@ def _run(sub: Any) -> argparse.ArgumentParser:
         help="period of the environment realisation, s (default: --duration, so window means are exact)",
     )
     json_option(r)
-    max_steps_option(r, "refuse runs of more physics steps (default {default}, about ten minutes)")
-    allow_saturation_option(
-        r, "exit 0 even if the torquer saturated or the rotor left the linear range (a warning is printed)"
+    guard_options(
+        r,
+        "refuse runs of more physics steps (default {default}, about ten minutes)",
+        "exit 0 even if the torquer saturated or the rotor left the linear range (a warning is printed)",
     )
-    allow_band_loss_option(r)
     return r
 
 
@@ -265,11 +269,11 @@ def _sepp(sub: Any) -> argparse.ArgumentParser:
     seed_option(sp, 0, "the realisation")
     sp.add_argument("--period", type=float, default=None, help="period of the realisation, s (default 1.2)")
     json_option(sp)
-    max_steps_option(sp, "--simulate: refuse runs of more physics steps, all gyros together (default {default})")
-    allow_saturation_option(
-        sp, "exit 0 even if the environment's 3-sigma demand saturates a torquer or leaves the linear range"
+    guard_options(
+        sp,
+        "--simulate: refuse runs of more physics steps, all gyros together (default {default})",
+        "exit 0 even if the environment's 3-sigma demand saturates a torquer or leaves the linear range",
     )
-    allow_band_loss_option(sp)
     return sp
 
 

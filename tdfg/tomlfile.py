@@ -21,6 +21,20 @@ from tdfg import files
 from tdfg.errors import TdfgValueError
 
 
+def read_text(path: str | Path, what: str, error: type[TdfgValueError]) -> str:
+    """The UTF-8 text of the regular file at `path`, checked before it is opened (tdfg.files.check_input:
+    missing, a folder, a FIFO, too large). Every failure is an `error` naming the file and the reason."""
+    path = files.check_input(path, what, error)
+    try:
+        return path.read_bytes().decode("utf-8")
+    except PermissionError:
+        raise error(f"{path}: cannot read (permission denied)") from None
+    except UnicodeDecodeError as exc:
+        raise error(f"{path}: cannot read: not a UTF-8 text file (byte {exc.start})") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot read ({exc.strerror})") from None
+
+
 def read(
     spec: str | Path, presets: tuple[str, ...], what: str, error: type[TdfgValueError], prefix: str = ""
 ) -> tuple[dict[str, Any], str]:
@@ -32,17 +46,9 @@ def read(
         source = f"preset:{spec}"
     else:
         path = Path(spec)
-        if not path.is_file():
+        if not path.exists():
             raise error(f"{what} {str(spec)!r}: neither a preset ({', '.join(presets)}) nor a file")
-        files.check_input(path, what, error)
-        try:
-            text = path.read_bytes().decode("utf-8")
-        except PermissionError:
-            raise error(f"{path}: cannot be read (permission denied)") from None
-        except UnicodeDecodeError as exc:
-            raise error(f"{path}: not a UTF-8 text file (byte {exc.start})") from None
-        except OSError as exc:
-            raise error(f"{path}: cannot be read ({exc.strerror})") from None
+        text = read_text(path, what, error)
         source = str(path)
     try:
         return tomllib.loads(text), source

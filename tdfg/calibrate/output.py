@@ -1,0 +1,69 @@
+"""The fitted environment as a file (the project's CSD CSV table) and the result as text."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from tdfg import environment as env_mod
+from tdfg import files
+from tdfg.calibrate.program import Result
+
+CSV_PAIRS = [(a, b) for a in range(6) for b in range(a, 6)]
+
+
+def csd_csv_text(nodes_hz: np.ndarray, csd_hz: np.ndarray, comment: str = "") -> str:
+    """The project's CSD table (tdfg.environment.read_csd_csv): frequency_hz and the 21 complex
+    entries S:A:B (A <= B) per Hz, exact to the last bit (17 significant digits)."""
+    lines = [f"# {c}" for c in comment.splitlines() if c] if comment else []
+    ch = env_mod.CHANNELS
+    lines.append(",".join(["frequency_hz"] + [f"S:{ch[a]}:{ch[b]}" for a, b in CSV_PAIRS]))
+    for f, s in zip(nodes_hz, csd_hz):
+        cells = [f"{f:.17g}"]
+        for a, b in CSV_PAIRS:
+            z = s[a, b]
+            cells.append(f"{z.real:.17g}" if a == b else f"{z.real:.17g}{z.imag:+.17g}j")
+        lines.append(",".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def write_environment(path: str | Path, result: Result, comment: str = "") -> Path:
+    """The fitted environment as a CSD CSV table, written atomically (tdfg.files)."""
+    return files.write_text(path, csd_csv_text(result.nodes_hz, result.csd_hz, comment))
+
+
+def format_result(res: Result) -> str:
+    """The result as `tdfg calibrate` prints it: the verdict, the support, the structurally zero and
+    resisting entries, each entry printed against the model, and the environment's rms levels."""
+    lines = [
+        (
+            "FEASIBLE: every entry within its printed precision"
+            if res.feasible
+            else f"INFEASIBLE: least misfit "
+            f"{res.misfit:.4f} (largest excess over the tolerance, relative to the printed value)"
+        ),
+        f"support: {res.support}; objective {res.objective}; asymmetry factor k = {res.asymmetry_factor:.4g}",
+    ]
+    if not res.hard_met:
+        lines.append("the asymmetry entries cannot all be held within their precision: every entry was left free")
+    if res.structural:
+        lines.append("structurally zero in the model (left out): " + ", ".join(res.structural))
+    if res.resisting:
+        lines.append(
+            "resisting entries (dual weight of the bound): " + ", ".join(f"{k} {w:.3f}" for k, w in res.resisting)
+        )
+    lines.append(f"{'entry':<46}{'printed':>10}{'model':>12}{'excess':>9}")
+    for f in res.fitted:
+        p = "—" if f["printed"] is None else f"{f['printed']:g}"
+        lines.append(f"{f['entry']:<46}{p:>10}{f['model']:12.4f}{f['excess_relative']:9.3f}")
+    lv = res.levels
+    lines.append(
+        "levels: rate rms deg/s "
+        + " / ".join(f"{x:.3f}" for x in lv["rate_rms_deg_s"])
+        + "; angular accel rms rad/s^2 "
+        + " / ".join(f"{x:.2f}" for x in lv["angular_accel_rms_rad_s2"])
+        + "; force rms g "
+        + " / ".join(f"{x:.3g}" for x in lv["force_rms_g"])
+    )
+    return "\n".join(lines)

@@ -1,0 +1,260 @@
+"""The table of system errors that tdfg.calibrate fits: its entries, their precision, and reading it.
+
+A table holds printed entries per block (sensor, system: deg/hr; accel: ug), mechanism and vehicle
+axis. A printed string keeps its digits, from which the entry's precision follows (half a unit of
+the last digit); a dash is a bound, |x| below the block's dash bound (docs/system.md, C-4). Tables
+are TOML or CSV files, or the report's tables shipped as presets (tdfg/presets/table_*.toml), all
+read through tdfg.tomlfile.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tdfg import sepp, tomlfile
+from tdfg.errors import TdfgValueError
+from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
+
+
+class CalibrateError(TdfgValueError):
+    """An invalid error table, support or option; the message names the key."""
+
+
+BLOCKS = ("sensor", "system", "accel")
+BLOCK_UNITS = {"sensor": "deg/hr", "system": "deg/hr", "accel": "ug"}
+BLOCK_SCALE = {"sensor": DEG_HR_PER_RAD_S, "system": DEG_HR_PER_RAD_S, "accel": UG_PER_M_S2}
+ASYMMETRY = "torquer_asymmetry"
+DASHES = ("-", "—", "–")
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One printed entry: value None for a dash (|x| < tolerance), tolerance the half-width of the
+    last printed digit (or a stated uncertainty), in the block's printed unit."""
+
+    block: str
+    mechanism: str
+    axis: int
+    value: float | None
+    tolerance: float
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return (self.block, self.mechanism, self.axis)
+
+    @property
+    def label(self) -> str:
+        return f"{self.block}.{self.mechanism}.{'xyz'[self.axis]}"
+
+
+@dataclass(frozen=True)
+class ErrorTable:
+    """A table of printed system errors, the data `calibrate` fits.
+
+    Parameters
+    ----------
+    name : str
+        the table's name (a TOML table's ``name``, a CSV file's stem, a preset's name)
+    entries : tuple of Entry
+        the printed entries, each with its block, mechanism, vehicle axis, value (None for a dash)
+        and tolerance in the block's printed unit (deg/hr or ug)
+    source : str
+        where it was read from: a path, ``preset:NAME`` or ``generated``
+    """
+
+    name: str
+    entries: tuple[Entry, ...]
+    source: str = ""
+
+    def get(self, block: str, mechanism: str, axis: int) -> Entry | None:
+        for e in self.entries:
+            if e.key == (block, mechanism, axis):
+                return e
+        return None
+
+    def flipped(
+        self, blocks: tuple[str, ...] = BLOCKS, axes: tuple[int, ...] = (0, 1, 2), name: str = ""
+    ) -> ErrorTable:
+        """The table with the signs of the entries in `blocks` on `axes` reversed (a sign convention);
+        the asymmetry entries, magnitudes, are kept."""
+        out = []
+        for e in self.entries:
+            flip = e.block in blocks and e.axis in axes and e.mechanism != ASYMMETRY and e.value is not None
+            out.append(Entry(e.block, e.mechanism, e.axis, -e.value if flip else e.value, e.tolerance))  # type: ignore[operator]
+        return ErrorTable(name or self.name, tuple(out), self.source)
+
+    def tightened(self, factor: float) -> ErrorTable:
+        """Every tolerance times factor (a fit that rounds to the printed digits: factor 0.5)."""
+        es = (Entry(e.block, e.mechanism, e.axis, e.value, e.tolerance * factor) for e in self.entries)
+        return ErrorTable(self.name, tuple(es), self.source)
+
+
+_MECHS = {
+    "sensor": tuple(sepp.SENSOR_NAMES.values()),
+    "system": ("undetected_coning", "algorithm") + sepp.LINEAR_MECHANISMS,
+    "accel": ("undetected_sculling", "algorithm") + sepp.LINEAR_MECHANISMS,
+}
+
+
+def _cell(key: str, v: Any, default_tol: float | None, dash: float) -> tuple[float | None, float]:
+    """(value, tolerance) of a printed cell: a dash; a string with its printed digits (tolerance
+    half a unit of the last digit); a number with the block's precision."""
+    if isinstance(v, str):
+        s = v.strip()
+        if s in DASHES:
+            return None, dash
+        try:
+            x = float(s)
+        except ValueError:
+            raise CalibrateError(f"{key}: {v!r} is neither a number nor a dash") from None
+        if not math.isfinite(x):
+            raise CalibrateError(f"{key}: must be finite, got {v!r}")
+        mant = s.lower().split("e")[0]
+        decimals = len(mant.split(".")[1]) if "." in mant else 0
+        exp = int(s.lower().split("e")[1]) if "e" in s.lower() else 0
+        tol = 0.5 * 10.0 ** (exp - decimals) if default_tol is None else default_tol
+        return x, tol
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise CalibrateError(f"{key}: expected a number, a printed string such as '0.065', or '-', got {v!r}")
+    if default_tol is None:
+        raise CalibrateError(f"{key}: a bare number needs [precision] for its block (or write it as a string)")
+    return float(v), default_tol
+
+
+def _positive(key: str, v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+        raise CalibrateError(f"{key}: expected a positive number, got {v!r}")
+    return float(v)
+
+
+DEFAULT_DASH = {"sensor": 0.0005, "system": 0.0005, "accel": 0.005}
+
+
+#: The report's tables shipped as presets (tdfg/presets/table_NAME.toml; docs/system.md, "The
+#: report's tables"): strings keep the printed digits, from which each entry's precision follows.
+TABLE_PRESETS = ("report_5_2_2", "report_5_2_3")
+_TOP_KEYS = ("name", "description", "precision", "dash", *BLOCKS)
+
+
+def table_from_dict(data: dict[str, Any], source: str = "") -> ErrorTable:
+    """A table from a parsed TOML document (docs/system.md, C-4): name, optional [precision] and
+    [dash] per block, and [sensor], [system], [accel] tables of mechanism = [x, y, z]."""
+    tomlfile.check_keys("", data, _TOP_KEYS, CalibrateError)
+    name = data.get("name", "table")
+    if not isinstance(name, str) or not name:
+        raise CalibrateError("name: expected a non-empty string")
+    prec = tomlfile.check_keys("precision", data.get("precision", {}), BLOCKS, CalibrateError)
+    dash = tomlfile.check_keys("dash", data.get("dash", {}), BLOCKS, CalibrateError)
+    entries = []
+    for block in BLOCKS:
+        tol = _positive(f"precision.{block}", prec[block]) if block in prec else None
+        dsh = _positive(f"dash.{block}", dash[block]) if block in dash else DEFAULT_DASH[block]
+        entries += _block_entries(block, data.get(block, {}), tol, dsh)
+    if not entries:
+        raise CalibrateError("table: no entries in [sensor], [system] or [accel]")
+    return ErrorTable(name, tuple(entries), source)
+
+
+def _block_entries(block: str, rows: Any, tol: float | None, dash: float) -> list[Entry]:
+    """The entries of one block's table of mechanism = [x, y, z]."""
+    if not isinstance(rows, dict):
+        raise CalibrateError(f"{block}: expected a table of mechanism = [x, y, z]")
+    entries = []
+    for mech, vals in rows.items():
+        key = f"{block}.{mech}"
+        _check_mechanism(key, block, mech)
+        if not isinstance(vals, list) or len(vals) != 3:
+            raise CalibrateError(f"{key}: expected [x, y, z], got {vals!r}")
+        for ax, v in enumerate(vals):
+            x, t = _cell(f"{key}[{ax}]", v, tol, dash)
+            entries.append(Entry(block, mech, ax, x, t))
+    return entries
+
+
+def _check_mechanism(key: str, block: str, mech: str) -> None:
+    if mech not in _MECHS[block]:
+        raise CalibrateError(f"{key}: unknown mechanism (known: {', '.join(_MECHS[block])})")
+
+
+def read_table_csv(text: str, source: str = "") -> ErrorTable:
+    """CSV: block, mechanism, axis (x, y, z), value (a printed number or a dash) and optionally
+    precision (the half-width; default half a unit of the last printed digit, or the dash bound)."""
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
+    if not rows or [h.strip() for h in rows[0][:4]] != ["block", "mechanism", "axis", "value"]:
+        raise CalibrateError(f"{source}: the header must be block,mechanism,axis,value[,precision]")
+    has_p = len(rows[0]) > 4 and rows[0][4].strip() == "precision"
+    entries = [_csv_entry(r, f"{source}: row {i}", has_p) for i, r in enumerate(rows[1:], start=2)]
+    if not entries:
+        raise CalibrateError(f"{source}: no entries")
+    return ErrorTable(Path(source).stem or "table", tuple(entries), source)
+
+
+def _csv_entry(r: list[str], where: str, has_p: bool) -> Entry:
+    """One CSV row's entry; `where` (source and row) prefixes every message."""
+    if len(r) < 4:
+        raise CalibrateError(f"{where}: expected at least 4 cells")
+    block, mech, axis = r[0].strip(), r[1].strip(), r[2].strip()
+    key = f"{where}: {block}.{mech}.{axis}"
+    if block not in BLOCKS:
+        raise CalibrateError(f"{key}: block must be one of {', '.join(BLOCKS)}")
+    _check_mechanism(key, block, mech)
+    if axis not in ("x", "y", "z"):
+        raise CalibrateError(f"{key}: axis must be x, y or z")
+    tol = None
+    if has_p and len(r) > 4 and r[4].strip():
+        try:
+            tol = _positive(f"{key}: precision", float(r[4]))
+        except ValueError:
+            raise CalibrateError(f"{key}: precision {r[4]!r} is not a number") from None
+    x, t = _cell(key, r[3], tol, tol or DEFAULT_DASH[block])
+    return Entry(block, mech, "xyz".index(axis), x, t)
+
+
+def load_table(spec: str | Path) -> ErrorTable:
+    """An error table from a TOML or CSV file, or a preset.
+
+    Parameters
+    ----------
+    spec : str or pathlib.Path
+        a preset name (``report_5_2_2``, ``report_5_2_3``: the report's Tables 5.2-2 and 5.2-3 as
+        printed), or the path of a TOML table (docs/system.md, C-4) or of a CSV table (a path
+        ending in ``.csv``: block, mechanism, axis, value[, precision])
+
+    Returns
+    -------
+    ErrorTable
+        the entries with their values in the blocks' printed units (deg/hr, ug) and tolerances
+        from their printed digits, the block's [precision] or the dash bound
+
+    Raises
+    ------
+    CalibrateError
+        the file is missing, a folder, a FIFO, unreadable, not UTF-8 or malformed; a key,
+        mechanism, axis or cell is unknown or of the wrong kind (the message names it)
+    """
+    if Path(spec).suffix.lower() == ".csv":
+        return read_table_csv(tomlfile.read_text(spec, "table", CalibrateError), str(Path(spec)))
+    data, source = tomlfile.read(spec, TABLE_PRESETS, "table", CalibrateError, prefix="table_")
+    return table_from_dict(data, source=source)
+
+
+def table_of(values: dict[tuple[str, str, int], float], template: ErrorTable, name: str = "generated") -> ErrorTable:
+    """A table in `template`'s layout printed from values (SI, apply_map's): each entry rounded to
+    its template precision, a dash below the dash bound: what a report would print."""
+    out = []
+    for e in template.entries:
+        v = values[e.key] * BLOCK_SCALE[e.block]
+        step = 2 * e.tolerance
+        if e.value is None:
+            step = 2 * DEFAULT_DASH[e.block]
+        printed = round(v / step) * step
+        if abs(v) < step / 2:
+            out.append(Entry(e.block, e.mechanism, e.axis, None, step / 2))
+        else:
+            out.append(Entry(e.block, e.mechanism, e.axis, printed, step / 2))
+    return ErrorTable(name, tuple(out), "generated")

@@ -22,6 +22,7 @@ propagated uncertainty of any linear functional of it, such as a SEPP row (E-12)
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,7 +31,9 @@ import numpy as np
 from scipy import signal, stats
 
 from tdfg import environment as env_mod
+from tdfg import tomlfile
 from tdfg.errors import TdfgValueError
+from tdfg.hermitian import psd_projection
 
 
 class EstimateError(TdfgValueError):
@@ -64,14 +67,9 @@ def write_recording(path: str | Path, rec: Recording) -> Path:
 
 def read_recording(path: str | Path) -> Recording:
     """A recording CSV: header time_s,W_x,W_y,W_z,f_x,f_y,f_z; uniform time steps (1e-6 relative)."""
-    from tdfg import files
-
-    p = files.check_input(path, "recording", EstimateError)  # a FIFO would block the read
-    try:
-        with open(p, newline="", encoding="utf-8") as fh:
-            rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-    except (OSError, UnicodeDecodeError) as exc:
-        raise EstimateError(f"recording: cannot read {str(p)!r}: {getattr(exc, 'strerror', None) or exc}") from None
+    p = Path(path)
+    text = tomlfile.read_text(p, "recording", EstimateError)  # checked first: a FIFO would block the read
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
     if not rows or tuple(h.strip() for h in rows[0]) != HEADER:
         raise EstimateError(f"recording: {p}: the header must be {','.join(HEADER)}")
     try:
@@ -175,13 +173,6 @@ def _interp(f: np.ndarray, s: np.ndarray, x: float) -> np.ndarray:
     return (1 - t) * s[i] + t * s[i + 1]
 
 
-def _psd(m: np.ndarray) -> np.ndarray:
-    h = 0.5 * (m + np.conj(m.T))
-    lam, v = np.linalg.eigh(h)
-    out = (v * np.maximum(lam, 0)) @ np.conj(v.T)
-    return 0.5 * (out + np.conj(out.T))
-
-
 def estimate(
     rec: Recording,
     *,
@@ -194,85 +185,60 @@ def estimate(
     median_bins: int = 31,
     lobe_bins: int = 3,
 ) -> Estimate:
-    """Welch's CSD of a recording in tdfg's convention, with its degrees of freedom, confidence
-    bounds and lines (module docstring). segment: samples per segment; overlap: fraction of it."""
+    """Welch's CSD of a recording in tdfg's convention, with its degrees of freedom, confidence bounds and lines.
+
+    S_ab = E[X_a X_b^*] = conj(scipy.signal.csd(x_a, x_b)), one-sided, per Hz (E-9); nu = 2 K_eff
+    degrees of freedom for K overlapping segments (E-10); a bin far above the running median of any
+    channel is a line, kept as its band CSD over the broadband floor interpolated under it (E-11).
+
+    Parameters
+    ----------
+    rec : Recording
+        the six channels (n, 6): rates rad/s and specific forces m/s^2, vehicle axes, uniformly
+        sampled at rec.sample_rate_hz, Hz
+    segment : int
+        samples per Welch segment, in [16, n]; the bin width is sample_rate_hz / segment, Hz
+    overlap : float
+        the segments' overlap as a fraction of `segment`, in [0, 1)
+    window : str
+        the window, a scipy.signal.get_window name
+    max_frequency_hz : float or None
+        the highest frequency kept, Hz (default: every bin below Nyquist)
+    confidence : float
+        the two-sided confidence of the auto-spectra's bounds, in (0, 1)
+    line_factor : float
+        a bin is a line where an auto-spectrum exceeds this many times its running median (> 1)
+    median_bins : int
+        the running median's width, bins
+    lobe_bins : int
+        bins on either side of a line's peak merged into it (the window's lobe)
+
+    Returns
+    -------
+    Estimate
+        frequency_hz (K,), Hz, and csd_hz (K, 6, 6) per Hz (DC left out), the floor under the lines,
+        the lines (frequency Hz, band CSD (6, 6)) with their degrees of freedom, nu and the
+        auto-spectra's confidence bounds (K, 6)
+
+    Raises
+    ------
+    EstimateError
+        `segment` not a whole number of samples in [16, n], `overlap`, `confidence` or
+        `line_factor` out of range, or an unknown window
+    """
     n = len(rec.time_s)
-    if not (isinstance(segment, int) and 16 <= segment <= n):
-        raise EstimateError(
-            f"segment: a whole number of samples in [16, {n}] (the recording's length), got {segment!r}"
-        )
-    if not (0 <= overlap < 1):
-        raise EstimateError(f"overlap: a fraction in [0, 1), got {overlap!r}")
-    if not (0 < confidence < 1):
-        raise EstimateError(f"confidence: a fraction in (0, 1), got {confidence!r}")
-    if not line_factor > 1:
-        raise EstimateError(f"line_factor: must exceed 1, got {line_factor!r}")
-    try:
-        win = signal.get_window(window, segment)
-    except ValueError as exc:
-        raise EstimateError(f"window: {window!r}: {exc}") from None
+    win = _check_options(n, segment, overlap, window, confidence, line_factor)
     nover = int(round(overlap * segment))
-    x = rec.channels.T
-    # scipy: Pxy = <conj(X) Y>; with x (1, 6, n) and y (6, 1, n), P[i, j] = <conj(X_j) X_i> = S_ij (E-9)
-    f, p = signal.csd(
-        x[None, :, :], x[:, None, :], fs=rec.sample_rate_hz, window=win, noverlap=nover, detrend="constant"
-    )
-    s = np.moveaxis(p, -1, 0)  # (K, 6, 6)
-    keep = f > 0
-    if max_frequency_hz is not None:
-        keep &= f <= max_frequency_hz
-    if segment % 2 == 0:
-        keep &= f < rec.sample_rate_hz / 2  # the Nyquist bin is not doubled
-    f, s = f[keep], s[keep]
-    s = 0.5 * (s + np.conj(np.swapaxes(s, 1, 2)))
+    f, s = _welch(rec, win, nover, max_frequency_hz)
     hop = segment - nover
     k_seg = (n - nover) // hop
-    k_eff = equivalent_segments(win, hop, k_seg)
-    nu = 2 * k_eff
+    nu = 2 * equivalent_segments(win, hop, k_seg)
     auto = np.real(np.einsum("kii->ki", s))
     a = 1 - confidence
     lo = nu * auto / stats.chi2.ppf(1 - a / 2, nu)
     hi = nu * auto / stats.chi2.ppf(a / 2, nu)
-    # lines: a bin far above the running median of any channel; its lobe merged into one line
-    from scipy.ndimage import median_filter
-
-    med = median_filter(auto, size=(median_bins, 1), mode="nearest")
-    peak = np.any(auto > line_factor * np.maximum(med, 1e-300), axis=1)
-    # clusters of peak bins (gaps of one bin merged), each with lobe_bins on either side, split
-    # half-way where two lobes would meet
-    idx = np.nonzero(peak)[0]
-    clusters: list[list[int]] = []
-    for ii in idx.tolist():
-        if clusters and ii - clusters[-1][1] <= 2:
-            clusters[-1][1] = ii
-        else:
-            clusters.append([ii, ii])
-    spans: list[tuple[int, int]] = []
-    for c, (a_, b_) in enumerate(clusters):
-        lo_i = max(a_ - lobe_bins, 0)
-        hi_i = min(b_ + lobe_bins, len(f) - 1)
-        if c > 0:
-            lo_i = max(lo_i, (clusters[c - 1][1] + a_) // 2 + 1)
-        if c + 1 < len(clusters):
-            hi_i = min(hi_i, (b_ + clusters[c + 1][0]) // 2)
-        spans.append((lo_i, hi_i))
-    lobe = np.zeros(len(f), bool)
-    floor = s.copy()
-    lines = []
-    df = float(f[1] - f[0])
-    for i, j in spans:
-        lobe[i : j + 1] = True
-        a_i, b_i = max(i - 1, 0), min(j + 1, len(f) - 1)
-        for k in range(i, j + 1):
-            t = (f[k] - f[a_i]) / (f[b_i] - f[a_i]) if b_i > a_i else 0.0
-            floor[k] = (1 - t) * s[a_i] + t * s[b_i]
-        excess = (s[i : j + 1] - floor[i : j + 1]) * df
-        band = _psd(np.sum(excess, axis=0))
-        tr = np.real(np.einsum("kii->k", excess[:, :3, :3])) + np.real(np.einsum("kii->k", excess[:, 3:, 3:]))
-        w = np.maximum(tr, 0)
-        f0 = float(np.sum(w * f[i : j + 1]) / np.sum(w)) if np.sum(w) > 0 else float(f[(i + j) // 2])
-        lines.append((f0, band))
-    floor = np.array([_psd(m) for m in floor])
+    spans = _line_spans(auto, line_factor, median_bins, lobe_bins)
+    floor, lobe, lines = _lines(f, s, spans)
     line_dof = tuple(_line_dof(rec.channels, win, hop, k_seg, i, j, auto, nu, f, rec.sample_rate_hz) for i, j in spans)
     return Estimate(
         frequency_hz=f,
@@ -291,6 +257,97 @@ def estimate(
         bin_rho2=tuple(bin_correlation(win, j) for j in (1, 2, 3)),
         sample_rate_hz=rec.sample_rate_hz,
     )
+
+
+def _check_options(
+    n: int, segment: int, overlap: float, window: str, confidence: float, line_factor: float
+) -> np.ndarray:
+    """Refuse an option out of range, naming it; the window's samples (segment,)."""
+    if not (isinstance(segment, int) and 16 <= segment <= n):
+        raise EstimateError(
+            f"segment: a whole number of samples in [16, {n}] (the recording's length), got {segment!r}"
+        )
+    if not (0 <= overlap < 1):
+        raise EstimateError(f"overlap: a fraction in [0, 1), got {overlap!r}")
+    if not (0 < confidence < 1):
+        raise EstimateError(f"confidence: a fraction in (0, 1), got {confidence!r}")
+    if not line_factor > 1:
+        raise EstimateError(f"line_factor: must exceed 1, got {line_factor!r}")
+    try:
+        return signal.get_window(window, segment)
+    except ValueError as exc:
+        raise EstimateError(f"window: {window!r}: {exc}") from None
+
+
+def _welch(
+    rec: Recording, win: np.ndarray, nover: int, max_frequency_hz: float | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """(f (K,) Hz, S (K, 6, 6) per Hz, exactly Hermitian): Welch's CSD in tdfg's convention, DC,
+    bins above max_frequency_hz and the Nyquist bin (not doubled) left out (E-9)."""
+    x = rec.channels.T
+    # scipy: Pxy = <conj(X) Y>; with x (1, 6, n) and y (6, 1, n), P[i, j] = <conj(X_j) X_i> = S_ij (E-9)
+    f, p = signal.csd(
+        x[None, :, :], x[:, None, :], fs=rec.sample_rate_hz, window=win, noverlap=nover, detrend="constant"
+    )
+    s = np.moveaxis(p, -1, 0)  # (K, 6, 6)
+    keep = f > 0
+    if max_frequency_hz is not None:
+        keep &= f <= max_frequency_hz
+    if len(win) % 2 == 0:
+        keep &= f < rec.sample_rate_hz / 2  # the Nyquist bin is not doubled
+    f, s = f[keep], s[keep]
+    return f, 0.5 * (s + np.conj(np.swapaxes(s, 1, 2)))
+
+
+def _line_spans(auto: np.ndarray, line_factor: float, median_bins: int, lobe_bins: int) -> list[tuple[int, int]]:
+    """The bins (first, last) of each line: a bin far above the running median of any channel's
+    auto-spectrum (K, 6); clusters of peak bins (gaps of one bin merged), each with lobe_bins on
+    either side, split half-way where two lobes would meet (E-11)."""
+    from scipy.ndimage import median_filter
+
+    med = median_filter(auto, size=(median_bins, 1), mode="nearest")
+    peak = np.any(auto > line_factor * np.maximum(med, 1e-300), axis=1)
+    clusters: list[list[int]] = []
+    for ii in np.nonzero(peak)[0].tolist():
+        if clusters and ii - clusters[-1][1] <= 2:
+            clusters[-1][1] = ii
+        else:
+            clusters.append([ii, ii])
+    spans: list[tuple[int, int]] = []
+    for c, (a_, b_) in enumerate(clusters):
+        lo_i = max(a_ - lobe_bins, 0)
+        hi_i = min(b_ + lobe_bins, len(auto) - 1)
+        if c > 0:
+            lo_i = max(lo_i, (clusters[c - 1][1] + a_) // 2 + 1)
+        if c + 1 < len(clusters):
+            hi_i = min(hi_i, (b_ + clusters[c + 1][0]) // 2)
+        spans.append((lo_i, hi_i))
+    return spans
+
+
+def _lines(
+    f: np.ndarray, s: np.ndarray, spans: list[tuple[int, int]]
+) -> tuple[np.ndarray, np.ndarray, list[tuple[float, np.ndarray]]]:
+    """(floor (K, 6, 6) PSD, lobe mask (K,), lines): under each span the floor interpolated from its
+    neighbouring bins, and the excess over it kept as a line, its band CSD (PSD by projection) at
+    the power-weighted frequency (E-11)."""
+    lobe = np.zeros(len(f), bool)
+    floor = s.copy()
+    lines = []
+    df = float(f[1] - f[0])
+    for i, j in spans:
+        lobe[i : j + 1] = True
+        a_i, b_i = max(i - 1, 0), min(j + 1, len(f) - 1)
+        for k in range(i, j + 1):
+            t = (f[k] - f[a_i]) / (f[b_i] - f[a_i]) if b_i > a_i else 0.0
+            floor[k] = (1 - t) * s[a_i] + t * s[b_i]
+        excess = (s[i : j + 1] - floor[i : j + 1]) * df
+        band = psd_projection(np.sum(excess, axis=0))
+        tr = np.real(np.einsum("kii->k", excess[:, :3, :3])) + np.real(np.einsum("kii->k", excess[:, 3:, 3:]))
+        w = np.maximum(tr, 0)
+        f0 = float(np.sum(w * f[i : j + 1]) / np.sum(w)) if np.sum(w) > 0 else float(f[(i + j) // 2])
+        lines.append((f0, band))
+    return psd_projection(floor), lobe, lines
 
 
 def _line_dof(x, win, hop, k_seg, i, j, auto, nu, f, fs) -> float:

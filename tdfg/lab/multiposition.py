@@ -29,7 +29,9 @@ import numpy as np
 from tdfg import errormodel, theory
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
+from tdfg.lab import analysis
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count, least_squares
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 
@@ -134,19 +136,12 @@ class Fit:
 
 def fit(a: np.ndarray, drift: np.ndarray, std_error: np.ndarray | None = None) -> Fit:
     """Fit drift (n, 2) rad/s with design a (n, p); std_error (n, 2) the readings' own."""
-    n, p = a.shape
+    p = a.shape[1]
     rank = np.linalg.matrix_rank(a)
     if rank < p:
         raise st.LabError(f"positions: the design matrix has rank {rank} < {p} unknowns; add positions")
-    coef, *_ = np.linalg.lstsq(a, drift, rcond=None)
-    resid = drift - a @ coef
-    ata_inv = np.linalg.inv(a.T @ a)
-    dof = max(n - p, 1)
-    var_res = (resid**2).sum(axis=0) / dof
-    var_read = (std_error**2).mean(axis=0) if std_error is not None else np.zeros(2)
-    var = np.maximum(var_res, var_read)
-    se = np.sqrt(np.outer(var, np.diag(ata_inv)))
-    return Fit(coef.T, se, float(np.linalg.cond(a)), np.sqrt((resid**2).mean(axis=0)))
+    coef, se, resid = least_squares(a, drift, std_error)
+    return Fit(coef.T, se.T, float(np.linalg.cond(a)), np.sqrt((resid**2).mean(axis=0)))
 
 
 @dataclass
@@ -161,15 +156,8 @@ class MultiPositionResult:
 
 
 def predicted_drift(gyro: Gyro, loop: LoopDesign, station: st.Station, pos: st.Position) -> np.ndarray:
-    """(2,) the error model's total drift in `pos` (every mechanism but the loop's lag)."""
-    terms = errormodel.terms(
-        gyro,
-        loop,
-        st.held(station, pos),
-        gravity_m_s2=tuple(-pos.specific_force_case(station)),
-        only=tuple(n for n in errormodel.MECHANISMS if n != "loop_lag"),
-    )
-    return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+    """(2,) the error model's total drift in `pos` (every mechanism but the loop's lag), rad/s."""
+    return analysis.predicted_drift(gyro, loop, st.held(station, pos), tuple(-pos.specific_force_case(station)))
 
 
 def explicit(gyro: Gyro, station: st.Station) -> dict[str, float]:
@@ -196,6 +184,7 @@ def analyse(
     gyro: Gyro, loop: LoopDesign, station: st.Station, pos: list[st.Position], readings: list[st.Reading]
 ) -> MultiPositionResult:
     """The coefficients from the readings, against the closed form."""
+    check_count(TEST, len(pos), readings)
     a = design_matrix(station, pos)
     known = np.array([p.earth_rate_case(station) for p in pos])
     ind = np.array([r.indicated_rate_rad_s for r in readings])

@@ -46,9 +46,7 @@ def series(gyro: Gyro, loop: LoopDesign, station: st.Station, duration_s: float)
     pos = st.position("spin axis up", x="E", z="U")
     cl = ClosedLoop(gyro, loop, station.options(), output_rate_hz=OUTPUT_RATE_HZ)
     res = cl.run(st.held(station, pos), duration_s, record=True, progress=False)
-    a = res.arrays()
-    sel = a["time_s"] > res.settle_s + 0.5 / OUTPUT_RATE_HZ
-    return (a["indicated_increment_rad"][sel] - a["true_increment_rad"][sel, :2]) * OUTPUT_RATE_HZ
+    return st.drift_series(res, OUTPUT_RATE_HZ)[1]
 
 
 def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> list:

@@ -25,9 +25,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tdfg import closedloop, errormodel, theory
+from tdfg import motion as mo
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count, least_squares, predicted_drift
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 
@@ -107,35 +109,25 @@ def _drift(gyro: Gyro, loop: LoopDesign, station: st.Station, rate: np.ndarray, 
     Earth rate's part across the table axis turns by |w| T over a window T (0.08 rad at full
     scale over 0.1 s), so that its products with the table rate (the cross coupling H W_z theta)
     take their value at the window's middle, not the zero mean of a whole turn."""
-    import tdfg.motion as mo
-
-    terms = errormodel.terms(
-        gyro,
-        loop,
-        mo.ConstantRate(tuple(rate)),
-        gravity_m_s2=tuple(pos.rotation.T @ station.gravity_local()),
-        only=tuple(x for x in errormodel.MECHANISMS if x != "loop_lag"),
-    )
-    return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+    gravity = tuple(pos.rotation.T @ station.gravity_local())
+    return predicted_drift(gyro, loop, mo.ConstantRate(tuple(rate)), gravity)
 
 
-def _fit_axis(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    a = np.column_stack([np.ones_like(w), w, np.abs(w), w**3])
-    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
-    resid = y - a @ coef
-    var = max(float((resid**2).sum()) / max(len(w) - a.shape[1], 1), float((se**2).mean()) if se is not None else 0.0)
-    cov = var * np.linalg.inv(a.T @ a)
-    return coef, np.sqrt(np.diag(cov))
+def _fit(design: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """(coefficients, standard errors) of y against the design's columns (tdfg.lab.analysis.least_squares)."""
+    c, e, _ = least_squares(design, y[:, None], None if se is None else se[:, None])
+    return c[:, 0], e[:, 0]
 
 
-def _fit_cross(w: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
-    """Cross-axis output y = b + M W + q W^2 + c W^3: (coefficients (4,), standard errors (4,));
-    the cubic keeps the spin load's spring change (K theta with dK ~ W^2) out of the slope M."""
-    a = np.column_stack([np.ones_like(w), w, w * w, w**3])
-    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
-    resid = y - a @ coef
-    var = max(float((resid**2).sum()) / max(len(w) - 4, 1), float((se**2).mean()) if se is not None else 0.0)
-    return coef, np.sqrt(var * np.diag(np.linalg.inv(a.T @ a)))
+def _axis_design(w: np.ndarray) -> np.ndarray:
+    """Input-axis output y = b + S W + q |W| + c W^3."""
+    return np.column_stack([np.ones_like(w), w, np.abs(w), w**3])
+
+
+def _cross_design(w: np.ndarray) -> np.ndarray:
+    """Cross-axis output y = b + M W + q W^2 + c W^3: the cubic keeps the spin load's spring change
+    (K theta with dK ~ W^2) out of the slope M."""
+    return np.column_stack([np.ones_like(w), w, w * w, w**3])
 
 
 #: Beyond three standard errors, the relative agreement asked (the time step's share: docs/lab.md).
@@ -162,8 +154,58 @@ CROSS_AXIS_REMAINDER_RAD = 5e-8
 def analyse(
     gyro: Gyro, loop: LoopDesign, station: st.Station, readings: list[st.Reading], fractions=FRACTIONS
 ) -> RateTableResult:
+    """The rate-table coefficients from the readings, against the closed form (module docstring).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station the readings were taken at
+    readings : list of Reading
+        one per run of :func:`tasks` with the same `fractions`, in its order
+    fractions : tuple of float
+        the rates as fractions of the full scale (:func:`full_scale_rad_s`), each turned both ways
+
+    Returns
+    -------
+    RateTableResult
+        per input axis x, y the scale-factor error, asymmetry, nonlinearity at full scale and bias;
+        per pair of axes the cross-axis sensitivity (and, about x and y, its cubic), each with its
+        standard error, closed form and tolerance
+
+    Raises
+    ------
+    LabError
+        the readings are not one per run of :func:`tasks` with these `fractions`
+    """
     runs = _runs(gyro, loop, station, fractions)
+    check_count(TEST, len(runs), readings)
     full = full_scale_rad_s(gyro, loop)
+    known, ind, se, pred = _paired_inputs(gyro, loop, station, runs, readings)
+    n = 2 * len(fractions)
+    coefs: list[Coefficient] = []
+    for a, axis in enumerate("xy"):
+        sl = slice(a * n, (a + 1) * n)
+        coefs += _axis_coefficients(gyro, axis, known[sl, a], ind[sl, a], se[sl, a], pred[sl, a], full)
+    # cross-axis: output b against the rate about axis a (a = x, y, z)
+    for a, axis in enumerate("xyz"):
+        sl = slice(a * n, (a + 1) * n)
+        for b, out in enumerate("xy"):
+            if b != a:
+                y_m, y_p = ind[sl, b] - known[sl, b], pred[sl, b] - known[sl, b]
+                coefs += _cross_coefficients(axis, out, known[sl, a], y_m, se[sl, b], y_p, full)
+    return RateTableResult(coefs, full, readings, {**station.conditions(), "rates_rad_s": rates(gyro, loop, fractions)})
+
+
+def _paired_inputs(
+    gyro: Gyro, loop: LoopDesign, station: st.Station, runs: list, readings: list[st.Reading]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(known input, indicated, standard error, closed form), each the mean over the pair of
+    headings (standard errors in quadrature): the known input is the window's mean case rate with
+    the loop's tracking error of the Earth rate's turning part."""
     known_3 = np.array([m.mean_rate_rad_s(r.t0_s, r.t1_s) for (_, m), r in zip(runs, readings)])
     track = np.array([tracking_error(gyro, loop, m, r.t0_s, r.t1_s) for (_, m), r in zip(runs, readings)])
     known = known_3.copy()
@@ -171,21 +213,40 @@ def analyse(
     ind = np.array([r.indicated_rate_rad_s for r in readings])
     se = np.array([r.std_error_rad_s for r in readings])
     pred = np.array([known[k, :2] + _drift(gyro, loop, station, known_3[k], p) for k, (p, _) in enumerate(runs)])
-    # the pair of headings: means (standard errors in quadrature)
     known, ind, pred = (0.5 * (x[0::2] + x[1::2]) for x in (known, ind, pred))
     se = 0.5 * np.sqrt(se[0::2] ** 2 + se[1::2] ** 2)
-    n = 2 * len(fractions)
-    coefs: list[Coefficient] = []
+    return known, ind, se, pred
 
-    def add(quantity, symbol, kind, value, err, p, tol, note=""):
-        coefs.append(Coefficient(TEST, quantity, symbol, kind, float(value), float(err), float(p), float(tol), note))
 
-    for a, axis in enumerate("xy"):
-        sl = slice(a * n, (a + 1) * n)
-        w = known[sl, a]
-        c, e = _fit_axis(w, ind[sl, a], se[sl, a])
-        cp, _ = _fit_axis(w, pred[sl, a], None)
-        add(
+def _coef(quantity, symbol, kind, value, err, p, tol, note="") -> Coefficient:
+    return Coefficient(TEST, quantity, symbol, kind, float(value), float(err), float(p), float(tol), note)
+
+
+def _axis_coefficients(
+    gyro: Gyro, axis: str, w: np.ndarray, y: np.ndarray, se: np.ndarray, y_pred: np.ndarray, full: float
+) -> list[Coefficient]:
+    """Scale-factor error, asymmetry, nonlinearity at full scale and bias of one input axis."""
+    c, e = _fit(_axis_design(w), y, se)
+    cp, _ = _fit(_axis_design(w), y_pred, None)
+    bounded = abs(gyro.motor.speed_loop_bandwidth_hz / NONLINEARITY_CHECKED_SPEED_LOOP_HZ - 1.0) <= 0.01
+    nonlinearity = Coefficient(
+        TEST,
+        f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
+        f"L_{axis}",
+        "ppm",
+        float(c[3] * full * full),
+        float(e[3] * full * full),
+        float(cp[3] * full * full),
+        float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9) if bounded else None,
+        "closed form: the spin load alone; its remainder depends on the speed loop's bandwidth "
+        + (
+            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it at 10 Hz, docs/lab.md)"
+            if bounded
+            else "and is bounded only at 10 Hz: shown, not checked (docs/lab.md)"
+        ),
+    )
+    return [
+        _coef(
             f"scale-factor error, {axis} axis",
             f"SF_{axis} - 1",
             "ppm",
@@ -193,8 +254,8 @@ def analyse(
             e[1],
             cp[1] - 1.0,
             3 * e[1] + RELATIVE_TOLERANCE * abs(cp[1] - 1.0) + 1e-9,
-        )
-        add(
+        ),
+        _coef(
             f"scale-factor asymmetry, {axis} axis",
             f"A_{axis}",
             "ppm",
@@ -202,29 +263,9 @@ def analyse(
             2 * e[2],
             2 * cp[2] / cp[1],
             6 * e[2] + RELATIVE_TOLERANCE * abs(2 * cp[2]) + 1e-9,
-        )
-        bounded = abs(gyro.motor.speed_loop_bandwidth_hz / NONLINEARITY_CHECKED_SPEED_LOOP_HZ - 1.0) <= 0.01
-        coefs.append(
-            Coefficient(
-                TEST,
-                f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
-                f"L_{axis}",
-                "ppm",
-                float(c[3] * full * full),
-                float(e[3] * full * full),
-                float(cp[3] * full * full),
-                float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9)
-                if bounded
-                else None,
-                "closed form: the spin load alone; its remainder depends on the speed loop's bandwidth "
-                + (
-                    f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it at 10 Hz, docs/lab.md)"
-                    if bounded
-                    else "and is bounded only at 10 Hz: shown, not checked (docs/lab.md)"
-                ),
-            )
-        )
-        add(
+        ),
+        nonlinearity,
+        _coef(
             f"bias on the table, {axis} axis",
             f"B_{axis}",
             "drift",
@@ -232,44 +273,47 @@ def analyse(
             e[0],
             cp[0],
             3 * e[0] + RELATIVE_TOLERANCE * abs(cp[0]) + 1e-10,
+        ),
+    ]
+
+
+def _cross_coefficients(
+    axis: str, out: str, w: np.ndarray, y: np.ndarray, se: np.ndarray, y_pred: np.ndarray, full: float
+) -> list[Coefficient]:
+    """The cross-axis sensitivity of output `out` to the rate w about `axis` (and, about x and y,
+    its cubic at full scale, measured only)."""
+    cm, em = _fit(_cross_design(w), y, se)
+    cpr, _ = _fit(_cross_design(w), y_pred, None)
+    slope, err, slope_p = cm[1], em[1], cpr[1]
+    about_input = axis in "xy"
+    coefs = [
+        _coef(
+            f"cross-axis sensitivity, {out} output to rate about {axis}",
+            f"M_{out}{axis}",
+            "arcsec",
+            slope,
+            err,
+            slope_p,
+            3 * err + RELATIVE_TOLERANCE * abs(slope_p) + CROSS_AXIS_REMAINDER_RAD,
+            "beyond 3 standard errors, an allowance of 0.01 arcsec (docs/lab.md)" if about_input else "",
         )
-    # cross-axis: output b against the rate about axis a (a = x, y, z)
-    for a, axis in enumerate("xyz"):
-        sl = slice(a * n, (a + 1) * n)
-        w = known[sl, a]
-        for b, out in enumerate("xy"):
-            if b == a:
-                continue
-            cm, em = _fit_cross(w, ind[sl, b] - known[sl, b], se[sl, b])
-            cpr, _ = _fit_cross(w, pred[sl, b] - known[sl, b], None)
-            slope, err, slope_p = cm[1], em[1], cpr[1]
-            add(
-                f"cross-axis sensitivity, {out} output to rate about {axis}",
-                f"M_{out}{axis}",
+    ]
+    if about_input:
+        cubic, cubic_err, cubic_p = cm[3] * full**2, em[3] * full**2, cpr[3] * full**2
+        coefs.append(
+            Coefficient(
+                TEST,
+                f"cross-axis nonlinearity at full scale, {out} output to rate about {axis}",
+                f"M3_{out}{axis}",
                 "arcsec",
-                slope,
-                err,
-                slope_p,
-                3 * err + RELATIVE_TOLERANCE * abs(slope_p) + CROSS_AXIS_REMAINDER_RAD,
-                "beyond 3 standard errors, an allowance of 0.01 arcsec (docs/lab.md)" if a < 2 else "",
+                float(cubic),
+                float(cubic_err),
+                float(cubic_p),
+                None,
+                "measured; closed form (the spin load's spring change -2 J N dN) shown, not checked (docs/lab.md)",
             )
-            if a < 2:
-                cubic, cubic_err, cubic_p = cm[3] * full**2, em[3] * full**2, cpr[3] * full**2
-                coefs.append(
-                    Coefficient(
-                        TEST,
-                        f"cross-axis nonlinearity at full scale, {out} output to rate about {axis}",
-                        f"M3_{out}{axis}",
-                        "arcsec",
-                        float(cubic),
-                        float(cubic_err),
-                        float(cubic_p),
-                        None,
-                        "measured; closed form (the spin load's spring change -2 J N dN) shown, not checked "
-                        "(docs/lab.md)",
-                    )
-                )
-    return RateTableResult(coefs, full, readings, {**station.conditions(), "rates_rad_s": rates(gyro, loop, fractions)})
+        )
+    return coefs
 
 
 #: Time constants 1/w_s of the spin motor's speed loop a run settles for at least: the spin load's

@@ -308,18 +308,15 @@ def read(
     cl = ClosedLoop(gyro, loop, station.options(), output_rate_hz=output_rate_hz)
     window = station.window_s if window_s is None else window_s
     res = cl.run(motion, window, settle_s=settle_s, record=True, progress=False)
-    a = res.arrays()
-    t_end = a["time_s"]
     dt = 1.0 / output_rate_hz
-    sel = t_end > res.settle_s + 0.5 * dt
     # the standard error of the window's mean indicated rate is that of its drift (indicated - true
     # per output interval): the input itself is deterministic and known
-    inc = (a["indicated_increment_rad"][sel] - a["true_increment_rad"][sel, :2]) / dt  # (k, 2)
+    t_end, inc = drift_series(res, output_rate_hz)  # (k,), (k, 2)
     w_line = motion.max_frequency_rad_s()
     if w_line > 0:
         # the tracking error of a vibration is deterministic: its lines (and their second harmonics)
         # are fitted out before the batches, which would otherwise hold parts of periods
-        tt = t_end[sel] - 0.5 * dt
+        tt = t_end - 0.5 * dt
         basis = [np.ones_like(tt)]
         for w in (w_line, 2 * w_line):
             basis += [np.cos(w * tt), np.sin(w * tt)]
@@ -344,6 +341,15 @@ def read(
         tuple(res.faults()),
         np.asarray(drift_fit, float),
     )
+
+
+def drift_series(res, output_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """(end times (k,) s, drift (k, 2) rad/s): indicated - true rate over each output interval of a
+    recorded closed-loop run (tdfg.closedloop.RunResult) after its settling."""
+    a = res.arrays()
+    dt = 1.0 / output_rate_hz
+    sel = a["time_s"] > res.settle_s + 0.5 * dt
+    return a["time_s"][sel], (a["indicated_increment_rad"][sel] - a["true_increment_rad"][sel, :2]) / dt
 
 
 def settle_time_s(gyro, loop, time_constants: float = 12.0) -> float:

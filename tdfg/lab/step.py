@@ -29,6 +29,7 @@ from tdfg import motion as mo
 from tdfg import theory
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count
 from tdfg.loop import LoopDesign
 
 #: The table's step: a raised cosine of this duration, s (the 25 Hz loop's time constant is 8 ms; the
@@ -217,6 +218,7 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
     """Rise time, overshoot, settling time and final value of each step against the closed form."""
     from tdfg.lab.sheet import Coefficient
 
+    check_count(TEST, len(_signs(quick)), results)
     coefs = []
     for sign, out in zip(_signs(quick), results):
         sm, lm = out["simulated_metrics"], out["closed_form_metrics"]

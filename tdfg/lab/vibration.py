@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
-from tdfg import errormodel
 from tdfg import motion as mo
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count, predicted_drift
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 from tdfg.units import STANDARD_GRAVITY_M_S2
@@ -156,13 +156,13 @@ def analyse(
     grav = tuple(pos.rotation.T @ station.gravity_local())
     n_hz = gyro.motor.spin_rate_rad_s / (2 * math.pi)
     coefs = []
-    only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
-    for (kind, d, label, f, m), r in zip(runs(gyro, station, quick, frequencies), readings):
+    all_runs = runs(gyro, station, quick, frequencies)
+    check_count(TEST, len(all_runs), readings)
+    for (kind, d, label, f, m), r in zip(all_runs, readings):
         # indicated - true (the case's rate, the Earth's with it), the constant of a fit with the
         # vibration's line and second harmonic: N and 2N are no whole number of loop samples a period
         drift = r.drift_fit_rad_s
-        terms = errormodel.terms(gyro, loop, m, gravity_m_s2=grav, only=only)
-        pred = sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+        pred = predicted_drift(gyro, loop, m, grav)
         # checked below N/4, and for an angular vibration only where the first-order model has a
         # drift to check: a single-axis angular vibration rectifies at second order in it (the
         # unbalanced gyro's 2.7e-4 deg/hr about x at 10 Hz, docs/lab.md), which it leaves out

@@ -183,7 +183,33 @@ def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, pos: list[st.Positi
 def analyse(
     gyro: Gyro, loop: LoopDesign, station: st.Station, pos: list[st.Position], readings: list[st.Reading]
 ) -> MultiPositionResult:
-    """The coefficients from the readings, against the closed form."""
+    """The multi-position coefficients from the readings, against the closed form (module docstring).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station the readings were taken at (its gravity sets the regressors' g)
+    pos : list of Position
+        the dividing-head positions, one per reading (:func:`positions`)
+    readings : list of Reading
+        one per run of :func:`tasks` with the same positions, in their order
+
+    Returns
+    -------
+    MultiPositionResult
+        per input axis x, y the nine coefficients of the model equation (rad/s per g^k) with
+        standard errors, the fit to the error model's drift in the same positions and the
+        tolerances; the design's condition number and the Earth-rate check
+
+    Raises
+    ------
+    LabError
+        the readings are not one per position, or the positions cannot identify the nine unknowns
+    """
     check_count(TEST, len(pos), readings)
     a = design_matrix(station, pos)
     known = np.array([p.earth_rate_case(station) for p in pos])
@@ -250,7 +276,33 @@ def run(
     runner: runner_mod.Runner | None = None,
     progress: bool | None = None,
 ) -> MultiPositionResult:
-    """The multi-position test on `gyro` under `loop` (positions `kind`, see :func:`positions`)."""
+    """The multi-position test: the runs of :func:`tasks` on a runner, then :func:`analyse`.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station, optional
+        the station (default Station(): 45 degrees latitude, standard gravity)
+    kind : str
+        the positions: ``full`` (28) or ``short`` (12), see :func:`positions`
+    runner : tdfg.runner.Runner, optional
+        where the runs go (default: local processes, one per core)
+    progress : bool, optional
+        show a progress bar (default: on a terminal)
+
+    Returns
+    -------
+    MultiPositionResult
+        the coefficients against the closed form (:func:`analyse`)
+
+    Raises
+    ------
+    LabError
+        an unknown `kind`, or positions that cannot identify the unknowns
+    """
     station = station or st.Station()
     pos = positions(kind)
     readings = runner_mod.run(tasks(gyro, loop, station, pos), runner, "multi-position", progress)

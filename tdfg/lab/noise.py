@@ -23,6 +23,7 @@ from tdfg import runner as runner_mod
 from tdfg import theory
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 
@@ -80,8 +81,37 @@ def predicted_arw(gyro: Gyro) -> float | None:
 
 
 def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
+    """The angle random walk per axis from the Allan deviation of the drift series, against the closed form.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station (latitude, gravity, time step, window) the runs were made at
+    results : list
+        the drift series (k, 2) rad/s of :func:`series` (one, or none for a gyro without noise sources)
+    quick : bool
+        the quick form (a shorter record); the analysis is the same
+
+    Returns
+    -------
+    coefficients : list of Coefficient
+        per axis x, y the angle random walk N (rad/sqrt(s)) read at the checked averaging time with
+        its confidence interval, against sqrt(S / 2) / H_c (None with pickoff noise: measured only)
+    details : dict
+        what the sheet's details keep of the runs (JSON-ready)
+
+    Raises
+    ------
+    LabError
+        more than one series
+    """
     if not results:
         return [], {"note": "the gyro has no noise sources (Gyro.noise)"}
+    check_count(TEST, 1, results)
     y = results[0]
     n = len(y)
     taus = np.array([t for t in 2.0 ** np.arange(-9, 4) if t * OUTPUT_RATE_HZ >= 1 and t <= n / OUTPUT_RATE_HZ / 4])

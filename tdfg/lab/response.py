@@ -24,6 +24,7 @@ from tdfg import loopfamily, measure, theory, tuning
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 from tdfg.model import ModelOptions
@@ -89,6 +90,36 @@ PHASE_TOLERANCE_RAD = math.radians(0.05)
 
 
 def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
+    """Gain and phase at each test frequency and the -3 dB bandwidth, against the sampled closed loop.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station (latitude, gravity, time step, window) the runs were made at
+    results : list
+        one dict of :func:`phasor_run` per test frequency (frequency_hz, gain_xx, gain_yx, faults)
+    quick : bool
+        the quick form (three frequencies); the analysis is the same
+
+    Returns
+    -------
+    coefficients : list of Coefficient
+        per frequency |G_xx|, arg G_xx (rad) and |G_yx| against tdfg.loop.closed_loop_response, and
+        the bandwidth interpolated between the two frequencies that bracket 1/sqrt 2 (where two do)
+    details : dict
+        what the sheet's details keep of the runs (JSON-ready)
+
+    Raises
+    ------
+    LabError
+        no results
+    """
+    if not results:
+        raise st.LabError(f"{TEST_RESPONSE}: no runs to analyse")
     coefs = []
     freqs = [r["frequency_hz"] for r in results]
     gains = [abs(r["gain_xx"]) for r in results]
@@ -185,9 +216,37 @@ SPRING_RATE_TOLERANCE = 2e-4
 
 
 def tuning_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
+    """The tuned speed of the free-precession sweep and the spring rate at each speed, against the exact linear model.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station (latitude, gravity, time step, window) the runs were made at
+    results : list
+        the precession runs of :func:`tuning_tasks` (the same `quick`), in its order
+    quick : bool
+        the quick form (shorter runs); the speeds are the same
+
+    Returns
+    -------
+    coefficients : list of Coefficient
+        the tuned speed (rad/s) and the spring rate K = -p H (N m/rad) at each speed, with their tolerances
+    details : dict
+        what the sheet's details keep of the runs (JSON-ready)
+
+    Raises
+    ------
+    LabError
+        the results are not one per task
+    """
     opts = _tuning_options(station)
     t = tuning_tasks(gyro, loop, station, quick)
     rates = [dict(x.inputs)["spin_rate_rad_s"] for x in t]
+    check_count(TEST_TUNING, len(t), results)
     res = tuning.sweep_result(gyro, opts, rates, results)
     n_sim, n_th = res.tuned_speed_simulated_rad_s, res.tuned_speed_analytic_rad_s
     coefs = [

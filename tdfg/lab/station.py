@@ -44,9 +44,31 @@ class LabError(TdfgValueError):
 
 @dataclass(frozen=True)
 class Station:
-    """Where the tests run: latitude (rad), gravity magnitude (m/s^2), model options (time step,
-    compliance model) and the measured window per run (s). Settle times come from the loop's
-    slowest closed-loop pole (tdfg.closedloop.ClosedLoop.default_settle_s)."""
+    """Where the tests run. Settle times come from the loop's slowest closed-loop pole
+    (tdfg.closedloop.ClosedLoop.default_settle_s).
+
+    Parameters
+    ----------
+    latitude_rad : float
+        the station's latitude, rad, in [-pi/2, pi/2]
+    gravity_m_s2 : float
+        the magnitude of gravity, m/s^2, in [0, 100] (down, -z of the local-level frame)
+    earth_rate_rad_s : float
+        the Earth's rotation rate, rad/s (default WGS 84's sidereal rate), below 1e-2
+    timestep_s : float
+        the physics time step, s (tdfg.model.ModelOptions checks it)
+    compliance_model : str
+        how a rotor compliance enters: ``quasi_static`` or ``sprung`` (tdfg.model.ModelOptions)
+    window_s : float
+        the measured window per run, s, positive
+
+    Raises
+    ------
+    LabError
+        a latitude, gravity, Earth rate or window out of range
+    ModelError
+        a time step or compliance model the model builder refuses
+    """
 
     latitude_rad: float = math.radians(45.0)
     gravity_m_s2: float = STANDARD_GRAVITY_M_S2
@@ -300,9 +322,40 @@ def read(
     settle_s: float | None = None,
     output_rate_hz: float = 1000.0,
 ) -> Reading:
-    """Run the gyro under its loop at the station under `motion`: settle (default: 12 time
-    constants of the slowest closed-loop pole), then measure window_s (default the station's).
-    A runner task (see :func:`read_task`)."""
+    """Run the gyro under its loop at the station under `motion`, settle, then read one window.
+
+    A runner task (see :func:`read_task`). The standard error is that of the window's mean drift
+    (indicated - true per output interval) from BATCHES batch means; under a motion with a line,
+    the line and its second harmonic are fitted out first (drift_fit_rad_s).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station (gravity, time step, compliance model, default window)
+    motion : tdfg.motion.Motion
+        the case motion, case axes (such as :func:`held`, :func:`table_rate`)
+    window_s : float, optional
+        the measured window, s (default the station's)
+    settle_s : float, optional
+        the settling before it, s (default 12 time constants of the slowest closed-loop pole)
+    output_rate_hz : float
+        the output rate of the recorded increments, Hz
+
+    Returns
+    -------
+    Reading
+        the window's mean indicated, true and specific-force readings, the drift's standard
+        error and fitted constant, and the run's faults
+
+    Raises
+    ------
+    TdfgError
+        the closed loop's refusal of the gyro, loop or motion (tdfg.closedloop.ClosedLoop.run)
+    """
     from tdfg.closedloop import ClosedLoop
 
     cl = ClosedLoop(gyro, loop, station.options(), output_rate_hz=output_rate_hz)

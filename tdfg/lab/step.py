@@ -215,7 +215,34 @@ def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool) -> lis
 
 
 def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
-    """Rise time, overshoot, settling time and final value of each step against the closed form."""
+    """Rise time, overshoot, settling time and final value of each step against the closed form.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station (latitude, gravity, time step, window) the runs were made at
+    results : list
+        one dict of :func:`run_step` per task of :func:`tasks` (the same `quick`), in its order
+    quick : bool
+        the quick form: one step (positive) instead of one each way
+
+    Returns
+    -------
+    coefficients : list of Coefficient
+        per step, rise time (s), overshoot and final value (ratios) and settling time (s) against
+        the sampled closed loop of the averaged rotor model, with their tolerances
+    details : dict
+        what the sheet's details keep of the runs (JSON-ready)
+
+    Raises
+    ------
+    LabError
+        the results are not one per task
+    """
     from tdfg.lab.sheet import Coefficient
 
     check_count(TEST, len(_signs(quick)), results)

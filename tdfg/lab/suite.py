@@ -142,7 +142,39 @@ def run(
     runner: runner_mod.Runner | None = None,
     progress: bool | None = None,
 ) -> LabResult:
-    """Run the named tests (default all) as one batch; their coefficients in order."""
+    """Run the named tests (default all) as one batch of runs; their coefficients in order.
+
+    Every test's runner tasks are submitted in one map, so that the runner keeps all workers busy
+    and a killed lab resumes from its store.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station, optional
+        the station (default Station(): 45 degrees latitude, standard gravity)
+    which : list of str, optional
+        the tests by name (default every test of TESTS, in its order)
+    quick : bool
+        the quick forms: fewer positions, rates and frequencies, shorter runs
+    runner : tdfg.runner.Runner, optional
+        where the runs go (default: local processes, one per core)
+    progress : bool, optional
+        show a progress bar (default: on a terminal)
+
+    Returns
+    -------
+    LabResult
+        the coefficients of every test (SI, with standard errors, closed forms and tolerances), the
+        details per test and the test conditions
+
+    Raises
+    ------
+    LabError
+        an unknown test name, or a test's own refusal (see each test's analyse)
+    """
     station = station or st.Station()
     which = check_names(list(which) if which is not None else names())
     per = {n: TESTS[n].tasks(gyro, loop, station, quick) for n in which}

@@ -151,6 +151,36 @@ def analyse(
     quick: bool,
     frequencies: list | None = None,
 ):
+    """The rectified drift of every vibration run against the averaged model (module docstring).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station the readings were taken at
+    readings : list of Reading
+        one per run of :func:`runs` (the same `quick` and `frequencies`), in its order
+    quick : bool
+        the quick form (fewer frequencies), as the tasks were made
+    frequencies : list of (str, float), optional
+        (label, Hz) pairs as the tasks were made (default :func:`frequencies_hz`)
+
+    Returns
+    -------
+    coefficients : list of Coefficient
+        per run the x and y drift (rad/s) against the averaged model's, checked below N/4 (and at
+        every frequency for a linear vibration that reaches the rotor through a case-fixed torque)
+    details : dict
+        the readings (JSON-ready)
+
+    Raises
+    ------
+    LabError
+        the readings are not one per run
+    """
     pos = _position()
     fixed = case_fixed_linear_torque(gyro, station)
     grav = tuple(pos.rotation.T @ station.gravity_local())

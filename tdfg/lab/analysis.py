@@ -74,6 +74,12 @@ def least_squares(
     return coef, se, resid
 
 
+def tolerance(std_error: float, predicted: float, relative: float, floor: float, sigmas: float = 3.0) -> float:
+    """The agreement a coefficient is asked: `sigmas` standard errors, the share `relative` of the
+    prediction, and a floor (the resolution below which a prediction counts as zero), SI."""
+    return sigmas * std_error + relative * abs(predicted) + floor
+
+
 def check_count(test: str, runs: int, readings: list) -> None:
     """Refuse readings that are not one per run (a test's analysis pairs them by position)."""
     if len(readings) != runs:

@@ -31,7 +31,7 @@ from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
 from tdfg.lab import analysis
 from tdfg.lab import station as st
-from tdfg.lab.analysis import check_count, least_squares
+from tdfg.lab.analysis import check_count, least_squares, tolerance
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 
@@ -221,7 +221,6 @@ def analyse(
     pred_drift = np.array([predicted_drift(gyro, loop, station, p) for p in pos])
     predicted = fit(a, pred_drift)
     coefs = []
-    g = station.gravity_m_s2
     bias_floor = FLOOR_RAD_S + UNBALANCE_BIAS_SHARE * abs(explicit(gyro, station)["mass_unbalance_rad_s_per_g"])
     for i, axis in enumerate("xy"):
         for j, (suffix, kind, _) in enumerate(TERMS):
@@ -235,7 +234,9 @@ def analyse(
                     float(value),
                     float(err),
                     float(pred),
-                    tolerance(float(err), float(pred), station, g, bias_floor if suffix == "F" else FLOOR_RAD_S),
+                    tolerance(
+                        float(err), float(pred), RELATIVE_TOLERANCE, bias_floor if suffix == "F" else FLOOR_RAD_S
+                    ),
                     "beyond the floor, a share of the mass-unbalance coefficient (docs/lab.md)"
                     if suffix == "F" and bias_floor > FLOOR_RAD_S
                     else "",
@@ -260,12 +261,6 @@ FLOOR_RAD_S = 1e-10
 #: linear in the offset (2.3e-11 at 0.1 um, 5.6e-12 without; docs/lab.md). The bias is asked to
 #: agree within this share of |m dz g / H_c| beyond the floor.
 UNBALANCE_BIAS_SHARE = 1e-5
-
-
-def tolerance(std_error: float, predicted: float, station: st.Station, g: float, floor: float = FLOOR_RAD_S) -> float:
-    """3 standard errors + RELATIVE_TOLERANCE of the prediction + the floor (SI per g^k; the
-    floor is a drift, so it applies per unit regressor)."""
-    return 3.0 * std_error + RELATIVE_TOLERANCE * abs(predicted) + floor
 
 
 def run(

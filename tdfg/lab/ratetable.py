@@ -29,7 +29,7 @@ from tdfg import motion as mo
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
-from tdfg.lab.analysis import check_count, least_squares, predicted_drift
+from tdfg.lab.analysis import check_count, least_squares, predicted_drift, tolerance
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 
@@ -253,7 +253,7 @@ def _axis_coefficients(
             c[1] - 1.0,
             e[1],
             cp[1] - 1.0,
-            3 * e[1] + RELATIVE_TOLERANCE * abs(cp[1] - 1.0) + 1e-9,
+            tolerance(e[1], cp[1] - 1.0, RELATIVE_TOLERANCE, 1e-9),
         ),
         _coef(
             f"scale-factor asymmetry, {axis} axis",
@@ -262,7 +262,7 @@ def _axis_coefficients(
             2 * c[2] / c[1],
             2 * e[2],
             2 * cp[2] / cp[1],
-            6 * e[2] + RELATIVE_TOLERANCE * abs(2 * cp[2]) + 1e-9,
+            tolerance(2 * e[2], 2 * cp[2], RELATIVE_TOLERANCE, 1e-9),
         ),
         nonlinearity,
         _coef(
@@ -272,7 +272,7 @@ def _axis_coefficients(
             c[0],
             e[0],
             cp[0],
-            3 * e[0] + RELATIVE_TOLERANCE * abs(cp[0]) + 1e-10,
+            tolerance(e[0], cp[0], RELATIVE_TOLERANCE, 1e-10),
         ),
     ]
 
@@ -294,7 +294,7 @@ def _cross_coefficients(
             slope,
             err,
             slope_p,
-            3 * err + RELATIVE_TOLERANCE * abs(slope_p) + CROSS_AXIS_REMAINDER_RAD,
+            tolerance(err, slope_p, RELATIVE_TOLERANCE, CROSS_AXIS_REMAINDER_RAD),
             "beyond 3 standard errors, an allowance of 0.01 arcsec (docs/lab.md)" if about_input else "",
         )
     ]

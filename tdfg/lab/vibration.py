@@ -25,7 +25,7 @@ import numpy as np
 from tdfg import motion as mo
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
-from tdfg.lab.analysis import check_count, predicted_drift
+from tdfg.lab.analysis import check_count, predicted_drift, tolerance
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 from tdfg.units import STANDARD_GRAVITY_M_S2
@@ -215,7 +215,7 @@ def analyse(
                     float(drift[k]),
                     float(r.std_error_rad_s[k]),
                     float(pred[k]),
-                    3 * float(r.std_error_rad_s[k]) + RELATIVE_TOLERANCE * abs(float(pred[k])) + FLOOR_RAD_S
+                    tolerance(float(r.std_error_rad_s[k]), float(pred[k]), RELATIVE_TOLERANCE, FLOOR_RAD_S)
                     if checked
                     else None,
                     "" if checked else "measured only: the first-order (averaged) model's value shown, not checked",

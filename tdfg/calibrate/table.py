@@ -127,9 +127,11 @@ def _cell(key: str, v: Any, default_tol: float | None, dash: float) -> tuple[flo
 
 
 def _positive(key: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+    """A positive finite number (tdfg.tomlfile.number, then the sign)."""
+    x = tomlfile.number(key, v, CalibrateError)
+    if not x > 0:
         raise CalibrateError(f"{key}: expected a positive number, got {v!r}")
-    return float(v)
+    return x
 
 
 DEFAULT_DASH = {"sensor": 0.0005, "system": 0.0005, "accel": 0.005}

@@ -72,6 +72,7 @@ class ErrorTable:
     source: str = ""
 
     def get(self, block: str, mechanism: str, axis: int) -> Entry | None:
+        """The entry of `block`, `mechanism` and vehicle `axis` (0, 1, 2), None where the table has none."""
         for e in self.entries:
             if e.key == (block, mechanism, axis):
                 return e

@@ -29,7 +29,9 @@ import numpy as np
 from tdfg import errormodel, theory
 from tdfg import runner as runner_mod
 from tdfg.gyro import Gyro
+from tdfg.lab import analysis
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count, least_squares, tolerance
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 
@@ -134,19 +136,12 @@ class Fit:
 
 def fit(a: np.ndarray, drift: np.ndarray, std_error: np.ndarray | None = None) -> Fit:
     """Fit drift (n, 2) rad/s with design a (n, p); std_error (n, 2) the readings' own."""
-    n, p = a.shape
+    p = a.shape[1]
     rank = np.linalg.matrix_rank(a)
     if rank < p:
         raise st.LabError(f"positions: the design matrix has rank {rank} < {p} unknowns; add positions")
-    coef, *_ = np.linalg.lstsq(a, drift, rcond=None)
-    resid = drift - a @ coef
-    ata_inv = np.linalg.inv(a.T @ a)
-    dof = max(n - p, 1)
-    var_res = (resid**2).sum(axis=0) / dof
-    var_read = (std_error**2).mean(axis=0) if std_error is not None else np.zeros(2)
-    var = np.maximum(var_res, var_read)
-    se = np.sqrt(np.outer(var, np.diag(ata_inv)))
-    return Fit(coef.T, se, float(np.linalg.cond(a)), np.sqrt((resid**2).mean(axis=0)))
+    coef, se, resid = least_squares(a, drift, std_error)
+    return Fit(coef.T, se.T, float(np.linalg.cond(a)), np.sqrt((resid**2).mean(axis=0)))
 
 
 @dataclass
@@ -161,15 +156,8 @@ class MultiPositionResult:
 
 
 def predicted_drift(gyro: Gyro, loop: LoopDesign, station: st.Station, pos: st.Position) -> np.ndarray:
-    """(2,) the error model's total drift in `pos` (every mechanism but the loop's lag)."""
-    terms = errormodel.terms(
-        gyro,
-        loop,
-        st.held(station, pos),
-        gravity_m_s2=tuple(-pos.specific_force_case(station)),
-        only=tuple(n for n in errormodel.MECHANISMS if n != "loop_lag"),
-    )
-    return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+    """(2,) the error model's total drift in `pos` (every mechanism but the loop's lag), rad/s."""
+    return analysis.predicted_drift(gyro, loop, st.held(station, pos), tuple(-pos.specific_force_case(station)))
 
 
 def explicit(gyro: Gyro, station: st.Station) -> dict[str, float]:
@@ -195,7 +183,34 @@ def tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, pos: list[st.Positi
 def analyse(
     gyro: Gyro, loop: LoopDesign, station: st.Station, pos: list[st.Position], readings: list[st.Reading]
 ) -> MultiPositionResult:
-    """The coefficients from the readings, against the closed form."""
+    """The multi-position coefficients from the readings, against the closed form (module docstring).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station the readings were taken at (its gravity sets the regressors' g)
+    pos : list of Position
+        the dividing-head positions, one per reading (:func:`positions`)
+    readings : list of Reading
+        one per run of :func:`tasks` with the same positions, in their order
+
+    Returns
+    -------
+    MultiPositionResult
+        per input axis x, y the nine coefficients of the model equation (rad/s per g^k) with
+        standard errors, the fit to the error model's drift in the same positions and the
+        tolerances; the design's condition number and the Earth-rate check
+
+    Raises
+    ------
+    LabError
+        the readings are not one per position, or the positions cannot identify the nine unknowns
+    """
+    check_count(TEST, len(pos), readings)
     a = design_matrix(station, pos)
     known = np.array([p.earth_rate_case(station) for p in pos])
     ind = np.array([r.indicated_rate_rad_s for r in readings])
@@ -206,7 +221,6 @@ def analyse(
     pred_drift = np.array([predicted_drift(gyro, loop, station, p) for p in pos])
     predicted = fit(a, pred_drift)
     coefs = []
-    g = station.gravity_m_s2
     bias_floor = FLOOR_RAD_S + UNBALANCE_BIAS_SHARE * abs(explicit(gyro, station)["mass_unbalance_rad_s_per_g"])
     for i, axis in enumerate("xy"):
         for j, (suffix, kind, _) in enumerate(TERMS):
@@ -220,7 +234,9 @@ def analyse(
                     float(value),
                     float(err),
                     float(pred),
-                    tolerance(float(err), float(pred), station, g, bias_floor if suffix == "F" else FLOOR_RAD_S),
+                    tolerance(
+                        float(err), float(pred), RELATIVE_TOLERANCE, bias_floor if suffix == "F" else FLOOR_RAD_S
+                    ),
                     "beyond the floor, a share of the mass-unbalance coefficient (docs/lab.md)"
                     if suffix == "F" and bias_floor > FLOOR_RAD_S
                     else "",
@@ -247,12 +263,6 @@ FLOOR_RAD_S = 1e-10
 UNBALANCE_BIAS_SHARE = 1e-5
 
 
-def tolerance(std_error: float, predicted: float, station: st.Station, g: float, floor: float = FLOOR_RAD_S) -> float:
-    """3 standard errors + RELATIVE_TOLERANCE of the prediction + the floor (SI per g^k; the
-    floor is a drift, so it applies per unit regressor)."""
-    return 3.0 * std_error + RELATIVE_TOLERANCE * abs(predicted) + floor
-
-
 def run(
     gyro: Gyro,
     loop: LoopDesign,
@@ -261,7 +271,33 @@ def run(
     runner: runner_mod.Runner | None = None,
     progress: bool | None = None,
 ) -> MultiPositionResult:
-    """The multi-position test on `gyro` under `loop` (positions `kind`, see :func:`positions`)."""
+    """The multi-position test: the runs of :func:`tasks` on a runner, then :func:`analyse`.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station, optional
+        the station (default Station(): 45 degrees latitude, standard gravity)
+    kind : str
+        the positions: ``full`` (28) or ``short`` (12), see :func:`positions`
+    runner : tdfg.runner.Runner, optional
+        where the runs go (default: local processes, one per core)
+    progress : bool, optional
+        show a progress bar (default: on a terminal)
+
+    Returns
+    -------
+    MultiPositionResult
+        the coefficients against the closed form (:func:`analyse`)
+
+    Raises
+    ------
+    LabError
+        an unknown `kind`, or positions that cannot identify the unknowns
+    """
     station = station or st.Station()
     pos = positions(kind)
     readings = runner_mod.run(tasks(gyro, loop, station, pos), runner, "multi-position", progress)

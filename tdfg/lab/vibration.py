@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
-from tdfg import errormodel
 from tdfg import motion as mo
 from tdfg.gyro import Gyro
 from tdfg.lab import station as st
+from tdfg.lab.analysis import check_count, predicted_drift, tolerance
 from tdfg.lab.sheet import Coefficient
 from tdfg.loop import LoopDesign
 from tdfg.units import STANDARD_GRAVITY_M_S2
@@ -151,18 +151,48 @@ def analyse(
     quick: bool,
     frequencies: list | None = None,
 ):
+    """The rectified drift of every vibration run against the averaged model (module docstring).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        the gyro tested
+    loop : LoopDesign
+        its rebalance loop
+    station : Station
+        the station the readings were taken at
+    readings : list of Reading
+        one per run of :func:`runs` (the same `quick` and `frequencies`), in its order
+    quick : bool
+        the quick form (fewer frequencies), as the tasks were made
+    frequencies : list of (str, float), optional
+        (label, Hz) pairs as the tasks were made (default :func:`frequencies_hz`)
+
+    Returns
+    -------
+    coefficients : list of Coefficient
+        per run the x and y drift (rad/s) against the averaged model's, checked below N/4 (and at
+        every frequency for a linear vibration that reaches the rotor through a case-fixed torque)
+    details : dict
+        the readings (JSON-ready)
+
+    Raises
+    ------
+    LabError
+        the readings are not one per run
+    """
     pos = _position()
     fixed = case_fixed_linear_torque(gyro, station)
     grav = tuple(pos.rotation.T @ station.gravity_local())
     n_hz = gyro.motor.spin_rate_rad_s / (2 * math.pi)
     coefs = []
-    only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
-    for (kind, d, label, f, m), r in zip(runs(gyro, station, quick, frequencies), readings):
+    all_runs = runs(gyro, station, quick, frequencies)
+    check_count(TEST, len(all_runs), readings)
+    for (kind, d, label, f, m), r in zip(all_runs, readings):
         # indicated - true (the case's rate, the Earth's with it), the constant of a fit with the
         # vibration's line and second harmonic: N and 2N are no whole number of loop samples a period
         drift = r.drift_fit_rad_s
-        terms = errormodel.terms(gyro, loop, m, gravity_m_s2=grav, only=only)
-        pred = sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
+        pred = predicted_drift(gyro, loop, m, grav)
         # checked below N/4, and for an angular vibration only where the first-order model has a
         # drift to check: a single-axis angular vibration rectifies at second order in it (the
         # unbalanced gyro's 2.7e-4 deg/hr about x at 10 Hz, docs/lab.md), which it leaves out
@@ -185,7 +215,7 @@ def analyse(
                     float(drift[k]),
                     float(r.std_error_rad_s[k]),
                     float(pred[k]),
-                    3 * float(r.std_error_rad_s[k]) + RELATIVE_TOLERANCE * abs(float(pred[k])) + FLOOR_RAD_S
+                    tolerance(float(r.std_error_rad_s[k]), float(pred[k]), RELATIVE_TOLERANCE, FLOOR_RAD_S)
                     if checked
                     else None,
                     "" if checked else "measured only: the first-order (averaged) model's value shown, not checked",

@@ -52,14 +52,13 @@ ENVIRONMENTS = {
 def predictions(gyro, env: env_mod.Environment, real) -> dict[str, np.ndarray]:
     """Asymmetry drift (2,) rad/s: Gaussian, lines, and the realisation's own."""
     lp = loop_mod.preset("25hz", gyro, scale_factor_asymmetry=A)
-    grid = env.grid_rad_s()
-    f = grid / (2 * math.pi)
-    spectra = env.csd_hz(f) / (2 * math.pi)
-    lines = tuple(x / (2 * math.pi) for x in env.line_csd_hz(f))
-    kw = {"grid_rad_s": grid, "spectra": spectra, "gravity_m_s2": (0.0, 0.0, 0.0), "only": ("torquer_asymmetry",)}
+    spectrum = env.spectrum()
+    kw = {"gravity_m_s2": (0.0, 0.0, 0.0), "only": ("torquer_asymmetry",)}
     out = {
-        "gaussian": errormodel.terms(gyro, lp, **kw)["torquer_asymmetry"].drift_rad_s,
-        "lines": errormodel.terms(gyro, lp, line_spectra=lines or None, **kw)["torquer_asymmetry"].drift_rad_s,
+        "gaussian": errormodel.terms(gyro, lp, spectrum=spectrum.without_lines(), **kw)[
+            "torquer_asymmetry"
+        ].drift_rad_s,
+        "lines": errormodel.terms(gyro, lp, spectrum=spectrum, **kw)["torquer_asymmetry"].drift_rad_s,
     }
     out["realisation"] = errormodel.terms(
         gyro, lp, real.motion(), gravity_m_s2=(0.0, 0.0, 0.0), only=("torquer_asymmetry",)

@@ -82,9 +82,7 @@ def main() -> None:
     for loop in ("25hz", "50hz"):
         t0 = time.monotonic()
         system = sy.load_system("sdg1", loop_override=loop)
-        grid = env.grid_rad_s()
-        spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-        ens = sy.totals(sepp.predict(system, env.density_rad_s, grid, spectra=spectra))
+        ens = sy.totals(sepp.predict(system, env.spectrum()))
         t_ens = time.monotonic() - t0
         t0 = time.monotonic()
         real = sy.realise(env, args.period, args.seed, system)
@@ -96,7 +94,7 @@ def main() -> None:
         for s in range(100, 100 + args.seeds):
             r = sy.realise(env, args.period, s, system)
             w = 2 * np.pi * r.frequency_hz
-            att, acc = sepp.system_level(system, w, sepp.line_spectra(r.phasors), np.ones(len(w)))
+            att, acc = sepp.system_level(system, environment.Spectrum.of_lines(w, r.phasors))
             spread.append(np.concatenate([sum(att.values()), sum(acc.values())]))
         sd = np.std(spread, axis=0)
         run = sy.simulate(system, real, progress=False)

@@ -39,21 +39,12 @@ def drifts_deg_hr(env: envmod.Environment, mechanism: str = "torquer_asymmetry",
     the preset is calibrated with the whole spectrum Gaussian (lines=False)."""
     g = gyro_mod.load("sdg1")
     lp = loop_mod.preset("25hz", g, scale_factor_asymmetry=50e-6)
-    grid = env.grid_rad_s()
-    f = grid / (2 * math.pi)
-    spectra = env.csd_hz(f) / (2 * math.pi)
-    peaks = [x / (2 * math.pi) for x in env.line_csd_hz(f)] if lines else []
+    spectrum = env.spectrum() if lines else env.spectrum().without_lines()
     b = np.zeros((6, 6))
     b[:3, :3] = b[3:, 3:] = GYRO2
     out = []
     for t6 in (np.eye(6), b):
-        res = errormodel.terms(
-            g,
-            lp,
-            grid_rad_s=grid,
-            spectra=t6 @ spectra @ t6.T,
-            line_spectra=tuple(t6 @ x @ t6.T for x in peaks) or None,
-        )
+        res = errormodel.terms(g, lp, spectrum=spectrum.transformed(t6))
         out.append(res[mechanism].drift_rad_s)
     return np.array([out[0][0], out[0][1], out[1][0]]) * DEG_HR
 
@@ -124,9 +115,7 @@ def rate_rows_deg_hr(env: envmod.Environment) -> np.ndarray:
 
     g = gyro_mod.load("sdg1")
     system = sepp.default_system(g, loop_mod.preset("25hz", g))
-    grid = env.grid_rad_s()
-    spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    rows = sepp.sensor_level(system, spectra, grid)
+    rows = sepp.sensor_level(system, env.spectrum().without_lines())
     return np.concatenate([rows["anisoinertia"], rows["cross_coupling"]]) * DEG_HR
 
 

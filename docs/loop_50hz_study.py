@@ -21,7 +21,6 @@ import dataclasses
 import functools
 import itertools
 import json
-import math
 import sys
 
 import numpy as np
@@ -67,8 +66,7 @@ def design_for_3db(target_hz: float, gyro, damping_gain: float) -> float | None:
 
 
 def predict(env, system) -> dict:
-    grid = env.grid_rad_s()
-    pred = sepp.predict(system, env.density_rad_s, grid, spectra=env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi))
+    pred = sepp.predict(system, env.spectrum())
     return {"sensor": pred.sensor_drift_rad_s, "system": pred.system_drift_rad_s, "accel": pred.system_accel_m_s2}
 
 

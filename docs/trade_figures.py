@@ -6,15 +6,15 @@ import time
 import matplotlib
 import numpy as np
 
+from tdfg import environment, trade
 from tdfg import gyro as gyro_mod
-from tdfg import trade
 
 # headroom above the curves, so the legend (placed by trade.plot where it fits best) covers none
 matplotlib.rcParams["axes.ymargin"] = 0.35
 g = gyro_mod.load("sdg1")
 summary = {}
 for name in ("ch46c", "broadband", "harmonic"):
-    env = trade.load_environment(name)
+    env = environment.load_environment(name)
     t0 = time.monotonic()
     res = trade.sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 100).tolist()})
     t_spec = time.monotonic() - t0

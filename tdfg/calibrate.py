@@ -120,7 +120,7 @@ def _sensor_functionals(system: sepp.System, grid: np.ndarray, wt: np.ndarray) -
     for mg in system.gyros:
         r = mg.matrix()
         t6 = sepp.motion_rotation(r)  # vehicle -> case motion: rows h_case T6 act on vehicle S
-        ctx = errormodel.Context(mg.gyro, mg.loop, None, None, None, None, tuple(r.T @ g_v))
+        ctx = errormodel.Context(mg.gyro, mg.loop, None, None, None, tuple(r.T @ g_v))
 
         def mean(a, b, ctx=ctx, t6=t6):
             const = errormodel.mean_product(a, b, ctx.comps)
@@ -222,7 +222,7 @@ def grid_map(system: sepp.System, grid_rad_s: np.ndarray) -> GridMap:
     grid = np.asarray(grid_rad_s, float)
     if np.any(grid <= 0):
         raise CalibrateError("grid_rad_s: frequencies must be positive (the coning integrals divide by w)")
-    wt = sepp.trapezoid_weights(grid)
+    wt = env_mod.trapezoid_weights(grid)
     sens, var = _sensor_functionals(system, grid, wt)
     att, acc = _system_functionals(system, grid, wt)
     rows: dict[tuple[str, str, int], Lin] = {}
@@ -493,13 +493,8 @@ class Support:
     harmonic: np.ndarray
 
     def widths_hz(self) -> np.ndarray:
-        """integral of each node's hat function (Hz)."""
-        x = self.nodes_hz
-        d = np.diff(x)
-        w = np.zeros_like(x)
-        w[:-1] += d / 2
-        w[1:] += d / 2
-        return w
+        """integral of each node's hat function (Hz): the trapezoid rule's weights."""
+        return env_mod.trapezoid_weights(self.nodes_hz)
 
     def describe(self) -> str:
         h = self.nodes_hz[self.harmonic]
@@ -944,22 +939,8 @@ def _solve(prob, solver: str) -> str:
 # --------------------------------------------------------------------------- output
 
 
-CSV_PAIRS = [(a, b) for a in range(6) for b in range(a, 6)]
-
-
-def csd_csv_text(nodes_hz: np.ndarray, csd_hz: np.ndarray, comment: str = "") -> str:
-    """The project's CSD table (tdfg.environment.read_csd_csv): frequency_hz and the 21 complex
-    entries S:A:B (A <= B) per Hz, exact to the last bit (17 significant digits)."""
-    lines = [f"# {c}" for c in comment.splitlines() if c] if comment else []
-    ch = env_mod.CHANNELS
-    lines.append(",".join(["frequency_hz"] + [f"S:{ch[a]}:{ch[b]}" for a, b in CSV_PAIRS]))
-    for f, s in zip(nodes_hz, csd_hz):
-        cells = [f"{f:.17g}"]
-        for a, b in CSV_PAIRS:
-            z = s[a, b]
-            cells.append(f"{z.real:.17g}" if a == b else f"{z.real:.17g}{z.imag:+.17g}j")
-        lines.append(",".join(cells))
-    return "\n".join(lines) + "\n"
+CSV_PAIRS = env_mod.CSV_PAIRS
+csd_csv_text = env_mod.csd_csv_text  # the project's CSD table, beside read_csd_csv
 
 
 def write_environment(path: str | Path, result: Result, comment: str = "") -> Path:

@@ -8,7 +8,6 @@ import math
 import sys
 
 from tdfg import gyro as gyro_mod
-from tdfg import units
 from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.gyro import GyroError
 from tdfg.model import ModelOptions
@@ -174,35 +173,22 @@ def _motion(args: argparse.Namespace):
 
 
 def _environment_motion(args: argparse.Namespace):
-    """One period of a seeded realisation of --env, band-limited to what the loop's sampling
-    resolves (ClosedLoop refuses faster motion)."""
-    from tdfg import environment, limits, sim
+    """One period of a seeded realisation of --env that the loop can follow
+    (tdfg.environment.realise_followable)."""
+    from tdfg import environment, sim
     from tdfg import loop as loop_mod
 
     env = environment.load_environment(args.env)
     option = "--duration" if args.period is None else "--period"
     period = args.duration if args.period is None else args.period
-    if not (math.isfinite(period) and period > 0):
-        raise OptionError(f"{option}: must be a positive finite number of seconds, got {period!r}")
     g = _load_gyro(args.gyro, args.gimbals)
-    sample_rate = loop_mod.load(args.loop, g).sample_rate_hz
-    if args.sample_rate is not None:
-        sample_rate = args.sample_rate
+    sample_rate = loop_mod.load(args.loop, g).sample_rate_hz if args.sample_rate is None else args.sample_rate
+    plan = environment.followable(env, period, [sample_rate], key=option)
     if math.isfinite(args.duration) and math.isfinite(args.timestep) and args.timestep > 0:
         settle = args.settle if args.settle is not None and math.isfinite(args.settle) else 0.0
         sim.check_run_length(g, args.timestep, args.duration + max(settle, 0.0), args.max_steps)
-    f_max = loop_mod.max_motion_frequency_hz(sample_rate)  # ClosedLoop's limit, with a margin
-    rate = sample_rate / 2  # realisation samples: Nyquist well above f_max
-    if not period * rate >= 8:
-        raise OptionError(
-            f"{option}: {period:g} s is shorter than the realisation's 8 samples at {rate:g} Hz "
-            f"(at least {8 / rate:g} s)"
-        )
-    limits.check_memory(environment.realisation_bytes(period * rate), f"{option} {period:g} s (the realisation)")
-    n = round(period * rate)
-    fraction = environment.realisable_fraction(env, n / rate, rate, f_max)
-    _band_check(fraction, f"the {n / rate:g} s realisation of {env.name} up to {f_max:g} Hz", args.allow_band_loss)
-    real = env.realise(n / rate, rate, args.seed, max_frequency_hz=f_max)
+    _band_check(plan.fraction, plan.describe(env.name), args.allow_band_loss)
+    real = environment.realise_followable(env, period, args.seed, [sample_rate], allow_band_loss=True, key=option)
     args.realised_fraction = environment.realised_fraction(env, real)
     return real.motion()
 
@@ -360,16 +346,24 @@ def cmd_trade(args: argparse.Namespace) -> int:
             fixed[k] = float(v)
         except ValueError:
             raise OptionError(f"--set {k}: expected a number, got {v!r}") from None
-    if not (math.isfinite(args.manoeuvre_rate) and args.manoeuvre_rate >= 0):
-        raise OptionError(f"--manoeuvre-rate: must be a finite rate >= 0, got {args.manoeuvre_rate!r}")
-    if args.multibody and not (math.isfinite(args.period) and 0.05 <= args.period <= 20):
-        raise OptionError(f"--period: must lie in [0.05, 20] s, got {args.period!r}")
+    options = {"manoeuvre_rate_rad_s": "--manoeuvre-rate", "period_s": "--period"}
+    try:  # the library's checks, its key named as the option
+        trade.check_sweep(axes, fixed, args.manoeuvre_rate)
+        if args.multibody:
+            trade.check_period(args.period)
+    except trade.TradeError as exc:
+        key, sep, rest = str(exc).partition(":")
+        if sep and key in options:
+            raise OptionError(f"{options[key]}:{rest}") from None
+        raise
     if args.plot is not None:
         files.check_image(args.plot, "--plot")
     if args.multibody and not args.no_cache and args.cache is not None:
         files.check_folder(args.cache, "--cache")
     g = _load_gyro(args.gyro, None)
-    env = trade.load_environment(args.env)
+    from tdfg import environment
+
+    env = environment.load_environment(args.env)
     points = math.prod(len(v) for v in axes.values())
     if points > args.max_points:
         per_point = 4e-5 * len(env.grid_hz())  # measured: about 0.06 s on ch46c's 1400-point grid
@@ -377,8 +371,11 @@ def cmd_trade(args: argparse.Namespace) -> int:
             f"--sweep: {points} points, about {points * per_point:.3g} s of spectral prediction; the limit is "
             f"{args.max_points:g} points (--max-points to raise it)"
         )
-    _band_check(env.grid_fraction(env.grid_hz()), "the spectral prediction's grid", args.allow_band_loss)
-    res = trade.sweep(env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate)
+    spectrum = env.spectrum()
+    _band_check(spectrum.grid_fraction, "the spectral prediction's grid", args.allow_band_loss)
+    res = trade.sweep(
+        env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate, allow_band_loss=True, spectrum=spectrum
+    )
     if args.multibody:
         from tdfg import runner
 
@@ -393,7 +390,7 @@ def cmd_trade(args: argparse.Namespace) -> int:
             _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", args.allow_band_loss)
 
         with runner.from_arguments(args, "out/trade/.cache", None if not args.json else False) as r:
-            trade.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r)
+            trade.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r, allow_band_loss=True)
             print(runner.report_line(r, "trade multibody"), file=sys.stderr)
     if args.plot is not None:
         trade.plot(res, args.plot)
@@ -441,61 +438,38 @@ def cmd_terms(args: argparse.Namespace) -> int:
     return 0 if all(r.within_tolerance() for r in results) else 1
 
 
-BLOCKS = (
-    ("sensor_drift", "sensor_drift_deg_hr", "Gyro drift (deg/hr)"),
-    ("system_drift", "system_drift_deg_hr", "System drift (deg/hr)"),
-    ("system_accel", "system_accel_error_ug", "System acceleration (ug)"),
-)
-
-
-def _in_units(rows: dict, block: str) -> dict:
-
-    f = units.UG_PER_M_S2 if block == "system_accel" else units.DEG_HR_PER_RAD_S
-    return {k: (v * f).tolist() for k, v in rows.items()}
-
-
 def cmd_sepp(args: argparse.Namespace) -> int:
     import time
 
-    from tdfg import environment, sepp
-    from tdfg import loop as loop_mod
+    from tdfg import environment, limits, sepp, trade
+    from tdfg import sim as sim_mod
     from tdfg import system as system_mod
 
     if args.period is not None and not (math.isfinite(args.period) and args.period > 0):
         raise OptionError(f"--period: must be a positive finite number of seconds, got {args.period!r}")
     if args.asymmetry is not None and not (math.isfinite(args.asymmetry) and abs(args.asymmetry) < 0.1):
         raise OptionError(f"--asymmetry: must be a finite fraction below 0.1, got {args.asymmetry!r}")
-    from tdfg import limits, trade
-    from tdfg import sim as sim_mod
-
     t0 = time.monotonic()
     env = environment.load_environment(args.env)
     sysd = system_mod.load_system(args.system, loop_override=args.loop, asymmetry=args.asymmetry)
-    grid = env.grid_rad_s()
-    grid_fraction = env.grid_fraction(grid / (2 * math.pi))
-    _band_check(grid_fraction, "the spectral prediction's grid", args.allow_band_loss)
+    spectrum = env.spectrum()
+    for what, fraction in sepp.band_fractions(sysd, spectrum):
+        _band_check(fraction, what, args.allow_band_loss)
     t_sub = sysd.computer.sub_interval_s
-    _band_check(
-        env.variance_fraction(0.0, 0.5 / t_sub),
-        f"the computer's band (up to its Nyquist frequency {0.5 / t_sub:g} Hz, computer.sub_interval_s)",
-        args.allow_band_loss,
-    )
     if args.simulate:  # the simulation's work, estimated before any of it (or the prediction) starts
         period = 1.2 if args.period is None else args.period
-        g0 = sysd.gyros[0].gyro
-        sim_mod.check_run_length(g0, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
+        sim_mod.check_run_length(sysd.gyros[0].gyro, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
         limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
-        f_max = min(loop_mod.max_motion_frequency_hz(mg.loop.sample_rate_hz) for mg in sysd.gyros)
+        rates = [mg.loop.sample_rate_hz for mg in sysd.gyros]
         n = round(period / t_sub)
-        fraction = environment.realisable_fraction(env, n * t_sub, 1.0 / t_sub, f_max)
-        if not any(fraction > 0):
+        plan = environment.followable(env, n * t_sub, rates, sample_rate_hz=1.0 / t_sub, key="--period")
+        if not any(plan.fraction > 0):
             raise OptionError(f"--period: {period:g} s realises no line the loops resolve (too short)")
-        _band_check(fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
+        _band_check(plan.fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
         system_mod.check_simulable(sysd, period, "--period")  # whole updates, before the prediction
-    spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    pred = sepp.predict(sysd, env.density_rad_s, grid, title=system_mod.describe(sysd), spectra=spectra)
+    pred = sepp.predict(sysd, spectrum, title=system_mod.describe(sysd), allow_band_loss=True)
     spectral_s = time.monotonic() - t0
-    faults = trade.linear_range_faults(sysd, spectra, grid)
+    faults = trade.linear_range_faults(sysd, spectrum)
     u = pred.in_units()
     out: dict = {
         "environment": env.name,
@@ -504,7 +478,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         "system_drift_deg_hr": {k: v.tolist() for k, v in u["system_deg_hr"].items()},
         "system_accel_error_ug": {k: v.tolist() for k, v in u["system_accel_ug"].items()},
         "spectral_wall_s": spectral_s,
-        "grid_variance_fraction": dict(zip(environment.CHANNELS, grid_fraction.tolist())),
+        "grid_variance_fraction": dict(zip(environment.CHANNELS, spectrum.grid_fraction.tolist())),
         "faults": faults,
     }
     text = [pred.table(vehicle=env.description or env.name, gyro=sysd.gyros[0].gyro.name)]
@@ -513,18 +487,13 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         text.append("linear range: " + "; ".join(faults) + ": the prediction above assumes the linear regime")
     status = 0
     if args.simulate:
-        real = system_mod.realise(env, period, args.seed, sysd)
+        real = system_mod.realise(env, period, args.seed, sysd, allow_band_loss=True)
         fraction = environment.realised_fraction(env, real)
         lines = system_mod.predict_lines(sysd, real.motion())
         run = system_mod.simulate(sysd, real, progress=None if not args.json else False, max_steps=args.max_steps)
-        ens = system_mod.totals(pred)
-        lin = system_mod.totals(lines)
-        sim = run.as_dict()
-        out["simulated"] = {key: _in_units({"total": sim[b]}, b) for b, key, _ in BLOCKS}
-        out["predicted_for_realisation"] = {
-            key: {**_in_units(getattr(lines, attr), b), **_in_units({"total": lin[b]}, b)}
-            for (b, key, _), attr in zip(BLOCKS, ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2"))
-        }
+        comparison = system_mod.comparison(pred, lines, run)
+        out["simulated"] = comparison["simulated"]
+        out["predicted_for_realisation"] = comparison["predicted_for_realisation"]
         out["simulation"] = {
             "period_s": run.duration_s,
             "seed": args.seed,
@@ -538,13 +507,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
             f"Multibody system, one {run.duration_s:g} s period of {env.name} (seed {args.seed}), "
             f"{run.wall_s:.0f} s wall: totals per block"
         )
-        text.append(f"{'':28}{'axis':>5}{'simulated':>12}{'lines':>12}{'sim/lines':>11}{'ensemble':>12}")
-        for b, _, title in BLOCKS:
-            f = units.UG_PER_M_S2 if b == "system_accel" else units.DEG_HR_PER_RAD_S
-            for k in range(3):
-                s_, l_, e_ = sim[b][k] * f, lin[b][k] * f, ens[b][k] * f
-                ratio = f"{s_ / l_:11.3f}" if l_ != 0 else f"{'-':>11}"
-                text.append(f"{title if k == 0 else '':28}{'xyz'[k]:>5}{s_:12.4f}{l_:12.4f}{ratio}{e_:12.4f}")
+        text.append(comparison["table"])
         text.append(f"environment variance realised: {environment.format_fraction(fraction)}")
         if run.faults:
             text.append("faults: " + "; ".join(run.faults))

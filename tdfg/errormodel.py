@@ -28,9 +28,11 @@ from tdfg import loop as loop_mod
 from tdfg import model as model_mod
 from tdfg import motion as mo
 from tdfg import theory
+from tdfg.environment.spectrum import EnvError, Spectrum
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
+from tdfg.meanabs import folded_gaussian, mean_abs_lines, mean_abs_mixture
 
 
 class ErrorModelError(TdfgValueError):
@@ -65,9 +67,17 @@ class Signals:
         self.speed_bw = 2 * math.pi * gyro.motor.speed_loop_bandwidth_hz
         self._cache: dict[float, np.ndarray] = {}
         self._f_cache: dict[float, np.ndarray] = {}
-        self._grid_cache: dict[bytes, np.ndarray] = {}
-        self._f_grid_cache: dict[bytes, np.ndarray] = {}
         self._discrete = loop_mod.discretise(loop)
+        self._grid: np.ndarray | None = None  # the spectrum's grid (on_grid), evaluated once
+        self._grid_theta = self._grid_f = np.zeros((0, 2, 2), complex)
+
+    def on_grid(self, w: np.ndarray) -> None:
+        """Evaluate the loop and theta once on a spectrum's grid `w` (k,): rows asked on that very
+        array take them from here."""
+        self._grid = None
+        f = self._f(w)
+        self._grid, self._grid_f = w, f
+        self._grid_theta = self._solve_theta(w)
 
     def theta(self, w) -> np.ndarray:
         """(2, 6) (or (k, 2, 6)): rotor deflection per unit motion, theta = (A + F)^-1 (H_c J - I s) W."""
@@ -83,15 +93,17 @@ class Signals:
         return self._cache[w]
 
     def _theta_grid(self, w: np.ndarray) -> np.ndarray:
-        key = w.tobytes()
-        if key not in self._grid_cache:
-            s = 1j * w
-            a = (self.i * s * s + self.k)[:, None, None] * np.eye(2) + (self.h * s)[:, None, None] * loop_mod.R2
-            t = np.zeros((len(w), 2, 6), complex)
-            rhs = self.hc * loop_mod.J2 - (self.i * s)[:, None, None] * np.eye(2)
-            t[:, :, :2] = np.linalg.solve(a + self._f(w), rhs)
-            self._grid_cache[key] = t
-        return self._grid_cache[key]
+        if w is self._grid:
+            return self._grid_theta
+        return self._solve_theta(w)
+
+    def _solve_theta(self, w: np.ndarray) -> np.ndarray:
+        s = 1j * w
+        a = (self.i * s * s + self.k)[:, None, None] * np.eye(2) + (self.h * s)[:, None, None] * loop_mod.R2
+        t = np.zeros((len(w), 2, 6), complex)
+        rhs = self.hc * loop_mod.J2 - (self.i * s)[:, None, None] * np.eye(2)
+        t[:, :, :2] = np.linalg.solve(a + self._f(w), rhs)
+        return t
 
     def torque(self, w) -> np.ndarray:
         """(2, 6): rebalance torque M = F theta."""
@@ -103,12 +115,9 @@ class Signals:
 
     def _f(self, w) -> np.ndarray:
         if np.ndim(w):
-            key = np.asarray(w, float).tobytes()
-            if key not in self._f_grid_cache:
-                self._f_grid_cache[key] = loop_mod.loop_transfer_grid(
-                    self.loop, 1j * np.asarray(w, float), self._discrete
-                )
-            return self._f_grid_cache[key]
+            if w is self._grid:
+                return self._grid_f
+            return loop_mod.loop_transfer_grid(self.loop, 1j * np.asarray(w, float), self._discrete)
         f = self._f_cache.get(w)
         if f is None:
             f = (
@@ -161,22 +170,15 @@ def mean_product(a: Row, b: Row, comps: list[Component]) -> float:
     return total
 
 
-def mean_product_spectral(
-    a: Row,
-    b: Row,
-    density: Callable[[float], np.ndarray],
-    grid_rad_s: np.ndarray,
-    spectra: np.ndarray | None = None,
-) -> float:
-    """<a b> = integral Re(h_a S h_b^H) dw over a one-sided cross-spectral density (trapezoid);
-    `spectra` (k, 6, 6), where given, is the density already tabulated on the grid."""
-    if spectra is None:
-        spectra = np.array([density(w) for w in grid_rad_s])
-    grid = np.asarray(grid_rad_s, float)
+def mean_product_spectral(a: Row, b: Row, spectrum: Spectrum, values: np.ndarray | None = None) -> float:
+    """<a b> = integral Re(h_a S h_b^H) dw over a one-sided cross-spectral density, by the
+    spectrum's rule; `values` (k, 6, 6), where given, replace spectrum.values (a line part)."""
+    grid = spectrum.grid_rad_s
     ha = np.broadcast_to(a(grid), (len(grid), 6))  # rows take the whole grid at once (Signals)
     hb = np.broadcast_to(b(grid), (len(grid), 6))
-    vals = np.real(np.einsum("ni,nij,nj->n", ha, spectra, np.conj(hb)))
-    return float(np.trapezoid(vals, grid_rad_s))
+    s = spectrum.values if values is None else values
+    vals = np.real(np.einsum("ni,nij,nj->n", ha, s, np.conj(hb)))
+    return float(spectrum.integrate(vals))
 
 
 # --------------------------------------------------------------------------- the mechanisms
@@ -214,19 +216,16 @@ class Context:
         gyro: Gyro,
         loop: LoopDesign,
         motion: mo.Motion | None,
-        density: Callable[[float], np.ndarray] | None,
-        grid_rad_s: np.ndarray | None,
+        spectrum: Spectrum | None,
         spin_rate_rad_s: float | None,
         gravity_m_s2,
     ) -> None:
-        if density is not None and grid_rad_s is None:
-            raise ErrorModelError("grid_rad_s: needed with a density")
         self.gyro, self.loop = gyro, loop
         self.sg = sg = Signals(gyro, loop, spin_rate_rad_s)
         self.comps = components(motion if motion is not None else mo.Motion(), gravity_m_s2)
-        self.density, self.grid_rad_s = density, grid_rad_s
-        self._spectra: np.ndarray | None = None  # the density tabulated on the grid, when first needed
-        self.line_spectra: tuple[np.ndarray, ...] = ()  # parts of the density that are lines
+        self.spectrum = spectrum  # the random part, with its line parts
+        if spectrum is not None:
+            sg.on_grid(spectrum.grid_rad_s)
         self.dc = _dc(self.comps)  # the constant part of the motion (6,)
         self.alpha = motion.mean_angular_accel_rad_s2() if motion is not None else np.zeros(3)  # rate ramps
         r = gyro.rotor
@@ -250,15 +249,9 @@ class Context:
     def mean(self, a: Row, b: Row) -> float:
         """<a b> over the deterministic components and the random part."""
         total = mean_product(a, b, self.comps)
-        if self.density is not None and self.grid_rad_s is not None:
-            total += mean_product_spectral(a, b, self.density, self.grid_rad_s, self.spectra())
+        if self.spectrum is not None:
+            total += mean_product_spectral(a, b, self.spectrum)
         return total
-
-    def spectra(self) -> np.ndarray | None:
-        """The density tabulated on the grid (k, 6, 6), computed on first use."""
-        if self._spectra is None and self.density is not None and self.grid_rad_s is not None:
-            self._spectra = np.array([self.density(w) for w in self.grid_rad_s])
-        return self._spectra
 
     def mean1(self, a: Row) -> float:
         """Mean of one signal: its w = 0 part (the random part has zero mean)."""
@@ -542,56 +535,66 @@ def terms(
     loop: LoopDesign,
     motion: mo.Motion | None = None,
     *,
+    spectrum: Spectrum | None = None,
     density: Callable[[float], np.ndarray] | None = None,
     grid_rad_s: np.ndarray | None = None,
     spin_rate_rad_s: float | None = None,
     gravity_m_s2=(0.0, 0.0, -9.81),
     only: tuple[str, ...] | None = None,
-    spectra: np.ndarray | None = None,
-    line_spectra: tuple[np.ndarray, ...] | None = None,
 ) -> dict[str, Term]:
-    """Every mechanism's rectified drift (rad/s, case x and y).
+    """Every mechanism's rectified drift, case x and y (the report's Table 4.4-1).
 
-    Args:
-        gyro, loop: the instrument and its rebalance loop.
-        motion: a deterministic motion (its components, including gravity), or None for rest.
-        density: optionally a zero-mean random part, a one-sided cross-spectral density per rad/s,
-            ``density(w) -> (6, 6)`` complex over (W_x, W_y, W_z rad/s, f_x, f_y, f_z m/s^2) in case
-            axes, integrated over ``grid_rad_s`` (k,) rad/s.
-        spin_rate_rad_s: the running spin rate (default: the gyro's).
-        gravity_m_s2: gravity (3,) in case axes.
-        only: mechanism names to evaluate (default all of MECHANISMS).
-        spectra: the density already tabulated on grid_rad_s, (k, 6, 6) (saves evaluating it).
-        line_spectra: the parts of the density that are lines, each (k, 6, 6) on grid_rad_s: a
-            sinusoid of constant amplitude whose frequency wanders over the part (an environment's
-            peaks, Environment.line_csd_hz); the rest is Gaussian. Only <|x|> (the torquer
-            asymmetry) tells them apart (docs/error_model.md, "Lines and a Gaussian part").
+    Parameters
+    ----------
+    gyro : Gyro
+        the instrument.
+    loop : LoopDesign
+        its rebalance loop.
+    motion : Motion or None, optional
+        a deterministic motion (its components, gravity added), case axes; None: at rest.
+    spectrum : Spectrum or None, optional
+        a zero-mean random part, the one-sided CSD per rad/s over (W_x, W_y, W_z rad/s,
+        f_x, f_y, f_z m/s^2) in case axes; its line parts (Spectrum.lines: a sinusoid of constant
+        amplitude whose frequency wanders over the part) differ from a Gaussian only in <|x|>,
+        the torquer asymmetry (docs/error_model.md, "Lines and a Gaussian part").
+    density : callable or None, optional
+        instead of `spectrum`: ``density(w) -> (6, 6)`` per rad/s, tabulated on `grid_rad_s`
+        (Spectrum.tabulate), all of it Gaussian.
+    grid_rad_s : (k,) ndarray of float or None, optional
+        the grid of `density`, rad/s, increasing.
+    spin_rate_rad_s : float or None, optional
+        the running spin rate, rad/s (default: the gyro's).
+    gravity_m_s2 : (3,) sequence of float, optional
+        gravity in case axes, m/s^2.
+    only : tuple of str or None, optional
+        mechanism names to evaluate (default all of MECHANISMS, in their order).
 
-    Returns: {mechanism name: Term} with (2,) drifts in rad/s.
-    Raises: MotionError for a motion with no closed-form components; ErrorModelError for bad input.
+    Returns
+    -------
+    dict of str to Term
+        per mechanism, its drift_rad_s (2,) (case x, y, rad/s) and the report's approximation.
+
+    Raises
+    ------
+    ErrorModelError
+        for an unknown mechanism, a density without its grid or with a spectrum, or a density
+        that is not a finite (6, 6) matrix on the grid.
+    MotionError
+        for a motion with no closed-form components.
     """
     names = tuple(MECHANISMS) if only is None else only
     unknown = [n for n in names if n not in MECHANISMS]
     if unknown:
         raise ErrorModelError(f"only: unknown mechanism(s) {unknown}; known: {', '.join(MECHANISMS)}")
-    if spectra is not None and density is None:
-        density = _tabulated(np.asarray(grid_rad_s, float), spectra)
-    ctx = Context(gyro, loop, motion, density, grid_rad_s, spin_rate_rad_s, gravity_m_s2)
-    if spectra is not None:
-        ctx._spectra = np.asarray(spectra)
-    if line_spectra:
-        if density is None or grid_rad_s is None:
-            raise ErrorModelError("line_spectra: needs the density they are part of (density or spectra)")
-        n_grid = len(np.asarray(grid_rad_s))
-        ctx.line_spectra = tuple(np.asarray(x, complex) for x in line_spectra)
-        if any(x.shape != (n_grid, 6, 6) for x in ctx.line_spectra):
-            raise ErrorModelError(f"line_spectra: each must be (k, 6, 6) on the grid of {n_grid}")
+    if density is not None:
+        if spectrum is not None or grid_rad_s is None:
+            raise ErrorModelError("density: give it with its grid_rad_s, and not beside a spectrum")
+        try:
+            spectrum = Spectrum.tabulate(density, grid_rad_s)
+        except EnvError as exc:
+            raise ErrorModelError(str(exc)) from None
+    ctx = Context(gyro, loop, motion, spectrum, spin_rate_rad_s, gravity_m_s2)
     return {n: MECHANISMS[n](ctx) for n in names}
-
-
-def _tabulated(grid: np.ndarray, spectra: np.ndarray) -> Callable[[float], np.ndarray]:
-    table = {float(w): s for w, s in zip(grid, spectra)}
-    return lambda w: table[float(w)]
 
 
 def _dc(comps: list[Component]) -> np.ndarray:
@@ -600,7 +603,7 @@ def _dc(comps: list[Component]) -> np.ndarray:
 
 def _mean_abs(row: Row, ctx: Context) -> float:
     """<|x|> of a signal: exact over a long window for deterministic components; for a random part,
-    that of a Gaussian with the deterministic mean."""
+    that of a Gaussian with the deterministic mean, its line parts as lines (meanabs)."""
     comps = ctx.comps
     dc = float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
     lines = [c for c in comps if c.frequency_rad_s != 0]
@@ -610,91 +613,13 @@ def _mean_abs(row: Row, ctx: Context) -> float:
         u = np.array([c.phasor for c in lines])
         p = np.sum(np.broadcast_to(row(w), u.shape) * u, axis=-1)
         osc = [(float(wk), complex(pk)) for wk, pk in zip(w, p)]
-    if ctx.density is not None and ctx.grid_rad_s is not None and ctx.line_spectra:
-        spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
-        var_lines = [mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, s) for s in ctx.line_spectra]
+    spectrum = ctx.spectrum
+    if spectrum is None:
+        return mean_abs_lines(dc, osc)
+    spectral = mean_product_spectral(row, row, spectrum)
+    if spectrum.lines:
+        var_lines = [mean_product_spectral(row, row, spectrum, s) for s in spectrum.lines]
         gauss_var = max(spectral - sum(var_lines), 0.0)
         amps = [math.sqrt(2 * v) for v in var_lines] + [abs(p) for _, p in osc]
         return mean_abs_mixture(dc, amps, math.sqrt(gauss_var))
-    if ctx.density is not None and ctx.grid_rad_s is not None:
-        spectral = mean_product_spectral(row, row, ctx.density, ctx.grid_rad_s, ctx.spectra())
-        var = spectral + sum(0.5 * abs(p) ** 2 for _, p in osc)
-        sd = math.sqrt(var)
-        if sd == 0:
-            return abs(dc)
-        return sd * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * var)) + dc * math.erf(dc / (sd * math.sqrt(2)))
-    return mean_abs_lines(dc, osc)
-
-
-def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: int = 200001) -> float:
-    """E|x| of x = dc + sum_i A_i cos(phi_i) + g: sinusoids of amplitudes A_i with independent
-    uniform phases and a Gaussian g of standard deviation sigma, from the characteristic function
-    phi(u) = e^{i u dc} e^{-sigma^2 u^2 / 2} prod J0(A_i u) (docs/error_model.md, "Lines and a
-    Gaussian part"):  E|x| = (2/pi) integral_0^inf (1 - Re phi(u)) / u^2 du.
-    One line alone gives (2/pi) A, no line sqrt(2/pi) sigma (with the dc: the folded Gaussian)."""
-    from scipy.special import j0
-
-    amps = [a for a in amplitudes if a > 0]
-    if not amps:
-        if sigma == 0:
-            return abs(dc)
-        return sigma * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * sigma * sigma)) + dc * math.erf(
-            dc / (sigma * math.sqrt(2))
-        )
-    if len(amps) == 1 and sigma == 0 and dc == 0:
-        return 2 / math.pi * amps[0]
-    scale = math.sqrt(sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc)
-    # u in units of 1/scale: the integrand is 1/2 near 0 (times the variance) and falls as 1/u^2;
-    # beyond u_max the oscillating part is bounded by |phi| / u^2 and dropped, the 1/u^2 part exact
-    u_max = 400.0 / scale
-    u = np.linspace(0.0, u_max, points)[1:]
-    phi = np.cos(u * dc) * np.exp(-0.5 * (sigma * u) ** 2)
-    for a in amps:
-        phi = phi * j0(a * u)
-    f = (1 - phi) / (u * u)
-    var = sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc
-    head = var / 2 * u[0]  # integral over [0, u_1]: the integrand tends to var / 2
-    body = float(np.trapezoid(f, u))
-    return 2 / math.pi * (head + body + 1 / u_max)
-
-
-def _fundamental(w: np.ndarray) -> float | None:
-    """A common fundamental w0 of the frequencies w (every w a whole multiple of w0 to 1e-9), tried
-    as the smallest frequency or spacing divided by 1 to 16; None if none is found below 2^18 w0."""
-    u = np.unique(w)
-    base = float(np.min(np.concatenate([u, np.diff(u)])))
-    for j in range(1, 17):
-        w0 = base / j
-        k = u / w0
-        if k.max() < 2**18 and np.all(np.abs(k - np.rint(k)) < 1e-9 * np.maximum(k, 1.0)):
-            return w0
-    return None
-
-
-def mean_abs_lines(dc: float, lines: list[tuple[float, complex]]) -> float:
-    """<|x|> of x(t) = dc + sum Re(p e^{i w t}) over lines (w > 0, p), rad/s and the signal's unit.
-
-    Lines on a common fundamental w0 (a realisation's bins): x is periodic in 2 pi / w0 and its mean
-    |x| is taken over one period on at least 32 samples per period of the highest line and 2^16 in
-    all (the mean of samples of a periodic function with kinks at its zero crossings: 1.3e-9
-    relative for 200 lines against 2^22 samples, where the former 400001 samples over 200 periods
-    of the lowest line gave 1.4e-4), from one inverse real FFT. Otherwise over 200 periods of the
-    lowest line on 400001 samples. Lines with p = 0 are left out."""
-    osc = [(w, p) for w, p in lines if p != 0]
-    if not osc:
-        return abs(dc)
-    if len(osc) == 1 and abs(dc) <= 1e-12 * abs(osc[0][1]):
-        return 2 / math.pi * abs(osc[0][1])
-    w = np.array([w for w, _ in osc])
-    p = np.array([p for _, p in osc], complex)
-    w0 = _fundamental(w)
-    if w0 is not None:
-        k = np.rint(w / w0).astype(int)
-        n = max(2**16, 1 << int(math.ceil(math.log2(32 * int(k.max()) + 2))))
-        spec = np.zeros(n // 2 + 1, complex)
-        np.add.at(spec, k, p * (n / 2))  # irfft: x_m = (2/n) Re(X_k e^{2 pi i k m / n})
-        sig = dc + np.fft.irfft(spec, n)
-        return float(np.mean(np.abs(sig)))
-    t = np.linspace(0.0, 400 * math.pi / float(w.min()), 400001)
-    sig = dc + sum(np.real(pk * np.exp(1j * wk * t)) for wk, pk in zip(w, p))
-    return float(np.mean(np.abs(sig)))
+    return folded_gaussian(dc, spectral + sum(0.5 * abs(p) ** 2 for _, p in osc))

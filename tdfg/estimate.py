@@ -360,28 +360,9 @@ def realisation_of(rec: Recording, max_frequency_hz: float | None = None, name: 
     n = len(rec.time_s)
     spec = np.fft.rfft(rec.channels, axis=0) * 2 / n  # phasors: x = sum Re(z e^{i w t})
     k = np.arange(1, (n + 1) // 2)
-    f = k * rec.sample_rate_hz / n
     if max_frequency_hz is not None:
-        k, f = k[f <= max_frequency_hz], f[f <= max_frequency_hz]
-    z = spec[k]
-    period = n / rec.sample_rate_hz
-    w = 2 * np.pi * f
-    zw, zf = z[:, :3], z[:, 3:]
-    x = env_mod._lines_to_time(n, k, np.concatenate([zw, 1j * w[:, None] * zw, zf], axis=1))
-    return env_mod.Realisation(
-        time_s=np.arange(n) / rec.sample_rate_hz,
-        rate_rad_s=x[:, :3],
-        angular_accel_rad_s2=x[:, 3:6],
-        specific_force_m_s2=x[:, 6:],
-        specific_force_centre_m_s2=x[:, 6:],
-        frequency_hz=f,
-        phasors=z,
-        lever_arm_m=(0.0, 0.0, 0.0),
-        period_s=period,
-        sample_rate_hz=rec.sample_rate_hz,
-        seed=0,
-        name=name,
-    )
+        k = k[k * rec.sample_rate_hz / n <= max_frequency_hz]
+    return env_mod.Realisation.from_phasors(n, rec.sample_rate_hz, k, spec[k], name=name)
 
 
 # --------------------------------------------------------------------------- command line

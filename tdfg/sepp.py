@@ -25,13 +25,14 @@ closed_loop_response / sinc^2 at every frequency (tested).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from tdfg import environment, errormodel, strapdown
+from tdfg import errormodel, strapdown
 from tdfg import loop as loop_mod
+from tdfg.environment import Environment, Spectrum, band_loss
+from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
@@ -189,8 +190,12 @@ def vehicle_transfers(system: System, w_rad_s: np.ndarray) -> dict[str, np.ndarr
     """Indicated vehicle rate per unit vehicle motion, (n, 3, 6) per part; parts add to the total."""
     w = np.asarray(w_rad_s, float)
     out = {key: np.zeros((len(w), 3, 6), complex) for key in ("rate",) + LINEAR_MECHANISMS}
+    done: list[tuple[MountedGyro, dict[str, np.ndarray]]] = []  # the report's two gyros share one design
     for mg in system.gyros:
-        tr = case_transfers(mg.gyro, mg.loop, w)
+        tr = next((t for m, t in done if m.gyro is mg.gyro and m.loop is mg.loop), None)
+        if tr is None:
+            tr = case_transfers(mg.gyro, mg.loop, w)
+            done.append((mg, tr))
         t6 = motion_rotation(mg.matrix())
         for a in mg.supplies:
             c, sign = mg.case_axis(a)
@@ -200,17 +205,6 @@ def vehicle_transfers(system: System, w_rad_s: np.ndarray) -> dict[str, np.ndarr
 
 
 # --------------------------------------------------------------------------- system-level means
-
-
-def trapezoid_weights(grid_rad_s: np.ndarray) -> np.ndarray:
-    g = np.asarray(grid_rad_s, float)
-    if g.ndim != 1 or len(g) < 2 or np.any(np.diff(g) <= 0):
-        raise SeppError("grid_rad_s: expected an increasing 1-D grid of at least two points")
-    wt = np.zeros_like(g)
-    dg = np.diff(g)
-    wt[:-1] += dg / 2
-    wt[1:] += dg / 2
-    return wt
 
 
 def coning_rate(
@@ -235,34 +229,53 @@ def sculling_rate(
 
 
 def system_level(
-    system: System, w_rad_s: np.ndarray, spectra: np.ndarray, weights: np.ndarray
+    system: System, spectrum: Spectrum, *, accel: bool = True
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
-    """(attitude drift rad/s, specific-force error m/s^2) per row, vehicle axes, for spectra (n, 6, 6)
-    at frequencies w (n,) with quadrature weights (n,): a density on a grid (trapezoid weights) or
-    lines (weight 1, spectra (1/2) U U^H). Zero frequencies are left out (phi has zero mean)."""
-    w = np.asarray(w_rad_s, float)
-    keep = w > 0
-    w, spectra, weights = w[keep], np.asarray(spectra)[keep], np.asarray(weights, float)[keep]
+    """The system-level rows: the computed frame's drift and the processed specific force's error.
+
+    Parameters
+    ----------
+    system : System
+        the gyros, their mountings and the computer.
+    spectrum : Spectrum
+        the motion in vehicle axes: a density on a grid (trapezoid weights) or lines
+        (Spectrum.of_lines: weight 1, values (1/2) U U^H). Zero frequencies are left out (phi has
+        zero mean); line parts play no role here (mean products only).
+    accel : bool, optional
+        also the specific-force rows (False: the attitude rows alone, the second dict empty).
+
+    Returns
+    -------
+    (dict of str to (3,) ndarray, dict of str to (3,) ndarray)
+        attitude drift (rad/s) and specific-force error (m/s^2) per row, vehicle axes.
+    """
+    sp = spectrum.positive()
+    w, spectra, weights = sp.grid_rad_s, sp.values, sp.weights
     tr = vehicle_transfers(system, w)
     truth = np.zeros((len(w), 3, 6), complex)
     truth[:, :, :3] = np.eye(3)
     rate = tr["rate"]
-    att, acc = {}, {}
-    c_rate, s_rate = coning_rate(rate, spectra, w, weights), sculling_rate(rate, spectra, w, weights)
+    att: dict[str, np.ndarray] = {}
+    acc: dict[str, np.ndarray] = {}
+    c_rate = coning_rate(rate, spectra, w, weights)
     att["undetected_coning"] = c_rate - coning_rate(truth, spectra, w, weights)
-    acc["undetected_sculling"] = s_rate - sculling_rate(truth, spectra, w, weights)
+    if accel:
+        s_rate = sculling_rate(rate, spectra, w, weights)
+        acc["undetected_sculling"] = s_rate - sculling_rate(truth, spectra, w, weights)
     total = rate.copy()
     for key in LINEAR_MECHANISMS:
         if not np.any(tr[key]):
             continue
         q = rate + tr[key]
         att[key] = coning_rate(q, spectra, w, weights) - c_rate
-        acc[key] = sculling_rate(q, spectra, w, weights) - s_rate
+        if accel:
+            acc[key] = sculling_rate(q, spectra, w, weights) - s_rate
         total = total + tr[key]
     cp = system.computer
     r = strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples)
     att["algorithm"] = coning_rate(total, spectra, w, weights, r)
-    acc["algorithm"] = sculling_rate(total, spectra, w, weights, r)
+    if accel:
+        acc["algorithm"] = sculling_rate(total, spectra, w, weights, r)
     return att, acc
 
 
@@ -321,39 +334,34 @@ class Prediction:
         return "\n".join(lines)
 
 
-def _tabulate(density: Callable[[float], np.ndarray], grid: np.ndarray) -> np.ndarray:
-    s = np.array([np.asarray(density(float(w)), complex) for w in grid])
-    if s.shape != (len(grid), 6, 6):
-        raise SeppError(f"density: expected a (6, 6) matrix per frequency, got {s.shape[1:]}")
-    if not np.all(np.isfinite(s)):
-        raise SeppError("density: must be finite on the grid")
-    return s
+def sensor_level(system: System, spectrum: Spectrum, gravity_m_s2=None) -> dict[str, np.ndarray]:
+    """Each gyro's errormodel.terms drift with the spectrum in its case axes, mapped to the vehicle
+    axes it supplies (Sy-1).
 
+    Parameters
+    ----------
+    system : System
+        the gyros, their mountings and the computer.
+    spectrum : Spectrum
+        the motion in vehicle axes; its line parts, if any, enter the torquer asymmetry as lines.
+    gravity_m_s2 : (3,) sequence of float or None, optional
+        gravity in vehicle axes, replacing the system's (zero: the motion-induced part alone).
 
-def sensor_level(
-    system: System,
-    spectra: np.ndarray,
-    grid_rad_s: np.ndarray,
-    gravity_m_s2=None,
-    line_spectra: tuple[np.ndarray, ...] | None = None,
-) -> dict[str, np.ndarray]:
-    """Each gyro's errormodel.terms drift with the density in its case axes, mapped to the vehicle
-    axes it supplies (Sy-1). `gravity_m_s2` (vehicle axes) replaces the system's (zero: the
-    motion-induced part alone); `line_spectra` (each (k, 6, 6), vehicle axes) are the parts of the
-    density that are lines (errormodel.terms)."""
+    Returns
+    -------
+    dict of str to (3,) ndarray of float
+        drift per mechanism (SENSOR_NAMES' values), rad/s, vehicle axes.
+    """
     out: dict[str, np.ndarray] = {}
     g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, float)
     for mg in system.gyros:
         r = mg.matrix()
-        t6 = motion_rotation(r)
         res = errormodel.terms(
             mg.gyro,
             mg.loop,
-            grid_rad_s=grid_rad_s,
-            spectra=t6 @ spectra @ t6.T,
+            spectrum=spectrum.transformed(motion_rotation(r)),
             gravity_m_s2=tuple(r.T @ g_v),
             only=tuple(SENSOR_NAMES),
-            line_spectra=tuple(t6 @ x @ t6.T for x in line_spectra) if line_spectra else None,
         )
         for key, name in SENSOR_NAMES.items():
             row = out.setdefault(name, np.zeros(3))
@@ -363,46 +371,84 @@ def sensor_level(
     return out
 
 
+def band_fractions(system: System, spectrum: Spectrum) -> list[tuple[str, np.ndarray]]:
+    """What a prediction's result rests on, as (what, fraction (6,) of each channel's variance it
+    keeps): the grid (Spectrum.grid_fraction) and the computer's band up to its Nyquist frequency."""
+    t_sub = system.computer.sub_interval_s
+    return [
+        ("the spectral prediction's grid", spectrum.grid_fraction),
+        (
+            f"the computer's band (up to its Nyquist frequency {0.5 / t_sub:g} Hz, computer.sub_interval_s)",
+            spectrum.variance_fraction(0.0, math.pi / t_sub),
+        ),
+    ]
+
+
 def predict(
-    system: System,
-    density: Callable[[float], np.ndarray],
-    grid_rad_s: np.ndarray,
-    title: str = "",
-    spectra: np.ndarray | None = None,
-    line_spectra: tuple[np.ndarray, ...] | None = None,
+    system: System, spectrum: Spectrum, title: str = "", *, lines: bool = False, allow_band_loss: bool = False
 ) -> Prediction:
-    """The SEPP table for a one-sided cross-spectral density (vehicle axes, per rad/s) on a grid;
-    `spectra` (k, 6, 6), where given, is the density already tabulated on the grid (e.g.
-    Environment.csd_hz(grid / 2 pi) / 2 pi, vectorised); `line_spectra` the parts of it that are
-    lines, tabulated alike (predict_environment passes an environment's peaks)."""
-    grid = np.asarray(grid_rad_s, float)
-    weights = trapezoid_weights(grid)
-    if spectra is None:
-        spectra = _tabulate(density, grid)
-    else:
-        spectra = np.asarray(spectra, complex)
-        if spectra.shape != (len(grid), 6, 6) or not np.all(np.isfinite(spectra)):
-            raise SeppError(f"spectra: expected finite (k, 6, 6) on the grid of {len(grid)}, got {spectra.shape}")
-    try:  # Hermitian and positive semidefinite, checked unit-free (coherence-normalised)
-        environment.check_spectra("spectra", spectra, [f" at {w:g} rad/s" for w in grid])
-    except environment.EnvError as exc:
-        raise SeppError(str(exc)) from None
-    sensor = sensor_level(system, spectra, grid, line_spectra=line_spectra)
-    att, acc = system_level(system, grid, spectra, weights)
+    """The SEPP table (the report's Table 5.2-2) for a vibration spectrum.
+
+    Parameters
+    ----------
+    system : System
+        the gyros, their mountings and the computer.
+    spectrum : Spectrum
+        the one-sided CSD per rad/s in vehicle axes on its grid.
+    title : str, optional
+        the table's title.
+    lines : bool, optional
+        take the spectrum's line parts (an environment's peaks) as lines in the sensor level
+        (only the torquer asymmetry's <|M|> tells them apart); False: all of it Gaussian.
+    allow_band_loss : bool, optional
+        accept a spectrum whose grid, or the computer's band, keeps less than 1 - MATERIAL_LOSS
+        of a channel's variance (band_fractions).
+
+    Returns
+    -------
+    Prediction
+
+    Raises
+    ------
+    SeppError
+        for values that are not Hermitian positive semidefinite, or a material loss of variance
+        unless allow_band_loss.
+    """
+    spectrum.check("spectra", SeppError)  # Hermitian and positive semidefinite, checked unit-free
+    for what, fraction in band_fractions(system, spectrum):
+        loss = band_loss(fraction, what)
+        if loss is not None and not allow_band_loss:
+            raise SeppError(f"{loss}: the rest lies outside its band (allow_band_loss to accept it)")
+    sensor = sensor_level(system, spectrum if lines else spectrum.without_lines())
+    att, acc = system_level(system, spectrum)
     return Prediction(sensor, att, acc, title)
 
 
-def predict_environment(system: System, env, title: str = "", lines: bool = True) -> Prediction:
-    """predict() for a tdfg.environment.Environment on its own grid, its peaks as lines (constant
-    amplitude; `lines=False`: the whole spectrum Gaussian, as before)."""
-    grid = env.grid_rad_s()
-    f = grid / (2 * math.pi)
-    spectra = env.csd_hz(f) / (2 * math.pi)
-    line = tuple(x / (2 * math.pi) for x in env.line_csd_hz(f)) if lines else None
-    return predict(system, env.density_rad_s, grid, title, spectra=spectra, line_spectra=line)
+def predict_environment(
+    system: System, env: Environment, title: str = "", lines: bool = True, allow_band_loss: bool = False
+) -> Prediction:
+    """predict() for an environment on its own grid (Environment.spectrum).
 
+    Parameters
+    ----------
+    system : System
+        the gyros, their mountings and the computer.
+    env : Environment
+        the vibration environment, vehicle axes.
+    title : str, optional
+        the table's title.
+    lines : bool, optional
+        the peaks as lines (constant amplitude); False: the whole spectrum Gaussian.
+    allow_band_loss : bool, optional
+        as for predict.
 
-def line_spectra(phasors: np.ndarray) -> np.ndarray:
-    """(n, 6, 6) spectra (1/2) U U^H of deterministic lines U (n, 6) for system_level (weights 1)."""
-    u = np.asarray(phasors, complex)
-    return 0.5 * u[:, :, None] * np.conj(u[:, None, :])
+    Returns
+    -------
+    Prediction
+
+    Raises
+    ------
+    SeppError
+        as predict.
+    """
+    return predict(system, env.spectrum(), title, lines=lines, allow_band_loss=allow_band_loss)

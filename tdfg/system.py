@@ -26,7 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from tdfg import errormodel, sepp, strapdown, tomlfile
+from tdfg import environment as env_mod
+from tdfg import errormodel, sepp, strapdown, tomlfile, units
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
@@ -218,7 +219,7 @@ def predict_lines(system: sepp.System, motion: mo.Motion, title: str = "") -> se
     lines = [(w, u) for w, u in motion.lines() if w > 0]
     w = np.array([w for w, _ in lines])
     u = np.array([u for _, u in lines]).reshape(len(lines), 6)
-    att, acc = sepp.system_level(system, w, sepp.line_spectra(u), np.ones(len(w)))
+    att, acc = sepp.system_level(system, env_mod.Spectrum.of_lines(w, u))
     return sepp.Prediction(sensor, att, acc, title)
 
 
@@ -372,11 +373,75 @@ def check_simulable(system: sepp.System, period_s: float, name: str = "period_s 
     return check_whole_updates(period_s, system, name)
 
 
-def realise(env, period_s: float, seed: int, system: sepp.System):
+def realise(
+    env: env_mod.Environment, period_s: float, seed: int, system: sepp.System, *, allow_band_loss: bool = False
+) -> env_mod.Realisation:
     """One period of env sampled at the computer's rate, band-limited below what every loop's
-    sampling resolves (ClosedLoop refuses faster motion). The period must be a whole number of
-    computer updates (check_whole_updates)."""
+    sampling resolves (tdfg.environment.realise_followable; ClosedLoop refuses faster motion).
+
+    Parameters
+    ----------
+    env : Environment
+        the environment, vehicle axes.
+    period_s : float
+        the period, s: a whole number of computer updates (check_whole_updates).
+    seed : int
+        the random phases' seed, >= 0.
+    system : System
+        the system whose loops must follow it.
+    allow_band_loss : bool, optional
+        accept a realisation that carries less than 1 - MATERIAL_LOSS of a channel's variance.
+
+    Returns
+    -------
+    Realisation
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a period that is not a whole number of updates.
+    EnvError
+        for a realisation that loses a material part of the variance, unless allow_band_loss.
+    """
     rate = 1.0 / system.computer.sub_interval_s
-    f_max = min(loop_mod.max_motion_frequency_hz(mg.loop.sample_rate_hz) for mg in system.gyros)
     n = check_whole_updates(period_s, system)
-    return env.realise(n / rate, rate, seed, max_frequency_hz=f_max)
+    rates = [mg.loop.sample_rate_hz for mg in system.gyros]
+    return env_mod.realise_followable(
+        env, n / rate, seed, rates, sample_rate_hz=rate, allow_band_loss=allow_band_loss, key="period_s (--period)"
+    )
+
+
+#: The blocks of a comparison: (key of totals, JSON key, title).
+BLOCKS = (
+    ("sensor_drift", "sensor_drift_deg_hr", "Gyro drift (deg/hr)"),
+    ("system_drift", "system_drift_deg_hr", "System drift (deg/hr)"),
+    ("system_accel", "system_accel_error_ug", "System acceleration (ug)"),
+)
+
+
+def _in_units(rows: dict, block: str) -> dict:
+    f = units.UG_PER_M_S2 if block == "system_accel" else units.DEG_HR_PER_RAD_S
+    return {k: (v * f).tolist() for k, v in rows.items()}
+
+
+def comparison(ensemble: sepp.Prediction, lines: sepp.Prediction, run: SystemRun) -> dict[str, Any]:
+    """The multibody run against the closed form for its realisation's lines, deg/hr and ug:
+    {'simulated': per block, 'predicted_for_realisation': per block and row, with the total},
+    and, under 'table', the text table of the totals (simulated, lines, their ratio, ensemble)."""
+    ens, lin, sim = totals(ensemble), totals(lines), run.as_dict()
+    attrs = ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2")
+    text = [f"{'':28}{'axis':>5}{'simulated':>12}{'lines':>12}{'sim/lines':>11}{'ensemble':>12}"]
+    for b, _, title in BLOCKS:
+        f = units.UG_PER_M_S2 if b == "system_accel" else units.DEG_HR_PER_RAD_S
+        for k in range(3):
+            s_, l_, e_ = sim[b][k] * f, lin[b][k] * f, ens[b][k] * f
+            ratio = f"{s_ / l_:11.3f}" if l_ != 0 else f"{'-':>11}"
+            text.append(f"{title if k == 0 else '':28}{'xyz'[k]:>5}{s_:12.4f}{l_:12.4f}{ratio}{e_:12.4f}")
+    return {
+        "simulated": {key: _in_units({"total": sim[b]}, b) for b, key, _ in BLOCKS},
+        "predicted_for_realisation": {
+            key: {**_in_units(getattr(lines, attr), b), **_in_units({"total": lin[b]}, b)}
+            for (b, key, _), attr in zip(BLOCKS, attrs)
+        },
+        "table": "\n".join(text),
+    }

@@ -109,3 +109,25 @@ def section(name: str, cls: type, table: Any, error: type[TdfgValueError], *, sk
         raise error(f"{dot}{missing[0]}: required key is missing")
     values = {k: _convert(f"{dot}{k}", hints[k], v, error) for k, v in table.items()}
     return cls(**values)
+
+
+def real(
+    key: str, value: Any, error: type[TdfgValueError], *, positive: bool = False, allow_inf: bool = False
+) -> float:
+    """A number (int or float, not bool): never NaN, finite unless `allow_inf`, > 0 if `positive`."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise error(f"{key}: expected a number, got {type(value).__name__} {value!r}")
+    v = float(value)
+    if math.isnan(v) or (math.isinf(v) and not allow_inf):
+        raise error(f"{key}: must be finite, got {value!r}")
+    if positive and not v > 0:
+        raise error(f"{key}: must be positive, got {value!r}")
+    return v
+
+
+def triple(key: str, value: Any, error: type[TdfgValueError]) -> tuple[float, float, float]:
+    """Three finite numbers (x, y, z), each checked as `number` under ``key[i]``."""
+    if not isinstance(value, list) or len(value) != 3:
+        raise error(f"{key}: expected three numbers (x, y, z), got {value!r}")
+    x, y, z = (number(f"{key}[{i}]", v, error) for i, v in enumerate(value))
+    return x, y, z

@@ -12,9 +12,8 @@ the spectral prediction of every point in one environment, and sums it into the 
   the worst sign: e_a = |sum of the others| + |asymmetry|;
 * total = sqrt(e_x^2 + e_y^2 + e_z^2): the magnitude of the frame's drift-rate vector.
 
-The sensor level is evaluated here on the whole grid at once (``fast_prediction``); it equals
-tdfg.sepp.predict (which calls tdfg.errormodel frequency by frequency) to 1e-9 relative for a
-zero-mean spectrum with gravity (tested), and is about 30 times faster.
+Every row is tdfg.sepp's (sensor_level, system_level) on the environment's Spectrum, tabulated
+once per sweep; the sweep adds only the total and the linear-range check.
 
 Multibody points (``MultibodyTask``, ``run_multibody``): one gyro (gyro 1, case = vehicle) in one
 periodic realisation of the environment, simulated in closed loop (tdfg.closedloop) over exactly
@@ -37,15 +36,13 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
-from tdfg import errormodel, files, loopfamily, sepp, strapdown, theory
+from tdfg import errormodel, files, loopfamily, sepp, theory
 from tdfg import loop as loop_mod
+from tdfg.closedloop import LINEAR_TILT_RAD
 from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.gyro import MAX_GIMBALS, Gyro
 from tdfg.model import ModelOptions
 from tdfg.units import DEG_HR_PER_RAD_S
-
-LINEAR_TILT_RAD = 0.01  # tdfg.closedloop.LINEAR_TILT_RAD (not imported: it pulls in MuJoCo)
-
 
 #: Most values one swept parameter may take (tdfg.cli bounds the whole grid by --max-points).
 MAX_POINTS = 10_000_000
@@ -79,14 +76,6 @@ PARAMETERS: dict[str, Parameter] = {
 SENSOR_ROWS = tuple(sepp.SENSOR_NAMES.values())
 SYSTEM_ROWS = ("undetected_coning", *(f"pseudo_coning_{k}" for k in sepp.LINEAR_MECHANISMS), "algorithm")
 ASYMMETRY = "torquer_asymmetry"
-
-
-# --------------------------------------------------------------------------- environments
-
-
-def load_environment(spec: str | Path) -> env_mod.Environment:
-    """tdfg.environment.load_environment (its presets include `harmonic`, one strong 60 Hz line)."""
-    return env_mod.load_environment(spec)
 
 
 # --------------------------------------------------------------------------- one point
@@ -133,70 +122,12 @@ def _mean(a: np.ndarray, b: np.ndarray, s: np.ndarray, wt: np.ndarray) -> float:
     return float(np.sum(wt * np.real(np.einsum("ni,nij,nj->n", a, s, np.conj(b)))))
 
 
-def fast_sensor_level(
-    system: sepp.System, spectra: np.ndarray, grid_rad_s: np.ndarray, gravity_m_s2=None
-) -> dict[str, np.ndarray]:
-    """tdfg.sepp.sensor_level on a tabulated spectrum (the error model evaluates its rows on the
-    whole grid at once)."""
-    return sepp.sensor_level(system, spectra, np.asarray(grid_rad_s, float), gravity_m_s2)
-
-
-def fast_prediction(system: sepp.System, spectra: np.ndarray, grid_rad_s: np.ndarray) -> sepp.Prediction:
-    """tdfg.sepp.predict for spectra (n, 6, 6) per rad/s tabulated on grid_rad_s."""
-    grid = np.asarray(grid_rad_s, float)
-    sensor = fast_sensor_level(system, spectra, grid)
-    att, acc = sepp.system_level(system, grid, spectra, sepp.trapezoid_weights(grid))
-    return sepp.Prediction(sensor, att, acc)
-
-
-def tabulate(environment: env_mod.Environment) -> tuple[np.ndarray, np.ndarray]:
-    """(grid rad/s, spectra (n, 6, 6) per rad/s): environment.density_rad_s on its own grid, at once."""
-    grid = environment.grid_rad_s()
-    return grid, environment.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-
-
-def system_attitude(system: sepp.System, w_rad_s: np.ndarray, spectra: np.ndarray) -> dict[str, np.ndarray]:
-    """The attitude rows of tdfg.sepp.system_level (same formulas, Sy-2, S-3), with each distinct
-    (gyro, loop) transferred once: the report's two gyros share both."""
-    w = np.asarray(w_rad_s, float)
-    keep = w > 0
-    w, spectra = w[keep], np.asarray(spectra)[keep]
-    weights = sepp.trapezoid_weights(np.asarray(w_rad_s, float))[keep]
-    parts = ("rate",) + sepp.LINEAR_MECHANISMS
-    tr = {key: np.zeros((len(w), 3, 6), complex) for key in parts}
-    cache: dict[tuple[int, int], dict[str, np.ndarray]] = {}
-    for mg in system.gyros:
-        key = (id(mg.gyro), id(mg.loop))
-        if key not in cache:
-            cache[key] = sepp.case_transfers(mg.gyro, mg.loop, w)
-        t6 = sepp.motion_rotation(mg.matrix())
-        for a in mg.supplies:
-            c, sign = mg.case_axis(a)
-            for k in parts:
-                tr[k][:, a, :] = sign * cache[key][k][:, c, :] @ t6
-    truth = np.zeros((len(w), 3, 6), complex)
-    truth[:, :, :3] = np.eye(3)
-    rate = tr["rate"]
-    c_rate = sepp.coning_rate(rate, spectra, w, weights)
-    att = {"undetected_coning": c_rate - sepp.coning_rate(truth, spectra, w, weights)}
-    total_q = rate.copy()
-    for k in sepp.LINEAR_MECHANISMS:
-        if not np.any(tr[k]):
-            continue
-        att[k] = sepp.coning_rate(rate + tr[k], spectra, w, weights) - c_rate
-        total_q = total_q + tr[k]
-    cp = system.computer
-    att["algorithm"] = sepp.coning_rate(
-        total_q, spectra, w, weights, strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples)
-    )
-    return att
-
-
-def mechanisms(system: sepp.System, spectra: np.ndarray, grid: np.ndarray) -> dict[str, np.ndarray]:
-    """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2)."""
-    sensor = fast_sensor_level(system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0))
-    out = dict(sensor)
-    for k, v in system_attitude(system, grid, spectra).items():
+def mechanisms(system: sepp.System, spectrum: env_mod.Spectrum) -> dict[str, np.ndarray]:
+    """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2):
+    tdfg.sepp's sensor level without gravity and its attitude rows."""
+    out = dict(sepp.sensor_level(system, spectrum, gravity_m_s2=(0.0, 0.0, 0.0)))
+    att, _ = sepp.system_level(system, spectrum, accel=False)
+    for k, v in att.items():
         out[k if k in ("undetected_coning", "algorithm") else f"pseudo_coning_{k}"] = v
     return {k: out.get(k, np.zeros(3)) for k in (*SENSOR_ROWS, *SYSTEM_ROWS)}
 
@@ -207,19 +138,17 @@ MANOEUVRE_RATE_RAD_S = 0.5
 
 
 def deflection_rad(
-    system: sepp.System, spectra: np.ndarray, grid: np.ndarray, manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S
+    system: sepp.System, spectrum: env_mod.Spectrum, manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S
 ) -> float:
     """The largest rotor deflection of either gyro: the steady deflection under a constant rate of
     manoeuvre_rate_rad_s about an input axis plus 3 sigma of the vibration's (T-3). The linear error
     model and the loop design assume it below tdfg.closedloop.LINEAR_TILT_RAD."""
-    w = np.asarray(grid, float)
-    wt = sepp.trapezoid_weights(w)
+    w, wt = spectrum.grid_rad_s, spectrum.weights
     worst = 0.0
     for mg in system.gyros:
         g, loop = mg.gyro, mg.loop
         th = errormodel.Signals(g, loop).theta(w)
-        t6 = sepp.motion_rotation(mg.matrix())
-        s_case = t6 @ spectra @ t6.T
+        s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
         sigma = max(math.sqrt(max(_mean(th[:, j], th[:, j], s_case, wt), 0.0)) for j in (0, 1))
         k = theory.spring_rate_n_m_per_rad(g, g.motor.spin_rate_rad_s)
         f0 = np.real(loop_mod.discretise(loop).transfer(1.0 + 0j))
@@ -229,17 +158,15 @@ def deflection_rad(
     return worst
 
 
-def linear_range_faults(system: sepp.System, spectra: np.ndarray, grid: np.ndarray) -> list[str]:
+def linear_range_faults(system: sepp.System, spectrum: env_mod.Spectrum) -> list[str]:
     """Where a linear prediction does not hold in this environment (as a run's faults, tdfg.closedloop):
     a gyro whose torquer's 3-sigma demand H_c x (indicated rate, Sy-3) exceeds its saturation, or a
     rotor whose 3-sigma deflection (deflection_rad at rest, T-3) exceeds LINEAR_TILT_RAD."""
-    w = np.asarray(grid, float)
-    wt = sepp.trapezoid_weights(w)
+    w, wt = spectrum.grid_rad_s, spectrum.weights
     out = []
     for i, mg in enumerate(system.gyros):
         g, loop = mg.gyro, mg.loop
-        t6 = sepp.motion_rotation(mg.matrix())
-        s_case = t6 @ spectra @ t6.T
+        s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
         rate = sepp.case_transfers(g, loop, w)["rate"]
         sigma = max(math.sqrt(max(_mean(rate[:, j], rate[:, j], s_case, wt), 0.0)) for j in (0, 1))
         torque = 3 * theory.scale_factor_n_m_s(g) * sigma
@@ -248,7 +175,7 @@ def linear_range_faults(system: sepp.System, spectra: np.ndarray, grid: np.ndarr
                 f"gyro {i + 1}: the torquer's 3-sigma demand {torque:.3g} N m exceeds its saturation "
                 f"{loop.saturation_n_m:.3g} N m"
             )
-    theta = deflection_rad(system, spectra, grid, 0.0)
+    theta = deflection_rad(system, spectrum, 0.0)
     if theta > LINEAR_TILT_RAD:
         out.append(f"the rotor's 3-sigma deflection {theta:.3g} rad exceeds the linear range {LINEAR_TILT_RAD:g} rad")
     return out
@@ -294,18 +221,11 @@ class TradeResult:
         }
 
 
-def sweep(
-    environment: env_mod.Environment,
-    gyro: Gyro,
-    axes: Mapping[str, Sequence[float]],
-    fixed: dict[str, float] | None = None,
-    manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S,
-) -> TradeResult:
-    """The spectral prediction at every point of the grid of `axes` (one or two parameters); a point
-    is feasible when its rotor deflection (deflection_rad) stays within the linear range."""
+def check_sweep(axes: Mapping[str, Sequence[float]], fixed: dict[str, float], manoeuvre_rate_rad_s: float) -> None:
+    """Refuse (TradeError naming the key) what sweep cannot take: not one or two parameters, an
+    unknown one, one both swept and fixed, no values, a manoeuvre rate not finite and >= 0."""
     if not 1 <= len(axes) <= 2:
         raise TradeError(f"sweep: one or two parameters, got {len(axes)}")
-    fixed = dict(fixed or {})
     for k in (*axes, *fixed):
         if k not in PARAMETERS:
             raise TradeError(f"parameter {k!r}: unknown (known: {', '.join(PARAMETERS)})")
@@ -315,17 +235,72 @@ def sweep(
     for k, vals in axes.items():
         if len(vals) < 1:
             raise TradeError(f"{k}: no values to sweep")
+    m = manoeuvre_rate_rad_s
+    if isinstance(m, bool) or not isinstance(m, (int, float)) or not (math.isfinite(m) and m >= 0):
+        raise TradeError(f"manoeuvre_rate_rad_s: must be a finite rate >= 0, got {m!r}")
+
+
+def sweep(
+    environment: env_mod.Environment,
+    gyro: Gyro,
+    axes: Mapping[str, Sequence[float]],
+    fixed: dict[str, float] | None = None,
+    manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S,
+    *,
+    lines: bool = False,
+    allow_band_loss: bool = False,
+    spectrum: env_mod.Spectrum | None = None,
+) -> TradeResult:
+    """The spectral prediction at every point of the grid of `axes`, summed into the total (T-2).
+
+    Parameters
+    ----------
+    environment : Environment
+        the vibration environment (its Spectrum is tabulated once).
+    gyro : Gyro
+        the base instrument (build sets the parameters on it).
+    axes : mapping of str to sequence of float
+        one or two PARAMETERS keys, each with the values to sweep (their units in PARAMETERS).
+    fixed : dict of str to float or None, optional
+        other parameters held at a value.
+    manoeuvre_rate_rad_s : float, optional
+        the steady vehicle rate, rad/s, >= 0, added to the vibration's deflection (deflection_rad):
+        a point is feasible when the deflection stays within LINEAR_TILT_RAD.
+    lines : bool, optional
+        the environment's peaks as lines in the sensor level (tdfg.sepp.predict); False: all of
+        the spectrum Gaussian.
+    allow_band_loss : bool, optional
+        accept a spectrum whose grid keeps less than 1 - MATERIAL_LOSS of a channel's variance.
+    spectrum : Spectrum or None, optional
+        environment.spectrum(), where the caller has made it already.
+
+    Returns
+    -------
+    TradeResult
+
+    Raises
+    ------
+    TradeError
+        naming the parameter: unknown, swept and fixed, no values, out of range, a manoeuvre rate
+        that is not finite and >= 0, or a material loss of variance on the grid.
+    LoopFamilyError
+        for a point that is not a stable, nutation-damped design.
+    """
+    fixed = dict(fixed or {})
+    check_sweep(axes, fixed, manoeuvre_rate_rad_s)
     t0 = time.monotonic()
-    grid, spectra = tabulate(environment)
+    spectrum = environment.spectrum() if spectrum is None else spectrum
+    spectrum = spectrum if lines else spectrum.without_lines()
+    env_mod.refuse_loss(spectrum.grid_fraction, "the spectral prediction's grid", allow_band_loss, TradeError)
     points = []
     keys = tuple(axes)
     for combo in itertools.product(*(axes[k] for k in keys)):
         values = {**fixed, **dict(zip(keys, (float(x) for x in combo)))}
         g, loop = build(gyro, values)
         system = sepp.default_system(g, loop)
-        rows = mechanisms(system, spectra, grid)
+        rows = mechanisms(system, spectrum)
         tot, per_axis = total(rows)
-        theta = deflection_rad(system, spectra, grid, manoeuvre_rate_rad_s)
+        theta = deflection_rad(system, spectrum, manoeuvre_rate_rad_s)
         points.append(
             {
                 "values": {k: values[k] for k in keys},
@@ -399,6 +374,17 @@ class MultibodyTask:
     seed: int = 1
     period_s: float = 1.0
     timestep_s: float = ModelOptions.timestep_s
+    allow_band_loss: bool = False
+
+    def __post_init__(self) -> None:
+        check_period(self.period_s)
+
+
+def check_period(period_s: float) -> None:
+    """Refuse (TradeError naming period_s) a multibody period outside [0.05, 20] s."""
+    p = period_s
+    if isinstance(p, bool) or not isinstance(p, (int, float)) or not (math.isfinite(p) and 0.05 <= p <= 20):
+        raise TradeError(f"period_s: must lie in [0.05, 20] s, got {p!r}")
 
 
 def realisation_period_s(environment: env_mod.Environment, period_s: float, sample_rate_hz: float) -> float:
@@ -415,10 +401,8 @@ def multibody_fraction(
     """Fraction (6,) of each channel's variance the realisation of run_multibody carries (its lines
     k / T up to the loop sampling's limit: tdfg.environment.realised_fraction), without synthesising it."""
     _, loop = build(gyro, values)
-    rate = loop.sample_rate_hz / 2
-    period = realisation_period_s(environment, period_s, rate)
-    f_max = loop_mod.max_motion_frequency_hz(loop.sample_rate_hz)
-    return env_mod.realisable_fraction(environment, period, rate, f_max)
+    period = realisation_period_s(environment, period_s, loop.sample_rate_hz / 2)
+    return env_mod.followable(environment, period, [loop.sample_rate_hz]).fraction
 
 
 def run_multibody(task: MultibodyTask) -> dict[str, Any]:
@@ -430,11 +414,11 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     t0 = time.monotonic()
     values = dict(task.values)
     g, loop = build(task.gyro, values)
-    environment = load_environment(task.environment)
-    rate = loop.sample_rate_hz / 2
-    period = realisation_period_s(environment, task.period_s, rate)
-    f_max = loop_mod.max_motion_frequency_hz(loop.sample_rate_hz)
-    real = environment.realise(period, rate, task.seed, max_frequency_hz=f_max)
+    environment = env_mod.load_environment(task.environment)
+    period = realisation_period_s(environment, task.period_s, loop.sample_rate_hz / 2)
+    real = env_mod.realise_followable(
+        environment, period, task.seed, [loop.sample_rate_hz], allow_band_loss=task.allow_band_loss
+    )
     motion = real.motion()
     options = ModelOptions(platform="driven", timestep_s=task.timestep_s)
     cl = ClosedLoop(g, loop, options, output_rate_hz=loop.sample_rate_hz)
@@ -464,21 +448,30 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
 def ensemble_sensor_gyro1(environment: env_mod.Environment, gyro: Gyro, values: dict[str, float]) -> list[float]:
     """The spectral (ensemble) sensor-level drift of gyro 1, x and y, deg/hr, summed over mechanisms."""
     g, loop = build(gyro, values)
-    grid, spectra = tabulate(environment)
     system = sepp.default_system(g, loop)
-    sensor = fast_sensor_level(system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0))
+    sensor = sepp.sensor_level(system, environment.spectrum().without_lines(), gravity_m_s2=(0.0, 0.0, 0.0))
     tot = sum((sensor[k] for k in SENSOR_ROWS), start=np.zeros(3))
     return (tot[:2] * DEG_HR_PER_RAD_S).tolist()
 
 
 def multibody_tasks(
-    result: TradeResult, gyro: Gyro, environment: str, which: Sequence[int], seed: int = 1, period_s: float = 1.0
+    result: TradeResult,
+    gyro: Gyro,
+    environment: str,
+    which: Sequence[int],
+    seed: int = 1,
+    period_s: float = 1.0,
+    allow_band_loss: bool = False,
 ) -> list[MultibodyTask]:
     """Tasks for the points of `result` at indices `which` (fixed values included)."""
     out = []
     for i in which:
         values = {**result.fixed, **result.points[i]["values"]}
-        out.append(MultibodyTask(gyro, tuple(sorted(values.items())), environment, seed, period_s))
+        out.append(
+            MultibodyTask(
+                gyro, tuple(sorted(values.items())), environment, seed, period_s, allow_band_loss=allow_band_loss
+            )
+        )
     return out
 
 
@@ -499,6 +492,7 @@ def verify(
     seed: int = 1,
     period_s: float = 1.0,
     runner=None,
+    allow_band_loss: bool = False,
 ) -> list[dict[str, Any]]:
     """Run the multibody points (default: default_multibody_points) as tasks of `runner`
     (tdfg.runner.Runner; None: serially here), and attach them to `result`, each with the point's
@@ -508,11 +502,11 @@ def verify(
     idx = default_multibody_points(result) if which is None else list(which)
     tasks = [
         runner_mod.task(run_multibody, cost=t.period_s, task=t)
-        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s)
+        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s, allow_band_loss)
     ]
     t0 = time.monotonic()
     outs = runner_mod.run(tasks, runner, "trade multibody", progress=False)
-    env = load_environment(environment)
+    env = env_mod.load_environment(environment)
     for i, out in zip(idx, outs):
         out["point"] = i
         out["total_deg_hr"] = result.points[i]["total_deg_hr"]

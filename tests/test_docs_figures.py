@@ -28,11 +28,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def _prediction(loop: str) -> sepp.Prediction:
     """`tdfg sepp --env ch46c --loop LOOP`'s prediction."""
     env = environment.load_environment("ch46c")
-    grid = env.grid_rad_s()
     system = sy.load_system("sdg1", loop_override=loop)
-    return sepp.predict(
-        system, None, grid, title=sy.describe(system), spectra=env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    )
+    return sepp.predict(system, env.spectrum(), title=sy.describe(system))
 
 
 def _sensor(loop: str, row: str) -> np.ndarray:
@@ -292,7 +289,7 @@ def _trade_optimum(env_name: str) -> tuple[float, float]:
     rises with bandwidth over the admissible range (docs/trade.md), so it is the narrowest loop whose
     deflection stays within the linear range, found by bisection on the deflection (monotone in
     the bandwidth) and evaluated there alone."""
-    grid, spectra = _tabulated(env_name)
+    spectrum = _tabulated(env_name)
     bws = np.geomspace(3.0, 200.0, 100)
     sdg1 = gyro_mod.load("sdg1")
 
@@ -300,10 +297,10 @@ def _trade_optimum(env_name: str) -> tuple[float, float]:
         return sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": float(bws[i])}))
 
     lo, hi = 0, len(bws) - 1  # infeasible at 3 Hz, feasible at 200 Hz
-    assert trade.deflection_rad(system(lo), spectra, grid) > trade.LINEAR_TILT_RAD
+    assert trade.deflection_rad(system(lo), spectrum) > trade.LINEAR_TILT_RAD
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        if trade.deflection_rad(system(mid), spectra, grid) <= trade.LINEAR_TILT_RAD:
+        if trade.deflection_rad(system(mid), spectrum) <= trade.LINEAR_TILT_RAD:
             hi = mid
         else:
             lo = mid
@@ -350,15 +347,15 @@ def test_system_md_findings_figures_are_current():
 
 @functools.cache
 def _tabulated(env_name: str):
-    return trade.tabulate(trade.load_environment(env_name))
+    return environment.load_environment(env_name).spectrum().without_lines()
 
 
 @functools.cache
 def _trade_rows_rad_s(env_name: str, bandwidth_hz: float) -> dict:
     """trade.mechanisms of the trade's point at one design bandwidth (rad/s, vehicle x y z)."""
-    grid, spectra = _tabulated(env_name)
+    spectrum = _tabulated(env_name)
     system = sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz}))
-    return trade.mechanisms(system, spectra, grid)
+    return trade.mechanisms(system, spectrum)
 
 
 @functools.cache

@@ -487,8 +487,7 @@ def test_coarse_table_and_toml_give_the_same_prediction(tmp_path):
     system = sy.load_system("sdg1")
 
     def rows(env):
-        g = env.grid_hz()
-        p = sepp.predict(system, env.density_rad_s, 2 * math.pi * g, spectra=env.csd_hz(g) / (2 * math.pi))
+        p = sepp.predict(system, env.spectrum())
         return [p.sensor_drift_rad_s, p.system_drift_rad_s, p.system_accel_m_s2]
 
     checked = 0

@@ -216,15 +216,11 @@ def _asymmetry(gyro, lp, env, lines=True, motion=None):
         return errormodel.terms(gyro, lp, motion, gravity_m_s2=(0, 0, 0), only=("torquer_asymmetry",))[
             "torquer_asymmetry"
         ].drift_rad_s
-    grid = env.grid_rad_s()
-    f = grid / (2 * math.pi)
-    line_s = tuple(x / (2 * math.pi) for x in env.line_csd_hz(f)) if lines else None
+    spectrum = env.spectrum() if lines else env.spectrum().without_lines()
     return errormodel.terms(
         gyro,
         lp,
-        grid_rad_s=grid,
-        spectra=env.csd_hz(f) / (2 * math.pi),
-        line_spectra=line_s or None,
+        spectrum=spectrum,
         gravity_m_s2=(0, 0, 0),
         only=("torquer_asymmetry",),
     )["torquer_asymmetry"].drift_rad_s

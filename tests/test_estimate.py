@@ -82,8 +82,7 @@ def test_sepp_from_the_estimate_within_its_propagated_uncertainty(synthetic):
     got = cal.evaluate(nm, s)
     # the same through the written environment and sepp.predict
     ee = e.environment()
-    g2 = ee.grid_rad_s()
-    pred = sepp.predict(sysd, ee.density_rad_s, g2, spectra=ee.csd_hz(g2 / (2 * math.pi)) / (2 * math.pi))
+    pred = sepp.predict(sysd, ee.spectrum())
     assert got[("sensor", "cross_coupling", 1)] == pytest.approx(pred.sensor_drift_rad_s["cross_coupling"][1], rel=1e-9)
     z = {}
     for key, c in nm.coef.items():

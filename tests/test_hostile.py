@@ -443,7 +443,7 @@ def test_impossible_coherence_is_refused_everywhere(here, capsys, coherence, com
 
 
 def test_impossible_spectra_are_refused_by_the_prediction(sdg1):
-    from tdfg import sepp
+    from tdfg import environment, sepp
 
     grid = np.array([10.0, 20.0])
     s = np.zeros((2, 6, 6), complex)
@@ -451,7 +451,7 @@ def test_impossible_spectra_are_refused_by_the_prediction(sdg1):
     s[:, 0, 3] = s[:, 3, 0] = 1.2 * math.sqrt(1e-8 * 1e2)
     system = sepp.default_system(sdg1, __import__("tdfg").loop_preset("25hz", sdg1))
     with pytest.raises(sepp.SeppError, match="coherence"):
-        sepp.predict(system, lambda w: s[0], grid, spectra=s)
+        sepp.predict(system, environment.Spectrum(grid, s))
 
 
 @FUZZ

@@ -17,6 +17,7 @@ from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import sepp
 from tdfg import strapdown as sd
+from tdfg.environment import EnvError, Spectrum, trapezoid_weights
 
 T_SUB = 2e-4  # the rebalance loop's sample period: the computer's sub-interval
 
@@ -54,7 +55,7 @@ def test_undetected_coning_single_frequency(system, f_hz):
     tdfg.loop (the tuned preset, K = 0), over the increments' sinc^2(w T / 2), gives
     G = G_cl (H_c J - I s)^-1 H_c J."""
     w, a = 2 * math.pi * f_hz, 1e-3
-    att, _ = sepp.system_level(system, np.array([w]), sepp.line_spectra(_coning_line((1, 2), w, a)[None]), np.ones(1))
+    att, _ = sepp.system_level(system, Spectrum.of_lines(np.array([w]), _coning_line((1, 2), w, a)[None]))
     from tdfg import theory
 
     mg = system.gyros[0]
@@ -77,7 +78,7 @@ def test_pseudo_coning_single_axis_sinusoid(system):
     w, amp = 2 * math.pi * 1.0, 0.05
     u = np.zeros(6, complex)
     u[0] = amp
-    att, _ = sepp.system_level(system, np.array([w]), sepp.line_spectra(u[None]), np.ones(1))
+    att, _ = sepp.system_level(system, Spectrum.of_lines(np.array([w]), u[None]))
     from tdfg import theory
 
     i_h = theory.transverse_inertia_kg_m2(mg.gyro) / theory.scale_factor_n_m_s(mg.gyro)
@@ -158,11 +159,11 @@ def test_time_domain_undetected_and_pseudo_coning(system):
     q = (tr["rate"] + tr["angular_acceleration_sensitivity"])[:, :, :3]
 
     def coning(spectra, ww):
-        att, _ = sepp.system_level(system, ww, spectra, np.ones(len(ww)))
+        att, _ = sepp.system_level(system, Spectrum(ww, spectra, weights=np.ones(len(ww))))
         return att["undetected_coning"] + att["angular_acceleration_sensitivity"] + att["algorithm"]
 
     def scull(spectra, ww):
-        _, acc = sepp.system_level(system, ww, spectra, np.ones(len(ww)))
+        _, acc = sepp.system_level(system, Spectrum(ww, spectra, weights=np.ones(len(ww))))
         return acc["undetected_sculling"] + acc["angular_acceleration_sensitivity"] + acc["algorithm"]
 
     _check(q, None, system, coning, scull)
@@ -227,10 +228,8 @@ def test_density_prediction_converges_to_its_lines(system):
     (sensor, system drift, specific force; the asymmetry, <|M|>, excepted) at sigma = 0.2 Hz lies
     within 1.5 x the Richardson estimate (4/3)|p(sigma) - p(sigma/2)| of the lines' prediction."""
     _, _, peaks, vs = _peaks_density(0.2)
-    lines = sepp.predict(
-        system, None, peaks, spectra=sepp.line_spectra(vs) / sepp.trapezoid_weights(peaks)[:, None, None]
-    )
-    preds = [sepp.predict(system, d, g) for d, g, _, _ in (_peaks_density(0.2), _peaks_density(0.1))]
+    lines = sepp.predict(system, Spectrum.of_lines(peaks, vs))
+    preds = [sepp.predict(system, Spectrum.tabulate(d, g)) for d, g, _, _ in (_peaks_density(0.2), _peaks_density(0.1))]
     for blk in ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2"):
         ref = getattr(lines, blk)
         wide, narrow = (getattr(p, blk) for p in preds)
@@ -251,8 +250,8 @@ def test_refusals(system):
         sepp.System((mg,))
     with pytest.raises(sepp.SeppError, match="supplies"):
         sepp.MountedGyro(mg.gyro, mg.loop, sepp.IDENTITY, (2,))
-    with pytest.raises(sepp.SeppError, match="grid_rad_s"):
-        sepp.trapezoid_weights(np.array([1.0]))
+    with pytest.raises(EnvError, match="grid_rad_s"):
+        trapezoid_weights(np.array([1.0]))
 
 
 # --------------------------------------------------------------------------- a cone about a gyro's spin axis
@@ -277,7 +276,7 @@ def test_cone_about_the_spin_axis_both_directions(system, f_hz):
     got = {}
     for sign in (1, -1):
         w, u = _circular_cone(sign * 2 * math.pi * f_hz, alpha)
-        att, _ = sepp.system_level(system, np.array([w]), sepp.line_spectra(u[None]), np.ones(1))
+        att, _ = sepp.system_level(system, Spectrum.of_lines(np.array([w]), u[None]))
         g = sepp.case_transfers(mg.gyro, mg.loop, np.array([w]))["rate"][0]
         a, b = g[0, 0], g[0, 1]
         assert g[1, 1] == pytest.approx(a, rel=1e-12) and g[1, 0] == pytest.approx(-b, rel=1e-12)
@@ -299,7 +298,7 @@ def test_sculling_takes_the_real_part_of_the_direct_gain(system):
     u = np.zeros(6, complex)
     u[0] = a_e * w  # rate a_e W cos Wt: the angle a_e sin Wt
     u[4] = -1j * amp  # A sin Wt
-    _, acc = sepp.system_level(system, np.array([w]), sepp.line_spectra(u[None]), np.ones(1))
+    _, acc = sepp.system_level(system, Spectrum.of_lines(np.array([w]), u[None]))
     g = sepp.case_transfers(mg.gyro, mg.loop, np.array([w]))["rate"][0]
     closed = -(1 - g[0, 0].real) * a_e * amp / 2
     assert acc["undetected_sculling"][2] == pytest.approx(closed, rel=1e-12)

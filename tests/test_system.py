@@ -68,10 +68,7 @@ def test_sepp_cli_json_is_the_prediction(capsys):
     assert cli.main(["sepp", "--env", "ch46c", "--loop", "25hz", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     env = environment.load_environment("ch46c")
-    grid = env.grid_rad_s()
-    pred = sepp.predict(
-        sy.load_system("sdg1", loop_override="25hz"), None, grid, spectra=env.csd_hz(grid / (2 * np.pi)) / (2 * np.pi)
-    )
+    pred = sepp.predict(sy.load_system("sdg1", loop_override="25hz"), env.spectrum())
     u = pred.in_units()
     for blk, ref in (
         ("sensor_drift_deg_hr", u["sensor_deg_hr"]),

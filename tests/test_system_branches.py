@@ -90,7 +90,7 @@ def dark_runs(dark_system):
     # the computer changes the system rows alone: the sensor rows of N = 2, the system level for N = 1
     lines = [(w, u) for w, u in real.motion().lines() if w > 0]
     w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
-    att, acc = sepp.system_level(_one_sample(dark_system), w, sepp.line_spectra(u), np.ones(len(w)))
+    att, acc = sepp.system_level(_one_sample(dark_system), environment.Spectrum.of_lines(w, u))
     pred["N1"] = sepp.Prediction(pred["A"].sensor_drift_rad_s, att, acc)
     return real, sim, pred
 
@@ -150,8 +150,7 @@ def _as_density(real):
     with w_k the trapezoid weight, so that the density's integrals are the lines' sums."""
     lines = [(w, u) for w, u in real.motion().lines() if w > 0]
     grid = np.array([w for w, _ in lines])
-    spectra = sepp.line_spectra(np.array([u for _, u in lines]))
-    return grid, spectra / sepp.trapezoid_weights(grid)[:, None, None]
+    return environment.Spectrum.of_lines(grid, np.array([u for _, u in lines]))
 
 
 # the rows that are means of products (exact for lines and density alike); the torquer asymmetry
@@ -165,9 +164,9 @@ def test_density_path_equals_the_lines_path(dark_system, dark_runs, computer):
     (system.RotatedMotion) and evaluates the lines. The same lines through both: equal (the
     2-sample computer, and the 1-sample one)."""
     real, _, pred = dark_runs
-    grid, spectra = _as_density(real)
+    spectrum = _as_density(real)
     system = dark_system if computer == "A" else _one_sample(dark_system)
-    dens = sepp.predict(system, None, grid, spectra=spectra)
+    dens = sepp.predict(system, spectrum)
     lines = pred[computer]
     for k in QUADRATIC:
         a, b = dens.sensor_drift_rad_s[k], lines.sensor_drift_rad_s[k]
@@ -187,16 +186,17 @@ def test_sensor_level_is_the_gyro_model_in_case_axes(dark_system, dark_runs):
     here: vehicle axis a = R[a, c] case axis c; the case density P S P^T with P = blockdiag(R^T, R^T)
     and gravity R^T g."""
     real, _, _ = dark_runs
-    grid, spectra = _as_density(real)
-    got = sepp.sensor_level(dark_system, spectra, grid)
+    spectrum = _as_density(real)
+    got = sepp.sensor_level(dark_system, spectrum)
     for mg in dark_system.gyros:
         r = mg.matrix()
         p = np.kron(np.eye(2), r.T)
         case = errormodel.terms(
             mg.gyro,
             mg.loop,
-            grid_rad_s=grid,
-            spectra=np.einsum("ij,njk,lk->nil", p, spectra, p),
+            spectrum=environment.Spectrum(
+                spectrum.grid_rad_s, np.einsum("ij,njk,lk->nil", p, spectrum.values, p), weights=spectrum.weights
+            ),
             gravity_m_s2=tuple(r.T @ np.asarray(GRAVITY)),
             only=tuple(sepp.SENSOR_NAMES),
         )
@@ -270,7 +270,7 @@ def test_algorithm_rows_against_the_computer_run(dark_system, samples):
     tr = sepp.vehicle_transfers(systems[3], w)
     q = sum(tr.values())  # indicated rate per unit motion, (L, 3, 6)
     runs = [_algorithm_difference(q, w, s * u, samples, t_sub) for s in (1.0, 0.5)]
-    preds = {n: sepp.system_level(s, w, sepp.line_spectra(u), np.ones(len(w))) for n, s in systems.items()}
+    preds = {n: sepp.system_level(s, environment.Spectrum.of_lines(w, u)) for n, s in systems.items()}
     for i, floor in ((0, 1e-15), (1, 1e-13)):
         got, half = runs[0][i], runs[1][i]
         want = preds[samples][i]["algorithm"] - preds[3][i]["algorithm"]

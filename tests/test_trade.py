@@ -1,5 +1,6 @@
 """The loop family, the spectral trade and its multibody points (docs/trade.md)."""
 
+import copy
 import json
 import math
 import pickle
@@ -7,7 +8,7 @@ import pickle
 import numpy as np
 import pytest
 
-from tdfg import cli, loopfamily, sepp, trade
+from tdfg import cli, environment, loopfamily, sepp, trade
 from tdfg import loop as loop_mod
 from tdfg.units import DEG_HR_PER_RAD_S
 
@@ -44,13 +45,13 @@ def test_family_is_damped_across_its_range_and_refuses_outside(sdg1):
     "env_name, values",
     [("harmonic", {}), ("harmonic", {"bandwidth_hz": 80.0, "gimbals": 1, "spin_ratio": 1.03}), ("broadband", {})],
 )
-def test_system_attitude_equals_the_system_level(sdg1, env_name, values):
-    """trade.system_attitude (each distinct gyro and loop transferred once) against
-    sepp.system_level, a separate implementation of the same rows. (The trade's sensor level is
-    sepp.sensor_level itself, checked against the gyro model in case axes in
-    tests/test_system_branches.py.)"""
-    env = trade.load_environment(env_name)
-    grid, spectra = trade.tabulate(env)
+def test_shared_designs_transfer_once_and_the_trade_rows_are_the_system_level(sdg1, env_name, values):
+    """sepp.vehicle_transfers transfers a design (gyro, loop) that both gyros share once: the
+    system level equals that of the same system with each gyro's own copy of the design, on the
+    report's mounting and on reversed ones; the trade's system rows are sepp.system_level's
+    attitude rows. (The trade's sensor level is sepp.sensor_level itself, checked against the gyro
+    model in case axes in tests/test_system_branches.py.)"""
+    spectrum = environment.load_environment(env_name).spectrum()
     g, loop = trade.build(sdg1, values)
     system = sepp.default_system(g, loop)
     # and on the same gyros mounted reversed (case x on -y, on -z): the signs of the mounting
@@ -62,12 +63,21 @@ def test_system_attitude_equals_the_system_level(sdg1, env_name, values):
         system.computer,
     )
     for s in (system, reversed_):
-        ref, _ = sepp.system_level(s, grid, spectra, sepp.trapezoid_weights(grid))
-        att = trade.system_attitude(s, grid, spectra)
-        assert set(ref) == set(att)
+        own = sepp.System(
+            tuple(
+                sepp.MountedGyro(copy.copy(m.gyro), copy.copy(m.loop), m.case_to_vehicle, m.supplies) for m in s.gyros
+            ),
+            s.computer,
+        )
+        ref, _ = sepp.system_level(own, spectrum)
+        att, acc = sepp.system_level(s, spectrum, accel=False)
+        assert set(ref) == set(att) and acc == {}
         scale = max(np.max(np.abs(v)) for v in ref.values())
         assert scale > 0
         assert max(np.max(np.abs(ref[k] - att[k])) for k in ref) <= 1e-12 * scale
+        rows = trade.mechanisms(s, spectrum)
+        for k, v in att.items():
+            assert np.array_equal(rows[k if k in ("undetected_coning", "algorithm") else f"pseudo_coning_{k}"], v)
 
 
 def test_total_adds_asymmetry_with_the_worst_sign():
@@ -101,7 +111,7 @@ def test_sweep_json_and_refusals(capsys):
 def test_two_parameter_sweep(sdg1):
     """A bandwidth x asymmetry grid: the asymmetry changes its own row alone, in proportion, and
     each total is T-2 of its rows (|deterministic sum| + |asymmetry| per axis, then the norm)."""
-    env = trade.load_environment("harmonic")
+    env = environment.load_environment("harmonic")
     res = trade.sweep(env, sdg1, {"bandwidth_hz": [10.0, 40.0], "asymmetry": [0.0, 1e-4]})
     assert len(res.points) == 4
     by = {(p["values"]["bandwidth_hz"], p["values"]["asymmetry"]): p for p in res.points}
@@ -111,9 +121,9 @@ def test_two_parameter_sweep(sdg1):
         for k in zero:
             if k != "torquer_asymmetry":
                 assert zero[k] == some[k], k
-    grid, spectra = trade.tabulate(env)
     half = trade.mechanisms(
-        sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": 40.0, "asymmetry": 50e-6})), spectra, grid
+        sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": 40.0, "asymmetry": 50e-6})),
+        env.spectrum().without_lines(),
     )
     want = 2 * half["torquer_asymmetry"] * DEG_HR_PER_RAD_S  # the drift is (a/2) <|M|> / H_c
     np.testing.assert_allclose(by[(40.0, 1e-4)]["system_drift_deg_hr"]["torquer_asymmetry"], want, rtol=1e-9)
@@ -132,7 +142,7 @@ def test_multibody_point_agrees_and_pickles(sdg1, name):
     (broadband) at 2e-5 s (docs/error_model.md, "Misalignment"); 3 % leaves room for the products
     of mechanisms the first-order model leaves out. With the report's misalignment C - A the
     harmonic point is 6.6 % off."""
-    env = trade.load_environment(name)
+    env = environment.load_environment(name)
     res = trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]})
     task = trade.multibody_tasks(res, sdg1, name, [0], seed=2, period_s=0.3)[0]
     assert pickle.loads(pickle.dumps(task)) == task

@@ -112,11 +112,10 @@ def test_trade_cli_total_is_t2_of_the_prediction(capsys, sdg1):
     same system without gravity (motion-induced only): 0.164 deg/hr."""
     assert cli.main(["trade", "--env", "ch46c", "--sweep", "bandwidth_hz=25", "--json"]) == 0
     point = json.loads(capsys.readouterr().out)["points"][0]
-    env = trade.load_environment("ch46c")
-    grid, spectra = trade.tabulate(env)
+    env = env_mod.load_environment("ch46c")
     g, loop = trade.build(sdg1, {"bandwidth_hz": 25.0})
     system = dataclasses.replace(sepp.default_system(g, loop), gravity_m_s2=(0.0, 0.0, 0.0))
-    p = sepp.predict(system, None, grid, spectra=spectra)
+    p = sepp.predict(system, env.spectrum())
     rows = {**p.sensor_drift_rad_s, **p.system_drift_rad_s}
     assert point["total_deg_hr"] == pytest.approx(_t2_total(rows) * DEG_HR_PER_RAD_S, rel=1e-9)
     assert point["total_deg_hr"] == pytest.approx(0.164, abs=5e-4)
@@ -148,7 +147,7 @@ def test_trade_feasibility_boundary_and_optimum(sdg1):
     m / w_b + 3 sigma = 0.01 rad: 8.02 Hz. 8.0 Hz is infeasible by its 3 sigma alone; the total
     rises with bandwidth, so the optimum is the first feasible point, and the "within 10 %" band the
     contiguous run of points within 1.1 x of it."""
-    env = trade.load_environment("harmonic")
+    env = env_mod.load_environment("harmonic")
     bws = [6.0, 8.0, 8.1, 8.4, 9.0, 20.0]
     res = trade.sweep(env, sdg1, {"bandwidth_hz": bws})
     width = env.parts[0].shape.describe()
@@ -181,12 +180,12 @@ def test_trade_feasibility_boundary_and_optimum(sdg1):
 def test_every_sweepable_parameter_changes_what_it_should(sdg1):
     """Each parameter of the trade, at two values, changes the running gyro or loop as its
     definition says and the rows it drives (harmonic environment)."""
-    env = trade.load_environment("harmonic")
-    grid, spectra = trade.tabulate(env)
+    env = env_mod.load_environment("harmonic")
+    spectrum = env.spectrum().without_lines()
 
     def point(**values):
         g, loop = trade.build(sdg1, values)
-        return g, loop, trade.mechanisms(sepp.default_system(g, loop), spectra, grid)
+        return g, loop, trade.mechanisms(sepp.default_system(g, loop), spectrum)
 
     g0, l0, r0 = point()
     # spin ratio: the gyro runs at ratio x its tuned speed; detuning appears, the loop is the tuned one's

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from tdfg import environment, trade
 from tdfg import gyro as gyro_mod
-from tdfg import trade
 from tdfg.scenarios import _common
 
 ENVIRONMENT = "ch46c"
@@ -23,7 +23,7 @@ def run(
     from tdfg.closedloop import ClosedLoop
 
     g = gyro_mod.load(gyro_spec)
-    env = trade.load_environment(ENVIRONMENT)
+    env = environment.load_environment(ENVIRONMENT)
     res = trade.sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 12 if quick else 100).tolist()})
     vals = [p["values"] for p in res.points]
     which = [vals.index(res.optimum["values"]), vals.index(res.optimum["worst_values"])]

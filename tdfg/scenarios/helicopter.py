@@ -10,7 +10,6 @@ docs/make_system_figures.py.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from tdfg import environment, report, sepp, units
@@ -46,9 +45,7 @@ BLOCK_KEYS = {"sensor": "sensor_deg_hr", "system": "system_deg_hr", "accel": "sy
 def spectral(loop: str):
     env = environment.load_environment("ch46c")
     system = sy.load_system("sdg1", loop_override=loop)
-    grid = env.grid_rad_s()
-    spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    return env, system, sepp.predict(system, env.density_rad_s, grid, spectra=spectra)
+    return env, system, sepp.predict(system, env.spectrum())
 
 
 def comparison_rows(loop: str, pred: sepp.Prediction) -> list[list]:

@@ -1,0 +1,91 @@
+"""Mean absolute values <|x|> of signals: Gaussian, lines, and lines with a Gaussian part.
+
+The torquer asymmetry's drift is (a/2) <|M|> (tdfg.errormodel.torquer_asymmetry): unlike a mean
+product it tells a Gaussian from lines of the same variance (docs/error_model.md, "Lines and a
+Gaussian part").
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def folded_gaussian(dc: float, variance: float) -> float:
+    """E|x| of a Gaussian x of mean dc and the given variance (the folded normal):
+    sigma sqrt(2/pi) exp(-dc^2 / 2 sigma^2) + dc erf(dc / sigma sqrt 2); |dc| for no variance."""
+    sd = math.sqrt(variance)
+    if sd == 0:
+        return abs(dc)
+    return sd * math.sqrt(2 / math.pi) * math.exp(-dc * dc / (2 * variance)) + dc * math.erf(dc / (sd * math.sqrt(2)))
+
+
+def mean_abs_mixture(dc: float, amplitudes: list[float], sigma: float, points: int = 200001) -> float:
+    """E|x| of x = dc + sum_i A_i cos(phi_i) + g: sinusoids of amplitudes A_i with independent
+    uniform phases and a Gaussian g of standard deviation sigma, from the characteristic function
+    phi(u) = e^{i u dc} e^{-sigma^2 u^2 / 2} prod J0(A_i u) (docs/error_model.md, "Lines and a
+    Gaussian part"):  E|x| = (2/pi) integral_0^inf (1 - Re phi(u)) / u^2 du.
+    One line alone gives (2/pi) A, no line sqrt(2/pi) sigma (with the dc: the folded Gaussian)."""
+    from scipy.special import j0
+
+    amps = [a for a in amplitudes if a > 0]
+    if not amps:
+        return folded_gaussian(dc, sigma * sigma)
+    if len(amps) == 1 and sigma == 0 and dc == 0:
+        return 2 / math.pi * amps[0]
+    scale = math.sqrt(sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc)
+    # u in units of 1/scale: the integrand is 1/2 near 0 (times the variance) and falls as 1/u^2;
+    # beyond u_max the oscillating part is bounded by |phi| / u^2 and dropped, the 1/u^2 part exact
+    u_max = 400.0 / scale
+    u = np.linspace(0.0, u_max, points)[1:]
+    phi = np.cos(u * dc) * np.exp(-0.5 * (sigma * u) ** 2)
+    for a in amps:
+        phi = phi * j0(a * u)
+    f = (1 - phi) / (u * u)
+    var = sigma * sigma + sum(a * a for a in amps) / 2 + dc * dc
+    head = var / 2 * u[0]  # integral over [0, u_1]: the integrand tends to var / 2
+    body = float(np.trapezoid(f, u))
+    return 2 / math.pi * (head + body + 1 / u_max)
+
+
+def _fundamental(w: np.ndarray) -> float | None:
+    """A common fundamental w0 of the frequencies w (every w a whole multiple of w0 to 1e-9), tried
+    as the smallest frequency or spacing divided by 1 to 16; None if none is found below 2^18 w0."""
+    u = np.unique(w)
+    base = float(np.min(np.concatenate([u, np.diff(u)])))
+    for j in range(1, 17):
+        w0 = base / j
+        k = u / w0
+        if k.max() < 2**18 and np.all(np.abs(k - np.rint(k)) < 1e-9 * np.maximum(k, 1.0)):
+            return w0
+    return None
+
+
+def mean_abs_lines(dc: float, lines: list[tuple[float, complex]]) -> float:
+    """<|x|> of x(t) = dc + sum Re(p e^{i w t}) over lines (w > 0, p), rad/s and the signal's unit.
+
+    Lines on a common fundamental w0 (a realisation's bins): x is periodic in 2 pi / w0 and its mean
+    |x| is taken over one period on at least 32 samples per period of the highest line and 2^16 in
+    all (the mean of samples of a periodic function with kinks at its zero crossings: 1.3e-9
+    relative for 200 lines against 2^22 samples, where the former 400001 samples over 200 periods
+    of the lowest line gave 1.4e-4), from one inverse real FFT. Otherwise over 200 periods of the
+    lowest line on 400001 samples. Lines with p = 0 are left out."""
+    osc = [(w, p) for w, p in lines if p != 0]
+    if not osc:
+        return abs(dc)
+    if len(osc) == 1 and abs(dc) <= 1e-12 * abs(osc[0][1]):
+        return 2 / math.pi * abs(osc[0][1])
+    w = np.array([w for w, _ in osc])
+    p = np.array([p for _, p in osc], complex)
+    w0 = _fundamental(w)
+    if w0 is not None:
+        k = np.rint(w / w0).astype(int)
+        n = max(2**16, 1 << int(math.ceil(math.log2(32 * int(k.max()) + 2))))
+        spec = np.zeros(n // 2 + 1, complex)
+        np.add.at(spec, k, p * (n / 2))  # irfft: x_m = (2/n) Re(X_k e^{2 pi i k m / n})
+        sig = dc + np.fft.irfft(spec, n)
+        return float(np.mean(np.abs(sig)))
+    t = np.linspace(0.0, 400 * math.pi / float(w.min()), 400001)
+    sig = dc + sum(np.real(pk * np.exp(1j * wk * t)) for wk, pk in zip(w, p))
+    return float(np.mean(np.abs(sig)))

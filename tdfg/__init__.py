@@ -13,7 +13,7 @@ SI units and radians throughout; names carry their units (``spin_rate_rad_s``).
     >>> terms = tdfg.error_terms(gyro, loop, motion)        # rad/s per mechanism, case x and y
     >>> env = tdfg.load_environment("ch46c")                # a vibration environment (6 x 6 CSD)
     >>> system = tdfg.load_system("sdg1")                   # the report's two-gyro strapdown system
-    >>> table = tdfg.predict_system_errors(system, env.density_rad_s, env.grid_rad_s())
+    >>> table = tdfg.predict_system_errors(system, env.spectrum())  # the Spectrum, per rad/s
 
 Every refusal raises a subclass of :class:`TdfgError`. Names are imported on first use, so that
 ``import tdfg`` stays cheap.
@@ -51,6 +51,7 @@ _API: dict[str, tuple[str, str]] = {
     "Environment": ("tdfg.environment", "Environment"),
     "load_environment": ("tdfg.environment", "load_environment"),
     "EnvError": ("tdfg.environment", "EnvError"),
+    "Spectrum": ("tdfg.environment", "Spectrum"),
     "load_system": ("tdfg.system", "load_system"),
     "loop_family_member": ("tdfg.loopfamily", "member"),
     # model and simulation
@@ -101,7 +102,7 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerl
     from tdfg import scenarios, theory
     from tdfg.closedloop import ClosedLoop, RunResult
     from tdfg.crosscheck import run_all as cross_check
-    from tdfg.environment import EnvError, Environment, load_environment
+    from tdfg.environment import EnvError, Environment, Spectrum, load_environment
     from tdfg.errormodel import MECHANISMS
     from tdfg.errormodel import terms as error_terms
     from tdfg.errors import TdfgError

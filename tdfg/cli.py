@@ -183,10 +183,10 @@ def _environment_motion(args: argparse.Namespace):
     period = args.duration if args.period is None else args.period
     g = _load_gyro(args.gyro, args.gimbals)
     sample_rate = loop_mod.load(args.loop, g).sample_rate_hz if args.sample_rate is None else args.sample_rate
-    plan = environment.followable(env, period, [sample_rate], key=option)
-    if math.isfinite(args.duration) and math.isfinite(args.timestep) and args.timestep > 0:
+    if math.isfinite(args.duration) and args.duration > 0 and math.isfinite(args.timestep) and args.timestep > 0:
         settle = args.settle if args.settle is not None and math.isfinite(args.settle) else 0.0
         sim.check_run_length(g, args.timestep, args.duration + max(settle, 0.0), args.max_steps)
+    plan = environment.followable(env, period, [sample_rate], key=option)
     _band_check(plan.fraction, plan.describe(env.name), args.allow_band_loss)
     real = environment.realise_followable(env, period, args.seed, [sample_rate], allow_band_loss=True, key=option)
     args.realised_fraction = environment.realised_fraction(env, real)

@@ -20,19 +20,18 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from tdfg import loop as loop_mod
+from tdfg import means, theory
 from tdfg import model as model_mod
 from tdfg import motion as mo
-from tdfg import theory
 from tdfg.environment.spectrum import EnvError, Spectrum
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
-from tdfg.meanabs import folded_gaussian, mean_abs_lines, mean_abs_mixture
+from tdfg.means import folded_gaussian, mean_abs_lines, mean_abs_mixture
 
 
 class ErrorModelError(TdfgValueError):
@@ -144,41 +143,11 @@ class Signals:
         return (self.speed_bw / (1j * np.asarray(w) + self.speed_bw))[..., None] * self.rate(2, w)
 
 
-# --------------------------------------------------------------------------- mean products
+# --------------------------------------------------------------------------- mean products (tdfg.means)
 
-Row = Callable[[Any], np.ndarray]  # w: a frequency (rad/s) or an array of them
-
-
-def mean_product(a: Row, b: Row, comps: list[Component]) -> float:
-    """<a b> for deterministic components: the 0 Hz ones one by one, the lines on one array of
-    their frequencies (rows take arrays, as on a spectral grid)."""
-    total = 0.0
-    for c in comps:
-        if c.frequency_rad_s == 0:
-            total += float(np.real((a(0.0) @ c.phasor) * np.conj(b(0.0) @ c.phasor)))
-    osc = [c for c in comps if c.frequency_rad_s != 0]
-    if len(osc) == 1:
-        c = osc[0]
-        pa, pb = a(c.frequency_rad_s) @ c.phasor, b(c.frequency_rad_s) @ c.phasor
-        total += 0.5 * float(np.real(pa * np.conj(pb)))
-    elif osc:
-        w = np.array([c.frequency_rad_s for c in osc])
-        u = np.array([c.phasor for c in osc])
-        pa = np.sum(np.broadcast_to(a(w), u.shape) * u, axis=-1)
-        pb = np.sum(np.broadcast_to(b(w), u.shape) * u, axis=-1)
-        total += 0.5 * float(np.sum(np.real(pa * np.conj(pb))))
-    return total
-
-
-def mean_product_spectral(a: Row, b: Row, spectrum: Spectrum, values: np.ndarray | None = None) -> float:
-    """<a b> = integral Re(h_a S h_b^H) dw over a one-sided cross-spectral density, by the
-    spectrum's rule; `values` (k, 6, 6), where given, replace spectrum.values (a line part)."""
-    grid = spectrum.grid_rad_s
-    ha = np.broadcast_to(a(grid), (len(grid), 6))  # rows take the whole grid at once (Signals)
-    hb = np.broadcast_to(b(grid), (len(grid), 6))
-    s = spectrum.values if values is None else values
-    vals = np.real(np.einsum("ni,nij,nj->n", ha, s, np.conj(hb)))
-    return float(spectrum.integrate(vals))
+Row = means.Row
+mean_product = means.mean_product
+mean_product_spectral = means.mean_product_spectral
 
 
 # --------------------------------------------------------------------------- the mechanisms

@@ -175,9 +175,8 @@ class Environment:
         Spectrum
         """
         grid = self.grid_rad_s()
-        f = grid / (2 * math.pi)
-        values = self.csd_hz(f) / (2 * math.pi)
-        lines = tuple(x / (2 * math.pi) for x in self.line_csd_hz(f))
+        values = self.csd_rad_s(grid)
+        lines = tuple(x / (2 * math.pi) for x in self.line_csd_hz(grid / (2 * math.pi)))
         return Spectrum(grid, values, lines, band_variance=self._band_variance_rad_s, name=self.name)
 
     def _band_variance_rad_s(self, lo_rad_s: float, hi_rad_s: float) -> np.ndarray:
@@ -231,8 +230,10 @@ class Environment:
 
         Parameters
         ----------
-        lo_hz, hi_hz : float
-            the band, Hz.
+        lo_hz : float
+            the band's lower edge, Hz.
+        hi_hz : float
+            its upper edge, Hz.
 
         Returns
         -------
@@ -248,8 +249,10 @@ class Environment:
 
         Parameters
         ----------
-        lo_hz, hi_hz : float
-            the band, Hz.
+        lo_hz : float
+            the band's lower edge, Hz.
+        hi_hz : float
+            its upper edge, Hz.
 
         Returns
         -------
@@ -263,8 +266,10 @@ class Environment:
 
         Parameters
         ----------
-        lo_hz, hi_hz : float
-            the band, Hz.
+        lo_hz : float
+            the band's lower edge, Hz.
+        hi_hz : float
+            its upper edge, Hz.
 
         Returns
         -------
@@ -288,8 +293,10 @@ class Environment:
 
         Parameters
         ----------
-        lo_hz, hi_hz : float
-            the band, Hz.
+        lo_hz : float
+            the band's lower edge, Hz.
+        hi_hz : float
+            its upper edge, Hz.
 
         Returns
         -------

@@ -1,15 +1,57 @@
-"""Mean absolute values <|x|> of signals: Gaussian, lines, and lines with a Gaussian part.
+"""Means of signals linear in the motion: mean products <a b> and mean absolute values <|x|>.
 
-The torquer asymmetry's drift is (a/2) <|M|> (tdfg.errormodel.torquer_asymmetry): unlike a mean
-product it tells a Gaussian from lines of the same variance (docs/error_model.md, "Lines and a
-Gaussian part").
+A signal is a transfer row h(w) (6,) from the motion's channels (tdfg.environment.CHANNELS); the
+motion is deterministic components Re(U_k exp(i w_k t)) (tdfg.motion.Component) and a stationary
+random part, a tdfg.environment.Spectrum. <a b> = sum_k c_k Re(a_k conj(b_k)) (c = 1 at w = 0, 1/2
+otherwise) plus the integral of Re(h_a S h_b^H) by the spectrum's rule. <|x|> (the torquer
+asymmetry's (a/2) <|M|>, tdfg.errormodel.torquer_asymmetry) tells a Gaussian from lines of the
+same variance (docs/error_model.md, "Lines and a Gaussian part").
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
+
+from tdfg import motion as mo
+from tdfg.environment.spectrum import Spectrum
+
+Row = Callable[[Any], np.ndarray]  # w: a frequency (rad/s) or an array of them
+
+
+def mean_product(a: Row, b: Row, comps: list[mo.Component]) -> float:
+    """<a b> for deterministic components: the 0 Hz ones one by one, the lines on one array of
+    their frequencies (rows take arrays, as on a spectral grid)."""
+    total = 0.0
+    for c in comps:
+        if c.frequency_rad_s == 0:
+            total += float(np.real((a(0.0) @ c.phasor) * np.conj(b(0.0) @ c.phasor)))
+    osc = [c for c in comps if c.frequency_rad_s != 0]
+    if len(osc) == 1:
+        c = osc[0]
+        pa, pb = a(c.frequency_rad_s) @ c.phasor, b(c.frequency_rad_s) @ c.phasor
+        total += 0.5 * float(np.real(pa * np.conj(pb)))
+    elif osc:
+        w = np.array([c.frequency_rad_s for c in osc])
+        u = np.array([c.phasor for c in osc])
+        pa = np.sum(np.broadcast_to(a(w), u.shape) * u, axis=-1)
+        pb = np.sum(np.broadcast_to(b(w), u.shape) * u, axis=-1)
+        total += 0.5 * float(np.sum(np.real(pa * np.conj(pb))))
+    return total
+
+
+def mean_product_spectral(a: Row, b: Row, spectrum: Spectrum, values: np.ndarray | None = None) -> float:
+    """<a b> = integral Re(h_a S h_b^H) dw over a one-sided cross-spectral density, by the
+    spectrum's rule; `values` (k, 6, 6), where given, replace spectrum.values (a line part)."""
+    grid = spectrum.grid_rad_s
+    ha = np.broadcast_to(a(grid), (len(grid), 6))  # rows take the whole grid at once (Signals)
+    hb = np.broadcast_to(b(grid), (len(grid), 6))
+    s = spectrum.values if values is None else values
+    vals = np.real(np.einsum("ni,nij,nj->n", ha, s, np.conj(hb)))
+    return float(spectrum.integrate(vals))
 
 
 def folded_gaussian(dc: float, variance: float) -> float:

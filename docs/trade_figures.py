@@ -6,7 +6,7 @@ import time
 import matplotlib
 import numpy as np
 
-from tdfg import environment, trade
+from tdfg import environment, trade, tradesim
 from tdfg import gyro as gyro_mod
 
 # headroom above the curves, so the legend (placed by trade.plot where it fits best) covers none
@@ -21,7 +21,7 @@ for name in ("ch46c", "broadband", "harmonic"):
     vals = [p["values"] for p in res.points]
     which = sorted({0, vals.index(res.optimum["values"]), vals.index(res.optimum["worst_values"]), 99})
     t0 = time.monotonic()
-    trade.verify(res, g, name, which=which, period_s=1.0)
+    tradesim.verify(res, g, name, which=which, period_s=1.0)
     t_point = (time.monotonic() - t0) / len(which)
     trade.plot(res, f"docs/trade_{name}.png", title=f"{name}: total system drift against design bandwidth (SDG-1)")
     print(trade.table(res, principal=0.01).splitlines()[-len(which) - 1 :])

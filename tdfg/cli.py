@@ -329,7 +329,7 @@ def _key_values(items: list[str], option: str) -> list[tuple[str, str]]:
 
 
 def cmd_trade(args: argparse.Namespace) -> int:
-    from tdfg import files, trade
+    from tdfg import files, trade, tradesim
 
     axes: dict[str, list[float]] = {}
     for k, v in _key_values(args.sweep or ["bandwidth_hz=3:200:100:log"], "--sweep"):
@@ -350,7 +350,7 @@ def cmd_trade(args: argparse.Namespace) -> int:
     try:  # the library's checks, its key named as the option
         trade.check_sweep(axes, fixed, args.manoeuvre_rate)
         if args.multibody:
-            trade.check_period(args.period)
+            tradesim.check_period(args.period)
     except trade.TradeError as exc:
         key, sep, rest = str(exc).partition(":")
         if sep and key in options:
@@ -384,13 +384,13 @@ def cmd_trade(args: argparse.Namespace) -> int:
                 "--multibody: no point of the sweep is feasible (the rotor's deflection exceeds the linear "
                 "range everywhere; --manoeuvre-rate): nothing to verify"
             )
-        for i in trade.default_multibody_points(res):
+        for i in tradesim.default_multibody_points(res):
             values = {**res.fixed, **res.points[i]["values"]}
-            fraction = trade.multibody_fraction(env, g, values, args.period)
+            fraction = tradesim.multibody_fraction(env, g, values, args.period)
             _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", args.allow_band_loss)
 
         with runner.from_arguments(args, "out/trade/.cache", None if not args.json else False) as r:
-            trade.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r, allow_band_loss=True)
+            tradesim.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r, allow_band_loss=True)
             print(runner.report_line(r, "trade multibody"), file=sys.stderr)
     if args.plot is not None:
         trade.plot(res, args.plot)
@@ -441,8 +441,7 @@ def cmd_terms(args: argparse.Namespace) -> int:
 def cmd_sepp(args: argparse.Namespace) -> int:
     import time
 
-    from tdfg import environment, limits, sepp, trade
-    from tdfg import sim as sim_mod
+    from tdfg import environment, sepp, trade
     from tdfg import system as system_mod
 
     if args.period is not None and not (math.isfinite(args.period) and args.period > 0):
@@ -455,17 +454,10 @@ def cmd_sepp(args: argparse.Namespace) -> int:
     spectrum = env.spectrum()
     for what, fraction in sepp.band_fractions(sysd, spectrum):
         _band_check(fraction, what, args.allow_band_loss)
-    t_sub = sysd.computer.sub_interval_s
     if args.simulate:  # the simulation's work, estimated before any of it (or the prediction) starts
         period = 1.2 if args.period is None else args.period
-        sim_mod.check_run_length(sysd.gyros[0].gyro, ModelOptions.timestep_s, len(sysd.gyros) * period, args.max_steps)
-        limits.check_memory(environment.realisation_bytes(period / t_sub), f"--period {period:g} s (the realisation)")
-        rates = [mg.loop.sample_rate_hz for mg in sysd.gyros]
-        n = round(period / t_sub)
-        plan = environment.followable(env, n * t_sub, rates, sample_rate_hz=1.0 / t_sub, key="--period")
-        if not any(plan.fraction > 0):
-            raise OptionError(f"--period: {period:g} s realises no line the loops resolve (too short)")
-        _band_check(plan.fraction, f"the {n * t_sub:g} s realisation of {env.name}", args.allow_band_loss)
+        plan = system_mod.plan_simulation(sysd, env, period, max_steps=args.max_steps, key="--period")
+        _band_check(plan.fraction, f"the {plan.period_s:g} s realisation of {env.name}", args.allow_band_loss)
         system_mod.check_simulable(sysd, period, "--period")  # whole updates, before the prediction
     pred = sepp.predict(sysd, spectrum, title=system_mod.describe(sysd), allow_band_loss=True)
     spectral_s = time.monotonic() - t0

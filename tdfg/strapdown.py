@@ -182,7 +182,37 @@ def run(
     samples: int = 3,
     q0: np.ndarray | None = None,
 ) -> StrapdownResult:
-    """Attitude and processed velocity increments at update interval samples * sub_interval_s."""
+    """The strapdown computation: attitude and processed velocity increments per N-sample update.
+
+    Each update of `samples` sub-intervals takes the coning-compensated rotation vector (S-1) and
+    the sculling- and rotation-compensated velocity increment (S-4); the attitude chain is composed
+    exactly (module docstring).
+
+    Parameters
+    ----------
+    dtheta_rad : (k, 3) ndarray of float
+        gyro angle increments per sub-interval, rad, body axes; k a whole number of updates.
+    dv_m_s : (k, 3) ndarray of float or None
+        accelerometer velocity increments per sub-interval, m/s, body axes (None: zero).
+    sub_interval_s : float
+        the sub-interval T, s, positive.
+    samples : int, optional
+        N, the sub-intervals per update: 1, 2 or 3 (CONING_COEFFICIENTS).
+    q0 : (4,) ndarray of float or None, optional
+        the initial attitude, body to reference, scalar first (None: identity).
+
+    Returns
+    -------
+    StrapdownResult
+        quaternions (m + 1, 4), rotation vectors (m, 3) rad, velocity increments (m, 3) m/s in body
+        axes and in the reference frame, and the update interval N T, s.
+
+    Raises
+    ------
+    StrapdownError
+        for a sub-interval that is not positive and finite, a number of samples not available, or
+        increments that are not (k, 3) with k a whole number of updates.
+    """
     if not (sub_interval_s > 0 and math.isfinite(sub_interval_s)):
         raise StrapdownError(f"sub_interval_s: must be positive, got {sub_interval_s!r}")
     dtheta_rad = np.asarray(dtheta_rad, float)

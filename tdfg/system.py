@@ -88,9 +88,30 @@ def _resolve(spec: str, presets: tuple[str, ...], base: Path | None) -> str:
 def load_system(
     name_or_path: str | Path, loop_override: str | None = None, asymmetry: float | None = None
 ) -> sepp.System:
-    """The system of preset NAME (``tdfg/presets/system_NAME.toml``) or of a TOML file; every
-    gyro's loop replaced by `loop_override` (a preset or file) and its torquer asymmetry by
-    `asymmetry` where given. Raises SystemDescriptionError (and the gyro's and loop's own errors)."""
+    """The system of a preset or a TOML description (module docstring).
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        a preset (PRESETS: ``tdfg/presets/system_NAME.toml``) or the path of a TOML file; gyro and
+        loop files it names are relative to it.
+    loop_override : str or None, optional
+        a loop preset or file that replaces every gyro's loop.
+    asymmetry : float or None, optional
+        a torquer scale-factor asymmetry (a fraction) that replaces every gyro's.
+
+    Returns
+    -------
+    System
+        the gyros with their loops and mountings, the computer, gravity in vehicle axes (m/s^2).
+
+    Raises
+    ------
+    SystemDescriptionError
+        naming the key, for anything invalid in the description.
+    GyroError, LoopError
+        for an invalid gyro or loop it names.
+    """
     err = SystemDescriptionError
     data, source = tomlfile.read(name_or_path, PRESETS, "system", err, prefix="system_")
     base = None if source.startswith("preset:") else Path(source).parent
@@ -270,9 +291,38 @@ def simulate(
     progress: bool | None = None,
     max_steps: float | None = None,
 ) -> SystemRun:
-    """Simulate every gyro of `system` on its driven case under one period of `realisation`
-    (tdfg.environment.Realisation, vehicle axes) and run the strapdown computation on the
-    simulated increments and on the true ones (module docstring)."""
+    """Simulate every gyro of `system` on its driven case under one period of `realisation` and
+    run the strapdown computation on the simulated increments and on the true ones (module docstring).
+
+    Parameters
+    ----------
+    system : System
+        the gyros, their mountings and the computer; simulable (check_simulable).
+    realisation : Realisation
+        one period of a vibration, vehicle axes (realise); its period a whole number of updates.
+    settle_s : float or None, optional
+        the settling time before the measured period, s (default the slowest gyro's).
+    timestep_s : float, optional
+        the physics time step, s.
+    progress : bool or None, optional
+        a progress bar (None: when the output is a terminal).
+    max_steps : float or None, optional
+        the most physics steps one gyro's run may take (default tdfg.sim.MAX_STEPS).
+
+    Returns
+    -------
+    SystemRun
+        the measured sensor drift (rad/s), the computed frame's drift beyond it (rad/s) and the
+        processed specific-force error (m/s^2), vehicle axes, with the run's faults and cost.
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a system whose computer cannot read its gyros or a period that is not a whole number of
+        updates.
+    SimulationError
+        for a run longer than max_steps or a simulation that fails.
+    """
     import time
 
     from tdfg.closedloop import ClosedLoop
@@ -409,6 +459,62 @@ def realise(
     return env_mod.realise_followable(
         env, n / rate, seed, rates, sample_rate_hz=rate, allow_band_loss=allow_band_loss, key="period_s (--period)"
     )
+
+
+def plan_simulation(
+    system: sepp.System,
+    env: env_mod.Environment,
+    period_s: float,
+    *,
+    max_steps: float | None = None,
+    key: str = "period_s",
+) -> env_mod.Followable:
+    """What simulate would take, checked before any of it (or a prediction) starts: the physics
+    steps of every gyro (tdfg.sim.check_run_length), the realisation's memory and band
+    (tdfg.environment.followable at the computer's rate); whether the system and the period are
+    simulable is check_simulable's (simulate calls it too).
+
+    Parameters
+    ----------
+    system : System
+        the system to simulate.
+    env : Environment
+        its vibration environment.
+    period_s : float
+        the measured period, s.
+    max_steps : float or None, optional
+        the most physics steps a run may take (default tdfg.sim.MAX_STEPS).
+    key : str, optional
+        the name of the period in messages (an option).
+
+    Returns
+    -------
+    Followable
+        the realisation realise would make: its period, rates, band and the variance it carries.
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a period that realises no line the loops resolve.
+    SimulationError
+        for a run above max_steps.
+    EnvError
+        for a period that is not positive or too short for 8 samples.
+    """
+    from tdfg import sim
+
+    sim.check_run_length(
+        system.gyros[0].gyro,
+        ModelOptions.timestep_s,
+        len(system.gyros) * period_s,
+        sim.MAX_STEPS if max_steps is None else max_steps,
+    )
+    t_sub = system.computer.sub_interval_s
+    rates = [mg.loop.sample_rate_hz for mg in system.gyros]
+    plan = env_mod.followable(env, round(period_s / t_sub) * t_sub, rates, sample_rate_hz=1.0 / t_sub, key=key)
+    if not any(plan.fraction > 0):
+        raise SystemDescriptionError(f"{key}: {period_s:g} s realises no line the loops resolve (too short)")
+    return plan
 
 
 #: The blocks of a comparison: (key of totals, JSON key, title).

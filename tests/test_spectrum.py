@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from tdfg import environment, sepp, trade
+from tdfg import environment, sepp, trade, tradesim
 from tdfg import loop as loop_mod
 from tdfg.environment import EnvError, Spectrum
 
@@ -124,4 +124,4 @@ def test_trade_checks_what_the_command_line_checks(sdg1):
         with pytest.raises(trade.TradeError, match="manoeuvre_rate_rad_s"):
             trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]}, manoeuvre_rate_rad_s=rate)
     with pytest.raises(trade.TradeError, match="period_s"):
-        trade.MultibodyTask(sdg1, (), "harmonic", period_s=30.0)
+        tradesim.MultibodyTask(sdg1, (), "harmonic", period_s=30.0)

@@ -8,7 +8,7 @@ import pickle
 import numpy as np
 import pytest
 
-from tdfg import cli, environment, loopfamily, sepp, trade
+from tdfg import cli, environment, loopfamily, sepp, trade, tradesim
 from tdfg import loop as loop_mod
 from tdfg.units import DEG_HR_PER_RAD_S
 
@@ -144,8 +144,8 @@ def test_multibody_point_agrees_and_pickles(sdg1, name):
     harmonic point is 6.6 % off."""
     env = environment.load_environment(name)
     res = trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]})
-    task = trade.multibody_tasks(res, sdg1, name, [0], seed=2, period_s=0.3)[0]
+    task = tradesim.multibody_tasks(res, sdg1, name, [0], seed=2, period_s=0.3)[0]
     assert pickle.loads(pickle.dumps(task)) == task
-    out = trade.run_multibody(task)
+    out = tradesim.run_multibody(task)
     assert not out["faults"]
     assert max(out["relative_difference"]) < 0.03, out

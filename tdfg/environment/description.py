@@ -82,6 +82,11 @@ class Environment:
         -------
         (k, 6, 6) ndarray of complex
             one-sided CSD per Hz.
+
+        Raises
+        ------
+        ValueError
+            for frequencies that are not numbers (numpy).
         """
         f = np.atleast_1d(np.asarray(f_hz, dtype=float))
         out = np.zeros((len(f), 6, 6), complex)
@@ -103,6 +108,11 @@ class Environment:
         -------
         (k, 6, 6) ndarray of complex
             per Hz, channel order CHANNELS.
+
+        Raises
+        ------
+        ValueError
+            for frequencies that are not numbers (numpy).
         """
         f = np.atleast_1d(np.asarray(f_hz, dtype=float))
         s = self.csd_centre_hz(f)
@@ -123,6 +133,11 @@ class Environment:
         -------
         (k, 6, 6) ndarray of complex
             per rad/s (<a b> = integral Re(h_a S h_b^H) dw).
+
+        Raises
+        ------
+        ValueError
+            for frequencies that are not numbers (numpy).
         """
         return self.csd_hz(np.atleast_1d(np.asarray(w_rad_s, float)) / (2 * math.pi)) / (2 * math.pi)
 
@@ -140,6 +155,11 @@ class Environment:
         -------
         list of (k, 6, 6) ndarray of complex
             one per peak, per Hz.
+
+        Raises
+        ------
+        ValueError
+            for frequencies that are not numbers (numpy).
         """
         f = np.atleast_1d(np.asarray(f_hz, dtype=float))
         t = np.eye(6) + (2j * np.pi * f)[:, None, None] * self._lever
@@ -162,6 +182,11 @@ class Environment:
         -------
         (6, 6) ndarray of complex
             per rad/s.
+
+        Raises
+        ------
+        ValueError
+            for a frequency that is not a number (numpy).
         """
         return self.csd_rad_s(np.array([w]))[0]
 
@@ -173,6 +198,11 @@ class Environment:
         Returns
         -------
         Spectrum
+
+        Raises
+        ------
+        EnvError
+            never for a validated environment (load_environment, from_dict, from_csd): its CSD is finite on its grid.
         """
         grid = self.grid_rad_s()
         values = self.csd_rad_s(grid)
@@ -196,6 +226,11 @@ class Environment:
         -------
         (k,) ndarray of float
             increasing, positive, Hz.
+
+        Raises
+        ------
+        EnvError
+            never: the grid of a validated environment is positive and increasing.
         """
         pts = [p.shape.grid_hz() for p in self.parts]
         if self.table is not None:
@@ -210,6 +245,11 @@ class Environment:
         -------
         (k,) ndarray of float
             increasing, positive, rad/s.
+
+        Raises
+        ------
+        EnvError
+            never: the grid of a validated environment is positive and increasing.
         """
         return 2 * math.pi * self.grid_hz()
 
@@ -239,6 +279,11 @@ class Environment:
         -------
         (6, 6) ndarray of complex
             SI^2.
+
+        Raises
+        ------
+        ValueError
+            for band edges that are not numbers (numpy).
         """
         s = [self._centre_integral(lo_hz, hi_hz, k)[0] * (2 * math.pi) ** k for k in range(3)]
         lv = self._lever
@@ -258,6 +303,11 @@ class Environment:
         -------
         (6, 6) ndarray of float
             SI^2.
+
+        Raises
+        ------
+        ValueError
+            for band edges that are not numbers (numpy).
         """
         return np.real(self.band_csd_hz(lo_hz, hi_hz))
 
@@ -275,6 +325,11 @@ class Environment:
         -------
         (3, 3) ndarray of float
             (rad/s^2)^2.
+
+        Raises
+        ------
+        ValueError
+            for band edges that are not numbers (numpy).
         """
         return np.real(self._centre_integral(lo_hz, hi_hz, 2)[0][:3, :3]) * (2 * math.pi) ** 2
 
@@ -285,6 +340,11 @@ class Environment:
         -------
         dict of str to float
             CHANNELS to rms, rad/s or m/s^2.
+
+        Raises
+        ------
+        EnvError
+            never: a validated environment has finite levels.
         """
         return dict(zip(CHANNELS, np.sqrt(np.maximum(np.diag(self.covariance()), 0.0)).tolist()))
 
@@ -302,6 +362,11 @@ class Environment:
         -------
         (6,) ndarray of float
             in [0, 1]; 1 for a channel without variance.
+
+        Raises
+        ------
+        ValueError
+            for band edges that are not numbers (numpy).
         """
         total = np.diag(self.covariance())
         part = np.diag(self.covariance(lo_hz, hi_hz))

@@ -273,7 +273,18 @@ class Spectrum:
         return self.grid_rad_s / (2 * math.pi)
 
     def values_hz(self) -> np.ndarray:
-        """The values per Hz, (k, 6, 6): S_hz(f) = 2 pi S(2 pi f) (for CSV files and plots)."""
+        """The values per Hz (for CSV files and plots): S_hz(f) = 2 pi S(2 pi f).
+
+        Returns
+        -------
+        (k, 6, 6) ndarray of complex
+            per Hz, at frequency_hz.
+
+        Raises
+        ------
+        EnvError
+            never: the values were checked when the spectrum was made.
+        """
         return self.values * (2 * math.pi)
 
     def _with(self, values: np.ndarray, lines: tuple[np.ndarray, ...], band_variance) -> Spectrum:
@@ -294,6 +305,11 @@ class Spectrum:
         Spectrum
             on the same grid and rule, its lines transformed alike; band_variance is dropped
             (the exact integrals are of the untransformed channels).
+
+        Raises
+        ------
+        ValueError
+            for a transform that is not (6, 6) (numpy).
         """
         t = np.asarray(t, float)
         return self._with(t @ self.values @ t.T, tuple(t @ x @ t.T for x in self.lines), None)
@@ -304,6 +320,11 @@ class Spectrum:
         Returns
         -------
         Spectrum
+
+        Raises
+        ------
+        EnvError
+            never: the values were checked when the spectrum was made.
         """
         return self._with(self.values, (), self.band_variance) if self.lines else self
 
@@ -313,6 +334,11 @@ class Spectrum:
         Returns
         -------
         Spectrum
+
+        Raises
+        ------
+        EnvError
+            never: the values were checked when the spectrum was made.
         """
         keep = self.grid_rad_s > 0
         if np.all(keep):
@@ -328,19 +354,64 @@ class Spectrum:
 
     # ------------------------------------------------------------------ integrals and bookkeeping
     def integrate(self, y: np.ndarray) -> np.ndarray:
-        """integral y(w) dw by the spectrum's rule, y (k, ...) on the grid."""
+        """integral y(w) dw by the spectrum's rule.
+
+        Parameters
+        ----------
+        y : (k, ...) ndarray
+            values on the grid (e.g. Re(h_a S h_b^H) per rad/s).
+
+        Returns
+        -------
+        (...) ndarray
+            the integral, y's unit times rad/s.
+
+        Raises
+        ------
+        ValueError
+            for values whose first axis is not the grid's (numpy).
+        """
         y = np.asarray(y)
         if self.__dict__["_rule_trapezoid"]:
             return np.trapezoid(y, self.grid_rad_s, axis=0)
         return np.tensordot(self.weights, y, axes=(0, 0))
 
     def covariance(self) -> np.ndarray:
-        """(6, 6) covariance of the channels the grid integrates: integral Re S dw."""
+        """The covariance of the channels as the grid integrates it: integral Re S dw.
+
+        Returns
+        -------
+        (6, 6) ndarray of float
+            SI^2.
+
+        Raises
+        ------
+        ValueError
+            for band edges that are not numbers (numpy).
+        """
         return np.real(self.integrate(self.values))
 
     def variance_fraction(self, lo_rad_s: float = 0.0, hi_rad_s: float = math.inf) -> np.ndarray:
-        """Fraction (6,) of each channel's variance within [lo, hi] rad/s, exact where the source
-        gives its integrals (band_variance), else the grid's own; 1 for a silent channel."""
+        """The fraction of each channel's variance within [lo, hi] rad/s: exact where the source
+        gives its integrals (band_variance), else the grid's own.
+
+        Parameters
+        ----------
+        lo_rad_s : float, optional
+            the band's lower edge, rad/s.
+        hi_rad_s : float, optional
+            its upper edge, rad/s.
+
+        Returns
+        -------
+        (6,) ndarray of float
+            in [0, 1]; 1 for a silent channel.
+
+        Raises
+        ------
+        ValueError
+            for band edges that are not numbers (numpy).
+        """
         if self.band_variance is not None:
             total = np.asarray(self.band_variance(0.0, math.inf), float)
             part = np.asarray(self.band_variance(lo_rad_s, hi_rad_s), float)
@@ -368,8 +439,26 @@ class Spectrum:
         return cached
 
     def check(self, key: str = "spectra", error: type[TdfgValueError] = EnvError) -> Spectrum:
-        """Refuse (`error`) values that are not Hermitian positive semidefinite at every point
-        (check_spectra, unit-free); returns the spectrum."""
+        """Refuse values that are not Hermitian positive semidefinite at every point (check_spectra,
+        unit-free: on the coherence-normalised matrices).
+
+        Parameters
+        ----------
+        key : str, optional
+            the name in messages.
+        error : type, optional
+            the TdfgValueError subclass to raise.
+
+        Returns
+        -------
+        Spectrum
+            itself.
+
+        Raises
+        ------
+        EnvError
+            (or `error`) naming the frequency and the worst pair.
+        """
         try:
             check_spectra(key, self.values, [f" at {w:g} rad/s" for w in self.grid_rad_s])
         except EnvError as exc:

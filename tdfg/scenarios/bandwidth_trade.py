@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tdfg import environment, trade
+from tdfg import environment, trade, tradesim
 from tdfg import gyro as gyro_mod
 from tdfg.scenarios import _common
 
@@ -27,7 +27,7 @@ def run(
     res = trade.sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 12 if quick else 100).tolist()})
     vals = [p["values"] for p in res.points]
     which = [vals.index(res.optimum["values"]), vals.index(res.optimum["worst_values"])]
-    trade.verify(res, g, ENVIRONMENT, which=which, period_s=0.2 if quick else 1.0, runner=runner)
+    tradesim.verify(res, g, ENVIRONMENT, which=which, period_s=0.2 if quick else 1.0, runner=runner)
     # the replay: both points again, recorded, one after the other in one recording (optimum first)
     replay_source = None
     if rrd is not None:

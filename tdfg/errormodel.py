@@ -9,7 +9,7 @@ spin-axis rate (through the spin-motor speed loop, the report's 4.1.1). The stea
 
 The motion is either deterministic, a sum of components Re(U_k exp(i w_k t)) with U a complex
 6-vector (W_x, W_y, W_z, f_x, f_y, f_z in case axes), or stationary random, a one-sided
-cross-spectral density S(w) (6 x 6, per rad/s). A mean product <a b> is
+cross-spectral density S(w) (6 x 6, per rad/s; a tdfg.environment.Spectrum). A mean product <a b> is
 sum_k c_k Re(a_k conj(b_k)) (c = 1 at w = 0, 1/2 otherwise), or the integral of
 Re(h_a(w) S(w) h_b(w)^H) over w. Derivations and the places where the report's scan is garbled:
 docs/error_model.md.
@@ -572,7 +572,7 @@ def _dc(comps: list[Component]) -> np.ndarray:
 
 def _mean_abs(row: Row, ctx: Context) -> float:
     """<|x|> of a signal: exact over a long window for deterministic components; for a random part,
-    that of a Gaussian with the deterministic mean, its line parts as lines (meanabs)."""
+    that of a Gaussian with the deterministic mean, its line parts as lines (tdfg.means)."""
     comps = ctx.comps
     dc = float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
     lines = [c for c in comps if c.frequency_rad_s != 0]

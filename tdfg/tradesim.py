@@ -162,6 +162,11 @@ def verify(
     total and the ensemble sensor-level drift of gyro 1."""
     from tdfg import runner as runner_mod
 
+    if which is None and result.optimum["values"] is None:
+        raise TradeError(
+            "multibody: no point of the sweep is feasible (the rotor's deflection exceeds the linear range "
+            "everywhere; manoeuvre_rate_rad_s): nothing to verify"
+        )
     idx = default_multibody_points(result) if which is None else list(which)
     tasks = [
         runner_mod.task(run_multibody, cost=t.period_s, task=t)

@@ -77,7 +77,7 @@ def run(
         if quick and loop != "25hz":
             continue
         period = 0.06 if quick else 1.2
-        real = sy.realise(env, period, 0, system)
+        real = sy.realise(env, period, 0, system, allow_band_loss=quick)  # quick: a short smoke run, its loss reported
         lines = sy.totals(sy.predict_lines(system, real.motion()))
         res = sy.simulate(system, real, settle_s=0.05 if quick else None, progress=progress)
         sim = res.as_dict()
@@ -89,7 +89,12 @@ def run(
             for k in range(3):
                 s_, l_ = float(sim[b][k] * f), float(lines[b][k] * f)
                 rows.append(["multibody", loop, b, "total", "xyz"[k], l_, s_, s_ / l_ if l_ else None])
-        detail[loop]["multibody"] = {"period_s": res.duration_s, "wall_s": res.wall_s, "faults": list(res.faults)}
+        detail[loop]["multibody"] = {
+            "period_s": res.duration_s,
+            "wall_s": res.wall_s,
+            "faults": list(res.faults),
+            "realised_fraction": environment.realised_fraction(env, real).tolist(),
+        }
         if replay_source is None:
             replay_source = res.replay
     header = ["kind", "loop", "block", "mechanism", "axis", "reference", "tdfg", "ratio"]

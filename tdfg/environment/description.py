@@ -11,7 +11,7 @@ import numpy as np
 
 from tdfg.environment.realisation import realise
 from tdfg.environment.shapes import Part, Peak, Table, table_grid_hz
-from tdfg.environment.spectrum import CHANNELS, Spectrum
+from tdfg.environment.spectrum import CHANNELS, Spectrum, fraction_of
 
 if TYPE_CHECKING:
     from tdfg.environment.realisation import Realisation
@@ -370,8 +370,7 @@ class Environment:
         """
         total = np.diag(self.covariance())
         part = np.diag(self.covariance(lo_hz, hi_hz))
-        frac = np.where(total > 0, part / np.where(total > 0, total, 1.0), 1.0)
-        return np.clip(frac, 0.0, 1.0)
+        return fraction_of(part, total)
 
     def realise(
         self,

@@ -121,6 +121,12 @@ def format_fraction(fraction: np.ndarray) -> str:
     return ", ".join(f"{c} {100 * x:.1f} %" for c, x in zip(CHANNELS, np.asarray(fraction, float)))
 
 
+def fraction_of(part: np.ndarray, total: np.ndarray) -> np.ndarray:
+    """part / total per channel, clipped to [0, 1]; 1 for a channel without variance (total 0)."""
+    frac = np.where(total > 0, part / np.where(total > 0, total, 1.0), 1.0)
+    return np.clip(frac, 0.0, 1.0)
+
+
 def refuse_loss(fraction: np.ndarray, what: str, allow: bool, error: type[TdfgValueError] = EnvError) -> str | None:
     """Refuse (`error`) a material loss of variance (band_loss) unless `allow`; returns the loss
     sentence (None: nothing material lost) for the caller to report."""
@@ -420,8 +426,7 @@ class Spectrum:
             inside = (self.grid_rad_s >= lo_rad_s) & (self.grid_rad_s <= hi_rad_s)
             total = self.weights @ auto
             part = self.weights @ (auto * inside[:, None])
-        frac = np.where(total > 0, part / np.where(total > 0, total, 1.0), 1.0)
-        return np.clip(frac, 0.0, 1.0)
+        return fraction_of(part, total)
 
     @property
     def grid_fraction(self) -> np.ndarray:
@@ -434,7 +439,7 @@ class Spectrum:
             else:
                 got = np.real(self.integrate(np.einsum("kii->ki", self.values)))
                 total = np.asarray(self.band_variance(0.0, math.inf), float)
-                cached = np.clip(np.where(total > 0, got / np.where(total > 0, total, 1.0), 1.0), 0.0, 1.0)
+                cached = fraction_of(got, total)
             object.__setattr__(self, "_grid_fraction", _frozen(cached))
         return cached
 

@@ -95,7 +95,7 @@ def main() -> None:
         for s in range(100, 100 + args.seeds):
             r = sy.realise(env, args.period, s, system)
             w = 2 * np.pi * r.frequency_hz
-            att, acc = sepp.system_level(system, w, sepp.line_spectra(r.phasors), np.ones(len(w)))
+            att, acc = sepp.system_level(system, environment.Spectrum.of_lines(w, r.phasors))
             spread.append(np.concatenate([sum(att.values()), sum(acc.values())]))
         sd = np.std(spread, axis=0)
         run = sy.simulate(system, real, progress=False)

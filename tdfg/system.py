@@ -26,7 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from tdfg import errormodel, sepp, strapdown, tomlfile
+from tdfg import environment as env_mod
+from tdfg import errormodel, sepp, strapdown, tomlfile, units
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
@@ -87,9 +88,30 @@ def _resolve(spec: str, presets: tuple[str, ...], base: Path | None) -> str:
 def load_system(
     name_or_path: str | Path, loop_override: str | None = None, asymmetry: float | None = None
 ) -> sepp.System:
-    """The system of preset NAME (``tdfg/presets/system_NAME.toml``) or of a TOML file; every
-    gyro's loop replaced by `loop_override` (a preset or file) and its torquer asymmetry by
-    `asymmetry` where given. Raises SystemDescriptionError (and the gyro's and loop's own errors)."""
+    """The system of a preset or a TOML description (module docstring).
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        a preset (PRESETS: ``tdfg/presets/system_NAME.toml``) or the path of a TOML file; gyro and
+        loop files it names are relative to it.
+    loop_override : str or None, optional
+        a loop preset or file that replaces every gyro's loop.
+    asymmetry : float or None, optional
+        a torquer scale-factor asymmetry (a fraction) that replaces every gyro's.
+
+    Returns
+    -------
+    System
+        the gyros with their loops and mountings, the computer, gravity in vehicle axes (m/s^2).
+
+    Raises
+    ------
+    SystemDescriptionError
+        naming the key, for anything invalid in the description.
+    GyroError, LoopError
+        for an invalid gyro or loop it names.
+    """
     err = SystemDescriptionError
     data, source = tomlfile.read(name_or_path, PRESETS, "system", err, prefix="system_")
     base = None if source.startswith("preset:") else Path(source).parent
@@ -218,7 +240,7 @@ def predict_lines(system: sepp.System, motion: mo.Motion, title: str = "") -> se
     lines = [(w, u) for w, u in motion.lines() if w > 0]
     w = np.array([w for w, _ in lines])
     u = np.array([u for _, u in lines]).reshape(len(lines), 6)
-    att, acc = sepp.system_level(system, w, sepp.line_spectra(u), np.ones(len(w)))
+    att, acc = sepp.system_level(system, env_mod.Spectrum.of_lines(w, u))
     return sepp.Prediction(sensor, att, acc, title)
 
 
@@ -269,9 +291,38 @@ def simulate(
     progress: bool | None = None,
     max_steps: float | None = None,
 ) -> SystemRun:
-    """Simulate every gyro of `system` on its driven case under one period of `realisation`
-    (tdfg.environment.Realisation, vehicle axes) and run the strapdown computation on the
-    simulated increments and on the true ones (module docstring)."""
+    """Simulate every gyro of `system` on its driven case under one period of `realisation` and
+    run the strapdown computation on the simulated increments and on the true ones (module docstring).
+
+    Parameters
+    ----------
+    system : System
+        the gyros, their mountings and the computer; simulable (check_simulable).
+    realisation : Realisation
+        one period of a vibration, vehicle axes (realise); its period a whole number of updates.
+    settle_s : float or None, optional
+        the settling time before the measured period, s (default the slowest gyro's).
+    timestep_s : float, optional
+        the physics time step, s.
+    progress : bool or None, optional
+        a progress bar (None: when the output is a terminal).
+    max_steps : float or None, optional
+        the most physics steps one gyro's run may take (default tdfg.sim.MAX_STEPS).
+
+    Returns
+    -------
+    SystemRun
+        the measured sensor drift (rad/s), the computed frame's drift beyond it (rad/s) and the
+        processed specific-force error (m/s^2), vehicle axes, with the run's faults and cost.
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a system whose computer cannot read its gyros or a period that is not a whole number of
+        updates.
+    SimulationError
+        for a run longer than max_steps or a simulation that fails.
+    """
     import time
 
     from tdfg.closedloop import ClosedLoop
@@ -372,11 +423,131 @@ def check_simulable(system: sepp.System, period_s: float, name: str = "period_s 
     return check_whole_updates(period_s, system, name)
 
 
-def realise(env, period_s: float, seed: int, system: sepp.System):
+def realise(
+    env: env_mod.Environment, period_s: float, seed: int, system: sepp.System, *, allow_band_loss: bool = False
+) -> env_mod.Realisation:
     """One period of env sampled at the computer's rate, band-limited below what every loop's
-    sampling resolves (ClosedLoop refuses faster motion). The period must be a whole number of
-    computer updates (check_whole_updates)."""
+    sampling resolves (tdfg.environment.realise_followable; ClosedLoop refuses faster motion).
+
+    Parameters
+    ----------
+    env : Environment
+        the environment, vehicle axes.
+    period_s : float
+        the period, s: a whole number of computer updates (check_whole_updates).
+    seed : int
+        the random phases' seed, >= 0.
+    system : System
+        the system whose loops must follow it.
+    allow_band_loss : bool, optional
+        accept a realisation that carries less than 1 - MATERIAL_LOSS of a channel's variance.
+
+    Returns
+    -------
+    Realisation
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a period that is not a whole number of updates.
+    EnvError
+        for a realisation that loses a material part of the variance, unless allow_band_loss.
+    """
     rate = 1.0 / system.computer.sub_interval_s
-    f_max = min(loop_mod.max_motion_frequency_hz(mg.loop.sample_rate_hz) for mg in system.gyros)
     n = check_whole_updates(period_s, system)
-    return env.realise(n / rate, rate, seed, max_frequency_hz=f_max)
+    rates = [mg.loop.sample_rate_hz for mg in system.gyros]
+    return env_mod.realise_followable(
+        env, n / rate, seed, rates, sample_rate_hz=rate, allow_band_loss=allow_band_loss, key="period_s (--period)"
+    )
+
+
+def plan_simulation(
+    system: sepp.System,
+    env: env_mod.Environment,
+    period_s: float,
+    *,
+    max_steps: float | None = None,
+    key: str = "period_s",
+) -> env_mod.Followable:
+    """What simulate would take, checked before any of it (or a prediction) starts: the physics
+    steps of every gyro (tdfg.sim.check_run_length), the realisation's memory and band
+    (tdfg.environment.followable at the computer's rate); whether the system and the period are
+    simulable is check_simulable's (simulate calls it too).
+
+    Parameters
+    ----------
+    system : System
+        the system to simulate.
+    env : Environment
+        its vibration environment.
+    period_s : float
+        the measured period, s.
+    max_steps : float or None, optional
+        the most physics steps a run may take (default tdfg.sim.MAX_STEPS).
+    key : str, optional
+        the name of the period in messages (an option).
+
+    Returns
+    -------
+    Followable
+        the realisation realise would make: its period, rates, band and the variance it carries.
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a period that realises no line the loops resolve.
+    SimulationError
+        for a run above max_steps.
+    EnvError
+        for a period that is not positive or too short for 8 samples.
+    """
+    from tdfg import sim
+
+    sim.check_run_length(
+        system.gyros[0].gyro,
+        ModelOptions.timestep_s,
+        len(system.gyros) * period_s,
+        sim.MAX_STEPS if max_steps is None else max_steps,
+    )
+    t_sub = system.computer.sub_interval_s
+    rates = [mg.loop.sample_rate_hz for mg in system.gyros]
+    plan = env_mod.followable(env, round(period_s / t_sub) * t_sub, rates, sample_rate_hz=1.0 / t_sub, key=key)
+    if not any(plan.fraction > 0):
+        raise SystemDescriptionError(f"{key}: {period_s:g} s realises no line the loops resolve (too short)")
+    return plan
+
+
+#: The blocks of a comparison: (key of totals, JSON key, title).
+BLOCKS = (
+    ("sensor_drift", "sensor_drift_deg_hr", "Gyro drift (deg/hr)"),
+    ("system_drift", "system_drift_deg_hr", "System drift (deg/hr)"),
+    ("system_accel", "system_accel_error_ug", "System acceleration (ug)"),
+)
+
+
+def _in_units(rows: dict, block: str) -> dict:
+    f = units.UG_PER_M_S2 if block == "system_accel" else units.DEG_HR_PER_RAD_S
+    return {k: (v * f).tolist() for k, v in rows.items()}
+
+
+def comparison(ensemble: sepp.Prediction, lines: sepp.Prediction, run: SystemRun) -> dict[str, Any]:
+    """The multibody run against the closed form for its realisation's lines, deg/hr and ug:
+    {'simulated': per block, 'predicted_for_realisation': per block and row, with the total},
+    and, under 'table', the text table of the totals (simulated, lines, their ratio, ensemble)."""
+    ens, lin, sim = totals(ensemble), totals(lines), run.as_dict()
+    attrs = ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2")
+    text = [f"{'':28}{'axis':>5}{'simulated':>12}{'lines':>12}{'sim/lines':>11}{'ensemble':>12}"]
+    for b, _, title in BLOCKS:
+        f = units.UG_PER_M_S2 if b == "system_accel" else units.DEG_HR_PER_RAD_S
+        for k in range(3):
+            s_, l_, e_ = sim[b][k] * f, lin[b][k] * f, ens[b][k] * f
+            ratio = f"{s_ / l_:11.3f}" if l_ != 0 else f"{'-':>11}"
+            text.append(f"{title if k == 0 else '':28}{'xyz'[k]:>5}{s_:12.4f}{l_:12.4f}{ratio}{e_:12.4f}")
+    return {
+        "simulated": {key: _in_units({"total": sim[b]}, b) for b, key, _ in BLOCKS},
+        "predicted_for_realisation": {
+            key: {**_in_units(getattr(lines, attr), b), **_in_units({"total": lin[b]}, b)}
+            for (b, key, _), attr in zip(BLOCKS, attrs)
+        },
+        "table": "\n".join(text),
+    }

@@ -12,20 +12,14 @@ the spectral prediction of every point in one environment, and sums it into the 
   the worst sign: e_a = |sum of the others| + |asymmetry|;
 * total = sqrt(e_x^2 + e_y^2 + e_z^2): the magnitude of the frame's drift-rate vector.
 
-The sensor level is evaluated here on the whole grid at once (``fast_prediction``); it equals
-tdfg.sepp.predict (which calls tdfg.errormodel frequency by frequency) to 1e-9 relative for a
-zero-mean spectrum with gravity (tested), and is about 30 times faster.
+Every row is tdfg.sepp's (sensor_level, system_level) on the environment's Spectrum, tabulated
+once per sweep; the sweep adds only the total and the linear-range check.
 
-Multibody points (``MultibodyTask``, ``run_multibody``): one gyro (gyro 1, case = vehicle) in one
-periodic realisation of the environment, simulated in closed loop (tdfg.closedloop) over exactly
-one period after settling, against the closed-form drift of the same realisation's lines
-(tdfg.errormodel.terms on VibrationMotion.lines). Each task is a frozen, picklable dataclass and
-``run_multibody`` a module-level function, so tasks can be fanned out to worker processes.
+The sweep's multibody points are tdfg.tradesim's.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import itertools
 import math
 import time
@@ -37,15 +31,12 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
-from tdfg import errormodel, files, loopfamily, sepp, strapdown, theory
+from tdfg import errormodel, files, loopfamily, sepp, theory
 from tdfg import loop as loop_mod
+from tdfg.closedloop import LINEAR_TILT_RAD
 from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.gyro import MAX_GIMBALS, Gyro
-from tdfg.model import ModelOptions
 from tdfg.units import DEG_HR_PER_RAD_S
-
-LINEAR_TILT_RAD = 0.01  # tdfg.closedloop.LINEAR_TILT_RAD (not imported: it pulls in MuJoCo)
-
 
 #: Most values one swept parameter may take (tdfg.cli bounds the whole grid by --max-points).
 MAX_POINTS = 10_000_000
@@ -79,14 +70,6 @@ PARAMETERS: dict[str, Parameter] = {
 SENSOR_ROWS = tuple(sepp.SENSOR_NAMES.values())
 SYSTEM_ROWS = ("undetected_coning", *(f"pseudo_coning_{k}" for k in sepp.LINEAR_MECHANISMS), "algorithm")
 ASYMMETRY = "torquer_asymmetry"
-
-
-# --------------------------------------------------------------------------- environments
-
-
-def load_environment(spec: str | Path) -> env_mod.Environment:
-    """tdfg.environment.load_environment (its presets include `harmonic`, one strong 60 Hz line)."""
-    return env_mod.load_environment(spec)
 
 
 # --------------------------------------------------------------------------- one point
@@ -133,85 +116,12 @@ def _mean(a: np.ndarray, b: np.ndarray, s: np.ndarray, wt: np.ndarray) -> float:
     return float(np.sum(wt * np.real(np.einsum("ni,nij,nj->n", a, s, np.conj(b)))))
 
 
-def fast_sensor_level(
-    system: sepp.System,
-    spectra: np.ndarray,
-    grid_rad_s: np.ndarray,
-    gravity_m_s2=None,
-    line_spectra: tuple[np.ndarray, ...] | None = None,
-) -> dict[str, np.ndarray]:
-    """tdfg.sepp.sensor_level on a tabulated spectrum (the error model evaluates its rows on the
-    whole grid at once); `line_spectra` the parts of it that are lines (line_parts)."""
-    return sepp.sensor_level(system, spectra, np.asarray(grid_rad_s, float), gravity_m_s2, line_spectra=line_spectra)
-
-
-def fast_prediction(system: sepp.System, spectra: np.ndarray, grid_rad_s: np.ndarray) -> sepp.Prediction:
-    """tdfg.sepp.predict for spectra (n, 6, 6) per rad/s tabulated on grid_rad_s."""
-    grid = np.asarray(grid_rad_s, float)
-    sensor = fast_sensor_level(system, spectra, grid)
-    att, acc = sepp.system_level(system, grid, spectra, sepp.trapezoid_weights(grid))
-    return sepp.Prediction(sensor, att, acc)
-
-
-def tabulate(environment: env_mod.Environment) -> tuple[np.ndarray, np.ndarray]:
-    """(grid rad/s, spectra (n, 6, 6) per rad/s): environment.density_rad_s on its own grid, at once."""
-    grid = environment.grid_rad_s()
-    return grid, environment.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-
-
-def line_parts(environment: env_mod.Environment) -> tuple[np.ndarray, ...]:
-    """The environment's peaks as lines (constant amplitude), each (n, 6, 6) per rad/s on its own
-    grid: the torquer asymmetry's <|M|> of a line is (2/pi) A, not the Gaussian sqrt(2/pi) sigma
-    (docs/error_model.md, "Lines and a Gaussian part"); as sepp.predict_environment."""
-    grid = environment.grid_rad_s()
-    return tuple(x / (2 * math.pi) for x in environment.line_csd_hz(grid / (2 * math.pi)))
-
-
-def system_attitude(system: sepp.System, w_rad_s: np.ndarray, spectra: np.ndarray) -> dict[str, np.ndarray]:
-    """The attitude rows of tdfg.sepp.system_level (same formulas, Sy-2, S-3), with each distinct
-    (gyro, loop) transferred once: the report's two gyros share both."""
-    w = np.asarray(w_rad_s, float)
-    keep = w > 0
-    w, spectra = w[keep], np.asarray(spectra)[keep]
-    weights = sepp.trapezoid_weights(np.asarray(w_rad_s, float))[keep]
-    parts = ("rate",) + sepp.LINEAR_MECHANISMS
-    tr = {key: np.zeros((len(w), 3, 6), complex) for key in parts}
-    cache: dict[tuple[int, int], dict[str, np.ndarray]] = {}
-    for mg in system.gyros:
-        key = (id(mg.gyro), id(mg.loop))
-        if key not in cache:
-            cache[key] = sepp.case_transfers(mg.gyro, mg.loop, w)
-        t6 = sepp.motion_rotation(mg.matrix())
-        for a in mg.supplies:
-            c, sign = mg.case_axis(a)
-            for k in parts:
-                tr[k][:, a, :] = sign * cache[key][k][:, c, :] @ t6
-    truth = np.zeros((len(w), 3, 6), complex)
-    truth[:, :, :3] = np.eye(3)
-    rate = tr["rate"]
-    c_rate = sepp.coning_rate(rate, spectra, w, weights)
-    att = {"undetected_coning": c_rate - sepp.coning_rate(truth, spectra, w, weights)}
-    total_q = rate.copy()
-    for k in sepp.LINEAR_MECHANISMS:
-        if not np.any(tr[k]):
-            continue
-        att[k] = sepp.coning_rate(rate + tr[k], spectra, w, weights) - c_rate
-        total_q = total_q + tr[k]
-    cp = system.computer
-    att["algorithm"] = sepp.coning_rate(
-        total_q, spectra, w, weights, strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples)
-    )
-    return att
-
-
-def mechanisms(
-    system: sepp.System, spectra: np.ndarray, grid: np.ndarray, line_spectra: tuple[np.ndarray, ...] | None = None
-) -> dict[str, np.ndarray]:
-    """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2);
-    `line_spectra` the parts of the spectra that are lines (line_parts)."""
-    sensor = fast_sensor_level(system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0), line_spectra=line_spectra)
-    out = dict(sensor)
-    for k, v in system_attitude(system, grid, spectra).items():
+def mechanisms(system: sepp.System, spectrum: env_mod.Spectrum) -> dict[str, np.ndarray]:
+    """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2):
+    tdfg.sepp's sensor level without gravity and its attitude rows."""
+    out = dict(sepp.sensor_level(system, spectrum, gravity_m_s2=(0.0, 0.0, 0.0)))
+    att, _ = sepp.system_level(system, spectrum, accel=False)
+    for k, v in att.items():
         out[k if k in ("undetected_coning", "algorithm") else f"pseudo_coning_{k}"] = v
     return {k: out.get(k, np.zeros(3)) for k in (*SENSOR_ROWS, *SYSTEM_ROWS)}
 
@@ -222,19 +132,17 @@ MANOEUVRE_RATE_RAD_S = 0.5
 
 
 def deflection_rad(
-    system: sepp.System, spectra: np.ndarray, grid: np.ndarray, manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S
+    system: sepp.System, spectrum: env_mod.Spectrum, manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S
 ) -> float:
     """The largest rotor deflection of either gyro: the steady deflection under a constant rate of
     manoeuvre_rate_rad_s about an input axis plus 3 sigma of the vibration's (T-3). The linear error
     model and the loop design assume it below tdfg.closedloop.LINEAR_TILT_RAD."""
-    w = np.asarray(grid, float)
-    wt = sepp.trapezoid_weights(w)
+    w, wt = spectrum.grid_rad_s, spectrum.weights
     worst = 0.0
     for mg in system.gyros:
         g, loop = mg.gyro, mg.loop
         th = errormodel.Signals(g, loop).theta(w)
-        t6 = sepp.motion_rotation(mg.matrix())
-        s_case = t6 @ spectra @ t6.T
+        s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
         sigma = max(math.sqrt(max(_mean(th[:, j], th[:, j], s_case, wt), 0.0)) for j in (0, 1))
         k = theory.spring_rate_n_m_per_rad(g, g.motor.spin_rate_rad_s)
         f0 = np.real(loop_mod.discretise(loop).transfer(1.0 + 0j))
@@ -244,17 +152,15 @@ def deflection_rad(
     return worst
 
 
-def linear_range_faults(system: sepp.System, spectra: np.ndarray, grid: np.ndarray) -> list[str]:
+def linear_range_faults(system: sepp.System, spectrum: env_mod.Spectrum) -> list[str]:
     """Where a linear prediction does not hold in this environment (as a run's faults, tdfg.closedloop):
     a gyro whose torquer's 3-sigma demand H_c x (indicated rate, Sy-3) exceeds its saturation, or a
     rotor whose 3-sigma deflection (deflection_rad at rest, T-3) exceeds LINEAR_TILT_RAD."""
-    w = np.asarray(grid, float)
-    wt = sepp.trapezoid_weights(w)
+    w, wt = spectrum.grid_rad_s, spectrum.weights
     out = []
     for i, mg in enumerate(system.gyros):
         g, loop = mg.gyro, mg.loop
-        t6 = sepp.motion_rotation(mg.matrix())
-        s_case = t6 @ spectra @ t6.T
+        s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
         rate = sepp.case_transfers(g, loop, w)["rate"]
         sigma = max(math.sqrt(max(_mean(rate[:, j], rate[:, j], s_case, wt), 0.0)) for j in (0, 1))
         torque = 3 * theory.scale_factor_n_m_s(g) * sigma
@@ -263,7 +169,7 @@ def linear_range_faults(system: sepp.System, spectra: np.ndarray, grid: np.ndarr
                 f"gyro {i + 1}: the torquer's 3-sigma demand {torque:.3g} N m exceeds its saturation "
                 f"{loop.saturation_n_m:.3g} N m"
             )
-    theta = deflection_rad(system, spectra, grid, 0.0)
+    theta = deflection_rad(system, spectrum, 0.0)
     if theta > LINEAR_TILT_RAD:
         out.append(f"the rotor's 3-sigma deflection {theta:.3g} rad exceeds the linear range {LINEAR_TILT_RAD:g} rad")
     return out
@@ -309,18 +215,11 @@ class TradeResult:
         }
 
 
-def sweep(
-    environment: env_mod.Environment,
-    gyro: Gyro,
-    axes: Mapping[str, Sequence[float]],
-    fixed: dict[str, float] | None = None,
-    manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S,
-) -> TradeResult:
-    """The spectral prediction at every point of the grid of `axes` (one or two parameters); a point
-    is feasible when its rotor deflection (deflection_rad) stays within the linear range."""
+def check_sweep(axes: Mapping[str, Sequence[float]], fixed: dict[str, float], manoeuvre_rate_rad_s: float) -> None:
+    """Refuse (TradeError naming the key) what sweep cannot take: not one or two parameters, an
+    unknown one, one both swept and fixed, no values, a manoeuvre rate not finite and >= 0."""
     if not 1 <= len(axes) <= 2:
         raise TradeError(f"sweep: one or two parameters, got {len(axes)}")
-    fixed = dict(fixed or {})
     for k in (*axes, *fixed):
         if k not in PARAMETERS:
             raise TradeError(f"parameter {k!r}: unknown (known: {', '.join(PARAMETERS)})")
@@ -330,18 +229,72 @@ def sweep(
     for k, vals in axes.items():
         if len(vals) < 1:
             raise TradeError(f"{k}: no values to sweep")
+    m = manoeuvre_rate_rad_s
+    if isinstance(m, bool) or not isinstance(m, (int, float)) or not (math.isfinite(m) and m >= 0):
+        raise TradeError(f"manoeuvre_rate_rad_s: must be a finite rate >= 0, got {m!r}")
+
+
+def sweep(
+    environment: env_mod.Environment,
+    gyro: Gyro,
+    axes: Mapping[str, Sequence[float]],
+    fixed: dict[str, float] | None = None,
+    manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S,
+    *,
+    lines: bool = True,
+    allow_band_loss: bool = False,
+    spectrum: env_mod.Spectrum | None = None,
+) -> TradeResult:
+    """The spectral prediction at every point of the grid of `axes`, summed into the total (T-2).
+
+    Parameters
+    ----------
+    environment : Environment
+        the vibration environment (its Spectrum is tabulated once).
+    gyro : Gyro
+        the base instrument (build sets the parameters on it).
+    axes : mapping of str to sequence of float
+        one or two PARAMETERS keys, each with the values to sweep (their units in PARAMETERS).
+    fixed : dict of str to float or None, optional
+        other parameters held at a value.
+    manoeuvre_rate_rad_s : float, optional
+        the steady vehicle rate, rad/s, >= 0, added to the vibration's deflection (deflection_rad):
+        a point is feasible when the deflection stays within LINEAR_TILT_RAD.
+    lines : bool, optional
+        the environment's peaks as lines in the sensor level (tdfg.sepp.predict; the default, as
+        ``tdfg sepp``); False: all of the spectrum Gaussian.
+    allow_band_loss : bool, optional
+        accept a spectrum whose grid keeps less than 1 - MATERIAL_LOSS of a channel's variance.
+    spectrum : Spectrum or None, optional
+        environment.spectrum(), where the caller has made it already.
+
+    Returns
+    -------
+    TradeResult
+
+    Raises
+    ------
+    TradeError
+        naming the parameter: unknown, swept and fixed, no values, out of range, a manoeuvre rate
+        that is not finite and >= 0, or a material loss of variance on the grid.
+    LoopFamilyError
+        for a point that is not a stable, nutation-damped design.
+    """
+    fixed = dict(fixed or {})
+    check_sweep(axes, fixed, manoeuvre_rate_rad_s)
     t0 = time.monotonic()
-    grid, spectra = tabulate(environment)
-    lines = line_parts(environment)
+    spectrum = environment.spectrum() if spectrum is None else spectrum
+    spectrum = spectrum if lines else spectrum.without_lines()
+    env_mod.refuse_loss(spectrum.grid_fraction, "the spectral prediction's grid", allow_band_loss, TradeError)
     points = []
     keys = tuple(axes)
     for combo in itertools.product(*(axes[k] for k in keys)):
         values = {**fixed, **dict(zip(keys, (float(x) for x in combo)))}
         g, loop = build(gyro, values)
         system = sepp.default_system(g, loop)
-        rows = mechanisms(system, spectra, grid, lines)
+        rows = mechanisms(system, spectrum)
         tot, per_axis = total(rows)
-        theta = deflection_rad(system, spectra, grid, manoeuvre_rate_rad_s)
+        theta = deflection_rad(system, spectrum, manoeuvre_rate_rad_s)
         points.append(
             {
                 "values": {k: values[k] for k in keys},
@@ -399,145 +352,6 @@ def optimum(points: list[dict[str, Any]], keys: Sequence[str]) -> dict[str, Any]
             nb = [j for j in (best - 1, best + 1) if 0 <= j < len(x)]
             out["neighbour_over_optimum"] = float(min(tot[j] for j in nb) / tot[best]) if tot[best] > 0 else math.inf
     return out
-
-
-# --------------------------------------------------------------------------- multibody points
-
-
-@dataclass(frozen=True)
-class MultibodyTask:
-    """One multibody point: gyro 1 of the system at `values`, in one periodic realisation of the
-    environment (seed, about period_s long, cut to whole rotor periods and loop samples)."""
-
-    gyro: Gyro
-    values: tuple[tuple[str, float], ...]
-    environment: str
-    seed: int = 1
-    period_s: float = 1.0
-    timestep_s: float = ModelOptions.timestep_s
-
-
-def realisation_period_s(environment: env_mod.Environment, period_s: float, sample_rate_hz: float) -> float:
-    """period_s rounded to whole rotor periods (if the environment has a rotor) and to whole samples."""
-    p = period_s
-    if environment.rotor_frequency_hz:
-        p = max(1, round(period_s * environment.rotor_frequency_hz)) / environment.rotor_frequency_hz
-    return max(8, round(p * sample_rate_hz)) / sample_rate_hz
-
-
-def multibody_fraction(
-    environment: env_mod.Environment, gyro: Gyro, values: dict[str, float], period_s: float
-) -> np.ndarray:
-    """Fraction (6,) of each channel's variance the realisation of run_multibody carries (its lines
-    k / T up to the loop sampling's limit: tdfg.environment.realised_fraction), without synthesising it."""
-    _, loop = build(gyro, values)
-    rate = loop.sample_rate_hz / 2
-    period = realisation_period_s(environment, period_s, rate)
-    f_max = loop_mod.max_motion_frequency_hz(loop.sample_rate_hz)
-    return env_mod.realisable_fraction(environment, period, rate, f_max)
-
-
-def run_multibody(task: MultibodyTask) -> dict[str, Any]:
-    """Simulate one task (picklable in, plain data out): sensor-level drift of gyro 1 (x, y) from the
-    multibody run against the closed form for the realisation's lines, deg/hr."""
-    from tdfg.closedloop import ClosedLoop
-    from tdfg.model import ModelOptions
-
-    t0 = time.monotonic()
-    values = dict(task.values)
-    g, loop = build(task.gyro, values)
-    environment = load_environment(task.environment)
-    rate = loop.sample_rate_hz / 2
-    period = realisation_period_s(environment, task.period_s, rate)
-    f_max = loop_mod.max_motion_frequency_hz(loop.sample_rate_hz)
-    real = environment.realise(period, rate, task.seed, max_frequency_hz=f_max)
-    motion = real.motion()
-    options = ModelOptions(platform="driven", timestep_s=task.timestep_s)
-    cl = ClosedLoop(g, loop, options, output_rate_hz=loop.sample_rate_hz)
-    settle = math.ceil(cl.default_settle_s / loop.sample_period_s) * loop.sample_period_s
-    res = cl.run(motion, period, settle_s=settle)
-    sim = res.stats.mean_drift_rad_s * DEG_HR_PER_RAD_S
-    terms = errormodel.terms(g, loop, motion, gravity_m_s2=options.gravity_m_s2)
-    per = {k: (t.drift_rad_s * DEG_HR_PER_RAD_S).tolist() for k, t in terms.items() if k != "loop_lag"}
-    pred = np.sum([t.drift_rad_s for k, t in terms.items() if k != "loop_lag"], axis=0) * DEG_HR_PER_RAD_S
-    scale = max(float(np.max(np.abs(pred))), 1e-12)
-    return {
-        "values": values,
-        "environment": environment.name,
-        "seed": task.seed,
-        "period_s": period,
-        "settle_s": settle,
-        "simulated_deg_hr": sim.tolist(),
-        "predicted_deg_hr": pred.tolist(),
-        "predicted_by_mechanism_deg_hr": per,
-        "relative_difference": (np.abs(sim - pred) / scale).tolist(),
-        "realised_fraction": env_mod.realised_fraction(environment, real).tolist(),
-        "faults": res.faults(),
-        "wall_time_s": time.monotonic() - t0,
-    }
-
-
-def ensemble_sensor_gyro1(environment: env_mod.Environment, gyro: Gyro, values: dict[str, float]) -> list[float]:
-    """The spectral (ensemble) sensor-level drift of gyro 1, x and y, deg/hr, summed over mechanisms."""
-    g, loop = build(gyro, values)
-    grid, spectra = tabulate(environment)
-    system = sepp.default_system(g, loop)
-    sensor = fast_sensor_level(
-        system, spectra, grid, gravity_m_s2=(0.0, 0.0, 0.0), line_spectra=line_parts(environment)
-    )
-    tot = sum((sensor[k] for k in SENSOR_ROWS), start=np.zeros(3))
-    return (tot[:2] * DEG_HR_PER_RAD_S).tolist()
-
-
-def multibody_tasks(
-    result: TradeResult, gyro: Gyro, environment: str, which: Sequence[int], seed: int = 1, period_s: float = 1.0
-) -> list[MultibodyTask]:
-    """Tasks for the points of `result` at indices `which` (fixed values included)."""
-    out = []
-    for i in which:
-        values = {**result.fixed, **result.points[i]["values"]}
-        out.append(MultibodyTask(gyro, tuple(sorted(values.items())), environment, seed, period_s))
-    return out
-
-
-def default_multibody_points(result: TradeResult) -> list[int]:
-    """The first point, the optimum, the worst point and the last, without repeats."""
-    vals = [p["values"] for p in result.points]
-    o = result.optimum
-    best = [] if o["values"] is None else [vals.index(o["values"])]
-    picks = [0, *best, vals.index(o["worst_values"]), len(vals) - 1]
-    return sorted(set(picks))
-
-
-def verify(
-    result: TradeResult,
-    gyro: Gyro,
-    environment: str,
-    which: Sequence[int] | None = None,
-    seed: int = 1,
-    period_s: float = 1.0,
-    runner=None,
-) -> list[dict[str, Any]]:
-    """Run the multibody points (default: default_multibody_points) as tasks of `runner`
-    (tdfg.runner.Runner; None: serially here), and attach them to `result`, each with the point's
-    total and the ensemble sensor-level drift of gyro 1."""
-    from tdfg import runner as runner_mod
-
-    idx = default_multibody_points(result) if which is None else list(which)
-    tasks = [
-        runner_mod.task(run_multibody, cost=t.period_s, task=t)
-        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s)
-    ]
-    t0 = time.monotonic()
-    outs = runner_mod.run(tasks, runner, "trade multibody", progress=False)
-    env = load_environment(environment)
-    for i, out in zip(idx, outs):
-        out["point"] = i
-        out["total_deg_hr"] = result.points[i]["total_deg_hr"]
-        out["ensemble_deg_hr"] = ensemble_sensor_gyro1(env, gyro, out["values"])
-    result.multibody = outs
-    result.wall_time_s += time.monotonic() - t0
-    return outs
 
 
 # --------------------------------------------------------------------------- output
@@ -671,7 +485,3 @@ def values_from_spec(spec: str) -> list[float]:
         raise
     except ValueError:
         raise TradeError(f"values {spec!r}: expected LO:HI:N[:log] or a comma list of numbers") from None
-
-
-def replace_values(task: MultibodyTask, **values: float) -> MultibodyTask:
-    return dataclasses.replace(task, values=tuple(sorted({**dict(task.values), **values}.items())))

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tdfg import environment as env_mod
 from tdfg import errormodel, sepp, strapdown
 from tdfg.calibrate.table import ASYMMETRY, CalibrateError
 
@@ -91,7 +92,7 @@ def _sensor_functionals(system: sepp.System, grid: np.ndarray, wt: np.ndarray) -
     for mg in system.gyros:
         r = mg.matrix()
         t6 = sepp.motion_rotation(r)  # vehicle -> case motion: rows h_case T6 act on vehicle S
-        ctx = errormodel.Context(mg.gyro, mg.loop, None, None, None, None, tuple(r.T @ g_v))
+        ctx = errormodel.Context(mg.gyro, mg.loop, None, None, None, tuple(r.T @ g_v))
 
         def mean(a, b, ctx=ctx, t6=t6):
             const = errormodel.mean_product(a, b, ctx.comps)
@@ -198,7 +199,7 @@ def grid_map(system: sepp.System, grid_rad_s: np.ndarray) -> GridMap:
     grid = np.asarray(grid_rad_s, float)
     if np.any(grid <= 0):
         raise CalibrateError("grid_rad_s: frequencies must be positive (the coning integrals divide by w)")
-    wt = sepp.trapezoid_weights(grid)
+    wt = env_mod.trapezoid_weights(grid)
     sens, var = _sensor_functionals(system, grid, wt)
     att, acc = _system_functionals(system, grid, wt)
     rows: dict[tuple[str, str, int], Lin] = {}

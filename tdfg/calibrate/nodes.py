@@ -31,13 +31,8 @@ class Support:
     harmonic: np.ndarray
 
     def widths_hz(self) -> np.ndarray:
-        """integral of each node's hat function (Hz)."""
-        x = self.nodes_hz
-        d = np.diff(x)
-        w = np.zeros_like(x)
-        w[:-1] += d / 2
-        w[1:] += d / 2
-        return w
+        """integral of each node's hat function (Hz): the trapezoid rule's weights."""
+        return env_mod.trapezoid_weights(self.nodes_hz)
 
     def describe(self) -> str:
         h = self.nodes_hz[self.harmonic]

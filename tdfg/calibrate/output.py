@@ -4,28 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from tdfg import environment as env_mod
 from tdfg import files
 from tdfg.calibrate.program import Result
 
-CSV_PAIRS = [(a, b) for a in range(6) for b in range(a, 6)]
-
-
-def csd_csv_text(nodes_hz: np.ndarray, csd_hz: np.ndarray, comment: str = "") -> str:
-    """The project's CSD table (tdfg.environment.read_csd_csv): frequency_hz and the 21 complex
-    entries S:A:B (A <= B) per Hz, exact to the last bit (17 significant digits)."""
-    lines = [f"# {c}" for c in comment.splitlines() if c] if comment else []
-    ch = env_mod.CHANNELS
-    lines.append(",".join(["frequency_hz"] + [f"S:{ch[a]}:{ch[b]}" for a, b in CSV_PAIRS]))
-    for f, s in zip(nodes_hz, csd_hz):
-        cells = [f"{f:.17g}"]
-        for a, b in CSV_PAIRS:
-            z = s[a, b]
-            cells.append(f"{z.real:.17g}" if a == b else f"{z.real:.17g}{z.imag:+.17g}j")
-        lines.append(",".join(cells))
-    return "\n".join(lines) + "\n"
+CSV_PAIRS = env_mod.CSV_PAIRS
+csd_csv_text = env_mod.csd_csv_text  # the project's CSD table, beside read_csd_csv
 
 
 def write_environment(path: str | Path, result: Result, comment: str = "") -> Path:

@@ -16,16 +16,17 @@ Per control period T (the loop's sample period, a whole number of physics steps)
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
 from tdfg import theory
+from tdfg.controlperiod import Controller, NoiseSources, OutputSums, PlatformDriver, Recording, RotorTorque, Truth
 from tdfg.gyro import Gyro
 from tdfg.loop import MAX_MOTION_W_T, LoopDesign, LoopError, check_stability, discretise
 from tdfg.measure import DriftStatistics
-from tdfg.model import ModelOptions
+from tdfg.model import ModelOptions, compliance_matrix, sprung_axes
 from tdfg.motion import Motion, MotionError
 from tdfg.progress import Progress
 from tdfg.sim import MAX_STEPS, Simulation, SimulationError, check_run_length, tilt_from_xmat
@@ -34,25 +35,6 @@ from tdfg.units import DEG_HR_PER_RAD_S
 DIVERGED_TILT_RAD = 0.05  # a rebalanced rotor sits at milliradians; this is lost control
 #: Largest rotor deflection the linear error model (and the rebalance loop design) assumes, rad.
 LINEAR_TILT_RAD = 0.01
-
-
-@dataclass
-class Recording:
-    """Decimated time series (one row per output sample), for plots, tests and replays."""
-
-    time_s: list = field(default_factory=list)
-    indicated_rate_rad_s: list = field(default_factory=list)  # (2,) mean over the output interval
-    true_rate_rad_s: list = field(default_factory=list)  # (3,)
-    tilt_rad: list = field(default_factory=list)  # (2,) at the sample instant
-    torque_n_m: list = field(default_factory=list)  # (2,) M applied
-    spin_rate_rad_s: list = field(default_factory=list)
-    qpos: list = field(default_factory=list)  # full MuJoCo qpos at the sample instant (replays)
-    indicated_increment_rad: list = field(default_factory=list)  # (2,) over the output interval
-    true_increment_rad: list = field(default_factory=list)  # (3,) case rotation over the interval
-    specific_force_m_s2: list = field(default_factory=list)  # (3,) case accelerometer, case axes
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {k: np.asarray(v) for k, v in self.__dict__.items()}
 
 
 @dataclass(frozen=True)
@@ -219,15 +201,15 @@ class ClosedLoop:
         the initial specific force: released undisplaced, its undamped mode would ring for the
         whole run, and a window that is no whole number of its periods keeps a mean of its torque
         (-0.2 % of a static compliance drift over 0.1 s, docs/lab.md)."""
-        k = self.gyro.rotor.compliance_matrix()
-        if k is None or self.options.compliance_model != "sprung":
+        k = compliance_matrix(self.gyro, self.options, "sprung")
+        if k is None:
             return
         m, d = self.sim.model, self.sim.data
         mujoco.mj_kinematics(m, d)
         f_w = motion.linear_accel(np.array([0.0]))[0] - np.asarray(self.options.gravity_m_s2, float)
         r_rot = d.xmat[self.sim.h.rotor_body].reshape(3, 3)
         sag = -self.gyro.rotor.mass_kg * (k @ (r_rot.T @ f_w))
-        _, vec = np.linalg.eigh(k)
+        _, vec = sprung_axes(k)
         for j in range(3):
             d.qpos[m.jnt_qposadr[m.joint(f"rotor_slide{j}").id]] = float(vec[:, j] @ sag)
 
@@ -248,25 +230,68 @@ class ClosedLoop:
         driver_bandwidth_hz: float = 50.0,
         max_steps: float = MAX_STEPS,
     ) -> RunResult:
-        """Simulate settle_s + duration_s of the gyro under `motion`; statistics cover the last
-        duration_s only.
+        """Simulate ``settle_s + duration_s`` of the gyro under `motion`; statistics cover the last
+        `duration_s` only.
 
-        Args:
-            motion: the commanded case motion (tdfg.motion); the truth is read from the case.
-            duration_s: measured seconds (> 0).
-            settle_s: seconds before measuring (default: 12 time constants of the slowest pole).
-            spin_rate_rad_s: running spin rate (default: the gyro's nominal).
-            record: keep the decimated time series (RunResult.recording) for plots and replays.
-            progress: show a progress bar (None: only on a terminal).
-            max_steps: refuse a run of more physics steps than this (default MAX_STEPS).
+        Parameters
+        ----------
+        motion : Motion
+            The commanded case motion (tdfg.motion); the truth is read from the simulated case.
+        duration_s : float
+            Measured seconds, > 0 and at least one output interval.
+        settle_s : float or None
+            Seconds simulated before measuring, >= 0 (None: ``default_settle_s``, 12 time
+            constants of the slowest closed-loop pole).
+        spin_rate_rad_s : float or None
+            Running spin rate, rad/s (None: the gyro's nominal).
+        record : bool
+            Keep the decimated time series (``RunResult.recording``) for plots and replays.
+        progress : bool or None
+            Show a progress bar (None: only on a terminal).
+        driver_bandwidth_hz : float
+            Bandwidth of the driven platform's velocity feedback, Hz.
+        max_steps : float
+            Refuse a run of more physics steps than this (default MAX_STEPS).
 
-        Returns: RunResult with the streaming statistics (drift rad/s (2,), scale-factor error (2,),
-            mean true rate (3,) rad/s) and, when recorded, the time series.
-        Raises: LoopError for a motion the platform or the loop sampling cannot follow, or for
-            durations that are not finite; SimulationError for a run of absurd length (before
-            running) or one that diverges (with the time and the state). A run whose torquer
-            saturated is returned with ``faults()`` saying so.
+        Returns
+        -------
+        RunResult
+            The streaming statistics (drift rad/s (2,), scale-factor error (2,), mean true rate
+            (3,) rad/s, ...) and, when recorded, the time series. A run whose torquer saturated
+            is returned with ``faults()`` saying so.
+
+        Raises
+        ------
+        LoopError
+            For a motion the platform or the loop sampling cannot follow, or durations that are
+            not finite or measure nothing.
+        SimulationError
+            For a run of absurd length (before running) or one that diverges (with the time and
+            the state), or a MuJoCo warning during the run.
         """
+        settle_s = self._check_durations(duration_s, settle_s)
+        check_run_length(self.gyro, self.options.timestep_s, settle_s + duration_s, max_steps)
+        self._reset(motion, self.gyro.spin_rate(spin_rate_rad_s))
+        T = self.loop.sample_period_s
+        n_settle = int(round(settle_s / T))
+        n_total = n_settle + int(round(duration_s / T))
+        out = OutputSums(self.sim, self._accel_adr, T * self.output_every, n_settle, record)
+        n_sat = self._periods(motion, n_total, out, driver_bandwidth_hz, progress)
+        self.sim._check_warnings()
+        return RunResult(
+            self.gyro.name,
+            self.loop.name,
+            motion.describe(),
+            duration_s,
+            settle_s,
+            out.stats,
+            out.rec,
+            saturated_s=n_sat * T,
+            max_tilt_rad=math.sqrt(out.max_th2),
+        )
+
+    def _check_durations(self, duration_s: float, settle_s: float | None) -> float:
+        """The settling time (default_settle_s for None), once both durations are valid."""
         if settle_s is None:
             settle_s = self.default_settle_s
         if not (math.isfinite(duration_s) and duration_s > 0):
@@ -279,194 +304,104 @@ class ClosedLoop:
                 f"duration_s: {duration_s:g} s is shorter than one output interval "
                 f"({out_period:g} s): nothing would be measured"
             )
-        check_run_length(self.gyro, self.options.timestep_s, settle_s + duration_s, max_steps)
-        n_spin = self.gyro.spin_rate(spin_rate_rad_s)
-        self._reset(motion, n_spin)
-        sim, m, d = self.sim, self.sim.model, self.sim.data
-        loop, T = self.loop, self.loop.sample_period_s
-        ns = self.discrete.nstate
-        step = self.discrete.step
-        xs = np.zeros(ns + 2)  # controller state followed by the input theta
-        delay = [np.zeros(2) for _ in range(loop.delay_samples)]
-        half_a = loop.scale_factor_asymmetry / 2
-        sat = loop.saturation_n_m
-        inv_hc = 1.0 / self.scale_factor_n_m_s
-        ctrl = d.ctrl
-        tq_x, tq_y = (int(i) for i in sim.h.torquer_actuators)
-        xmat_case, xmat_rotor = d.xmat[sim.h.case_body], d.xmat[sim.h.rotor_body]
-        xquat_case = d.xquat[sim.h.case_body]
-        sens = d.sensordata
-        acc = self._accel_adr
-        driven = self.options.platform == "driven"
-        wc = 2 * math.pi * driver_bandwidth_hz
-        # The driver's feedforward is the platform rows of M qacc + bias with the platform's own
-        # accelerations commanded: the bias force at the platform joints carries the gyro's internal
-        # Coriolis terms, and the coupling M_pg qacc_g of the gyro's own accelerations (the last
-        # step's) balances them. Without that coupling the velocity feedback alone left a rate error
-        # of 2 H_c / (wc I) of every transverse rate (-5.7e-4 for the SDG-1) and a spurious 5e-5 rad/s
-        # cross-axis line under vibration (docs/mujoco.md). The integral term (critically damped with
-        # wc) removes what is left at DC.
-        wi = wc * wc / 4
-        int_ang = np.zeros(3)
-        int_lin = np.zeros(3)
-        acc_g = np.zeros(m.nv)
-        coupling = np.zeros(m.nv)
-        if driven:
-            bv, sv = self._ball_v, self._slide_v
-            qvel, qfrc, bias = d.qvel, d.qfrc_applied, d.qfrc_bias
-            m_ang, m_lin = self._m_ang, self._m_lin
+        return settle_s
 
-        # a quasi-static compliance (ModelOptions.compliance_model): the rotor mass displaced by
-        # -K m f (rotor axes, the report's B-2) puts the torque m^2 (K f) x f on the rotor, held over
-        # the loop period like the torquer's; f is the case accelerometer's, carried into world axes
-        k_qs = self.gyro.rotor.compliance_matrix() if self.options.compliance_model == "quasi_static" else None
-        m2 = self.gyro.rotor.mass_kg**2
-        xfrc_rotor = d.xfrc_applied[sim.h.rotor_body]
-
-        # optional noise sources (Gyro.noise), white over the loop's band: a one-sided density S
-        # sampled at f_s = 1/T has the variance S f_s / 2
-        nz = self.gyro.noise
-        noisy = nz.any()
-        rng = np.random.default_rng(nz.seed)
-        sd = [
-            math.sqrt(v / (2 * T))
-            for v in (nz.pickoff_psd_rad2_per_hz, nz.torquer_psd_n2_m2_per_hz, nz.rotor_torque_psd_n2_m2_per_hz)
-        ]
-        n_pick = n_torq = n_rot = np.zeros((0, 2))
-
-        n_settle = int(round(settle_s / T))
-        n_total = n_settle + int(round(duration_s / T))
-        stats = DriftStatistics()
-        rec = Recording() if record else None
-        out_ind = np.zeros(2)
-        out_true = np.zeros(3)
-        q_prev = xquat_case.copy()
-        q_rel = np.zeros(4)
-        q_conj = np.zeros(4)
-        rot = np.zeros(3)
-        n_sat = 0
-        max_th2 = 0.0
-        ax: float
-        ay: float
+    def _periods(
+        self, motion: Motion, n_total: int, out: OutputSums, driver_bandwidth_hz: float, progress: bool | None
+    ) -> int:
+        """The control periods 0 .. n_total - 1, in chunks (the motion, the driver's feedforward
+        and the noise are evaluated a chunk at a time, in arrays); returns the number of periods
+        with the torquer at its limit."""
+        sim = self.sim
+        controller = Controller(self.loop, self.discrete, sim.data.ctrl, sim.h.torquer_actuators)
+        driver = (
+            PlatformDriver(
+                sim,
+                (self._ball_v, self._slide_v),
+                (self._m_ang, self._m_lin),
+                motion,
+                self.loop.sample_period_s,
+                driver_bandwidth_hz,
+            )
+            if self.options.platform == "driven"
+            else None
+        )
+        noise = NoiseSources(self.gyro.noise, self.loop.sample_period_s) if self.gyro.noise.any() else None
+        k_qs = compliance_matrix(self.gyro, self.options, "quasi_static")
+        rotor = RotorTorque(sim, self._accel_adr, k_qs) if k_qs is not None or noise is not None else None
+        truth = Truth(sim.data.xquat[sim.h.case_body])
         chunk = 2000
-        bar = Progress(n_total, f"run {self.gyro.name} {loop.name}", enabled=progress)
+        bar = Progress(n_total, f"run {self.gyro.name} {self.loop.name}", enabled=progress)
         for k0 in range(0, n_total, chunk):
             kk = np.arange(k0, min(k0 + chunk, n_total))
-            if noisy:
-                n_pick, n_torq, n_rot = (rng.standard_normal((len(kk), 2)) * sd_k for sd_k in sd)
-            if driven:
-                t_mid = (kk + 0.5) * T
-                w_des = motion.angular_rate(kk * T)  # compared with the velocity now, at t_k
-                a_ang = motion.angular_accel(t_mid) @ m_ang.T
-                v_des = motion.linear_velocity(kk * T)
-                a_lin = motion.linear_accel(t_mid) @ m_lin.T
-            for j, k in enumerate(kk):
-                # 1. pickoff
-                th_x, th_y = tilt_from_xmat(xmat_case, xmat_rotor)
-                if not (abs(th_x) < DIVERGED_TILT_RAD and abs(th_y) < DIVERGED_TILT_RAD):
-                    self._diverged(th_x, th_y)
-                th2 = th_x * th_x + th_y * th_y
-                if th2 > max_th2:
-                    max_th2 = th2
-                # 2. controller, delay, torquer
-                if noisy:
-                    xs[ns] = th_x + n_pick[j, 0]
-                    xs[ns + 1] = th_y + n_pick[j, 1]
-                else:
-                    xs[ns] = th_x
-                    xs[ns + 1] = th_y
-                nxt = step @ xs
-                xs[:ns] = nxt[:ns]
-                if delay:
-                    delay.append(nxt[ns:])
-                    mx, my = delay.pop(0)
-                else:
-                    mx, my = nxt[ns], nxt[ns + 1]
-                ax = mx * (1.0 + half_a if mx > 0 else 1.0 - half_a)
-                ay = my * (1.0 + half_a if my > 0 else 1.0 - half_a)
-                if ax > sat or ax < -sat or ay > sat or ay < -sat:
-                    n_sat += 1
-                    ax = min(max(ax, -sat), sat)
-                    ay = min(max(ay, -sat), sat)
-                # torque -M_act on the rotor about the case axes; the torquer actuators apply it in
-                # the case frame at every physics step, and its reaction on the case
-                if noisy:  # the torquer's torque error is not in the commanded M that is read out
-                    ctrl[tq_x] = -ax - n_torq[j, 0]
-                    ctrl[tq_y] = -ay - n_torq[j, 1]
-                else:
-                    ctrl[tq_x] = -ax
-                    ctrl[tq_y] = -ay
-                # 4. platform driver: computed force with velocity feedback, held over the period
-                if driven:
-                    e_ang = w_des[j] - qvel[bv : bv + 3]
-                    e_lin = v_des[j] - qvel[sv : sv + 3]
-                    int_ang += e_ang * T
-                    int_lin += e_lin * T
-                    acc_g[:] = d.qacc
-                    acc_g[bv : bv + 3] = 0.0
-                    acc_g[sv : sv + 3] = 0.0
-                    mujoco.mj_mulM(m, d, coupling, acc_g)
-                    qfrc[bv : bv + 3] = (
-                        a_ang[j] + bias[bv : bv + 3] + coupling[bv : bv + 3] + m_ang @ (wc * e_ang + wi * int_ang)
-                    )
-                    qfrc[sv : sv + 3] = (
-                        a_lin[j] + bias[sv : sv + 3] + coupling[sv : sv + 3] + m_lin @ (wc * e_lin + wi * int_lin)
-                    )
-                if k_qs is not None:
-                    rc, rr = xmat_case.reshape(3, 3), xmat_rotor.reshape(3, 3)
-                    f_w = rc @ sens[acc : acc + 3]
-                    kf = rr @ (k_qs @ (rr.T @ f_w))
-                    xfrc_rotor[3] = m2 * (kf[1] * f_w[2] - kf[2] * f_w[1])
-                    xfrc_rotor[4] = m2 * (kf[2] * f_w[0] - kf[0] * f_w[2])
-                    xfrc_rotor[5] = m2 * (kf[0] * f_w[1] - kf[1] * f_w[0])
-                if noisy:  # a random torque on the rotor about the case x, y axes (world axes here)
-                    rc = xmat_case.reshape(3, 3)
-                    tq_w = rc[:, 0] * n_rot[j, 0] + rc[:, 1] * n_rot[j, 1]
-                    if k_qs is None:
-                        xfrc_rotor[3:6] = tq_w
-                    else:
-                        xfrc_rotor[3:6] += tq_w
-                # physics
-                mujoco.mj_step(m, d, nstep=self.control_every)
-                mujoco.mj_kinematics(m, d)
-                # 5. truth over the interval, 3. indicated increment
-                mujoco.mju_negQuat(q_conj, q_prev)
-                mujoco.mju_mulQuat(q_rel, q_conj, xquat_case)
-                mujoco.mju_quat2Vel(rot, q_rel, 1.0)
-                q_prev[:] = xquat_case
-                out_ind[0] += my * inv_hc * T
-                out_ind[1] -= mx * inv_hc * T
-                out_true += rot
-                if (k + 1) % self.output_every == 0:
-                    if k >= n_settle:
-                        stats.add(T * self.output_every, out_ind, out_true, sens[acc : acc + 3])
-                    if rec is not None:
-                        dt_out = T * self.output_every
-                        rec.time_s.append(d.time)
-                        rec.indicated_rate_rad_s.append(out_ind / dt_out)
-                        rec.true_rate_rad_s.append(out_true / dt_out)
-                        rec.tilt_rad.append((th_x, th_y))
-                        rec.torque_n_m.append((mx, my))
-                        rec.spin_rate_rad_s.append(d.qvel[sim.h.spin_dof])
-                        rec.qpos.append(d.qpos.copy())
-                        rec.indicated_increment_rad.append(out_ind.copy())
-                        rec.true_increment_rad.append(out_true.copy())
-                        rec.specific_force_m_s2.append(sens[acc : acc + 3].copy())
-                    out_ind = np.zeros(2)
-                    out_true = np.zeros(3)
+            if driver is not None:
+                driver.chunk(kk)
+            drawn = noise.chunk(len(kk)) if noise is not None else None
+            self._chunk(kk, controller, driver, rotor, truth, out, drawn)
             bar.advance(len(kk))
-        sim._check_warnings()
-        return RunResult(
-            self.gyro.name,
-            loop.name,
-            motion.describe(),
-            duration_s,
-            settle_s,
-            stats,
-            rec,
-            saturated_s=n_sat * T,
-            max_tilt_rad=math.sqrt(max_th2),
+        return controller.n_sat
+
+    def _chunk(
+        self,
+        kk: np.ndarray,
+        controller: Controller,
+        driver: PlatformDriver | None,
+        rotor: RotorTorque | None,
+        truth: Truth,
+        out: OutputSums,
+        drawn: tuple[np.ndarray, np.ndarray, np.ndarray] | None,
+    ) -> None:
+        """Steps 1-5 (the module's docstring) for each control period k of kk; drawn: the noise
+        (pickoff, torquer, rotor), each (len(kk), 2), or None."""
+        m, d = self.sim.model, self.sim.data
+        xmat_case, xmat_rotor = d.xmat[self.sim.h.case_body], d.xmat[self.sim.h.rotor_body]
+        T, inv_hc, nstep, every = (
+            self.loop.sample_period_s,
+            1.0 / self.scale_factor_n_m_s,
+            self.control_every,
+            self.output_every,
         )
+        limit = DIVERGED_TILT_RAD
+        command, increment, step, kinematics = controller.command, truth.increment, mujoco.mj_step, mujoco.mj_kinematics
+        apply, apply_noisy = controller.apply, controller.apply_noisy
+        drive = driver.apply if driver is not None else None
+        out_ind, out_true, max_th2 = out.ind, out.true, out.max_th2
+        if drawn is not None:
+            n_pick, n_torq, n_rot = drawn
+        for j, k in enumerate(kk):
+            # 1. pickoff
+            th_x, th_y = tilt_from_xmat(xmat_case, xmat_rotor)
+            if not (abs(th_x) < limit and abs(th_y) < limit):
+                self._diverged(th_x, th_y)
+            th2 = th_x * th_x + th_y * th_y
+            if th2 > max_th2:
+                max_th2 = th2
+            # 2. controller, delay, torquer
+            if drawn is None:
+                mx, my = command(th_x, th_y)
+                apply(mx, my)
+            else:
+                mx, my = command(th_x + n_pick[j, 0], th_y + n_pick[j, 1])
+                apply_noisy(mx, my, n_torq[j, 0], n_torq[j, 1])
+            # 4. platform driver; the rotor's other torques
+            if drive is not None:
+                drive(j)
+            if rotor is not None:
+                if drawn is None:
+                    rotor.apply(None)
+                else:
+                    rotor.apply(n_rot[j, 0], n_rot[j, 1])
+            # physics
+            step(m, d, nstep=nstep)
+            kinematics(m, d)
+            # 5. truth over the interval, 3. indicated increment
+            rot = increment()
+            out_ind[0] += my * inv_hc * T
+            out_ind[1] -= mx * inv_hc * T
+            out_true += rot
+            if (k + 1) % every == 0:
+                out_ind, out_true = out.sample(k, out_ind, out_true, th_x, th_y, mx, my)
+        out.ind, out.true, out.max_th2 = out_ind, out_true, max_th2
 
     def _diverged(self, th_x: float, th_y: float) -> None:
         d = self.sim.data

@@ -117,6 +117,22 @@ class ModelOptions:
             raise ModelError(f"closure_impedance: must lie in (0, 1), got {self.closure_impedance!r}")
 
 
+def compliance_matrix(gyro: Gyro, options: ModelOptions, model: str) -> np.ndarray | None:
+    """The rotor's compliance (3, 3), m/N in rotor axes, when `options` put it into the simulation
+    as `model` ("sprung": slide joints in the MjSpec; "quasi_static": the torque tdfg.closedloop
+    applies), else None (a rigid suspension, or the other model)."""
+    if options.compliance_model != model:
+        return None
+    return gyro.rotor.compliance_matrix()
+
+
+def sprung_axes(compliance: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(compliances (3,) m/N, axes (3, 3), one a column): the principal axes of a compliance
+    matrix, along which a sprung rotor's three slide joints lie (in that order)."""
+    lam, vec = np.linalg.eigh(compliance)
+    return lam, vec
+
+
 def _zrot_quat(angle_rad: float) -> list[float]:
     return [math.cos(angle_rad / 2), 0.0, 0.0, math.sin(angle_rad / 2)]
 
@@ -347,7 +363,7 @@ def _add_gimbal_and_rotor(
     seg_share = segment_share(options, n)
     share = 1.0 - (n - 1) * seg_share if i == 0 else seg_share
     inertia = (r.transverse_inertia_kg_m2 * share, r.transverse_inertia_kg_m2 * share, r.polar_inertia_kg_m2 * share)
-    compliance = r.compliance_matrix() if options.compliance_model == "sprung" else None
+    compliance = compliance_matrix(gyro, options, "sprung")
     if compliance is None:
         _inertial(seg, r.mass_kg * share, inertia)
     elif i > 0:  # the compliant rotor mass lives on the rotor's sprung body alone
@@ -356,7 +372,7 @@ def _add_gimbal_and_rotor(
         # rotor frame (hinges, torquer, welds) -> three sprung slides along the principal axes of
         # the compliance -> the rotor mass (the report's B-2: the centre of mass moves by K (m f))
         _inertial(seg, TINY * r.mass_kg, (TINY * inertia[0], TINY * inertia[1], TINY * inertia[2]))
-        lam, vec = np.linalg.eigh(compliance)
+        lam, vec = sprung_axes(compliance)
         sprung = seg.add_body(name="rotor_mass")
         for k in range(3):
             sl = sprung.add_joint(name=f"rotor_slide{k}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(vec[:, k]))

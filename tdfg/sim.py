@@ -15,7 +15,7 @@ import numpy as np
 from tdfg import theory
 from tdfg.errors import TdfgError
 from tdfg.gyro import Gyro
-from tdfg.model import Handles, ModelOptions, build_model
+from tdfg.model import Handles, ModelOptions, build_model, compliance_matrix
 
 #: Fewest time steps allowed per period of the fastest motion (2N wobble, nutation, hinge modes,
 #: a sprung rotor). RK4 keeps every claimed figure within its tolerance down to 67 steps per
@@ -121,7 +121,8 @@ class Simulation:
         with case-frame tilt rate given; gimbal angles follow from the tilt to first order
         (alpha_i = phi . u_i, beta_i = phi . v_i, docs/theory.md). motor=False leaves the shaft free."""
         n = self.gyro.spin_rate(spin_rate_rad_s)
-        check_timestep(self.gyro, self.model.opt.timestep, n, self.options.compliance_model == "sprung")
+        sprung = compliance_matrix(self.gyro, self.options, "sprung") is not None
+        check_timestep(self.gyro, self.model.opt.timestep, n, sprung)
         m, d, h = self.model, self.data, self.h
         mujoco.mj_resetData(m, d)
         phi = np.array([complex(tilt_rad).real, complex(tilt_rad).imag])

@@ -158,13 +158,50 @@ NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
 
 
 def validate(gyro: Gyro) -> Gyro:
-    """Refuse physically impossible or untunable gyros. Returns the gyro unchanged."""
-    r, g, f, m = gyro.rotor, gyro.gimbal, gyro.flexure, gyro.motor
-    if not isinstance(gyro.name, str) or not NAME_PATTERN.fullmatch(gyro.name) or ".." in gyro.name:
+    """Refuse a physically impossible or untunable gyro.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The description to check.
+
+    Returns
+    -------
+    Gyro
+        `gyro`, unchanged.
+
+    Raises
+    ------
+    GyroError
+        For a bad name, a quantity that is not positive or lies outside its plausible range, a
+        gimbal count outside 1..MAX_GIMBALS, principal moments that violate the triangle
+        inequality, a flat gimbal, hinge angles that do not match the count, a compliance that is
+        not a symmetric positive-definite matrix, a bad noise density or seed, or no flexure
+        stiffness at all. The message names the key and the reason.
+    """
+    _check_name(gyro.name)
+    _check_positive(gyro)
+    _check_flexure(gyro)
+    _check_inertias(gyro)
+    _check_compliance(gyro.rotor)
+    _check_noise(gyro.noise)
+    f = gyro.flexure
+    if f.inner_stiffness_n_m_per_rad + f.outer_stiffness_n_m_per_rad <= 0.0:
+        raise GyroError("flexure: inner and outer stiffness are both zero; nothing to tune")
+    return gyro
+
+
+def _check_name(name: object) -> None:
+    if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name) or ".." in name:
         raise GyroError(
-            f"name: {gyro.name!r} is not a valid gyro name (1-64 letters, digits, '_', '.', '-', starting "
+            f"name: {name!r} is not a valid gyro name (1-64 letters, digits, '_', '.', '-', starting "
             "with a letter or digit; it names files and models)"
         )
+
+
+def _check_positive(gyro: Gyro) -> None:
+    """The positive quantities, each within its plausible range (PLAUSIBLE, by unit)."""
+    r, g, m = gyro.rotor, gyro.gimbal, gyro.motor
     positive = {
         "rotor.mass_kg": r.mass_kg,
         "rotor.polar_inertia_kg_m2": r.polar_inertia_kg_m2,
@@ -188,6 +225,11 @@ def validate(gyro: Gyro) -> Gyro:
             )
     if not isinstance(g.count, int) or not 1 <= g.count <= MAX_GIMBALS:
         raise GyroError(f"gimbal.count: must be a whole number from 1 to {MAX_GIMBALS}, got {g.count!r}")
+
+
+def _check_flexure(gyro: Gyro) -> None:
+    """Hinge stiffness and damping in [0, 1e6]; the rotor's centre-of-mass offset within 1 cm."""
+    f = gyro.flexure
     for key in (
         "inner_stiffness_n_m_per_rad",
         "outer_stiffness_n_m_per_rad",
@@ -198,9 +240,15 @@ def validate(gyro: Gyro) -> Gyro:
             raise GyroError(f"flexure.{key}: must not be negative, got {getattr(f, key)!r}")
         if getattr(f, key) > 1e6:
             raise GyroError(f"flexure.{key}: {getattr(f, key)!r} lies outside the plausible range [0, 1e6]")
-    if not abs(r.com_offset_m) <= 0.01:
-        raise GyroError(f"rotor.com_offset_m: {r.com_offset_m!r} m lies outside the plausible range [-0.01, 0.01]")
-    # A rigid body's principal moments obey the triangle inequality (MuJoCo refuses others).
+    offset = gyro.rotor.com_offset_m
+    if not abs(offset) <= 0.01:
+        raise GyroError(f"rotor.com_offset_m: {offset!r} m lies outside the plausible range [-0.01, 0.01]")
+
+
+def _check_inertias(gyro: Gyro) -> None:
+    """A rigid body's principal moments obey the triangle inequality (MuJoCo refuses others); a
+    gimbal must tune (A_g + B_g > C_g); one hinge angle per gimbal."""
+    r, g = gyro.rotor, gyro.gimbal
     a, c = r.transverse_inertia_kg_m2, r.polar_inertia_kg_m2
     if c > 2.0 * a * (1.0 + 1e-12):
         raise GyroError(
@@ -225,27 +273,31 @@ def validate(gyro: Gyro) -> Gyro:
         )
     if len(g.hinge_angles_rad) != g.count:
         raise GyroError(f"gimbal.hinge_angles_rad: {len(g.hinge_angles_rad)} angles for gimbal.count = {g.count}")
-    comp = r.compliance_m_per_n
-    if comp:
-        import numpy as np
 
-        if len(comp) not in (3, 9):
-            raise GyroError(f"rotor.compliance_m_per_n: expected 3 or 9 numbers, got {len(comp)}")
-        k = r.compliance_matrix()
-        if not np.allclose(k, k.T, rtol=1e-9, atol=0):
-            raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be symmetric")
-        if not np.all(np.linalg.eigvalsh(k) > 0):
-            raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be positive definite")
-    nz = gyro.noise
+
+def _check_compliance(r: Rotor) -> None:
+    """3 or 9 numbers making a symmetric, positive-definite matrix (or none: rigid)."""
+    comp = r.compliance_m_per_n
+    if not comp:
+        return
+    import numpy as np
+
+    if len(comp) not in (3, 9):
+        raise GyroError(f"rotor.compliance_m_per_n: expected 3 or 9 numbers, got {len(comp)}")
+    k = r.compliance_matrix()
+    if not np.allclose(k, k.T, rtol=1e-9, atol=0):
+        raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be symmetric")
+    if not np.all(np.linalg.eigvalsh(k) > 0):
+        raise GyroError("rotor.compliance_m_per_n: the compliance matrix must be positive definite")
+
+
+def _check_noise(nz: Noise) -> None:
     for key in ("pickoff_psd_rad2_per_hz", "torquer_psd_n2_m2_per_hz", "rotor_torque_psd_n2_m2_per_hz"):
         v = getattr(nz, key)
         if not (isinstance(v, (int, float)) and math.isfinite(v) and 0.0 <= v <= 1.0):
             raise GyroError(f"noise.{key}: must be a finite density in [0, 1], got {v!r}")
     if not (isinstance(nz.seed, int) and 0 <= nz.seed < 2**63):
         raise GyroError(f"noise.seed: must be a whole number >= 0, got {nz.seed!r}")
-    if f.inner_stiffness_n_m_per_rad + f.outer_stiffness_n_m_per_rad <= 0.0:
-        raise GyroError("flexure: inner and outer stiffness are both zero; nothing to tune")
-    return gyro
 
 
 def load(spec: str | Path) -> Gyro:

@@ -307,20 +307,24 @@ def _add_gimbal_and_rotor(
 ) -> None:
     """Gimbal i on its inner flexure hinge (shaft side), and on its outer hinge the rotor (i = 0)
     or a rotor segment welded to the rotor (i > 0)."""
-    r, gm, fx = gyro.rotor, gyro.gimbal, gyro.flexure
-    n, psi = gm.count, gm.hinge_angles_rad[i]
-    # The rotor's centre of mass sits com_offset_m above the centre of support. MuJoCo treats an
-    # inertial offset below 1e-6 m as zero (its same-frame test), so the offset is carried by the
-    # rotor bodies' frames instead, with their hinges shifted back onto the centre of support.
-    dz = r.com_offset_m
+    gimbal = _add_gimbal(shaft, gyro, i)
+    seg = _add_rotor_segment(gimbal, gyro, options, i)
+    _add_rotor_display(seg, gyro, i)
+    if i > 0:
+        _add_weld(spec, options, i)
+
+
+def _add_gimbal(shaft: mujoco.MjsBody, gyro: Gyro, i: int) -> mujoco.MjsBody:
+    """Gimbal i on its inner flexure hinge, with its display: the ring, its inner flexures (x
+    axis) and outer flexures (y axis), and the shaft's hub arm out to the inner flexures."""
+    gm, fx = gyro.gimbal, gyro.flexure
+    psi = gm.hinge_angles_rad[i]
     gimbal = shaft.add_body(name=f"gimbal{i}", quat=_zrot_quat(psi))
     inner = gimbal.add_joint(name=f"gimbal{i}_inner", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
     inner.stiffness = [fx.inner_stiffness_n_m_per_rad, 0.0, 0.0]
     inner.damping = [fx.inner_damping_n_m_s_per_rad, 0.0, 0.0]
     _inertial(gimbal, gm.mass_kg, (gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2, gm.polar_inertia_kg_m2))
-    # display: the ring, its inner flexures (x axis) and outer flexures (y axis), and the shaft's
-    # hub arm out to the inner flexures along this gimbal's inner axis
-    ring = ring_radius_m(i, n)
+    ring = ring_radius_m(i, gm.count)
     _ring(gimbal, ring, 0.0006, RING_SEGMENTS, GIMBAL_COLOURS[i % len(GIMBAL_COLOURS)], 0.0, f"gimbal{i}_ring")
     for side, sign in (("a", 1.0), ("b", -1.0)):
         _visual(
@@ -348,7 +352,18 @@ def _add_gimbal_and_rotor(
         STEEL,
         name=f"shaft_hub_arm{i}",
     )
-    # rotor (i = 0) or rotor segment, in the rotor frame (= case frame at zero deflection)
+    return gimbal
+
+
+def _add_rotor_segment(gimbal: mujoco.MjsBody, gyro: Gyro, options: ModelOptions, i: int) -> mujoco.MjsBody:
+    """The rotor (i = 0) or rotor segment i on gimbal i's outer flexure hinge, in the rotor frame
+    (= case frame at zero deflection), with its share of the rotor's mass properties.
+
+    The rotor's centre of mass sits com_offset_m above the centre of support. MuJoCo treats an
+    inertial offset below 1e-6 m as zero (its same-frame test), so the offset is carried by the
+    rotor bodies' frames instead, with their hinges shifted back onto the centre of support."""
+    r, fx, n = gyro.rotor, gyro.flexure, gyro.gimbal.count
+    psi, dz = gyro.gimbal.hinge_angles_rad[i], r.com_offset_m
     seg = gimbal.add_body(name="rotor" if i == 0 else f"rotor_seg{i}", quat=_zrot_quat(-psi), pos=[0.0, 0.0, dz])
     outer = seg.add_joint(
         name=f"gimbal{i}_outer",
@@ -378,8 +393,14 @@ def _add_gimbal_and_rotor(
             sl = sprung.add_joint(name=f"rotor_slide{k}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(vec[:, k]))
             sl.stiffness = [1.0 / lam[k], 0.0, 0.0]
         _inertial(sprung, r.mass_kg * (1 - TINY * (n - 1)), inertia)
-    # display: the rotor's arms from the rim in to gimbal i's outer flexures (the hinge plane is
-    # at -dz in this frame), and on the rotor the rim, with a mark that shows the spin
+    return seg
+
+
+def _add_rotor_display(seg: mujoco.MjsBody, gyro: Gyro, i: int) -> None:
+    """The rotor's arms from the rim in to gimbal i's outer flexures (the hinge plane is at -dz in
+    this frame), and on the rotor (i = 0) the rim, a mark that shows the spin, and its site."""
+    psi, dz = gyro.gimbal.hinge_angles_rad[i], gyro.rotor.com_offset_m
+    ring = ring_radius_m(i, gyro.gimbal.count)
     for sign in (1.0, -1.0):
         u = (-sign * math.sin(psi), sign * math.cos(psi))
         _segment(
@@ -401,18 +422,22 @@ def _add_gimbal_and_rotor(
             name="rotor_mark",
         )
         seg.add_site(name="rotor_origin", size=[0.001, 0.001, 0.001])
-    else:
-        spec.add_equality(
-            name=f"rotor_weld{i}",
-            type=mujoco.mjtEq.mjEQ_WELD,
-            objtype=mujoco.mjtObj.mjOBJ_BODY,
-            name1="rotor",
-            name2=f"rotor_seg{i}",
-            # anchor (3), relative position (3), relative quaternion (4), torquescale: identity
-            data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
-            solref=[options.closure_timeconst_steps * options.timestep_s, options.closure_dampratio],
-            solimp=[options.closure_impedance, options.closure_impedance, 0.001, 0.5, 2.0],
-        )
+
+
+def _add_weld(spec: mujoco.MjSpec, options: ModelOptions, i: int) -> None:
+    """Rotor segment i welded to the rotor: a soft equality constraint of time constant
+    closure_timeconst_steps x dt and constant impedance closure_impedance."""
+    spec.add_equality(
+        name=f"rotor_weld{i}",
+        type=mujoco.mjtEq.mjEQ_WELD,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        name1="rotor",
+        name2=f"rotor_seg{i}",
+        # anchor (3), relative position (3), relative quaternion (4), torquescale: identity
+        data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
+        solref=[options.closure_timeconst_steps * options.timestep_s, options.closure_dampratio],
+        solimp=[options.closure_impedance, options.closure_impedance, 0.001, 0.5, 2.0],
+    )
 
 
 def _add_actuators(spec: mujoco.MjSpec, gyro: Gyro) -> None:

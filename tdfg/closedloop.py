@@ -24,7 +24,7 @@ import numpy as np
 from tdfg import theory
 from tdfg.controlperiod import Controller, NoiseSources, OutputSums, PlatformDriver, Recording, RotorTorque, Truth
 from tdfg.gyro import Gyro
-from tdfg.loop import MAX_MOTION_W_T, LoopDesign, LoopError, check_stability, discretise
+from tdfg.loop import LINEAR_TILT_RAD, MAX_MOTION_W_T, LoopDesign, LoopError, check_stability, discretise
 from tdfg.measure import DriftStatistics
 from tdfg.model import ModelOptions, compliance_matrix, sprung_axes
 from tdfg.motion import Motion, MotionError
@@ -33,8 +33,6 @@ from tdfg.sim import MAX_STEPS, Simulation, SimulationError, check_run_length, t
 from tdfg.units import DEG_HR_PER_RAD_S
 
 DIVERGED_TILT_RAD = 0.05  # a rebalanced rotor sits at milliradians; this is lost control
-#: Largest rotor deflection the linear error model (and the rebalance loop design) assumes, rad.
-LINEAR_TILT_RAD = 0.01
 
 
 @dataclass(frozen=True)

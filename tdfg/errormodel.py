@@ -105,17 +105,11 @@ class Signals:
         if np.ndim(w):
             key = np.asarray(w, float).tobytes()
             if key not in self._f_grid_cache:
-                self._f_grid_cache[key] = loop_mod.loop_transfer_grid(
-                    self.loop, 1j * np.asarray(w, float), self._discrete
-                )
+                self._f_grid_cache[key] = loop_mod.loop_transfer_grid(self.loop, 1j * np.asarray(w, float))
             return self._f_grid_cache[key]
         f = self._f_cache.get(w)
         if f is None:
-            f = (
-                loop_mod.loop_transfer(self.loop, 1j * w, self._discrete)
-                if w > 0
-                else self._discrete.transfer(1.0 + 0j)
-            )
+            f = loop_mod.loop_transfer(self.loop, 1j * w) if w > 0 else self._discrete.transfer(1.0 + 0j)
             self._f_cache[w] = f
         return f
 

@@ -185,6 +185,21 @@ def _plant_matrices(gyro: Gyro, spin_rate_rad_s: float):
     return i, h, hc, k, ds, ds * spin_rate_rad_s
 
 
+#: Largest rotor deflection the linear error model and the rebalance loop design assume, rad
+#: (tdfg.closedloop reports a run beyond it; docs/trade.md, T-3).
+LINEAR_TILT_RAD = 0.01
+
+
+def steady_deflection(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None) -> np.ndarray:
+    """(2, 2) rad per rad/s: the rotor's steady deflection (theta_x, theta_y) under a constant case
+    rate (W_x, W_y), theta = (K 1 + F(0))^-1 H_c J W (the averaged model of _plant_matrices at
+    s = 0, docs/trade.md T-3), with F(0) the discrete loop's DC gain D(z = 1). Column j: the
+    deflection per unit rate about case axis j."""
+    k = theory.spring_rate_n_m_per_rad(gyro, gyro.spin_rate(spin_rate_rad_s))
+    f0 = np.real(discretise(loop).transfer(1.0 + 0j))
+    return np.linalg.solve(k * np.eye(2) + f0, theory.scale_factor_n_m_s(gyro, spin_rate_rad_s) * J2)
+
+
 #: the fastest motion a loop follows: w T at most this (ClosedLoop refuses faster motion)
 MAX_MOTION_W_T = 0.5
 
@@ -220,19 +235,19 @@ def zoh(ac: np.ndarray, bc: np.ndarray, t_s: float) -> tuple[np.ndarray, np.ndar
     return e[:n, :n], e[:n, n:]
 
 
-def loop_transfer(loop: LoopDesign, s: complex, discrete: DiscreteLoop | None = None) -> np.ndarray:
+def loop_transfer(loop: LoopDesign, s: complex) -> np.ndarray:
     """Effective continuous 2x2 theta -> M transfer of the sampled loop at s = j w:
     D(e^{sT}) (1 - e^{-sT})/(sT) e^{-s d T}, the fundamental of the sampled-data loop (ZOH output).
-    Pass `discrete` (discretise(loop)) when calling at many frequencies."""
-    dl = discretise(loop) if discrete is None else discrete
+    The discretised loop is discretise's, cached per design."""
+    dl = discretise(loop)
     t = loop.sample_period_s
     zoh = (1 - np.exp(-s * t)) / (s * t) if s != 0 else 1.0
     return dl.transfer(np.exp(s * t)) * zoh * np.exp(-s * loop.delay_samples * t)
 
 
-def loop_transfer_grid(loop: LoopDesign, s: np.ndarray, discrete: DiscreteLoop | None = None) -> np.ndarray:
+def loop_transfer_grid(loop: LoopDesign, s: np.ndarray) -> np.ndarray:
     """loop_transfer on an array of s = j w (k,) -> (k, 2, 2), in one batched solve."""
-    dl = discretise(loop) if discrete is None else discrete
+    dl = discretise(loop)
     s = np.asarray(s, complex)
     t = loop.sample_period_s
     z = np.exp(s * t)

@@ -24,6 +24,7 @@ the -3 dB bandwidth (``closed_loop_bandwidth_hz``) is 20.5 Hz for the 25 Hz pres
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -85,14 +86,21 @@ def member(
         scale_factor_asymmetry=scale_factor_asymmetry,
     )
     if check:
-        try:
-            loop_mod.check_stability(gyro, design)
-        except LoopError as exc:
-            raise LoopFamilyError(
-                f"bandwidth_hz = {bandwidth_hz:g}, damping_gain = {damping_gain:g}: outside the family's "
-                f"stable, nutation-damped range for {gyro.name}: {exc}"
-            ) from None
+        _check_poles(
+            gyro,
+            design,
+            f"bandwidth_hz = {bandwidth_hz:g}, damping_gain = {damping_gain:g}: outside the family's "
+            "stable, nutation-damped range",
+        )
     return design
+
+
+def _check_poles(gyro: Gyro, design: LoopDesign, refusal: str) -> None:
+    """tdfg.loop.check_stability, its refusal a LoopFamilyError: `refusal` for `gyro`: the reason."""
+    try:
+        loop_mod.check_stability(gyro, design)
+    except LoopError as exc:
+        raise LoopFamilyError(f"{refusal} for {gyro.name}: {exc}") from None
 
 
 def least_damping_ratio(gyro: Gyro, loop: LoopDesign) -> float:
@@ -172,19 +180,8 @@ def compensated(
         num = np.polymul(num, [1.0 / wz, 1.0])
         den = np.polymul(den, [1.0 / wp, 1.0])
         tag.append(f"ll{lead_zero_hz:g}-{lead_pole_hz:g}")
-    design = LoopDesign(
-        name=name or "_".join(tag),
-        fd_num=tuple(float(x) for x in num),
-        fd_den=tuple(float(x) for x in den),
-        fc_num=base.fc_num,
-        fc_den=base.fc_den,
-        sample_rate_hz=sample_rate_hz,
-        scale_factor_asymmetry=scale_factor_asymmetry,
+    design = dataclasses.replace(
+        base, name=name or "_".join(tag), fd_num=tuple(float(x) for x in num), fd_den=tuple(float(x) for x in den)
     )
-    try:
-        loop_mod.check_stability(gyro, design)
-    except LoopError as exc:
-        raise LoopFamilyError(
-            f"{design.name}: outside the stable, nutation-damped range for {gyro.name}: {exc}"
-        ) from None
+    _check_poles(gyro, design, f"{design.name}: outside the stable, nutation-damped range")
     return design

@@ -318,3 +318,18 @@ def test_system_path_follows_the_predicted_increment_transfer(sdg1, loop_name, f
     assert abs(abs(q) - 1) <= 1e-4, abs(q) - 1
     assert abs(math.degrees(np.angle(q))) <= 0.02
     assert abs(b - g[0, 1]) <= 1e-4 * abs(g[0, 0])
+
+
+@pytest.mark.parametrize("loop_name", ["25hz", "50hz"])
+def test_steady_deflection_under_a_constant_rate(sdg1, loop_name):
+    """Under a constant case rate W the rebalanced rotor sits at theta = (K + F(0))^-1 H_c J W
+    (tdfg.loop.steady_deflection, docs/trade.md T-3): 6.4e-4 rad at 0.1 rad/s in the 25 Hz loop.
+    The last 10 ms of a 50 ms run after the default settling, against the simulated case's rate:
+    within 1e-6 of the deflection measured (25 and 50 Hz loops, x and y), held to 1e-5."""
+    lp = loop_mod.preset(loop_name, sdg1)
+    cl = ClosedLoop(sdg1, lp, output_rate_hz=1000.0)
+    for rate in ((0.1, 0.0, 0.0), (0.0, -0.05, 0.0)):
+        a = cl.run(ConstantRate(rate), duration_s=0.05, record=True).arrays()
+        tilt = a["tilt_rad"][-10:].mean(axis=0)
+        predicted = loop_mod.steady_deflection(sdg1, lp) @ a["true_rate_rad_s"][-10:].mean(axis=0)[:2]
+        assert np.max(np.abs(tilt - predicted)) < 1e-5 * np.max(np.abs(predicted)), (rate, tilt, predicted)

@@ -37,7 +37,33 @@ DIVERGED_TILT_RAD = 0.05  # a rebalanced rotor sits at milliradians; this is los
 
 @dataclass(frozen=True)
 class RunResult:
-    """What one closed-loop run measured; ``to_dict()`` gives it with units in the keys."""
+    """What one closed-loop run measured; ``to_dict()`` gives it with units in the keys.
+
+    Parameters
+    ----------
+    gyro, loop : str
+        Names of the gyro and the loop design.
+    motion : str
+        The commanded motion in words (Motion.describe).
+    duration_s : float
+        Measured seconds.
+    settle_s : float
+        Seconds simulated before the measurement.
+    stats : DriftStatistics
+        Streaming statistics over the measured window: drift (2,) rad/s, scale-factor error
+        (2,), mean true and indicated rates, mean specific force (3,) m/s^2.
+    recording : Recording or None
+        The decimated time series (a run made with record=True), else None.
+    saturated_s : float
+        Time the torquer spent at its limit, s.
+    max_tilt_rad : float
+        Largest rotor deflection |theta| over the run, rad.
+
+    Raises
+    ------
+    SimulationError
+        From ``arrays`` for a run that was not recorded.
+    """
 
     gyro: str
     loop: str
@@ -51,7 +77,13 @@ class RunResult:
 
     def faults(self) -> list[str]:
         """What makes this run's output untrustworthy: torquer saturation, or a deflection beyond
-        the linear range (LINEAR_TILT_RAD). Empty for a clean run."""
+        the linear range (LINEAR_TILT_RAD).
+
+        Returns
+        -------
+        list of str
+            One sentence per fault; empty for a clean run.
+        """
         out = []
         if self.saturated_s > 0:
             out.append(f"the torquer saturated for {self.saturated_s:.4g} s of {self.settle_s + self.duration_s:.4g} s")
@@ -63,12 +95,34 @@ class RunResult:
         return out
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """The recorded time series (a run made with record=True)."""
+        """The recorded time series, one row per output sample.
+
+        Returns
+        -------
+        dict of str to ndarray
+            time_s (k,), indicated_rate_rad_s (k, 2), true_rate_rad_s (k, 3), tilt_rad (k, 2),
+            torque_n_m (k, 2), spin_rate_rad_s (k,), qpos (k, nq), indicated_increment_rad
+            (k, 2), true_increment_rad (k, 3), specific_force_m_s2 (k, 3).
+
+        Raises
+        ------
+        SimulationError
+            For a run made without record=True.
+        """
         if self.recording is None:
             raise SimulationError("this run was not recorded: run it with record=True")
         return self.recording.arrays()
 
     def to_dict(self) -> dict:
+        """The result as plain numbers, units in the keys (the command line's JSON).
+
+        Returns
+        -------
+        dict
+            gyro, loop, motion, durations (s), saturated_s, max_tilt_rad, faults, drift in
+            deg/hr and rad/s (2,), scale-factor error (2,; None where undefined), angle error
+            (2,) rad, mean true and indicated rates (rad/s) and mean specific force (m/s^2).
+        """
         s = self.stats
         return {
             "gyro": self.gyro,
@@ -109,16 +163,31 @@ def followed_spin_axis_rate_at_start(motion: Motion, speed_bw_rad_s: float) -> f
 class ClosedLoop:
     """A gyro on a platform ("driven", "free" or "fixed"), under its rebalance loop.
 
-    Args:
-        gyro: the instrument (tdfg.gyro.Gyro).
-        loop: the rebalance loop (tdfg.loop.LoopDesign); its sampled closed-loop poles are checked
-            here, before any run.
-        options: how the gyro is put into MuJoCo (time step, platform...); a moving case needs
-            platform "driven".
-        output_rate_hz: rate of the recorded output samples; must divide the loop's sample rate.
+    Parameters
+    ----------
+    gyro : Gyro
+        The instrument.
+    loop : LoopDesign
+        The rebalance loop; its sampled closed-loop poles are checked here, before any run.
+    options : ModelOptions
+        How the gyro is put into MuJoCo (time step, platform, ...); a moving case needs platform
+        "driven".
+    output_rate_hz : float
+        Rate of the output samples (statistics and recording), Hz; must divide the loop's
+        sample rate.
 
-    Raises: LoopError for an unstable or under-damped loop, a loop period that is not a whole
-        number of physics steps, or an output rate that does not divide the loop rate.
+    Attributes
+    ----------
+    sim : Simulation
+        The gyro in MuJoCo.
+    poles : ndarray of complex
+        The sampled closed loop's continuous-equivalent poles, rad/s.
+
+    Raises
+    ------
+    LoopError
+        For an unstable or under-damped loop, a loop period that is not a whole number of
+        physics steps, or an output rate that does not divide the loop rate.
     """
 
     def __init__(

@@ -9,7 +9,11 @@ from __future__ import annotations
 
 
 class TdfgError(Exception):
-    """Base of every tdfg refusal: invalid input, an unstable design, a run that diverged."""
+    """Base of every tdfg refusal: invalid input, an unstable design, a run that diverged.
+
+    Catch this one type for all of them; its message names the key or option and the reason. The
+    command line prints it as one line and exits 2.
+    """
 
 
 class TdfgValueError(TdfgError, ValueError):

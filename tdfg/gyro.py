@@ -20,7 +20,11 @@ from tdfg.errors import TdfgValueError
 
 
 class GyroError(TdfgValueError):
-    """An invalid gyro description; the message names the offending key and why."""
+    """An invalid gyro description; the message names the offending key and why.
+
+    Raised by ``load``, ``from_dict``, ``validate`` and the copies ``Gyro.replace`` and
+    ``Gyro.with_gimbal_count`` make; also a ``ValueError``.
+    """
 
 
 @dataclass(frozen=True)
@@ -95,8 +99,37 @@ class Noise:
 
 @dataclass(frozen=True)
 class Gyro:
-    """A tuned gyro: rotor, identical gimbals, flexure hinges and spin motor, SI units (frozen;
-    ``replace`` and ``with_gimbal_count`` give validated copies). Load one with ``load``."""
+    """A tuned gyro: rotor, identical gimbals, flexure hinges and spin motor, SI units.
+
+    Frozen; ``replace`` and ``with_gimbal_count`` give validated copies. Load one with ``load``
+    (a preset or a TOML file); derived quantities (tuned speed, angular momentum) are in
+    :mod:`tdfg.theory`.
+
+    Parameters
+    ----------
+    name : str
+        1-64 letters, digits, '_', '.', '-' (it names files and models).
+    rotor : Rotor
+        Mass (kg), polar and transverse inertia (kg m^2), centre-of-mass offset along the spin
+        axis (m) and suspension compliance (m/N, rotor axes).
+    gimbal : Gimbal
+        Count, mass (kg), inertias about the inner and outer hinge and polar (kg m^2), hinge
+        angles (rad).
+    flexure : Flexure
+        Stiffness (N m/rad) and damping (N m s/rad) of each inner and outer hinge.
+    motor : Motor
+        Spin rate (rad/s), speed-loop bandwidth (Hz), shaft inertia (kg m^2) and mass (kg).
+    source : str
+        Where the description was read from (not compared).
+    noise : Noise
+        Optional white noise sources (one-sided densities); none by default.
+
+    Raises
+    ------
+    GyroError
+        Not by the constructor itself, which takes the fields as given: ``validate`` (which
+        ``load``, ``replace`` and ``with_gimbal_count`` call) refuses an invalid gyro.
+    """
 
     name: str
     rotor: Rotor
@@ -107,16 +140,64 @@ class Gyro:
     noise: Noise = field(default_factory=Noise)  # optional [noise] table: none by default
 
     def spin_rate(self, spin_rate_rad_s: float | None = None) -> float:
-        """`spin_rate_rad_s`, or the gyro's nominal spin rate when None (rad/s)."""
+        """The running spin rate: `spin_rate_rad_s`, or the gyro's nominal one.
+
+        Parameters
+        ----------
+        spin_rate_rad_s : float or None
+            A spin rate, rad/s; None: the nominal ``motor.spin_rate_rad_s``.
+
+        Returns
+        -------
+        float
+            Spin rate, rad/s.
+        """
         return self.motor.spin_rate_rad_s if spin_rate_rad_s is None else spin_rate_rad_s
 
     def with_gimbal_count(self, count: int) -> Gyro:
-        """The same gyro with `count` gimbals at the default (2N-cancelling) spacing."""
+        """The same gyro with `count` gimbals at the default (2N-cancelling) spacing.
+
+        Parameters
+        ----------
+        count : int
+            Number of gimbals, 1 to MAX_GIMBALS.
+
+        Returns
+        -------
+        Gyro
+            A validated copy, gimbal i at hinge angle i pi / count.
+
+        Raises
+        ------
+        GyroError
+            For a count outside 1..MAX_GIMBALS.
+        """
         gimbal = dataclasses.replace(self.gimbal, count=count, hinge_angles_rad=())
         return validate(dataclasses.replace(self, gimbal=gimbal))
 
     def replace(self, **sections: Any) -> Gyro:
-        """Copy with some fields of sections replaced: ``gyro.replace(motor={"spin_rate_rad_s": 600})``."""
+        """A validated copy with some fields of some sections replaced.
+
+        ``gyro.replace(motor={"spin_rate_rad_s": 600.0})``.
+
+        Parameters
+        ----------
+        **sections : dict or section object
+            Per section name (rotor, gimbal, flexure, motor, noise, name): a dict of the fields
+            to change (SI units, as in the dataclasses), or a whole replacement.
+
+        Returns
+        -------
+        Gyro
+            The copy, validated.
+
+        Raises
+        ------
+        GyroError
+            For a copy that ``validate`` refuses.
+        TypeError
+            For a field name the section does not have.
+        """
         new = {}
         for key, changes in sections.items():
             new[key] = dataclasses.replace(getattr(self, key), **changes) if isinstance(changes, dict) else changes
@@ -301,6 +382,24 @@ def _check_noise(nz: Noise) -> None:
 
 
 def load(spec: str | Path) -> Gyro:
-    """A gyro from a preset name (see PRESETS) or a TOML file path; raises GyroError."""
+    """A gyro from a preset name or a TOML file.
+
+    Parameters
+    ----------
+    spec : str or Path
+        A preset name (PRESETS: "sdg1") or the path of a TOML file with the tables [rotor],
+        [gimbal], [flexure], [motor] and optionally [noise], SI units (keys carry them).
+
+    Returns
+    -------
+    Gyro
+        The validated description.
+
+    Raises
+    ------
+    GyroError
+        For an unknown preset, a file that cannot be read or parsed, an unknown or missing key,
+        or a description ``validate`` refuses; the message names the key.
+    """
     data, source = tomlfile.read(spec, PRESETS, "gyro", GyroError)
     return from_dict(data, source=source)

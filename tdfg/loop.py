@@ -28,7 +28,12 @@ from tdfg.gyro import Gyro
 
 
 class LoopError(TdfgValueError):
-    """Invalid or unsafe loop design; the message names the parameter, or the offending pole."""
+    """Invalid or unsafe loop design; the message names the parameter, or the offending pole.
+
+    Raised by ``LoopDesign`` (bad coefficients or settings), ``preset`` and ``load``,
+    ``check_stability`` (an unstable or under-damped sampled loop) and ``tdfg.closedloop.ClosedLoop``
+    (a loop period, output rate, motion or duration it cannot use); also a ``ValueError``.
+    """
 
 
 PRESET_BANDWIDTH_HZ = {"25hz": 25.0, "50hz": 50.0}
@@ -39,12 +44,38 @@ PRESETS = tuple(PRESET_BANDWIDTH_HZ)
 
 @dataclass(frozen=True)
 class LoopDesign:
-    """A rebalance loop: Fd(s) (cross-axis, precession) and Fc(s) (same-axis, nutation damping) as
-    polynomial coefficients in s (highest power first, N m/rad), realised in state space and
-    sampled at sample_rate_hz with a zero-order hold and delay_samples whole samples of delay; the
-    torquer has scale_factor_asymmetry a (torque x (1 +- a/2) for M >< 0) and saturates at
-    saturation_n_m. Refuses improper or non-finite designs (LoopError); stability is checked
-    against a gyro by ``check_stability`` (and by every ClosedLoop)."""
+    """A rebalance loop: the torquer law [Mx; My] = [Fc Fd; -Fd Fc] [theta_x; theta_y] (the report's 3.2-6).
+
+    Fd(s) (cross axis, precession) and Fc(s) (same axis, nutation damping) are realised in state
+    space and sampled with a zero-order hold and whole samples of delay. Stability is checked
+    against a gyro by ``check_stability`` (and by every ClosedLoop), not here.
+
+    Parameters
+    ----------
+    name : str
+        The design's name (tables, replays).
+    fd_num, fd_den : tuple of float
+        Numerator and denominator of Fd(s), polynomial coefficients in s (highest power first;
+        N m/rad with s in 1/s); deg fd_num <= deg fd_den.
+    fc_num, fc_den : tuple of float
+        The same for Fc(s).
+    sample_rate_hz : float
+        Controller sample rate, Hz, in [1, 1e7].
+    delay_samples : int
+        Whole samples of output delay, 0 to MAX_DELAY_SAMPLES.
+    scale_factor_asymmetry : float
+        (SF+ - SF-)/SF: the torque is M (1 +- a/2) for M >< 0; |a| < 0.1.
+    saturation_n_m : float
+        Torquer limit, N m (> 0; inf: none).
+    min_damping_ratio : float
+        Least damping ratio ``check_stability`` accepts for a closed-loop pole.
+
+    Raises
+    ------
+    LoopError
+        For non-finite or empty coefficients, an improper transfer function, a zero leading
+        denominator coefficient, or a sample rate, delay, asymmetry or saturation out of range.
+    """
 
     name: str
     fd_num: tuple[float, ...]
@@ -88,9 +119,33 @@ class LoopDesign:
         return 1.0 / self.sample_rate_hz
 
     def fd(self, s: np.ndarray) -> np.ndarray:
+        """Fd(s), N m/rad.
+
+        Parameters
+        ----------
+        s : complex or ndarray of complex
+            Laplace variable(s), 1/s.
+
+        Returns
+        -------
+        complex or ndarray of complex
+            Fd at each s, the shape of `s`.
+        """
         return np.polyval(self.fd_num, s) / np.polyval(self.fd_den, s)
 
     def fc(self, s: np.ndarray) -> np.ndarray:
+        """Fc(s), N m/rad.
+
+        Parameters
+        ----------
+        s : complex or ndarray of complex
+            Laplace variable(s), 1/s.
+
+        Returns
+        -------
+        complex or ndarray of complex
+            Fc at each s, the shape of `s`.
+        """
         return np.polyval(self.fc_num, s) / np.polyval(self.fc_den, s)
 
 
@@ -100,7 +155,28 @@ def preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
     Fd(s) = kd / (1 + s/w_f), kd = H_c w_b: closed-loop precession pole at -kd/H, bandwidth w_b.
     Fc(s) = c s / (1 + s/w_f), c = 3 I w_b: nutation damped at c/I - kd/H = 2 w_b (docs/mujoco.md).
     w_f = 2 pi 1 kHz, above nutation (~200 Hz for the SDG-1). The report gives bandwidths only;
-    these networks are this project's realisation of them."""
+    these networks are this project's realisation of them.
+
+    Parameters
+    ----------
+    name : str
+        "25hz" or "50hz" (PRESETS).
+    gyro : Gyro
+        The instrument: H_c and I at its nominal spin rate set kd and c.
+    **overrides
+        LoopDesign fields to set (sample_rate_hz, delay_samples, scale_factor_asymmetry,
+        saturation_n_m, min_damping_ratio, ...).
+
+    Returns
+    -------
+    LoopDesign
+        The design (not yet pole-checked: ``check_stability``).
+
+    Raises
+    ------
+    LoopError
+        For an unknown preset or an override LoopDesign refuses.
+    """
     bw = PRESET_BANDWIDTH_HZ
     if name not in bw:
         raise LoopError(f"loop {name!r}: unknown preset (known: {', '.join(bw)})")
@@ -114,8 +190,29 @@ def preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
 
 
 def load(spec: str, gyro: Gyro, **overrides) -> LoopDesign:
-    """A preset name (25hz, 50hz) or a TOML file with the LoopDesign fields (name optional, the
-    file's stem by default); `overrides` replace fields. Raises LoopError."""
+    """A loop from a preset name or a TOML file.
+
+    Parameters
+    ----------
+    spec : str
+        A preset name ("25hz", "50hz") or the path of a TOML file with the LoopDesign fields
+        (name optional: the file's stem by default).
+    gyro : Gyro
+        The instrument a preset is designed for (unused for a file).
+    **overrides
+        LoopDesign fields to replace.
+
+    Returns
+    -------
+    LoopDesign
+        The design (not yet pole-checked: ``check_stability``).
+
+    Raises
+    ------
+    LoopError
+        For an unknown preset, a file that cannot be read, an unknown key, or a design that
+        LoopDesign refuses.
+    """
     if spec in PRESETS:
         return preset(spec, gyro, **overrides)
     data, source = tomlfile.read(spec, PRESETS, "loop", LoopError)
@@ -191,10 +288,30 @@ LINEAR_TILT_RAD = 0.01
 
 
 def steady_deflection(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None) -> np.ndarray:
-    """(2, 2) rad per rad/s: the rotor's steady deflection (theta_x, theta_y) under a constant case
-    rate (W_x, W_y), theta = (K 1 + F(0))^-1 H_c J W (the averaged model of _plant_matrices at
-    s = 0, docs/trade.md T-3), with F(0) the discrete loop's DC gain D(z = 1). Column j: the
-    deflection per unit rate about case axis j."""
+    """The rotor's steady deflection per unit constant case rate.
+
+    theta = (K 1 + F(0))^-1 H_c J W: the averaged model of _plant_matrices at s = 0
+    (docs/trade.md T-3), with F(0) the discrete loop's DC gain D(z = 1).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The instrument.
+    loop : LoopDesign
+        The rebalance loop.
+    spin_rate_rad_s : float or None
+        Running spin rate, rad/s (None: the nominal).
+
+    Returns
+    -------
+    (2, 2) ndarray of float
+        rad per rad/s: column j is (theta_x, theta_y) per unit rate about case axis j.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        For a loop whose DC gain cancels the restraint (a singular K 1 + F(0)).
+    """
     k = theory.spring_rate_n_m_per_rad(gyro, gyro.spin_rate(spin_rate_rad_s))
     f0 = np.real(discretise(loop).transfer(1.0 + 0j))
     return np.linalg.solve(k * np.eye(2) + f0, theory.scale_factor_n_m_s(gyro, spin_rate_rad_s) * J2)
@@ -266,8 +383,33 @@ def loop_transfer_grid(loop: LoopDesign, s: np.ndarray) -> np.ndarray:
 def closed_loop_response(
     gyro: Gyro, loop: LoopDesign, frequency_hz: float, spin_rate_rad_s: float | None = None
 ) -> np.ndarray:
-    """2x2 complex gain from true case rate (x, y) to indicated rate at frequency_hz (the report's 3.2-8,
-    3.3-7 in matrix form): G = R F (A + F)^-1 (H_c J - I s) / H_c, A = (I s^2 + D s + K) 1 + (H s + lam) R."""
+    """The closed loop's gain from true case rate to indicated rate at one frequency.
+
+    The report's 3.2-8 and 3.3-7 in matrix form: G = R F (A + F)^-1 (H_c J - I s) / H_c with
+    A = (I s^2 + D s + K) 1 + (H s + lam) R, s = j 2 pi frequency_hz, and F the sampled loop's
+    effective transfer (``loop_transfer``).
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The instrument.
+    loop : LoopDesign
+        The rebalance loop.
+    frequency_hz : float
+        Frequency of the case rate, Hz (> 0).
+    spin_rate_rad_s : float or None
+        Running spin rate, rad/s (None: the nominal).
+
+    Returns
+    -------
+    (2, 2) ndarray of complex
+        Indicated (x, y) per unit true case rate (x, y); 1 on the diagonal at low frequency.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        For a singular A + F (a loop that exactly cancels the rotor's dynamics there).
+    """
     n = gyro.spin_rate(spin_rate_rad_s)
     i, h, hc, k, d, lam = _plant_matrices(gyro, n)
     s = 2j * math.pi * frequency_hz

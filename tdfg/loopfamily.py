@@ -65,9 +65,45 @@ def member(
     name: str | None = None,
     check: bool = True,
 ) -> LoopDesign:
-    """The family's loop of design bandwidth `bandwidth_hz` for `gyro` (its scale factor and
-    transverse inertia at its nominal spin rate). Raises LoopFamilyError outside the range or
-    when the sampled closed loop is unstable or has a pole damped below 0.05 (check=True)."""
+    """The family's loop of design bandwidth `bandwidth_hz` for `gyro`.
+
+    Fd(s) = kd / (1 + s/w_f), kd = H_c w_b; Fc(s) = c s / (1 + s/w_f), c = g_d I w_b (docs/trade.md
+    T-1), with H_c and I of `gyro` at its nominal spin rate.
+
+    Parameters
+    ----------
+    bandwidth_hz : float
+        Design bandwidth w_b / 2 pi, Hz, in BANDWIDTH_RANGE_HZ.
+    gyro : Gyro
+        The instrument.
+    damping_gain : float
+        g_d, in DAMPING_GAIN_RANGE (3 for the presets).
+    filter_hz : float
+        w_f / 2 pi, Hz, in [4 bandwidth_hz, sample_rate_hz / 2].
+    sample_rate_hz : float
+        Controller sample rate, Hz.
+    delay_samples : int
+        Whole samples of output delay.
+    scale_factor_asymmetry : float
+        The torquer's (SF+ - SF-)/SF.
+    name : str or None
+        The design's name (None: "bw<bandwidth>hz").
+    check : bool
+        Pole-check the sampled closed loop against `gyro` (tdfg.loop.check_stability).
+
+    Returns
+    -------
+    LoopDesign
+        The member; ``member(25.0, gyro)`` is ``tdfg.loop.preset("25hz", gyro)``.
+
+    Raises
+    ------
+    LoopFamilyError
+        For a parameter outside its range (the message names it), or (check=True) a sampled
+        closed loop that is unstable or has a pole damped below its min_damping_ratio (0.05).
+    LoopError
+        For settings LoopDesign refuses (a sample rate or delay out of range).
+    """
     _check_range("bandwidth_hz", bandwidth_hz, *BANDWIDTH_RANGE_HZ)
     _check_range("damping_gain", damping_gain, *DAMPING_GAIN_RANGE)
     _check_range("filter_hz", filter_hz, 4.0 * bandwidth_hz, 0.5 * sample_rate_hz)

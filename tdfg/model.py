@@ -58,7 +58,52 @@ class ModelError(TdfgValueError):
 
 @dataclass(frozen=True)
 class ModelOptions:
-    """How the gyro is put into MuJoCo. Defaults are justified in benchmarks/README.md."""
+    """How the gyro is put into MuJoCo. Defaults are justified in benchmarks/README.md.
+
+    Parameters
+    ----------
+    timestep_s : float
+        Physics time step, s (> 0).
+    integrator : {"RK4", "Euler", "implicit", "implicitfast"}
+        MuJoCo's integrator.
+    solver_tolerance : float
+        MuJoCo's constraint-solver tolerance (>= 0).
+    closure_timeconst_steps : float
+        The rotor welds' solref time constant, in time steps (>= 2).
+    closure_dampratio : float
+        The welds' damping ratio.
+    closure_impedance : float
+        The welds' constant impedance d (solimp dmin = dmax), in (0, 1).
+    closure_segment_share : float or None
+        Share of the rotor's mass properties on each welded segment (None: 1/n).
+    closure_twist_release : bool
+        A free twist hinge about the spin axis on every welded segment.
+    platform : {"fixed", "free", "driven"}
+        Welded to the world, a free joint, or three slides and a ball joint driven by computed
+        forces (tdfg.closedloop).
+    platform_mass_kg : float
+        Mass of a fixed or free platform, kg.
+    platform_inertia_kg_m2 : (3,) tuple of float
+        Its principal inertias, kg m^2.
+    driven_mass_kg : float
+        Mass of a driven platform, kg (half on the slides' carriage, half on the ball).
+    driven_inertia_kg_m2 : float
+        Its inertia about each axis, kg m^2.
+    case_mass_kg : float
+        Mass of the gyro case, kg.
+    case_inertia_kg_m2 : (3,) tuple of float
+        Its principal inertias, kg m^2.
+    gravity_m_s2 : (3,) tuple of float
+        Gravity, m/s^2, world axes.
+    compliance_model : {"sprung", "quasi_static"}
+        How a rotor compliance enters (COMPLIANCE_MODELS).
+
+    Raises
+    ------
+    ModelError
+        For an unknown integrator, platform or compliance model, a time step or tolerance that is
+        not finite and positive, a weld time constant below 2 steps, or an impedance outside (0, 1).
+    """
 
     # 2e-5 s: 10 physics steps per 5 kHz loop sample; every claimed figure converged to a tenth of its
     # tolerance against 5e-6 s (benchmarks/README.md, time-step study)
@@ -218,10 +263,30 @@ def _ring(
 
 
 def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjSpec:
-    """The gyro as an MjSpec, built part by part (platform, case, shaft, gimbals and rotor,
-    actuators). Names: bodies platform, case, shaft, gimbal{i}, rotor, rotor_seg{i}; joints platform
-    (free, optional), spin, gimbal{i}_inner, gimbal{i}_outer; actuators spin_motor, torquer_x,
-    torquer_y; equality rotor_weld{i}."""
+    """The gyro as an MjSpec, built part by part (platform, case, shaft, gimbals and rotor, actuators).
+
+    Names: bodies platform, case, shaft, gimbal{i}, rotor, rotor_seg{i}; joints platform (free,
+    optional), spin, gimbal{i}_inner, gimbal{i}_outer; actuators spin_motor, torquer_x,
+    torquer_y; equality rotor_weld{i}.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The (validated) instrument.
+    options : ModelOptions
+        Time step, integrator, platform, welds, compliance model.
+
+    Returns
+    -------
+    mujoco.MjSpec
+        The uncompiled model (``to_xml()`` gives its MJCF).
+
+    Raises
+    ------
+    ValueError
+        MuJoCo's refusal of an element (not expected: ModelOptions refuses bad options when
+        made, and tdfg.gyro validates the gyro).
+    """
     spec = _new_spec(gyro, options)
     platform = _add_platform(spec, options)
     case = _add_case(spec, platform, options)
@@ -476,7 +541,25 @@ def spin_inertia_kg_m2(gyro: Gyro) -> float:
 
 
 def build_model(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjModel:
-    """The compiled MjModel of build_spec(gyro, options)."""
+    """The compiled MjModel of ``build_spec(gyro, options)``.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The (validated) instrument.
+    options : ModelOptions
+        Time step, integrator, platform, welds, compliance model.
+
+    Returns
+    -------
+    mujoco.MjModel
+        The compiled model.
+
+    Raises
+    ------
+    ValueError
+        MuJoCo's refusal to compile (not expected for a validated gyro).
+    """
     return build_spec(gyro, options).compile()
 
 

@@ -20,7 +20,11 @@ from tdfg.errors import TdfgValueError
 
 
 class MotionError(TdfgValueError):
-    """Invalid motion; the message names the parameter and the reason."""
+    """Invalid motion; the message names the parameter and the reason.
+
+    Raised by the motions' constructors (a bad axis, amplitude, frequency or history), and by
+    ``Motion.lines`` for a motion with no closed-form lines; also a ``ValueError``.
+    """
 
 
 def _vec3(name: str, v) -> np.ndarray:
@@ -67,59 +71,174 @@ class Component:
 
 @dataclass(frozen=True)
 class Motion:
-    """Base: no motion. Subclasses override the kinematics they contribute.
+    """A commanded case motion; this base class is rest. Subclasses override what they contribute.
 
     A new motion type is one subclass: the time functions below drive the platform, and
     ``lines`` (its frequency content) and ``mean_angular_accel_rad_s2`` let the closed-form error
-    model (tdfg.errormodel) treat it. A motion with no closed-form lines raises MotionError there."""
+    model (tdfg.errormodel) treat it. Motions add: ``a + b``.
+
+    Raises
+    ------
+    MotionError
+        From ``lines`` for a motion without closed-form frequency lines (the error model then
+        needs a spectrum), and from the subclasses' constructors for bad parameters.
+    """
 
     def angular_rate(self, t: np.ndarray) -> np.ndarray:
+        """The commanded case angular rate, case axes.
+
+        Parameters
+        ----------
+        t : (k,) ndarray of float
+            Times, s.
+
+        Returns
+        -------
+        (k, 3) ndarray of float
+            rad/s, one row per time.
+        """
         return np.zeros((np.size(t), 3))
 
     def angular_accel(self, t: np.ndarray) -> np.ndarray:
+        """The commanded case angular acceleration, case axes.
+
+        Parameters
+        ----------
+        t : (k,) ndarray of float
+            Times, s.
+
+        Returns
+        -------
+        (k, 3) ndarray of float
+            rad/s^2, one row per time.
+        """
         return np.zeros((np.size(t), 3))
 
     def linear_accel(self, t: np.ndarray) -> np.ndarray:
+        """The commanded linear acceleration of the case origin, world axes (gravity not included).
+
+        Parameters
+        ----------
+        t : (k,) ndarray of float
+            Times, s.
+
+        Returns
+        -------
+        (k, 3) ndarray of float
+            m/s^2, one row per time.
+        """
         return np.zeros((np.size(t), 3))
 
     def linear_velocity(self, t: np.ndarray) -> np.ndarray:
+        """The commanded linear velocity of the case origin, world axes.
+
+        Parameters
+        ----------
+        t : (k,) ndarray of float
+            Times, s.
+
+        Returns
+        -------
+        (k, 3) ndarray of float
+            m/s, one row per time.
+        """
         return np.zeros((np.size(t), 3))
 
     def initial_quat(self) -> np.ndarray:
-        """Initial case attitude, MuJoCo order (w, x, y, z)."""
+        """The initial case attitude.
+
+        Returns
+        -------
+        (4,) ndarray of float
+            Unit quaternion, MuJoCo order (w, x, y, z).
+        """
         return np.array([1.0, 0.0, 0.0, 0.0])
 
     def max_frequency_rad_s(self) -> float:
+        """The highest angular frequency the motion carries (what the loop's sampling must resolve).
+
+        Returns
+        -------
+        float
+            rad/s (0 for a motion without oscillation).
+        """
         return 0.0
 
     def lines(self) -> list[tuple[float, np.ndarray]]:
-        """Frequency lines (w rad/s >= 0, complex 6-vector U): W and the linear acceleration a of the
-        case are Re(U exp(i w t)) (the specific force's gravity part is added by ``components``).
-        A subclass that has lines overrides this; one that has none raises MotionError, so that the
-        error model never takes an unknown motion for rest."""
+        """The motion's frequency lines: W and the case's linear acceleration a are Re(U exp(i w t)).
+
+        The specific force's gravity part is added by ``components``. A subclass that has lines
+        overrides this; one that has none raises MotionError, so that the error model never takes
+        an unknown motion for rest.
+
+        Returns
+        -------
+        list of (float, (6,) ndarray of complex)
+            (w rad/s >= 0, U): W_x, W_y, W_z (rad/s, case axes), a_x, a_y, a_z (m/s^2).
+
+        Raises
+        ------
+        MotionError
+            For a motion without closed-form lines.
+        """
         if type(self) is Motion:
             return []
         raise MotionError(f"{self.describe()}: no closed-form frequency lines; give a spectrum instead")
 
     def mean_angular_accel_rad_s2(self) -> np.ndarray:
-        """Mean case angular acceleration (3,): non-zero only for rate ramps, whose growing rate
-        has no spectrum."""
+        """The mean case angular acceleration: non-zero only for rate ramps, whose growing rate
+        has no spectrum.
+
+        Returns
+        -------
+        (3,) ndarray of float
+            rad/s^2, case axes.
+        """
         return np.zeros(3)
 
     def ramp_centre_s(self) -> float | None:
-        """The zero crossing (s) of the motion's rate ramp, None if it has none."""
+        """The zero crossing of the motion's rate ramp.
+
+        Returns
+        -------
+        float or None
+            s; None for a motion without a ramp.
+        """
         return None
 
     def constant_rate_rad_s(self) -> np.ndarray | None:
-        """The case rate (3,) if the motion is a constant rate with no translation (rest included:
-        a free platform can be released at it), else None."""
+        """The case rate of a constant-rate motion without translation (rest included: a free
+        platform can be released at it).
+
+        Returns
+        -------
+        (3,) ndarray of float or None
+            rad/s, case axes; None for any other motion.
+        """
         return np.zeros(3) if type(self) is Motion else None
 
     def components(self, gravity_m_s2=(0.0, 0.0, -9.81)) -> list[Component]:
         """The motion as frequency components sorted by frequency, lines at one frequency summed.
+
         The specific force of a non-rotating case is a - g; the rotation of g by the angular motion
         is second order and left out. A rate ramp is taken over a window centred on its zero
-        crossing: zero mean rate (its acceleration is in ``mean_angular_accel_rad_s2``)."""
+        crossing: zero mean rate (its acceleration is in ``mean_angular_accel_rad_s2``).
+
+        Parameters
+        ----------
+        gravity_m_s2 : (3,) sequence of float
+            Gravity, m/s^2, world axes.
+
+        Returns
+        -------
+        list of Component
+            (w rad/s, (6,) complex phasor of W rad/s and f m/s^2), the DC one first.
+
+        Raises
+        ------
+        MotionError
+            For a motion without closed-form lines.
+        """
         parts: dict[float, np.ndarray] = {0.0: np.zeros(6, complex)}
         parts[0.0][3:] = -np.asarray(gravity_m_s2, float)
         for w, u in self.lines():
@@ -130,6 +249,13 @@ class Motion:
         return Combined((self, other))
 
     def describe(self) -> str:
+        """The motion in words, for tables and results.
+
+        Returns
+        -------
+        str
+            E.g. "constant rate [0.1, 0, 0] rad/s".
+        """
         return "at rest"
 
 
@@ -192,7 +318,18 @@ class Combined(Motion):
 
 @dataclass(frozen=True)
 class ConstantRate(Motion):
-    """Constant case angular rate (case axes), rad/s."""
+    """A constant case angular rate.
+
+    Parameters
+    ----------
+    rate_rad_s : (3,) sequence of float
+        The rate, rad/s, case axes.
+
+    Raises
+    ------
+    MotionError
+        For anything but three finite numbers.
+    """
 
     rate_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
@@ -216,7 +353,24 @@ class ConstantRate(Motion):
 
 @dataclass(frozen=True)
 class AngularSine(Motion):
-    """Case rate about one case axis: amplitude sin(2 pi f t + phase), rad/s."""
+    """A sinusoidal case rate about one case axis: amplitude sin(2 pi f t + phase).
+
+    Parameters
+    ----------
+    axis : {"x", "y", "z", 0, 1, 2}
+        The case axis.
+    amplitude_rad_s : float
+        Rate amplitude, rad/s.
+    frequency_hz : float
+        Frequency, Hz (> 0).
+    phase_rad : float
+        Phase, rad.
+
+    Raises
+    ------
+    MotionError
+        For an unknown axis, a frequency that is not positive, or a non-finite amplitude or phase.
+    """
 
     axis: int | str = 0
     amplitude_rad_s: float = 0.0
@@ -251,8 +405,26 @@ class AngularSine(Motion):
 
 @dataclass(frozen=True)
 class LinearSine(Motion):
-    """Case translation along one world axis: displacement amplitude sin(2 pi f t + phase), m.
-    The case starts at its mean position with the matching velocity."""
+    """A sinusoidal case translation along one world axis: displacement amplitude sin(2 pi f t + phase).
+
+    The case starts at its mean position with the matching velocity.
+
+    Parameters
+    ----------
+    axis : {"x", "y", "z", 0, 1, 2}
+        The world axis.
+    amplitude_m : float
+        Displacement amplitude, m.
+    frequency_hz : float
+        Frequency, Hz (> 0).
+    phase_rad : float
+        Phase, rad.
+
+    Raises
+    ------
+    MotionError
+        For an unknown axis, a frequency that is not positive, or a non-finite amplitude or phase.
+    """
 
     axis: int | str = 0
     amplitude_m: float = 0.0
@@ -289,7 +461,20 @@ class Coning(Motion):
     """Classical coning of half-angle alpha at rate Omega about the case z (spin) axis, so that the
     oscillating rates fall on the gyro's input axes x, y (docs/relations.md C, axes relabelled x->z,
     y->x, z->y): q(t) = [cos(a/2), sin(a/2) cos Wt, sin(a/2) sin Wt, 0], body rate
-    w = [-W sin a sin Wt, W sin a cos Wt, -2 W sin^2(a/2)]."""
+    w = [-W sin a sin Wt, W sin a cos Wt, -2 W sin^2(a/2)].
+
+    Parameters
+    ----------
+    half_angle_rad : float
+        Cone half-angle alpha, rad, in [0, pi/2).
+    rate_rad_s : float
+        Coning rate Omega, rad/s (its sign the sense of the cone).
+
+    Raises
+    ------
+    MotionError
+        For a half-angle outside [0, pi/2) or a non-finite rate.
+    """
 
     half_angle_rad: float = 0.0
     rate_rad_s: float = 0.0
@@ -353,8 +538,22 @@ class Coning(Motion):
 
 @dataclass(frozen=True)
 class RateRamp(Motion):
-    """Constant angular acceleration: rate = alpha (t - centre_s) (case axes), rad/s^2. A window
-    centred on centre_s sees a zero mean rate."""
+    """A constant case angular acceleration: rate = alpha (t - centre_s), case axes.
+
+    A window centred on centre_s sees a zero mean rate.
+
+    Parameters
+    ----------
+    accel_rad_s2 : (3,) sequence of float
+        alpha, rad/s^2, case axes.
+    centre_s : float
+        The time of zero rate, s.
+
+    Raises
+    ------
+    MotionError
+        For anything but three finite numbers as accel_rad_s2.
+    """
 
     accel_rad_s2: tuple[float, float, float] = (0.0, 0.0, 0.0)
     centre_s: float = 0.0
@@ -388,8 +587,34 @@ def sculling(
     rotation_axis: str = "x",
     translation_axis: str = "y",
 ) -> Motion:
-    """Angular oscillation about one axis, angle a_e sin(wt), with a translation along another,
-    displacement a_p sin(wt), in the sculling phase (docs/relations.md C)."""
+    """Sculling: an angular oscillation about one axis with a translation in phase along another.
+
+    Angle a_e sin(wt) about `rotation_axis` and displacement a_p sin(wt) along `translation_axis`,
+    in the sculling phase (docs/relations.md C).
+
+    Parameters
+    ----------
+    angle_amplitude_rad : float
+        a_e, rad.
+    displacement_amplitude_m : float
+        a_p, m.
+    frequency_hz : float
+        Frequency, Hz (> 0).
+    rotation_axis : {"x", "y", "z"}
+        Case axis of the angular oscillation.
+    translation_axis : {"x", "y", "z"}
+        World axis of the translation.
+
+    Returns
+    -------
+    Motion
+        The sum of an AngularSine and a LinearSine.
+
+    Raises
+    ------
+    MotionError
+        For an unknown axis, a frequency that is not positive, or non-finite amplitudes.
+    """
     w = 2 * math.pi * frequency_hz
     return AngularSine(rotation_axis, angle_amplitude_rad * w, frequency_hz, math.pi / 2) + LinearSine(
         translation_axis, displacement_amplitude_m, frequency_hz, 0.0
@@ -398,9 +623,28 @@ def sculling(
 
 @dataclass(frozen=True)
 class Sampled(Motion):
-    """Any 6-DOF history: case angular rate (case axes) and linear acceleration (world axes) at
-    sample times, linearly interpolated; held at the ends. Linear velocity is their integral,
-    starting from `initial_velocity_m_s`."""
+    """Any 6-DOF history: case angular rate and linear acceleration at sample times.
+
+    Linearly interpolated between the samples and held at the ends; the linear velocity is the
+    acceleration's integral (trapezoidal), starting from `initial_velocity_m_s`.
+
+    Parameters
+    ----------
+    time_s : (k,) ndarray of float
+        Sample times, s, strictly increasing, k >= 2.
+    rate_rad_s : (k, 3) ndarray of float
+        Case angular rate, rad/s, case axes.
+    accel_m_s2 : (k, 3) ndarray of float
+        Linear acceleration of the case origin, m/s^2, world axes (gravity not included).
+    initial_velocity_m_s : (3,) sequence of float
+        Linear velocity at time_s[0], m/s, world axes.
+
+    Raises
+    ------
+    MotionError
+        For fewer than two or non-increasing times, or rates or accelerations of the wrong
+        shape or not finite.
+    """
 
     time_s: np.ndarray = field(default_factory=lambda: np.zeros(2))
     rate_rad_s: np.ndarray = field(default_factory=lambda: np.zeros((2, 3)))

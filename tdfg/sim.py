@@ -58,7 +58,11 @@ def tilt_from_xmat(case_xmat, rotor_xmat) -> tuple[float, float]:
 
 
 class SimulationError(TdfgError, RuntimeError):
-    """Refused or diverged run; the message says why (and, on divergence, when and in what state)."""
+    """Refused or diverged run; the message says why (and, on divergence, when and in what state).
+
+    Raised before a run (a time step too coarse for the gyro, a run of absurd length) and during
+    one (divergence, a MuJoCo warning); also a ``RuntimeError``.
+    """
 
 
 def fastest_rate_rad_s(gyro: Gyro, spin_rate_rad_s: float, sprung: bool = True) -> float:
@@ -98,7 +102,31 @@ def check_timestep(gyro: Gyro, timestep_s: float, spin_rate_rad_s: float, sprung
 
 
 class Simulation:
-    """One gyro in MuJoCo. Angles in radians, rates in rad/s, case axes unless said otherwise."""
+    """One gyro in MuJoCo: its compiled model and data, its state set and read by meaning.
+
+    Angles in radians, rates in rad/s, case axes unless said otherwise.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The (validated) instrument.
+    options : ModelOptions
+        How it is put into MuJoCo.
+
+    Attributes
+    ----------
+    model : mujoco.MjModel
+        The compiled model.
+    data : mujoco.MjData
+        Its state.
+    h : Handles
+        Ids and addresses of the named parts.
+
+    Raises
+    ------
+    ValueError
+        MuJoCo's refusal to compile (not expected for a validated gyro).
+    """
 
     def __init__(self, gyro: Gyro, options: ModelOptions = ModelOptions()):
         self.gyro = gyro
@@ -117,9 +145,28 @@ class Simulation:
         tilt_rate_rad_s: complex = 0.0,
         motor: bool = True,
     ) -> None:
-        """Case at rest, shaft at angle 0 spinning at spin_rate, rotor tilted by theta_x + i theta_y
-        with case-frame tilt rate given; gimbal angles follow from the tilt to first order
-        (alpha_i = phi . u_i, beta_i = phi . v_i, docs/theory.md). motor=False leaves the shaft free."""
+        """Set the initial state: case at rest, shaft at angle 0 spinning, rotor tilted.
+
+        Gimbal angles follow from the tilt to first order (alpha_i = phi . u_i, beta_i = phi . v_i,
+        docs/theory.md).
+
+        Parameters
+        ----------
+        spin_rate_rad_s : float or None
+            Shaft speed relative to the case, rad/s (None: the gyro's nominal).
+        tilt_rad : complex
+            theta_x + i theta_y of the rotor relative to the case, rad.
+        tilt_rate_rad_s : complex
+            Its rate in the case frame, rad/s.
+        motor : bool
+            Run the speed-loop motor (False: the shaft turns freely).
+
+        Raises
+        ------
+        SimulationError
+            For a time step too coarse for the spin, nutation, hinge or sprung-rotor frequencies,
+            or for the speed loop.
+        """
         n = self.gyro.spin_rate(spin_rate_rad_s)
         sprung = compliance_matrix(self.gyro, self.options, "sprung") is not None
         check_timestep(self.gyro, self.model.opt.timestep, n, sprung)
@@ -141,26 +188,70 @@ class Simulation:
         mujoco.mj_forward(m, d)
 
     def rotor_tilt(self) -> complex:
-        """theta_x + i theta_y of the rotor spin axis relative to the case (rad)."""
+        """The rotor spin axis's tilt relative to the case, as a pickoff reads it.
+
+        Returns
+        -------
+        complex
+            theta_x + i theta_y, rad.
+        """
         tx, ty = tilt_from_xmat(self.data.xmat[self.h.case_body], self.data.xmat[self.h.rotor_body])
         return complex(tx, ty)
 
     def spin_rate(self) -> float:
+        """The shaft's speed relative to the case.
+
+        Returns
+        -------
+        float
+            rad/s.
+        """
         return float(self.data.qvel[self.h.spin_dof])
 
     def energy_j(self) -> float:
-        """Kinetic + potential (flexure springs, gravity) energy, J."""
+        """Kinetic plus potential (flexure springs, gravity) energy.
+
+        Returns
+        -------
+        float
+            J.
+        """
         return float(self.data.energy[0] + self.data.energy[1])
 
     def angular_momentum_n_m_s(self) -> np.ndarray:
-        """Total angular momentum of everything below the world about the system centre of mass."""
+        """Total angular momentum of everything below the world about the system centre of mass.
+
+        Returns
+        -------
+        (3,) ndarray of float
+            N m s, world axes.
+        """
         mujoco.mj_subtreeVel(self.model, self.data)
         return self.data.subtree_angmom[self.model.body("platform").id].copy()
 
     # ------------------------------------------------------------------ stepping
     def record_tilt(self, duration_s: float, sample_every: int = 10) -> tuple[np.ndarray, np.ndarray]:
-        """Step for duration_s, sampling the tilt every `sample_every` steps.
-        Returns (t (k,), theta (k,) complex)."""
+        """Step for duration_s, sampling the rotor tilt every `sample_every` steps.
+
+        Parameters
+        ----------
+        duration_s : float
+            Simulated seconds.
+        sample_every : int
+            Physics steps between samples.
+
+        Returns
+        -------
+        t : (k,) ndarray of float
+            Sample times, s (the first the current time).
+        theta : (k,) ndarray of complex
+            theta_x + i theta_y at each, rad.
+
+        Raises
+        ------
+        SimulationError
+            For a tilt beyond 0.5 rad (divergence, with the time and state) or a MuJoCo warning.
+        """
         m, d = self.model, self.data
         nsamp = int(round(duration_s / (m.opt.timestep * sample_every)))
         t = np.empty(nsamp + 1)

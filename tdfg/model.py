@@ -24,6 +24,11 @@ import numpy as np
 from tdfg import files
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
+from tdfg.modelshapes import GIMBAL_COLOURS as GIMBAL_COLOURS
+from tdfg.modelshapes import GREY, RIM_M, RIM_SEGMENTS, STEEL, gimbal_display, ring, rotor_display, visual
+from tdfg.modelshapes import INNER_FLEXURE as INNER_FLEXURE
+from tdfg.modelshapes import OUTER_FLEXURE as OUTER_FLEXURE
+from tdfg.modelshapes import ring_radius_m as ring_radius_m
 
 #: MuJoCo's warnings, newest last: MuJoCo hands them to this process (mujoco.set_mju_user_warning)
 #: instead of printing them and appending them to MUJOCO_LOG.TXT in the working folder; a run that
@@ -194,74 +199,6 @@ def _inertial(
     body.ipos = list(ipos)
 
 
-def _visual(
-    body: mujoco.MjsBody,
-    kind: mujoco.mjtGeom,
-    size: list[float],
-    rgba: list[float],
-    pos: tuple[float, float, float] = (0.0, 0.0, 0.0),
-    quat: list[float] | None = None,
-    name: str = "",
-) -> None:
-    geom = body.add_geom(type=kind, size=size, rgba=rgba, pos=list(pos), contype=0, conaffinity=0, group=1, mass=0.0)
-    if quat is not None:
-        geom.quat = quat
-    if name:
-        geom.name = name
-
-
-# Display geometry (group 1, massless, no contacts: presentation only, the inertias are explicit).
-# Gimbal i is a ring of radius ring_radius_m(i, n) in its own plane, with its inner flexures on its
-# x axis (joined to the shaft by a hub arm) and its outer flexures on its y axis (joined to the
-# rotor rim by two rotor arms); the rotor is a rim, so that the gimbals inside it stay visible.
-RING_M = 0.009  # display radius of gimbal 0 (m); further gimbals nest outwards, up to RING_SPAN_M more
-RING_SPAN_M = 0.005
-RIM_M = 0.018  # display radius of the rotor rim (m)
-RING_SEGMENTS, RIM_SEGMENTS = 16, 24
-GREY, STEEL, GOLD = [0.6, 0.6, 0.65, 0.25], [0.7, 0.7, 0.75, 1], [0.85, 0.65, 0.2, 1]
-INNER_FLEXURE, OUTER_FLEXURE = [0.85, 0.15, 0.15, 1], [0.95, 0.55, 0.1, 1]
-GIMBAL_COLOURS = (
-    [0.2, 0.4, 0.85, 1],
-    [0.2, 0.65, 0.35, 1],
-    [0.55, 0.3, 0.75, 1],
-    [0.1, 0.6, 0.65, 1],
-    [0.75, 0.3, 0.55, 1],
-    [0.45, 0.45, 0.2, 1],
-)
-
-
-def ring_radius_m(i: int, gimbals: int) -> float:
-    """Display radius of gimbal i of `gimbals` (nested rings, so that none hides another)."""
-    return RING_M + (RING_SPAN_M * i / (gimbals - 1) if gimbals > 1 else 0.0)
-
-
-def _segment(body: mujoco.MjsBody, a, b, radius: float, rgba: list[float], name: str = "") -> None:
-    """A display capsule from point a to point b (body frame)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    quat = np.zeros(4)
-    mujoco.mju_quatZ2Vec(quat, b - a)
-    half = float(np.linalg.norm(b - a)) / 2
-    _visual(
-        body, mujoco.mjtGeom.mjGEOM_CAPSULE, [radius, half], rgba, pos=tuple((a + b) / 2), quat=list(quat), name=name
-    )
-
-
-def _ring(
-    body: mujoco.MjsBody, radius: float, tube: float, segments: int, rgba: list[float], z: float, name: str
-) -> None:
-    """A display ring about the body's z axis, as a closed chain of capsules."""
-    for k in range(segments):
-        a0, a1 = 2 * math.pi * k / segments, 2 * math.pi * (k + 1) / segments
-        _segment(
-            body,
-            (radius * math.cos(a0), radius * math.sin(a0), z),
-            (radius * math.cos(a1), radius * math.sin(a1), z),
-            tube,
-            rgba,
-            name=f"{name}{k}",
-        )
-
-
 def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjSpec:
     """The gyro as an MjSpec, built part by part (platform, case, shaft, gimbals and rotor, actuators).
 
@@ -333,7 +270,7 @@ def _add_platform(spec: mujoco.MjSpec, options: ModelOptions) -> mujoco.MjsBody:
         if options.platform == "free":
             platform.add_freejoint(name="platform")
         _inertial(platform, options.platform_mass_kg, options.platform_inertia_kg_m2)
-    _visual(platform, mujoco.mjtGeom.mjGEOM_BOX, [0.04, 0.04, 0.003], [0.3, 0.3, 0.3, 0.25], pos=(0, 0, -0.033))
+    visual(platform, mujoco.mjtGeom.mjGEOM_BOX, [0.04, 0.04, 0.003], [0.3, 0.3, 0.3, 0.25], pos=(0, 0, -0.033))
     return platform
 
 
@@ -341,7 +278,7 @@ def _add_case(spec: mujoco.MjSpec, platform: mujoco.MjsBody, options: ModelOptio
     """The case with its truth instruments: angular rate and specific force, case axes."""
     case = platform.add_body(name="case")
     _inertial(case, options.case_mass_kg, options.case_inertia_kg_m2)
-    _visual(case, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.026, 0.03], GREY, name="case_shell")
+    visual(case, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.026, 0.03], GREY, name="case_shell")
     case.add_site(name="case_origin", size=[0.001, 0.001, 0.001])
     spec.add_sensor(
         name="case_gyro", type=mujoco.mjtSensor.mjSENS_GYRO, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="case_origin"
@@ -360,10 +297,10 @@ def _add_shaft(case: mujoco.MjsBody, gyro: Gyro) -> mujoco.MjsBody:
     shaft = case.add_body(name="shaft")
     shaft.add_joint(name="spin", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
     _inertial(shaft, mo.shaft_mass_kg, (mo.shaft_polar_inertia_kg_m2,) * 3)
-    _visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.014], STEEL, pos=(0, 0, -0.012), name="shaft_rod")
+    visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.014], STEEL, pos=(0, 0, -0.012), name="shaft_rod")
     # a thin ring in the hinge plane just outside the rotor rim: where the rim sits untilted (the
     # ring is symmetric about the spin axis, so the shaft carries the case's plane)
-    _ring(shaft, RIM_M + 0.003, 0.0002, RIM_SEGMENTS, [0.8, 0.8, 0.8, 1], 0.0, "zero_tilt_ref")
+    ring(shaft, RIM_M + 0.003, 0.0002, RIM_SEGMENTS, [0.8, 0.8, 0.8, 1], 0.0, "zero_tilt_ref")
     return shaft
 
 
@@ -374,14 +311,15 @@ def _add_gimbal_and_rotor(
     or a rotor segment welded to the rotor (i > 0)."""
     gimbal = _add_gimbal(shaft, gyro, i)
     seg = _add_rotor_segment(gimbal, gyro, options, i)
-    _add_rotor_display(seg, gyro, i)
-    if i > 0:
+    rotor_display(seg, i, gyro.gimbal.count, gyro.gimbal.hinge_angles_rad[i], gyro.rotor.com_offset_m)
+    if i == 0:
+        seg.add_site(name="rotor_origin", size=[0.001, 0.001, 0.001])  # the torquer's site
+    else:
         _add_weld(spec, options, i)
 
 
 def _add_gimbal(shaft: mujoco.MjsBody, gyro: Gyro, i: int) -> mujoco.MjsBody:
-    """Gimbal i on its inner flexure hinge, with its display: the ring, its inner flexures (x
-    axis) and outer flexures (y axis), and the shaft's hub arm out to the inner flexures."""
+    """Gimbal i on its inner flexure hinge, with its display (tdfg.modelshapes.gimbal_display)."""
     gm, fx = gyro.gimbal, gyro.flexure
     psi = gm.hinge_angles_rad[i]
     gimbal = shaft.add_body(name=f"gimbal{i}", quat=_zrot_quat(psi))
@@ -389,34 +327,7 @@ def _add_gimbal(shaft: mujoco.MjsBody, gyro: Gyro, i: int) -> mujoco.MjsBody:
     inner.stiffness = [fx.inner_stiffness_n_m_per_rad, 0.0, 0.0]
     inner.damping = [fx.inner_damping_n_m_s_per_rad, 0.0, 0.0]
     _inertial(gimbal, gm.mass_kg, (gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2, gm.polar_inertia_kg_m2))
-    ring = ring_radius_m(i, gm.count)
-    _ring(gimbal, ring, 0.0006, RING_SEGMENTS, GIMBAL_COLOURS[i % len(GIMBAL_COLOURS)], 0.0, f"gimbal{i}_ring")
-    for side, sign in (("a", 1.0), ("b", -1.0)):
-        _visual(
-            gimbal,
-            mujoco.mjtGeom.mjGEOM_BOX,
-            [0.0012, 0.0008, 0.0012],
-            INNER_FLEXURE,
-            pos=(sign * ring, 0.0, 0.0),
-            name=f"gimbal{i}_inner_flexure_{side}",
-        )
-        _visual(
-            gimbal,
-            mujoco.mjtGeom.mjGEOM_BOX,
-            [0.0008, 0.0012, 0.0012],
-            OUTER_FLEXURE,
-            pos=(0.0, sign * ring, 0.0),
-            name=f"gimbal{i}_outer_flexure_{side}",
-        )
-    cs, sn = math.cos(psi), math.sin(psi)
-    _segment(
-        shaft,
-        (-cs * (ring - 0.0012), -sn * (ring - 0.0012), 0.0),
-        (cs * (ring - 0.0012), sn * (ring - 0.0012), 0.0),
-        0.0005,
-        STEEL,
-        name=f"shaft_hub_arm{i}",
-    )
+    gimbal_display(shaft, gimbal, i, gm.count, psi)
     return gimbal
 
 
@@ -459,34 +370,6 @@ def _add_rotor_segment(gimbal: mujoco.MjsBody, gyro: Gyro, options: ModelOptions
             sl.stiffness = [1.0 / lam[k], 0.0, 0.0]
         _inertial(sprung, r.mass_kg * (1 - TINY * (n - 1)), inertia)
     return seg
-
-
-def _add_rotor_display(seg: mujoco.MjsBody, gyro: Gyro, i: int) -> None:
-    """The rotor's arms from the rim in to gimbal i's outer flexures (the hinge plane is at -dz in
-    this frame), and on the rotor (i = 0) the rim, a mark that shows the spin, and its site."""
-    psi, dz = gyro.gimbal.hinge_angles_rad[i], gyro.rotor.com_offset_m
-    ring = ring_radius_m(i, gyro.gimbal.count)
-    for sign in (1.0, -1.0):
-        u = (-sign * math.sin(psi), sign * math.cos(psi))
-        _segment(
-            seg,
-            (u[0] * (ring + 0.0012), u[1] * (ring + 0.0012), -dz),
-            (u[0] * RIM_M, u[1] * RIM_M, -dz),
-            0.0006,
-            GOLD,
-            name=f"rotor_arm{i}_{'ab'[sign < 0]}",
-        )
-    if i == 0:
-        _ring(seg, RIM_M, 0.0016, RIM_SEGMENTS, GOLD, -dz, "rotor_rim")
-        _visual(
-            seg,
-            mujoco.mjtGeom.mjGEOM_BOX,
-            [0.0025, 0.0012, 0.0025],
-            [0.3, 0.2, 0.1, 1],
-            pos=(RIM_M, 0.0, -dz),
-            name="rotor_mark",
-        )
-        seg.add_site(name="rotor_origin", size=[0.001, 0.001, 0.001])
 
 
 def _add_weld(spec: mujoco.MjSpec, options: ModelOptions, i: int) -> None:

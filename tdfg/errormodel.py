@@ -116,14 +116,10 @@ class Signals:
         if np.ndim(w):
             if w is self._grid:
                 return self._grid_f
-            return loop_mod.loop_transfer_grid(self.loop, 1j * np.asarray(w, float), self._discrete)
+            return loop_mod.loop_transfer_grid(self.loop, 1j * np.asarray(w, float))
         f = self._f_cache.get(w)
         if f is None:
-            f = (
-                loop_mod.loop_transfer(self.loop, 1j * w, self._discrete)
-                if w > 0
-                else self._discrete.transfer(1.0 + 0j)
-            )
+            f = loop_mod.loop_transfer(self.loop, 1j * w) if w > 0 else self._discrete.transfer(1.0 + 0j)
             self._f_cache[w] = f
         return f
 

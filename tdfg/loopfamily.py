@@ -24,6 +24,7 @@ the -3 dB bandwidth (``closed_loop_bandwidth_hz``) is 20.5 Hz for the 25 Hz pres
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -64,9 +65,45 @@ def member(
     name: str | None = None,
     check: bool = True,
 ) -> LoopDesign:
-    """The family's loop of design bandwidth `bandwidth_hz` for `gyro` (its scale factor and
-    transverse inertia at its nominal spin rate). Raises LoopFamilyError outside the range or
-    when the sampled closed loop is unstable or has a pole damped below 0.05 (check=True)."""
+    """The family's loop of design bandwidth `bandwidth_hz` for `gyro`.
+
+    Fd(s) = kd / (1 + s/w_f), kd = H_c w_b; Fc(s) = c s / (1 + s/w_f), c = g_d I w_b (docs/trade.md
+    T-1), with H_c and I of `gyro` at its nominal spin rate.
+
+    Parameters
+    ----------
+    bandwidth_hz : float
+        Design bandwidth w_b / 2 pi, Hz, in BANDWIDTH_RANGE_HZ.
+    gyro : Gyro
+        The instrument.
+    damping_gain : float
+        g_d, in DAMPING_GAIN_RANGE (3 for the presets).
+    filter_hz : float
+        w_f / 2 pi, Hz, in [4 bandwidth_hz, sample_rate_hz / 2].
+    sample_rate_hz : float
+        Controller sample rate, Hz.
+    delay_samples : int
+        Whole samples of output delay.
+    scale_factor_asymmetry : float
+        The torquer's (SF+ - SF-)/SF.
+    name : str or None
+        The design's name (None: "bw<bandwidth>hz").
+    check : bool
+        Pole-check the sampled closed loop against `gyro` (tdfg.loop.check_stability).
+
+    Returns
+    -------
+    LoopDesign
+        The member; ``member(25.0, gyro)`` is ``tdfg.loop.preset("25hz", gyro)``.
+
+    Raises
+    ------
+    LoopFamilyError
+        For a parameter outside its range (the message names it), or (check=True) a sampled
+        closed loop that is unstable or has a pole damped below its min_damping_ratio (0.05).
+    LoopError
+        For settings LoopDesign refuses (a sample rate or delay out of range).
+    """
     _check_range("bandwidth_hz", bandwidth_hz, *BANDWIDTH_RANGE_HZ)
     _check_range("damping_gain", damping_gain, *DAMPING_GAIN_RANGE)
     _check_range("filter_hz", filter_hz, 4.0 * bandwidth_hz, 0.5 * sample_rate_hz)
@@ -85,14 +122,21 @@ def member(
         scale_factor_asymmetry=scale_factor_asymmetry,
     )
     if check:
-        try:
-            loop_mod.check_stability(gyro, design)
-        except LoopError as exc:
-            raise LoopFamilyError(
-                f"bandwidth_hz = {bandwidth_hz:g}, damping_gain = {damping_gain:g}: outside the family's "
-                f"stable, nutation-damped range for {gyro.name}: {exc}"
-            ) from None
+        _check_poles(
+            gyro,
+            design,
+            f"bandwidth_hz = {bandwidth_hz:g}, damping_gain = {damping_gain:g}: outside the family's "
+            "stable, nutation-damped range",
+        )
     return design
+
+
+def _check_poles(gyro: Gyro, design: LoopDesign, refusal: str) -> None:
+    """tdfg.loop.check_stability, its refusal a LoopFamilyError: `refusal` for `gyro`: the reason."""
+    try:
+        loop_mod.check_stability(gyro, design)
+    except LoopError as exc:
+        raise LoopFamilyError(f"{refusal} for {gyro.name}: {exc}") from None
 
 
 def least_damping_ratio(gyro: Gyro, loop: LoopDesign) -> float:
@@ -172,19 +216,8 @@ def compensated(
         num = np.polymul(num, [1.0 / wz, 1.0])
         den = np.polymul(den, [1.0 / wp, 1.0])
         tag.append(f"ll{lead_zero_hz:g}-{lead_pole_hz:g}")
-    design = LoopDesign(
-        name=name or "_".join(tag),
-        fd_num=tuple(float(x) for x in num),
-        fd_den=tuple(float(x) for x in den),
-        fc_num=base.fc_num,
-        fc_den=base.fc_den,
-        sample_rate_hz=sample_rate_hz,
-        scale_factor_asymmetry=scale_factor_asymmetry,
+    design = dataclasses.replace(
+        base, name=name or "_".join(tag), fd_num=tuple(float(x) for x in num), fd_den=tuple(float(x) for x in den)
     )
-    try:
-        loop_mod.check_stability(gyro, design)
-    except LoopError as exc:
-        raise LoopFamilyError(
-            f"{design.name}: outside the stable, nutation-damped range for {gyro.name}: {exc}"
-        ) from None
+    _check_poles(gyro, design, f"{design.name}: outside the stable, nutation-damped range")
     return design

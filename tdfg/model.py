@@ -24,6 +24,11 @@ import numpy as np
 from tdfg import files
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
+from tdfg.modelshapes import GIMBAL_COLOURS as GIMBAL_COLOURS
+from tdfg.modelshapes import GREY, RIM_M, RIM_SEGMENTS, STEEL, gimbal_display, ring, rotor_display, visual
+from tdfg.modelshapes import INNER_FLEXURE as INNER_FLEXURE
+from tdfg.modelshapes import OUTER_FLEXURE as OUTER_FLEXURE
+from tdfg.modelshapes import ring_radius_m as ring_radius_m
 
 #: MuJoCo's warnings, newest last: MuJoCo hands them to this process (mujoco.set_mju_user_warning)
 #: instead of printing them and appending them to MUJOCO_LOG.TXT in the working folder; a run that
@@ -58,7 +63,52 @@ class ModelError(TdfgValueError):
 
 @dataclass(frozen=True)
 class ModelOptions:
-    """How the gyro is put into MuJoCo. Defaults are justified in benchmarks/README.md."""
+    """How the gyro is put into MuJoCo. Defaults are justified in benchmarks/README.md.
+
+    Parameters
+    ----------
+    timestep_s : float
+        Physics time step, s (> 0).
+    integrator : {"RK4", "Euler", "implicit", "implicitfast"}
+        MuJoCo's integrator.
+    solver_tolerance : float
+        MuJoCo's constraint-solver tolerance (>= 0).
+    closure_timeconst_steps : float
+        The rotor welds' solref time constant, in time steps (>= 2).
+    closure_dampratio : float
+        The welds' damping ratio.
+    closure_impedance : float
+        The welds' constant impedance d (solimp dmin = dmax), in (0, 1).
+    closure_segment_share : float or None
+        Share of the rotor's mass properties on each welded segment (None: 1/n).
+    closure_twist_release : bool
+        A free twist hinge about the spin axis on every welded segment.
+    platform : {"fixed", "free", "driven"}
+        Welded to the world, a free joint, or three slides and a ball joint driven by computed
+        forces (tdfg.closedloop).
+    platform_mass_kg : float
+        Mass of a fixed or free platform, kg.
+    platform_inertia_kg_m2 : (3,) tuple of float
+        Its principal inertias, kg m^2.
+    driven_mass_kg : float
+        Mass of a driven platform, kg (half on the slides' carriage, half on the ball).
+    driven_inertia_kg_m2 : float
+        Its inertia about each axis, kg m^2.
+    case_mass_kg : float
+        Mass of the gyro case, kg.
+    case_inertia_kg_m2 : (3,) tuple of float
+        Its principal inertias, kg m^2.
+    gravity_m_s2 : (3,) tuple of float
+        Gravity, m/s^2, world axes.
+    compliance_model : {"sprung", "quasi_static"}
+        How a rotor compliance enters (COMPLIANCE_MODELS).
+
+    Raises
+    ------
+    ModelError
+        For an unknown integrator, platform or compliance model, a time step or tolerance that is
+        not finite and positive, a weld time constant below 2 steps, or an impedance outside (0, 1).
+    """
 
     # 2e-5 s: 10 physics steps per 5 kHz loop sample; every claimed figure converged to a tenth of its
     # tolerance against 5e-6 s (benchmarks/README.md, time-step study)
@@ -117,6 +167,22 @@ class ModelOptions:
             raise ModelError(f"closure_impedance: must lie in (0, 1), got {self.closure_impedance!r}")
 
 
+def compliance_matrix(gyro: Gyro, options: ModelOptions, model: str) -> np.ndarray | None:
+    """The rotor's compliance (3, 3), m/N in rotor axes, when `options` put it into the simulation
+    as `model` ("sprung": slide joints in the MjSpec; "quasi_static": the torque tdfg.closedloop
+    applies), else None (a rigid suspension, or the other model)."""
+    if options.compliance_model != model:
+        return None
+    return gyro.rotor.compliance_matrix()
+
+
+def sprung_axes(compliance: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(compliances (3,) m/N, axes (3, 3), one a column): the principal axes of a compliance
+    matrix, along which a sprung rotor's three slide joints lie (in that order)."""
+    lam, vec = np.linalg.eigh(compliance)
+    return lam, vec
+
+
 def _zrot_quat(angle_rad: float) -> list[float]:
     return [math.cos(angle_rad / 2), 0.0, 0.0, math.sin(angle_rad / 2)]
 
@@ -133,79 +199,31 @@ def _inertial(
     body.ipos = list(ipos)
 
 
-def _visual(
-    body: mujoco.MjsBody,
-    kind: mujoco.mjtGeom,
-    size: list[float],
-    rgba: list[float],
-    pos: tuple[float, float, float] = (0.0, 0.0, 0.0),
-    quat: list[float] | None = None,
-    name: str = "",
-) -> None:
-    geom = body.add_geom(type=kind, size=size, rgba=rgba, pos=list(pos), contype=0, conaffinity=0, group=1, mass=0.0)
-    if quat is not None:
-        geom.quat = quat
-    if name:
-        geom.name = name
-
-
-# Display geometry (group 1, massless, no contacts: presentation only, the inertias are explicit).
-# Gimbal i is a ring of radius ring_radius_m(i, n) in its own plane, with its inner flexures on its
-# x axis (joined to the shaft by a hub arm) and its outer flexures on its y axis (joined to the
-# rotor rim by two rotor arms); the rotor is a rim, so that the gimbals inside it stay visible.
-RING_M = 0.009  # display radius of gimbal 0 (m); further gimbals nest outwards, up to RING_SPAN_M more
-RING_SPAN_M = 0.005
-RIM_M = 0.018  # display radius of the rotor rim (m)
-RING_SEGMENTS, RIM_SEGMENTS = 16, 24
-GREY, STEEL, GOLD = [0.6, 0.6, 0.65, 0.25], [0.7, 0.7, 0.75, 1], [0.85, 0.65, 0.2, 1]
-INNER_FLEXURE, OUTER_FLEXURE = [0.85, 0.15, 0.15, 1], [0.95, 0.55, 0.1, 1]
-GIMBAL_COLOURS = (
-    [0.2, 0.4, 0.85, 1],
-    [0.2, 0.65, 0.35, 1],
-    [0.55, 0.3, 0.75, 1],
-    [0.1, 0.6, 0.65, 1],
-    [0.75, 0.3, 0.55, 1],
-    [0.45, 0.45, 0.2, 1],
-)
-
-
-def ring_radius_m(i: int, gimbals: int) -> float:
-    """Display radius of gimbal i of `gimbals` (nested rings, so that none hides another)."""
-    return RING_M + (RING_SPAN_M * i / (gimbals - 1) if gimbals > 1 else 0.0)
-
-
-def _segment(body: mujoco.MjsBody, a, b, radius: float, rgba: list[float], name: str = "") -> None:
-    """A display capsule from point a to point b (body frame)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    quat = np.zeros(4)
-    mujoco.mju_quatZ2Vec(quat, b - a)
-    half = float(np.linalg.norm(b - a)) / 2
-    _visual(
-        body, mujoco.mjtGeom.mjGEOM_CAPSULE, [radius, half], rgba, pos=tuple((a + b) / 2), quat=list(quat), name=name
-    )
-
-
-def _ring(
-    body: mujoco.MjsBody, radius: float, tube: float, segments: int, rgba: list[float], z: float, name: str
-) -> None:
-    """A display ring about the body's z axis, as a closed chain of capsules."""
-    for k in range(segments):
-        a0, a1 = 2 * math.pi * k / segments, 2 * math.pi * (k + 1) / segments
-        _segment(
-            body,
-            (radius * math.cos(a0), radius * math.sin(a0), z),
-            (radius * math.cos(a1), radius * math.sin(a1), z),
-            tube,
-            rgba,
-            name=f"{name}{k}",
-        )
-
-
 def build_spec(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjSpec:
-    """The gyro as an MjSpec, built part by part (platform, case, shaft, gimbals and rotor,
-    actuators). Names: bodies platform, case, shaft, gimbal{i}, rotor, rotor_seg{i}; joints platform
-    (free, optional), spin, gimbal{i}_inner, gimbal{i}_outer; actuators spin_motor, torquer_x,
-    torquer_y; equality rotor_weld{i}."""
+    """The gyro as an MjSpec, built part by part (platform, case, shaft, gimbals and rotor, actuators).
+
+    Names: bodies platform, case, shaft, gimbal{i}, rotor, rotor_seg{i}; joints platform (free,
+    optional), spin, gimbal{i}_inner, gimbal{i}_outer; actuators spin_motor, torquer_x,
+    torquer_y; equality rotor_weld{i}.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The (validated) instrument.
+    options : ModelOptions
+        Time step, integrator, platform, welds, compliance model.
+
+    Returns
+    -------
+    mujoco.MjSpec
+        The uncompiled model (``to_xml()`` gives its MJCF).
+
+    Raises
+    ------
+    ValueError
+        MuJoCo's refusal of an element (not expected: ModelOptions refuses bad options when
+        made, and tdfg.gyro validates the gyro).
+    """
     spec = _new_spec(gyro, options)
     platform = _add_platform(spec, options)
     case = _add_case(spec, platform, options)
@@ -252,7 +270,7 @@ def _add_platform(spec: mujoco.MjSpec, options: ModelOptions) -> mujoco.MjsBody:
         if options.platform == "free":
             platform.add_freejoint(name="platform")
         _inertial(platform, options.platform_mass_kg, options.platform_inertia_kg_m2)
-    _visual(platform, mujoco.mjtGeom.mjGEOM_BOX, [0.04, 0.04, 0.003], [0.3, 0.3, 0.3, 0.25], pos=(0, 0, -0.033))
+    visual(platform, mujoco.mjtGeom.mjGEOM_BOX, [0.04, 0.04, 0.003], [0.3, 0.3, 0.3, 0.25], pos=(0, 0, -0.033))
     return platform
 
 
@@ -260,7 +278,7 @@ def _add_case(spec: mujoco.MjSpec, platform: mujoco.MjsBody, options: ModelOptio
     """The case with its truth instruments: angular rate and specific force, case axes."""
     case = platform.add_body(name="case")
     _inertial(case, options.case_mass_kg, options.case_inertia_kg_m2)
-    _visual(case, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.026, 0.03], GREY, name="case_shell")
+    visual(case, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.026, 0.03], GREY, name="case_shell")
     case.add_site(name="case_origin", size=[0.001, 0.001, 0.001])
     spec.add_sensor(
         name="case_gyro", type=mujoco.mjtSensor.mjSENS_GYRO, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="case_origin"
@@ -279,10 +297,10 @@ def _add_shaft(case: mujoco.MjsBody, gyro: Gyro) -> mujoco.MjsBody:
     shaft = case.add_body(name="shaft")
     shaft.add_joint(name="spin", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
     _inertial(shaft, mo.shaft_mass_kg, (mo.shaft_polar_inertia_kg_m2,) * 3)
-    _visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.014], STEEL, pos=(0, 0, -0.012), name="shaft_rod")
+    visual(shaft, mujoco.mjtGeom.mjGEOM_CYLINDER, [0.0015, 0.014], STEEL, pos=(0, 0, -0.012), name="shaft_rod")
     # a thin ring in the hinge plane just outside the rotor rim: where the rim sits untilted (the
     # ring is symmetric about the spin axis, so the shaft carries the case's plane)
-    _ring(shaft, RIM_M + 0.003, 0.0002, RIM_SEGMENTS, [0.8, 0.8, 0.8, 1], 0.0, "zero_tilt_ref")
+    ring(shaft, RIM_M + 0.003, 0.0002, RIM_SEGMENTS, [0.8, 0.8, 0.8, 1], 0.0, "zero_tilt_ref")
     return shaft
 
 
@@ -291,48 +309,37 @@ def _add_gimbal_and_rotor(
 ) -> None:
     """Gimbal i on its inner flexure hinge (shaft side), and on its outer hinge the rotor (i = 0)
     or a rotor segment welded to the rotor (i > 0)."""
-    r, gm, fx = gyro.rotor, gyro.gimbal, gyro.flexure
-    n, psi = gm.count, gm.hinge_angles_rad[i]
-    # The rotor's centre of mass sits com_offset_m above the centre of support. MuJoCo treats an
-    # inertial offset below 1e-6 m as zero (its same-frame test), so the offset is carried by the
-    # rotor bodies' frames instead, with their hinges shifted back onto the centre of support.
-    dz = r.com_offset_m
+    gimbal = _add_gimbal(shaft, gyro, i)
+    seg = _add_rotor_segment(gimbal, gyro, options, i)
+    rotor_display(seg, i, gyro.gimbal.count, gyro.gimbal.hinge_angles_rad[i], gyro.rotor.com_offset_m)
+    if i == 0:
+        seg.add_site(name="rotor_origin", size=[0.001, 0.001, 0.001])  # the torquer's site
+    else:
+        _add_weld(spec, options, i)
+
+
+def _add_gimbal(shaft: mujoco.MjsBody, gyro: Gyro, i: int) -> mujoco.MjsBody:
+    """Gimbal i on its inner flexure hinge, with its display (tdfg.modelshapes.gimbal_display)."""
+    gm, fx = gyro.gimbal, gyro.flexure
+    psi = gm.hinge_angles_rad[i]
     gimbal = shaft.add_body(name=f"gimbal{i}", quat=_zrot_quat(psi))
     inner = gimbal.add_joint(name=f"gimbal{i}_inner", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0])
     inner.stiffness = [fx.inner_stiffness_n_m_per_rad, 0.0, 0.0]
     inner.damping = [fx.inner_damping_n_m_s_per_rad, 0.0, 0.0]
     _inertial(gimbal, gm.mass_kg, (gm.inner_axis_inertia_kg_m2, gm.outer_axis_inertia_kg_m2, gm.polar_inertia_kg_m2))
-    # display: the ring, its inner flexures (x axis) and outer flexures (y axis), and the shaft's
-    # hub arm out to the inner flexures along this gimbal's inner axis
-    ring = ring_radius_m(i, n)
-    _ring(gimbal, ring, 0.0006, RING_SEGMENTS, GIMBAL_COLOURS[i % len(GIMBAL_COLOURS)], 0.0, f"gimbal{i}_ring")
-    for side, sign in (("a", 1.0), ("b", -1.0)):
-        _visual(
-            gimbal,
-            mujoco.mjtGeom.mjGEOM_BOX,
-            [0.0012, 0.0008, 0.0012],
-            INNER_FLEXURE,
-            pos=(sign * ring, 0.0, 0.0),
-            name=f"gimbal{i}_inner_flexure_{side}",
-        )
-        _visual(
-            gimbal,
-            mujoco.mjtGeom.mjGEOM_BOX,
-            [0.0008, 0.0012, 0.0012],
-            OUTER_FLEXURE,
-            pos=(0.0, sign * ring, 0.0),
-            name=f"gimbal{i}_outer_flexure_{side}",
-        )
-    cs, sn = math.cos(psi), math.sin(psi)
-    _segment(
-        shaft,
-        (-cs * (ring - 0.0012), -sn * (ring - 0.0012), 0.0),
-        (cs * (ring - 0.0012), sn * (ring - 0.0012), 0.0),
-        0.0005,
-        STEEL,
-        name=f"shaft_hub_arm{i}",
-    )
-    # rotor (i = 0) or rotor segment, in the rotor frame (= case frame at zero deflection)
+    gimbal_display(shaft, gimbal, i, gm.count, psi)
+    return gimbal
+
+
+def _add_rotor_segment(gimbal: mujoco.MjsBody, gyro: Gyro, options: ModelOptions, i: int) -> mujoco.MjsBody:
+    """The rotor (i = 0) or rotor segment i on gimbal i's outer flexure hinge, in the rotor frame
+    (= case frame at zero deflection), with its share of the rotor's mass properties.
+
+    The rotor's centre of mass sits com_offset_m above the centre of support. MuJoCo treats an
+    inertial offset below 1e-6 m as zero (its same-frame test), so the offset is carried by the
+    rotor bodies' frames instead, with their hinges shifted back onto the centre of support."""
+    r, fx, n = gyro.rotor, gyro.flexure, gyro.gimbal.count
+    psi, dz = gyro.gimbal.hinge_angles_rad[i], r.com_offset_m
     seg = gimbal.add_body(name="rotor" if i == 0 else f"rotor_seg{i}", quat=_zrot_quat(-psi), pos=[0.0, 0.0, dz])
     outer = seg.add_joint(
         name=f"gimbal{i}_outer",
@@ -347,7 +354,7 @@ def _add_gimbal_and_rotor(
     seg_share = segment_share(options, n)
     share = 1.0 - (n - 1) * seg_share if i == 0 else seg_share
     inertia = (r.transverse_inertia_kg_m2 * share, r.transverse_inertia_kg_m2 * share, r.polar_inertia_kg_m2 * share)
-    compliance = r.compliance_matrix() if options.compliance_model == "sprung" else None
+    compliance = compliance_matrix(gyro, options, "sprung")
     if compliance is None:
         _inertial(seg, r.mass_kg * share, inertia)
     elif i > 0:  # the compliant rotor mass lives on the rotor's sprung body alone
@@ -356,47 +363,29 @@ def _add_gimbal_and_rotor(
         # rotor frame (hinges, torquer, welds) -> three sprung slides along the principal axes of
         # the compliance -> the rotor mass (the report's B-2: the centre of mass moves by K (m f))
         _inertial(seg, TINY * r.mass_kg, (TINY * inertia[0], TINY * inertia[1], TINY * inertia[2]))
-        lam, vec = np.linalg.eigh(compliance)
+        lam, vec = sprung_axes(compliance)
         sprung = seg.add_body(name="rotor_mass")
         for k in range(3):
             sl = sprung.add_joint(name=f"rotor_slide{k}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(vec[:, k]))
             sl.stiffness = [1.0 / lam[k], 0.0, 0.0]
         _inertial(sprung, r.mass_kg * (1 - TINY * (n - 1)), inertia)
-    # display: the rotor's arms from the rim in to gimbal i's outer flexures (the hinge plane is
-    # at -dz in this frame), and on the rotor the rim, with a mark that shows the spin
-    for sign in (1.0, -1.0):
-        u = (-sign * math.sin(psi), sign * math.cos(psi))
-        _segment(
-            seg,
-            (u[0] * (ring + 0.0012), u[1] * (ring + 0.0012), -dz),
-            (u[0] * RIM_M, u[1] * RIM_M, -dz),
-            0.0006,
-            GOLD,
-            name=f"rotor_arm{i}_{'ab'[sign < 0]}",
-        )
-    if i == 0:
-        _ring(seg, RIM_M, 0.0016, RIM_SEGMENTS, GOLD, -dz, "rotor_rim")
-        _visual(
-            seg,
-            mujoco.mjtGeom.mjGEOM_BOX,
-            [0.0025, 0.0012, 0.0025],
-            [0.3, 0.2, 0.1, 1],
-            pos=(RIM_M, 0.0, -dz),
-            name="rotor_mark",
-        )
-        seg.add_site(name="rotor_origin", size=[0.001, 0.001, 0.001])
-    else:
-        spec.add_equality(
-            name=f"rotor_weld{i}",
-            type=mujoco.mjtEq.mjEQ_WELD,
-            objtype=mujoco.mjtObj.mjOBJ_BODY,
-            name1="rotor",
-            name2=f"rotor_seg{i}",
-            # anchor (3), relative position (3), relative quaternion (4), torquescale: identity
-            data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
-            solref=[options.closure_timeconst_steps * options.timestep_s, options.closure_dampratio],
-            solimp=[options.closure_impedance, options.closure_impedance, 0.001, 0.5, 2.0],
-        )
+    return seg
+
+
+def _add_weld(spec: mujoco.MjSpec, options: ModelOptions, i: int) -> None:
+    """Rotor segment i welded to the rotor: a soft equality constraint of time constant
+    closure_timeconst_steps x dt and constant impedance closure_impedance."""
+    spec.add_equality(
+        name=f"rotor_weld{i}",
+        type=mujoco.mjtEq.mjEQ_WELD,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        name1="rotor",
+        name2=f"rotor_seg{i}",
+        # anchor (3), relative position (3), relative quaternion (4), torquescale: identity
+        data=[0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0],
+        solref=[options.closure_timeconst_steps * options.timestep_s, options.closure_dampratio],
+        solimp=[options.closure_impedance, options.closure_impedance, 0.001, 0.5, 2.0],
+    )
 
 
 def _add_actuators(spec: mujoco.MjSpec, gyro: Gyro) -> None:
@@ -435,7 +424,25 @@ def spin_inertia_kg_m2(gyro: Gyro) -> float:
 
 
 def build_model(gyro: Gyro, options: ModelOptions = ModelOptions()) -> mujoco.MjModel:
-    """The compiled MjModel of build_spec(gyro, options)."""
+    """The compiled MjModel of ``build_spec(gyro, options)``.
+
+    Parameters
+    ----------
+    gyro : Gyro
+        The (validated) instrument.
+    options : ModelOptions
+        Time step, integrator, platform, welds, compliance model.
+
+    Returns
+    -------
+    mujoco.MjModel
+        The compiled model.
+
+    Raises
+    ------
+    ValueError
+        MuJoCo's refusal to compile (not expected for a validated gyro).
+    """
     return build_spec(gyro, options).compile()
 
 

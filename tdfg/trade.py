@@ -33,9 +33,9 @@ import numpy as np
 from tdfg import environment as env_mod
 from tdfg import errormodel, files, loopfamily, sepp, theory
 from tdfg import loop as loop_mod
-from tdfg.closedloop import LINEAR_TILT_RAD
 from tdfg.errors import TdfgError, TdfgValueError
 from tdfg.gyro import MAX_GIMBALS, Gyro
+from tdfg.loop import LINEAR_TILT_RAD
 from tdfg.units import DEG_HR_PER_RAD_S
 
 #: Most values one swept parameter may take (tdfg.cli bounds the whole grid by --max-points).
@@ -136,7 +136,7 @@ def deflection_rad(
 ) -> float:
     """The largest rotor deflection of either gyro: the steady deflection under a constant rate of
     manoeuvre_rate_rad_s about an input axis plus 3 sigma of the vibration's (T-3). The linear error
-    model and the loop design assume it below tdfg.closedloop.LINEAR_TILT_RAD."""
+    model and the loop design assume it below tdfg.loop.LINEAR_TILT_RAD."""
     w, wt = spectrum.grid_rad_s, spectrum.weights
     worst = 0.0
     for mg in system.gyros:
@@ -144,9 +144,7 @@ def deflection_rad(
         th = errormodel.Signals(g, loop).theta(w)
         s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
         sigma = max(math.sqrt(max(_mean(th[:, j], th[:, j], s_case, wt), 0.0)) for j in (0, 1))
-        k = theory.spring_rate_n_m_per_rad(g, g.motor.spin_rate_rad_s)
-        f0 = np.real(loop_mod.discretise(loop).transfer(1.0 + 0j))
-        th0 = np.linalg.solve(k * np.eye(2) + f0, theory.scale_factor_n_m_s(g) * loop_mod.J2)
+        th0 = loop_mod.steady_deflection(g, loop)  # rad per rad/s (T-3)
         steady = float(np.max(np.linalg.norm(th0, axis=0))) * manoeuvre_rate_rad_s
         worst = max(worst, steady + 3 * sigma)
     return worst

@@ -6,7 +6,7 @@ its driven case, 25 Hz loop: a line (a peak at 13.33 Hz of width 0.01 Hz, on a b
 period, which carries it whole: a sine of constant amplitude), a band (5 to 60 Hz, flat, sharp
 edges, 66 bins) and both. The multibody asymmetry drift is the half difference of two runs
 with the torquer asymmetry +a and -a (a = 2e-4; everything even in a cancels), over one whole
-period after the default settle. Predictions: errormodel.terms with the density (Gaussian
+period after the default settle. Predictions: errormodel.error_terms with the density (Gaussian
 <|M|> = sqrt(2/pi) sigma), with the peak as a line (errormodel.mean_abs_mixture), and for the
 realisation's own lines (its exact one-period <|M|>). Table 1: seed 0, multibody against the
 three. Table 2: the realisation's own prediction (which table 1 shows equal to the multibody)
@@ -51,16 +51,16 @@ ENVIRONMENTS = {
 
 def predictions(gyro, env: env_mod.Environment, real) -> dict[str, np.ndarray]:
     """Asymmetry drift (2,) rad/s: Gaussian, lines, and the realisation's own."""
-    lp = loop_mod.preset("25hz", gyro, scale_factor_asymmetry=A)
+    lp = loop_mod.loop_preset("25hz", gyro, scale_factor_asymmetry=A)
     spectrum = env.spectrum()
     kw = {"gravity_m_s2": (0.0, 0.0, 0.0), "only": ("torquer_asymmetry",)}
     out = {
-        "gaussian": errormodel.terms(gyro, lp, spectrum=spectrum.without_lines(), **kw)[
+        "gaussian": errormodel.error_terms(gyro, lp, spectrum=spectrum.without_lines(), **kw)[
             "torquer_asymmetry"
         ].drift_rad_s,
-        "lines": errormodel.terms(gyro, lp, spectrum=spectrum, **kw)["torquer_asymmetry"].drift_rad_s,
+        "lines": errormodel.error_terms(gyro, lp, spectrum=spectrum, **kw)["torquer_asymmetry"].drift_rad_s,
     }
-    out["realisation"] = errormodel.terms(
+    out["realisation"] = errormodel.error_terms(
         gyro, lp, real.motion(), gravity_m_s2=(0.0, 0.0, 0.0), only=("torquer_asymmetry",)
     )["torquer_asymmetry"].drift_rad_s
     return out
@@ -70,7 +70,7 @@ def simulated(gyro, real, period_s: float) -> np.ndarray:
     """Half difference of the mean rate error (2,) rad/s over one period, asymmetry +A and -A."""
     drifts = []
     for a in (A, -A):
-        lp = loop_mod.preset("25hz", gyro, scale_factor_asymmetry=a)
+        lp = loop_mod.loop_preset("25hz", gyro, scale_factor_asymmetry=a)
         cl = ClosedLoop(gyro, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0)), output_rate_hz=5000.0)
         res = cl.run(real.motion(), period_s, record=True, progress=False)
         arr = res.arrays()
@@ -85,7 +85,7 @@ def main() -> None:
     ap.add_argument("--period", type=float, default=1.2)
     ap.add_argument("--no-sim", action="store_true", help="table 2 only")
     args = ap.parse_args()
-    gyro = gyro_mod.load("sdg1")
+    gyro = gyro_mod.load_gyro("sdg1")
     print(f"# torquer asymmetry drift (deg/hr), a = {A:g}, rate rms {RMS} rad/s about x per part, 25 Hz loop, seed 0")
     print(
         f"{'env':>8}{'axis':>5}{'multibody':>11}{'lines':>10}{'gaussian':>10}{'realis.':>10}{'lines/sim':>10}{'gauss/sim':>10}"
@@ -111,12 +111,12 @@ def main() -> None:
     print(
         f"{'env':>8}{'axis':>5}{'seeds':>11}{'s.e.':>9}{'lines':>10}{'gaussian':>10}{'lines/seeds':>12}{'gauss/seeds':>12}"
     )
-    lp = loop_mod.preset("25hz", gyro, scale_factor_asymmetry=A)
+    lp = loop_mod.loop_preset("25hz", gyro, scale_factor_asymmetry=A)
     for name, data in ENVIRONMENTS.items():
         env = env_mod.from_dict(data)
         vals = np.array(
             [
-                errormodel.terms(
+                errormodel.error_terms(
                     gyro,
                     lp,
                     env.realise(args.period, 5000.0, seed, max_frequency_hz=358.0).motion(),

@@ -31,14 +31,14 @@ def main() -> None:
     ap.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="wall clock or process CPU time")
     a = ap.parse_args()
     clock = time.perf_counter if a.clock == "wall" else time.process_time
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     print(
         f"# mujoco {mujoco.__version__}, SDG-1 3 gimbals, {a.duration:g} s simulated, "
         f"best of {a.repeat}, {a.clock} clock"
     )
     print(f"{'loop':>5} {'motion':>24} {'raw s/s':>8} {'closed s/s':>10} {'ratio':>6}")
     for name in ("25hz", "50hz"):
-        cl = ClosedLoop(g, loop_mod.preset(name, g))
+        cl = ClosedLoop(g, loop_mod.loop_preset(name, g))
         m, d = cl.sim.model, cl.sim.data
         nstep = int(round(a.duration / m.opt.timestep))
         for label, motion in (

@@ -30,7 +30,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
-    m = build_model(gyro_mod.load("sdg1"), ModelOptions())
+    m = build_model(gyro_mod.load_gyro("sdg1"), ModelOptions())
     d = mujoco.MjData(m)
     raw = best(lambda: mujoco.mj_step(m, d, nstep=10000), a.repeat) / (10000 * m.opt.timestep)
     print(f"raw mj_step, 3 gimbals: {raw:.3f} s wall per simulated s")

@@ -5,7 +5,7 @@ without its lever arm (seed --seed). `tdfg.estimate` turns it into a CSD (Welch,
 Hann, half overlap; lines kept as lines); the SEPP totals per block and axis from the estimate,
 with their propagated standard deviation (tdfg.estimate.functional_sd, asymmetry by the delta
 method, rows taken as independent), are set beside the truth's SEPP totals and beside the
-multibody system (tdfg.system.simulate) driven by the recording itself (tdfg.estimate.realisation_of:
+multibody system (tdfg.system.simulate_system) driven by the recording itself (tdfg.estimate.realisation_of:
 the recording as one period of a periodic motion). The system is sdg1, 25 Hz loop.
 
 Run: PYTHONPATH=. nice python benchmarks/bench_recording.py [--period 6] [--segment 4096]
@@ -81,7 +81,7 @@ def main() -> None:
         return math.sqrt(var)
 
     t0 = time.monotonic()
-    run = sy.simulate(system, est_mod.realisation_of(rec, f_max), progress=False)
+    run = sy.simulate_system(system, est_mod.realisation_of(rec, f_max), progress=False)
     wall = time.monotonic() - t0
     sim = run.as_dict()
     print(f"multibody: {run.duration_s:g} s of the recording, {wall:.0f} s wall, faults: {list(run.faults) or 'none'}")

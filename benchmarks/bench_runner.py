@@ -28,7 +28,7 @@ def timed(fn) -> tuple[float, object]:
 
 
 def terms(r: runner.Runner, quick: bool):
-    return [(x.simulated_rad_s, x.analytic_rad_s) for x in cc.run_all(quick=quick, runner=r)]
+    return [(x.simulated_rad_s, x.analytic_rad_s) for x in cc.cross_check(quick=quick, runner=r)]
 
 
 SCENARIO = "tuning_sweep"
@@ -98,8 +98,8 @@ def main() -> None:
         print(f"{name:14} {start:10.2f} {1e3 * per:12.3f}", flush=True)
     print(f"# load average after: {os.getloadavg()[0]:.2f}")
     print("\n# simulated s per wall s, SDG-1 3 gimbals, closed loop 25 Hz, 0.1 rad/s about x, 0.5 s")
-    g = gyro_mod.load("sdg1")
-    loop = loop_mod.preset("25hz", g)
+    g = gyro_mod.load_gyro("sdg1")
+    loop = loop_mod.loop_preset("25hz", g)
     for dt in (1e-5, 2e-5):
         cl = closedloop.ClosedLoop(g, loop, ModelOptions(platform="driven", timestep_s=dt))
         best = min(timed(lambda: cl.run(ConstantRate((0.1, 0, 0)), 0.5, settle_s=0.0))[0] for _ in range(2))

@@ -39,7 +39,7 @@ def main() -> None:
     )
     print(f"{'gimbals':>7} {'raw s/s':>9} {'us/step':>8} {'record_tilt s/s':>16} {'ratio':>6}")
     for n in (1, 3):
-        sim = Simulation(gyro_mod.load("sdg1").with_gimbal_count(n), opts)
+        sim = Simulation(gyro_mod.load_gyro("sdg1").with_gimbal_count(n), opts)
         nstep = int(round(a.duration / opts.timestep_s))
 
         def raw():

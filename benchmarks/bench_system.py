@@ -1,7 +1,7 @@
 """The multibody strapdown system against its spectral prediction, and its cost.
 
 For each loop (25 Hz, 50 Hz): one 1.2 s period of the ch46c environment (seed 0) drives the
-two-gyro system (tdfg.system.simulate); the simulated sensor drift, system drift and processed
+two-gyro system (tdfg.system.simulate_system); the simulated sensor drift, system drift and processed
 specific-force error (totals per block and axis) are compared with the spectral prediction for the
 same realisation's lines (tdfg.system.predict_lines) and with the ensemble prediction
 (tdfg.sepp.predict_environment, the peaks as lines, as tdfg sepp) within the spread of the line
@@ -98,9 +98,9 @@ def main() -> None:
             att, acc = sepp.system_level(system, environment.Spectrum.of_lines(w, r.phasors))
             spread.append(np.concatenate([sum(att.values()), sum(acc.values())]))
         sd = np.std(spread, axis=0)
-        run = sy.simulate(system, real, progress=False)
+        run = sy.simulate_system(system, real, progress=False)
         raw = raw_step_s_per_sim_s(system)
-        dt = ModelOptions.timestep_s  # the step sy.simulate ran at (its default)
+        dt = ModelOptions.timestep_s  # the step sy.simulate_system ran at (its default)
         per_s = run.wall_s / (run.steps * dt / len(system.gyros))
         print(f"\n{loop}: one {run.duration_s:g} s period, seed {args.seed}; faults: {list(run.faults) or 'none'}")
         print(

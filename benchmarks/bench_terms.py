@@ -41,7 +41,7 @@ def main() -> None:
     if args.timeline_only:
         timeline([], args.jobs, args.timeline_only)
         return
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     print(f"# load average before: {os.getloadavg()[0]:.2f}")
     t0 = time.monotonic()
     with runner_mod.Runner(jobs=1) as r:
@@ -55,7 +55,7 @@ def main() -> None:
             return out
 
         r.map = recording_map  # type: ignore[method-assign]
-        crosscheck.run_all(g, quick=args.quick, runner=r)
+        crosscheck.cross_check(g, quick=args.quick, runner=r)
     serial = time.monotonic() - t0
     tasks = [t for s in stats for t in s]
     times = [t for _, t, _ in tasks]
@@ -79,7 +79,7 @@ def main() -> None:
     print(f"# load average before the parallel pass: {os.getloadavg()[0]:.2f}")
     t0 = time.monotonic()
     with runner_mod.Runner(jobs=w) as r:
-        crosscheck.run_all(g, quick=args.quick, runner=r)
+        crosscheck.cross_check(g, quick=args.quick, runner=r)
     par = time.monotonic() - t0
     print(f"jobs {w} (tdfg.runner): {par:.1f} s wall, speed-up x{serial / par:.2f}")
     timeline(stats, w, serial)
@@ -98,7 +98,7 @@ def timeline(stats: list, workers: int, serial: float) -> None:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     needed = crosscheck._KeysNeeded()
     for c in crosscheck.CHECKS:
         crosscheck.run_check(c, g, False, needed)

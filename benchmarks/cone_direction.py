@@ -78,8 +78,8 @@ def simulate_cone(gyro, loop, f_hz: float, sign: int, periods: int, settle_s: fl
     tru = a["true_increment_rad"][-n:]
     ind = np.column_stack([a["indicated_increment_rad"][-n:], tru[:, 2]])
     dv = np.zeros_like(tru)
-    q_t = sd.run(tru, dv, T_SUB, 3).quaternions[-1]
-    q_i = sd.run(ind, dv, T_SUB, 3).quaternions[-1]
+    q_t = sd.compute_strapdown(tru, dv, T_SUB, 3).quaternions[-1]
+    q_i = sd.compute_strapdown(ind, dv, T_SUB, 3).quaternions[-1]
     span = n * T_SUB
     total = sd.attitude_error_rad(q_t, q_i) / span
     sensor = (ind - tru).sum(axis=0) / span
@@ -93,7 +93,7 @@ def table_spectral(gyro) -> None:
         f"{'und+/true':>10}{'und-/true':>10}{'diag/und+':>10}{'diag/und-':>10}{'|Gc_tot+|':>10}{'|Gc_tot-|':>10}"
     )
     for name in ("25hz", "50hz"):
-        loop = loop_mod.preset(name, gyro)
+        loop = loop_mod.loop_preset(name, gyro)
         for f in (1.0, 7.0, 18.0, 33.0, 50.0, 100.0):
             w = 2 * math.pi * f
             tr = sepp.case_transfers(gyro, loop, np.array([w]))
@@ -112,7 +112,7 @@ def table_spectral(gyro) -> None:
     print("# where |total circular gain| > 1, scanned 0.1 to 1000 Hz:")
     f = np.geomspace(0.1, 1000.0, 4001)
     for name in ("25hz", "50hz"):
-        loop = loop_mod.preset(name, gyro)
+        loop = loop_mod.loop_preset(name, gyro)
         tr = sepp.case_transfers(gyro, loop, 2 * math.pi * f)
         gt = sum(tr.values())[:, :2, :2]
         for s, label in ((1, "with"), (-1, "against")):
@@ -132,7 +132,7 @@ def table_multibody(gyro, periods: int) -> None:
     from tdfg.units import DEG_HR_PER_RAD_S as D
 
     for name in ("25hz", "50hz"):
-        loop = loop_mod.preset(name, gyro)
+        loop = loop_mod.loop_preset(name, gyro)
         for f_near in (7.0, 18.0):
             f = 1 / (3 * T_SUB * round(1 / (3 * T_SUB * f_near)))  # whole updates per period
             for s in (1, -1):
@@ -150,7 +150,7 @@ def main() -> None:
     ap.add_argument("--periods", type=int, default=7)
     ap.add_argument("--table", type=int, choices=(1, 2))
     args = ap.parse_args()
-    gyro = gyro_mod.load("sdg1")
+    gyro = gyro_mod.load_gyro("sdg1")
     if args.table in (None, 1):
         table_spectral(gyro)
     if args.table in (None, 2):

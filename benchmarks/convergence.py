@@ -69,7 +69,7 @@ def conservation(g, dt: float) -> tuple[float, float]:
 
 def frequency_error(g, dt: float, freq: float) -> tuple[float, float]:
     """(gain error relative, phase error deg) of x under W_x = 0.05 sin at freq, vs the analytic loop."""
-    loop = loop_mod.preset("25hz", g)
+    loop = loop_mod.loop_preset("25hz", g)
     cl = closedloop.ClosedLoop(g, loop, ModelOptions(platform="driven", timestep_s=dt), output_rate_hz=5000.0)
     res = cl.run(AngularSine("x", 0.05, freq), duration_s=max(0.1, 2 / freq), record=True)
     a = res.arrays()
@@ -85,7 +85,7 @@ def frequency_error(g, dt: float, freq: float) -> tuple[float, float]:
 
 def closed_loop(g, dt: float, rate, duration_s: float):
     """(drift x, drift y in deg/hr, scale-factor error x) of a closed-loop run under a constant rate."""
-    cl = closedloop.ClosedLoop(g, loop_mod.preset("25hz", g), ModelOptions(platform="driven", timestep_s=dt))
+    cl = closedloop.ClosedLoop(g, loop_mod.loop_preset("25hz", g), ModelOptions(platform="driven", timestep_s=dt))
     st = cl.run(ConstantRate(rate) if any(rate) else Motion(), duration_s).stats
     d = st.mean_drift_rad_s * DEG_HR_PER_RAD_S
     return float(d[0]), float(d[1]), float(st.scale_factor_error[0])
@@ -104,7 +104,7 @@ def gt(fn, cost: float, **kwargs) -> runner.Task:
 
 
 def timestep_study(jobs: int | None, cache: str | None) -> None:
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     figures: dict[str, dict[float, float]] = {}  # name -> dt -> value
     tol: dict[str, float] = {}
     t0 = time.monotonic()
@@ -166,7 +166,7 @@ def timestep_study(jobs: int | None, cache: str | None) -> None:
         smallest = math.inf
         for dt in STEPS:
             try:
-                results = cc.run_all(g, runner=r, timestep_s=dt)
+                results = cc.cross_check(g, runner=r, timestep_s=dt)
             except TdfgError as exc:
                 print(f"# {dt:g} s: tdfg terms failed: {exc}", flush=True)
                 continue
@@ -266,7 +266,7 @@ class _ramp_with_rotor:
         # the check's own set-up with another rotor (C_r / A_r), loop or closure settings, the ramp
         # centred on this gyro's window
         g = cc.rod_gyro(base, self.ratio)
-        loop = loop_mod.preset(self.loop_name, g, sample_rate_hz=self.sample_rate_hz)
+        loop = loop_mod.loop_preset(self.loop_name, g, sample_rate_hz=self.sample_rate_hz)
         opts = ModelOptions(platform="driven", **self.options)
         centre = closedloop.ClosedLoop(g, loop, opts).default_settle_s + duration_s / 2
         m = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, sign * level), centre)
@@ -278,7 +278,7 @@ def remainders(jobs: int | None) -> None:
     docs/error_model.md ("Gimbal terms", "Remainders"): tuned speed by the +-10 % sweep's root and
     refined, against gimbal count, time step and tilt; the anisoinertia and cross-coupling rows
     with gimbal inertias and flexure rates x10; the misalignment ramp row against gimbal count."""
-    base = gyro_mod.load("sdg1")
+    base = gyro_mod.load_gyro("sdg1")
     t0 = time.monotonic()
     with runner.Runner(jobs=jobs, progress=sys.stderr.isatty()) as r:
         print("# tuned speed error (relative), 0.1 s per speed, tilt 1e-4 rad unless stated")
@@ -306,13 +306,13 @@ def remainders(jobs: int | None) -> None:
         print("# tdfg terms ratios (low level / high level), SDG-1 and gimbals x10 (still tuned)")
         for label, g in (("SDG-1", base), ("x10", x10)):
             for mech in ("anisoinertia", "cross_coupling"):
-                for res in cc.run_all(g, only=mech, runner=r):
+                for res in cc.cross_check(g, only=mech, runner=r):
                     lo = res.simulated_rad_s[0] / res.analytic_rad_s[0]
                     print(f"{label:>6} {mech:15} {res.check.excitation[:50]:50} {lo:.4f} {res.ratio:.4f}", flush=True)
         print("# misalignment rows against the gimbal inertias and flexure rates (x0.1, x1, x10; still tuned)")
         for label, factor in (("x0.1", 0.1), ("x1", 1.0), ("x10", 10.0)):
             g = scaled_gimbals(base, factor)
-            for res in cc.run_all(g, only="misalignment", runner=r):
+            for res in cc.cross_check(g, only="misalignment", runner=r):
                 lo = res.simulated_rad_s[0] / res.analytic_rad_s[0]
                 print(f"{label:>6} {res.check.excitation[:50]:50} {lo:.4f} {res.ratio:.4f}", flush=True)
         print("# misalignment identification: C_r = 0.8 A_r, 200 Hz speed loop, 25 Hz loop, W_y = 0.2 sin wt,")
@@ -320,7 +320,7 @@ def remainders(jobs: int | None) -> None:
             "# W_z = +-0.2 cos wt (pair half difference, y axis, deg/hr): simulated less every other term vs the term"
         )
         rod = cc.rod_gyro(base)
-        loop = loop_mod.preset("25hz", rod)
+        loop = loop_mod.loop_preset("25hz", rod)
         for f in (1.0, 2.0, 5.0):
             runs = []
             for sign in (1, -1):
@@ -389,7 +389,7 @@ def main() -> None:
         remainders(a.jobs)
         return
     sim.MIN_STEPS_PER_PERIOD = GUARD
-    g = gyro_mod.load("sdg1").with_gimbal_count(a.gimbals)
+    g = gyro_mod.load_gyro("sdg1").with_gimbal_count(a.gimbals)
     print(f"# SDG-1, {a.gimbals} gimbals, RK4, weld solref time constant = 2 dt, damping ratio 1")
     print(
         f"{'twist':>5} {'dt s':>8} {'seg share':>9} {'impedance':>9} {'sweep root':>11} {'tuned err':>11}"

@@ -109,11 +109,11 @@ def main() -> None:
     ap.add_argument("--freqs", default="1,5,20,33,50,100")
     ap.add_argument("--timestep", type=float, default=2e-5)
     args = ap.parse_args()
-    gyro = gyro_mod.load("sdg1")
+    gyro = gyro_mod.load_gyro("sdg1")
     print(f"# sine {AMPLITUDE_RAD_S} rad/s about x, dt {args.timestep:g} s; each pair: |ratio| - 1, phase (deg)")
     print(HEADER)
     for name in args.loops.split(","):
-        loop = loop_mod.preset(name, gyro)
+        loop = loop_mod.loop_preset(name, gyro)
         for f in (float(x) for x in args.freqs.split(",")):
             print(row(name, measure(gyro, loop, f, timestep_s=args.timestep)), flush=True)
 

@@ -74,7 +74,9 @@ def flat(prediction: sepp.Prediction) -> dict[str, float]:
 def predict(system, env: env_mod.Environment, grid_hz: np.ndarray | None = None) -> dict[str, float]:
     g = env.grid_hz() if grid_hz is None else grid_hz
     w = 2 * math.pi * g
-    return flat(sepp.predict(system, env_mod.Spectrum(w, env.csd_hz(g) / (2 * math.pi)), allow_band_loss=True))
+    return flat(
+        sepp.predict_system_errors(system, env_mod.Spectrum(w, env.csd_hz(g) / (2 * math.pi)), allow_band_loss=True)
+    )
 
 
 def table_grid(x: np.ndarray, per_decade: float) -> np.ndarray:

@@ -4,14 +4,14 @@ error model for the same realisation, at several offsets, to read how the remain
 Gyro 1 of the report's system (case = vehicle, spin along vehicle z, gravity -9.81 m/s^2 along it),
 25 Hz loop, one period of ch46c (seed 0); offsets 0 and two or more values along the spin axis.
 For each: the multibody mean rate error over the period, the error model's total for the
-realisation's lines (errormodel.terms, gravity included), its mass-unbalance row, and the
+realisation's lines (errormodel.error_terms, gravity included), its mass-unbalance row, and the
 remainder sim - model. A remainder linear in the offset is a term m dz x (something independent
 of dz): the tilt of the pendulous rotor under vertical specific force (f_z theta, with gravity a
 spring m dz g); one quadratic in it comes through the unbalance's own deflection.
 
 Then (unless --no-system) a held-out system: the report's layout (gyro 2 turned) with gyro 1
 unbalanced by 6 um, a 2-sample computer, torquer asymmetry 50e-6, one 0.6 s period of ch46c
-through tdfg.system.simulate, against predict_lines with the mass-unbalance row as it is and with
+through tdfg.system.simulate_system, against predict_lines with the mass-unbalance row as it is and with
 its first-order form alone (the row before).
 
 Run: PYTHONPATH=. nice -n 10 python benchmarks/unbalance_vibration.py [--period S] [--offsets 0,3e-6,6e-6]
@@ -47,7 +47,7 @@ def main() -> None:
     ap.add_argument("--offsets", default="0,3e-6,6e-6")
     ap.add_argument("--no-system", action="store_true")
     args = ap.parse_args()
-    base = gyro_mod.load("sdg1")
+    base = gyro_mod.load_gyro("sdg1")
     env = env_mod.load_environment("ch46c")
     real = env.realise(args.period, 5000.0, 0, max_frequency_hz=358.0)
     d = DEG_HR_PER_RAD_S
@@ -59,9 +59,9 @@ def main() -> None:
     rows = []
     for off in (float(x) for x in args.offsets.split(",")):
         g = base.replace(rotor={"com_offset_m": off})
-        lp = loop_mod.preset("25hz", g)
+        lp = loop_mod.loop_preset("25hz", g)
         sim = measure(g, lp, real, args.period)
-        terms = errormodel.terms(g, lp, real.motion(), gravity_m_s2=GRAVITY)
+        terms = errormodel.error_terms(g, lp, real.motion(), gravity_m_s2=GRAVITY)
         model = sum(t.drift_rad_s for k, t in terms.items() if k != "loop_lag")
         mu = terms["mass_unbalance"].drift_rad_s
         rem = sim - model
@@ -89,8 +89,8 @@ def held_out_system(env, base) -> None:
     from tdfg.units import UG_PER_M_S2
 
     g1 = base.replace(rotor={"com_offset_m": 6e-6})
-    lp = loop_mod.preset("25hz", base, scale_factor_asymmetry=50e-6)
-    lp1 = loop_mod.preset("25hz", g1, scale_factor_asymmetry=50e-6)
+    lp = loop_mod.loop_preset("25hz", base, scale_factor_asymmetry=50e-6)
+    lp1 = loop_mod.loop_preset("25hz", g1, scale_factor_asymmetry=50e-6)
     system = sepp.System(
         (
             sepp.MountedGyro(g1, lp1, sepp.IDENTITY, (0, 1)),
@@ -99,7 +99,7 @@ def held_out_system(env, base) -> None:
         sepp.Computer(2e-4, 2),
     )
     real = sy.realise(env, 0.6, 0, system)
-    run = sy.simulate(system, real, progress=False).as_dict()
+    run = sy.simulate_system(system, real, progress=False).as_dict()
     now = sy.totals(sy.predict_lines(system, real.motion()))
     full = errormodel.MECHANISMS["mass_unbalance"]
 

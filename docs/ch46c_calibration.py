@@ -39,14 +39,14 @@ def drifts_deg_hr(env: envmod.Environment, mechanism: str = "torquer_asymmetry",
     """The mechanism's drift on vehicle x, y (gyro 1) and z (gyro 2, its case x); lines=True takes
     the peaks as lines of constant amplitude (docs/error_model.md, "Lines and a Gaussian part"),
     the form the preset is calibrated in; lines=False reads the whole spectrum as Gaussian."""
-    g = gyro_mod.load("sdg1")
-    lp = loop_mod.preset("25hz", g, scale_factor_asymmetry=50e-6)
+    g = gyro_mod.load_gyro("sdg1")
+    lp = loop_mod.loop_preset("25hz", g, scale_factor_asymmetry=50e-6)
     spectrum = env.spectrum() if lines else env.spectrum().without_lines()
     b = np.zeros((6, 6))
     b[:3, :3] = b[3:, 3:] = GYRO2
     out = []
     for t6 in (np.eye(6), b):
-        res = errormodel.terms(g, lp, spectrum=spectrum.transformed(t6))
+        res = errormodel.error_terms(g, lp, spectrum=spectrum.transformed(t6))
         out.append(res[mechanism].drift_rad_s)
     return np.array([out[0][0], out[0][1], out[1][0]]) * DEG_HR
 
@@ -115,8 +115,8 @@ def rate_rows_deg_hr(env: envmod.Environment) -> np.ndarray:
     """[anisoinertia x y z, cross coupling x y z] of the report's system, 25 Hz loop."""
     from tdfg import sepp
 
-    g = gyro_mod.load("sdg1")
-    system = sepp.default_system(g, loop_mod.preset("25hz", g))
+    g = gyro_mod.load_gyro("sdg1")
+    system = sepp.default_system(g, loop_mod.loop_preset("25hz", g))
     rows = sepp.sensor_level(system, env.spectrum().without_lines())
     return np.concatenate([rows["anisoinertia"], rows["cross_coupling"]]) * DEG_HR
 

@@ -55,7 +55,9 @@ def design_for_3db(target_hz: float, gyro, damping_gain: float) -> float | None:
 
     def f(bw):
         return (
-            loopfamily.closed_loop_bandwidth_hz(gyro, loopfamily.member(bw, gyro, damping_gain, check=False))
+            loopfamily.closed_loop_bandwidth_hz(
+                gyro, loopfamily.loop_family_member(bw, gyro, damping_gain, check=False)
+            )
             - target_hz
         )
 
@@ -66,7 +68,7 @@ def design_for_3db(target_hz: float, gyro, damping_gain: float) -> float | None:
 
 
 def predict(env, system) -> dict:
-    pred = sepp.predict(system, env.spectrum())
+    pred = sepp.predict_system_errors(system, env.spectrum())
     return {"sensor": pred.sensor_drift_rad_s, "system": pred.system_drift_rad_s, "accel": pred.system_accel_m_s2}
 
 
@@ -110,15 +112,15 @@ def fit_environment(system) -> environment.Environment:
 
 
 def main() -> dict:
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     base = system_mod.load_system("sdg1_table", asymmetry=50e-6)
     t3 = cal.load_table("report_5_2_3")
     out: dict = {}
     for reading in ("design", "minus3db"):
         if reading == "design":
-            loop25 = loopfamily.member(25.0, g, 3.0)
+            loop25 = loopfamily.loop_family_member(25.0, g, 3.0)
         else:
-            loop25 = loopfamily.member(design_for_3db(25.0, g, 3.0), g, 3.0, name="3db25")
+            loop25 = loopfamily.loop_family_member(design_for_3db(25.0, g, 3.0), g, 3.0, name="3db25")
         sys25 = with_loop(base, loop25)
         env, k = fit_environment(sys25)
         asym = 50e-6 * k

@@ -11,12 +11,12 @@ from tdfg import gyro as gyro_mod
 
 # headroom above the curves, so the legend (placed by trade.plot where it fits best) covers none
 matplotlib.rcParams["axes.ymargin"] = 0.35
-g = gyro_mod.load("sdg1")
+g = gyro_mod.load_gyro("sdg1")
 summary = {}
 for name in ("ch46c", "broadband", "harmonic"):
     env = environment.load_environment(name)
     t0 = time.monotonic()
-    res = trade.sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 100).tolist()})
+    res = trade.trade_sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 100).tolist()})
     t_spec = time.monotonic() - t0
     vals = [p["values"] for p in res.points]
     which = sorted({0, vals.index(res.optimum["values"]), vals.index(res.optimum["worst_values"]), 99})

@@ -13,7 +13,7 @@ SI units and radians throughout; names carry their units (``spin_rate_rad_s``).
     >>> terms = tdfg.error_terms(gyro, loop, motion)        # rad/s per mechanism, case x and y
     >>> env = tdfg.load_environment("ch46c")                # a vibration environment (6 x 6 CSD)
     >>> system = tdfg.load_system("sdg1")                   # the report's two-gyro strapdown system
-    >>> table = tdfg.predict_system_errors(system, env.spectrum())  # the Spectrum, per rad/s
+    >>> table = tdfg.predict_environment(system, env)        # the SEPP table, peaks as lines
 
 Every refusal raises a subclass of :class:`TdfgError`. Names are imported on first use, so that
 ``import tdfg`` stays cheap.
@@ -32,11 +32,11 @@ _API: dict[str, tuple[str, str]] = {
     "TdfgError": ("tdfg.errors", "TdfgError"),
     # descriptions
     "Gyro": ("tdfg.gyro", "Gyro"),
-    "load_gyro": ("tdfg.gyro", "load"),
+    "load_gyro": ("tdfg.gyro", "load_gyro"),
     "GyroError": ("tdfg.gyro", "GyroError"),
     "LoopDesign": ("tdfg.loop", "LoopDesign"),
-    "load_loop": ("tdfg.loop", "load"),
-    "loop_preset": ("tdfg.loop", "preset"),
+    "load_loop": ("tdfg.loop", "load_loop"),
+    "loop_preset": ("tdfg.loop", "loop_preset"),
     "closed_loop_response": ("tdfg.loop", "closed_loop_response"),
     "LoopError": ("tdfg.loop", "LoopError"),
     "Motion": ("tdfg.motion", "Motion"),
@@ -53,7 +53,7 @@ _API: dict[str, tuple[str, str]] = {
     "EnvError": ("tdfg.environment", "EnvError"),
     "Spectrum": ("tdfg.environment", "Spectrum"),
     "load_system": ("tdfg.system", "load_system"),
-    "loop_family_member": ("tdfg.loopfamily", "member"),
+    "loop_family_member": ("tdfg.loopfamily", "loop_family_member"),
     # model and simulation
     "ModelOptions": ("tdfg.model", "ModelOptions"),
     "build_spec": ("tdfg.model", "build_spec"),
@@ -64,15 +64,16 @@ _API: dict[str, tuple[str, str]] = {
     "RunResult": ("tdfg.closedloop", "RunResult"),
     # analysis
     "theory": ("tdfg.theory", ""),
-    "error_terms": ("tdfg.errormodel", "terms"),
+    "error_terms": ("tdfg.errormodel", "error_terms"),
     "MECHANISMS": ("tdfg.errormodel", "MECHANISMS"),
     "tune_sweep": ("tdfg.tuning", "tune_sweep"),
     "TuneResult": ("tdfg.tuning", "TuneResult"),
-    "cross_check": ("tdfg.crosscheck", "run_all"),
-    "compute_strapdown": ("tdfg.strapdown", "run"),
-    "predict_system_errors": ("tdfg.sepp", "predict"),
-    "simulate_system": ("tdfg.system", "simulate"),
-    "trade_sweep": ("tdfg.trade", "sweep"),
+    "cross_check": ("tdfg.crosscheck", "cross_check"),
+    "compute_strapdown": ("tdfg.strapdown", "compute_strapdown"),
+    "predict_system_errors": ("tdfg.sepp", "predict_system_errors"),
+    "predict_environment": ("tdfg.sepp", "predict_environment"),
+    "simulate_system": ("tdfg.system", "simulate_system"),
+    "trade_sweep": ("tdfg.trade", "trade_sweep"),
     "Runner": ("tdfg.runner", "Runner"),
     "task": ("tdfg.runner", "task"),
     # report
@@ -101,17 +102,13 @@ def __dir__() -> list[str]:
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerly
     from tdfg import scenarios, theory
     from tdfg.closedloop import ClosedLoop, RunResult
-    from tdfg.crosscheck import run_all as cross_check
+    from tdfg.crosscheck import cross_check
     from tdfg.environment import EnvError, Environment, Spectrum, load_environment
-    from tdfg.errormodel import MECHANISMS
-    from tdfg.errormodel import terms as error_terms
+    from tdfg.errormodel import MECHANISMS, error_terms
     from tdfg.errors import TdfgError
-    from tdfg.gyro import Gyro, GyroError
-    from tdfg.gyro import load as load_gyro
-    from tdfg.loop import LoopDesign, LoopError, closed_loop_response
-    from tdfg.loop import load as load_loop
-    from tdfg.loop import preset as loop_preset
-    from tdfg.loopfamily import member as loop_family_member
+    from tdfg.gyro import Gyro, GyroError, load_gyro
+    from tdfg.loop import LoopDesign, LoopError, closed_loop_response, load_loop, loop_preset
+    from tdfg.loopfamily import loop_family_member
     from tdfg.model import ModelOptions, build_model, build_spec
     from tdfg.motion import (
         AngularSine,
@@ -126,10 +123,9 @@ if TYPE_CHECKING:  # for type checkers and IDEs: the same names, imported eagerl
     )
     from tdfg.replay import write_rrd
     from tdfg.runner import Runner, task
-    from tdfg.sepp import predict as predict_system_errors
+    from tdfg.sepp import predict_environment, predict_system_errors
     from tdfg.sim import Simulation, SimulationError
-    from tdfg.strapdown import run as compute_strapdown
-    from tdfg.system import load_system
-    from tdfg.system import simulate as simulate_system
-    from tdfg.trade import sweep as trade_sweep
+    from tdfg.strapdown import compute_strapdown
+    from tdfg.system import load_system, simulate_system
+    from tdfg.trade import trade_sweep
     from tdfg.tuning import TuneResult, tune_sweep

@@ -56,7 +56,7 @@ def _band_check(fraction, what: str, allow: bool) -> None:
 
 def _load_gyro(spec: str, gimbals: int | None) -> gyro_mod.Gyro:
     """The gyro `spec`, with `gimbals` gimbals when given (the gyro's validation refuses a bad count)."""
-    g = gyro_mod.load(spec)
+    g = gyro_mod.load_gyro(spec)
     return g if gimbals is None else g.with_gimbal_count(gimbals)
 
 
@@ -119,7 +119,7 @@ def _environment_motion(args: argparse.Namespace):
     option = "--duration" if args.period is None else "--period"
     period = args.duration if args.period is None else args.period
     g = _load_gyro(args.gyro, args.gimbals)
-    sample_rate = loop_mod.load(args.loop, g).sample_rate_hz if args.sample_rate is None else args.sample_rate
+    sample_rate = loop_mod.load_loop(args.loop, g).sample_rate_hz if args.sample_rate is None else args.sample_rate
     if math.isfinite(args.duration) and args.duration > 0 and math.isfinite(args.timestep) and args.timestep > 0:
         settle = args.settle if args.settle is not None and math.isfinite(args.settle) else 0.0
         sim.check_run_length(g, args.timestep, args.duration + max(settle, 0.0), args.max_steps)
@@ -191,7 +191,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         "sample_rate_hz": args.sample_rate,
         "delay_samples": args.delay,
     }
-    loop = loop_mod.load(args.loop, g, **{k: v for k, v in overrides.items() if v is not None})
+    loop = loop_mod.load_loop(args.loop, g, **{k: v for k, v in overrides.items() if v is not None})
     _outputs(args.rrd)
     motion, fraction = _motion(args)
     if args.rrd is not None and args.exaggeration is not None:
@@ -305,7 +305,7 @@ def cmd_trade(args: argparse.Namespace) -> int:
         )
     spectrum = env.spectrum()
     _band_check(spectrum.grid_fraction, "the spectral prediction's grid", args.allow_band_loss)
-    res = trade.sweep(
+    res = trade.trade_sweep(
         env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate, allow_band_loss=True, spectrum=spectrum
     )
     if args.multibody:
@@ -349,7 +349,7 @@ def cmd_terms(args: argparse.Namespace) -> int:
     crosscheck.checks(args.only)  # refuses an unknown mechanism before any run
     t0 = time.monotonic()
     with runner.from_arguments(args, f"{args.out or 'out/terms'}/.cache", None if not args.json else False) as r:
-        results = crosscheck.run_all(g, quick=args.quick, only=args.only, runner=r)
+        results = crosscheck.cross_check(g, quick=args.quick, only=args.only, runner=r)
         print(runner.report_line(r, "terms"), file=sys.stderr)
     rows = [dict(zip(crosscheck.HEADER, r.row())) for r in results]
     if args.out is not None:
@@ -388,7 +388,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         plan = system_mod.plan_simulation(sysd, env, period, max_steps=args.max_steps, key="--period")
         _band_check(plan.fraction, f"the {plan.period_s:g} s realisation of {env.name}", args.allow_band_loss)
         system_mod.check_simulable(sysd, period, "--period")  # whole updates, before the prediction
-    pred = sepp.predict(sysd, spectrum, title=system_mod.describe(sysd), lines=True, allow_band_loss=True)
+    pred = sepp.predict_system_errors(sysd, spectrum, title=system_mod.describe(sysd), lines=True, allow_band_loss=True)
     spectral_s = time.monotonic() - t0
     faults = trade.linear_range_faults(sysd, spectrum)
     u = pred.in_units()
@@ -411,7 +411,9 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         real = system_mod.realise(env, period, args.seed, sysd, allow_band_loss=True)
         fraction = environment.realised_fraction(env, real)
         lines = system_mod.predict_lines(sysd, real.motion())
-        run = system_mod.simulate(sysd, real, progress=None if not args.json else False, max_steps=args.max_steps)
+        run = system_mod.simulate_system(
+            sysd, real, progress=None if not args.json else False, max_steps=args.max_steps
+        )
         comparison = system_mod.comparison(pred, lines, run)
         out["simulated"] = comparison["simulated"]
         out["predicted_for_realisation"] = comparison["predicted_for_realisation"]
@@ -448,7 +450,7 @@ def cmd_mjcf(args: argparse.Namespace) -> int:
 
     from tdfg.model import write_mjcf
 
-    for path in write_mjcf(Path(args.directory), gyro_mod.load(args.gyro)):
+    for path in write_mjcf(Path(args.directory), gyro_mod.load_gyro(args.gyro)):
         print(path)
     return 0
 

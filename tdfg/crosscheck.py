@@ -20,6 +20,7 @@ from tdfg import loop as loop_mod
 from tdfg import motion as mo
 from tdfg.closedloop import ClosedLoop
 from tdfg.crossrun import COLUMNS, HEADER, Check, CheckResult, CrossCheckError, Setup, simulate_run, table
+from tdfg.errors import deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.model import ModelOptions
 
@@ -36,7 +37,7 @@ __all__ = [
     "checks",
     "realisation",
     "rod_gyro",
-    "run_all",
+    "cross_check",
     "run_check",
     "simulate_run",
     "table",
@@ -45,26 +46,26 @@ __all__ = [
 
 def _anisoinertia_low(base, level, sign, duration_s):
     g = base
-    return Setup(g, loop_mod.preset("25hz", g), mo.ConstantRate((0.0, level, sign * level)))
+    return Setup(g, loop_mod.loop_preset("25hz", g), mo.ConstantRate((0.0, level, sign * level)))
 
 
 def _anisoinertia_high(base, level, sign, duration_s):
     g = base.replace(motor={"speed_loop_bandwidth_hz": 1.0})
     m = mo.AngularSine("y", level, 5.0) + mo.AngularSine("z", sign * level, 5.0)
-    return Setup(g, loop_mod.preset("50hz", g), m)
+    return Setup(g, loop_mod.loop_preset("50hz", g), m)
 
 
 def _cross_coupling_dynamic(base, level, sign, duration_s):
     g = base
     m = mo.AngularSine("y", level, 10.0) + mo.AngularSine("z", sign * level, 10.0)
-    return Setup(g, loop_mod.preset("25hz", g), m)
+    return Setup(g, loop_mod.loop_preset("25hz", g), m)
 
 
 def _compliance_full(base, level, sign, duration_s):
     k = (2e-7, 5e-8, 1e-7, 5e-8, 3e-7, 0.0, 1e-7, 0.0, 1e-6)  # rotor axes; spin-averages to diag(2.5, 2.5, 10)e-7
     g = base.replace(rotor={"compliance_m_per_n": k})
     m = mo.LinearSine("x", level, 20.0) + mo.LinearSine("z", level, 20.0, 0.0 if sign > 0 else math.pi)
-    return Setup(g, loop_mod.preset("25hz", g), m)
+    return Setup(g, loop_mod.loop_preset("25hz", g), m)
 
 
 BAND_HZ = (2.0, 40.0)
@@ -113,7 +114,7 @@ def realisation(density, duration_s: float, rng_seed: int = 7, band_hz=BAND_HZ) 
 def _random_band(base, level, sign, duration_s):
     g = base
     density, grid = band_density(level, sign)
-    return Setup(g, loop_mod.preset("25hz", g), realisation(density, duration_s), density=density, grid_rad_s=grid)
+    return Setup(g, loop_mod.loop_preset("25hz", g), realisation(density, duration_s), density=density, grid_rad_s=grid)
 
 
 # The anisoinertia row's band: low in the loop's bandwidth and W_z in phase with W_y, so that theta
@@ -126,7 +127,7 @@ def _random_band_aniso(base, level, sign, duration_s):
     g = base
     density, grid = band_density(level, sign, BAND_ANISO_HZ, DIRECTION_ANISO)
     m = realisation(density, duration_s, band_hz=BAND_ANISO_HZ)
-    return Setup(g, loop_mod.preset("50hz", g), m, density=density, grid_rad_s=grid)
+    return Setup(g, loop_mod.loop_preset("50hz", g), m, density=density, grid_rad_s=grid)
 
 
 def rod_gyro(base: Gyro, c_over_a: float = 0.8) -> Gyro:
@@ -140,7 +141,7 @@ def rod_gyro(base: Gyro, c_over_a: float = 0.8) -> Gyro:
 
 def _misalignment(base, level, sign, duration_s):
     g = rod_gyro(base)
-    loop = loop_mod.preset("25hz", g)
+    loop = loop_mod.loop_preset("25hz", g)
     centre = ClosedLoop(g, loop).default_settle_s + duration_s / 2
     m = mo.ConstantRate((0.1, 0.0, 0.0)) + mo.RateRamp((0.0, 0.0, sign * level), centre)
     return Setup(g, loop, m)
@@ -151,12 +152,12 @@ def _misalignment_vibration(base, level, sign, duration_s):
     # the cross coupling and the anisoinertia nearly cancel on y and the misalignment is the total
     g = rod_gyro(base)
     m = mo.AngularSine("y", level, 10.0) + mo.AngularSine("z", sign * level, 10.0, 2.05)
-    return Setup(g, loop_mod.preset("25hz", g), m)
+    return Setup(g, loop_mod.loop_preset("25hz", g), m)
 
 
 def _accel_sensitivity(base, level, sign, duration_s):
     g = base
-    loop = loop_mod.preset("25hz", g)
+    loop = loop_mod.loop_preset("25hz", g)
     centre = ClosedLoop(g, loop).default_settle_s + duration_s / 2
     return Setup(g, loop, mo.RateRamp((sign * level, 0.0, 0.0), centre))
 
@@ -164,20 +165,20 @@ def _accel_sensitivity(base, level, sign, duration_s):
 def _mass_unbalance(base, level, sign, duration_s):
     g = base.replace(rotor={"com_offset_m": sign * level})
     opts = ModelOptions(platform="driven", gravity_m_s2=(9.81, 0, 0))
-    return Setup(g, loop_mod.preset("25hz", g), mo.Motion(), options=opts)
+    return Setup(g, loop_mod.loop_preset("25hz", g), mo.Motion(), options=opts)
 
 
 def _compliance(base, level, sign, duration_s):
     g = base.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
     m = mo.LinearSine("y", level, 20.0) + mo.LinearSine("z", level, 20.0, 0.0 if sign > 0 else math.pi)
-    return Setup(g, loop_mod.preset("25hz", g), m)
+    return Setup(g, loop_mod.loop_preset("25hz", g), m)
 
 
 def _detuning(base, level, sign, duration_s):
     g = base
     return Setup(
         g,
-        loop_mod.preset("25hz", g),
+        loop_mod.loop_preset("25hz", g),
         mo.ConstantRate((0.1, 0.0, 0.0)),
         spin_rate_rad_s=g.motor.spin_rate_rad_s * (1 + sign * level),
     )
@@ -185,7 +186,7 @@ def _detuning(base, level, sign, duration_s):
 
 def _asymmetry(base, level, sign, duration_s):
     g = base
-    return Setup(g, loop_mod.preset("25hz", g, scale_factor_asymmetry=level), mo.AngularSine("x", 0.5, 4.0))
+    return Setup(g, loop_mod.loop_preset("25hz", g, scale_factor_asymmetry=level), mo.AngularSine("x", 0.5, 4.0))
 
 
 CHECKS = (
@@ -408,7 +409,7 @@ class _KeysNeeded(Runs):
 def run_check(check: Check, gyro: Gyro | None = None, quick: bool = False, runs: Runs | None = None) -> CheckResult:
     """Both levels of one check (half the duration when quick) on `gyro` (default: the SDG-1).
     `runs` shares simulations between checks of one session (a fresh one when None)."""
-    g = gyro if gyro is not None else gyro_mod.load("sdg1")
+    g = gyro if gyro is not None else gyro_mod.load_gyro("sdg1")
     runs = runs if runs is not None else Runs()
     dur = check.duration_s / (2 if quick else 1)
     out = CheckResult(check)
@@ -455,7 +456,7 @@ def checks(only: str | None = None) -> list[Check]:
     return [c for c in CHECKS if only is None or c.mechanism == only]
 
 
-def run_all(
+def cross_check(
     gyro: Gyro | None = None,
     quick: bool = False,
     progress: bool | None = None,
@@ -500,7 +501,7 @@ def run_all(
     selected = checks(only)
     if timestep_s is not None and not (math.isfinite(timestep_s) and timestep_s > 0):
         raise CrossCheckError(f"timestep_s: must be a positive finite number of seconds, got {timestep_s!r}")
-    g = gyro if gyro is not None else gyro_mod.load("sdg1")
+    g = gyro if gyro is not None else gyro_mod.load_gyro("sdg1")
     needed = _KeysNeeded()
     for c in selected:
         run_check(c, g, quick, needed)
@@ -511,3 +512,10 @@ def run_all(
     else:
         runs.prefetch(needed.keys, runner)
     return [run_check(c, g, quick, runs) for c in selected]
+
+
+_RENAMED = {"run_all": "cross_check"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

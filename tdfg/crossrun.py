@@ -210,7 +210,7 @@ def _simulate(st: Setup, duration_s: float):
     t_ref = st.motion.ramp_centre_s()
     sim = [_drift_and_error(t, rate_err[:, k], freqs, t_ref) for k in (0, 1)]
     if st.density is not None:  # predict from the spectrum, not from the realisation that was simulated
-        terms = errormodel.terms(
+        terms = errormodel.error_terms(
             st.gyro,
             st.loop,
             None,
@@ -220,7 +220,9 @@ def _simulate(st: Setup, duration_s: float):
             gravity_m_s2=grav,
         )
     else:
-        terms = errormodel.terms(st.gyro, st.loop, st.motion, spin_rate_rad_s=st.spin_rate_rad_s, gravity_m_s2=grav)
+        terms = errormodel.error_terms(
+            st.gyro, st.loop, st.motion, spin_rate_rad_s=st.spin_rate_rad_s, gravity_m_s2=grav
+        )
     return sim, terms
 
 

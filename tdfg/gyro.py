@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from tdfg import tomlfile
-from tdfg.errors import TdfgValueError
+from tdfg.errors import TdfgValueError, deprecated_alias
 
 
 class GyroError(TdfgValueError):
@@ -381,7 +381,7 @@ def _check_noise(nz: Noise) -> None:
         raise GyroError(f"noise.seed: must be a whole number >= 0, got {nz.seed!r}")
 
 
-def load(spec: str | Path) -> Gyro:
+def load_gyro(spec: str | Path) -> Gyro:
     """A gyro from a preset name or a TOML file.
 
     Parameters
@@ -403,3 +403,10 @@ def load(spec: str | Path) -> Gyro:
     """
     data, source = tomlfile.read(spec, PRESETS, "gyro", GyroError)
     return from_dict(data, source=source)
+
+
+_RENAMED = {"load": "load_gyro"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

@@ -23,7 +23,7 @@ import numpy as np
 from scipy import signal
 
 from tdfg import theory, tomlfile
-from tdfg.errors import TdfgValueError
+from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
 
 
@@ -149,7 +149,7 @@ class LoopDesign:
         return np.polyval(self.fc_num, s) / np.polyval(self.fc_den, s)
 
 
-def preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
+def loop_preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
     """The report's 25 Hz and 50 Hz loops (Tables 5.2-2, 5.2-3) for this gyro.
 
     Fd(s) = kd / (1 + s/w_f), kd = H_c w_b: closed-loop precession pole at -kd/H, bandwidth w_b.
@@ -189,7 +189,7 @@ def preset(name: str, gyro: Gyro, **overrides) -> LoopDesign:
     )
 
 
-def load(spec: str, gyro: Gyro, **overrides) -> LoopDesign:
+def load_loop(spec: str, gyro: Gyro, **overrides) -> LoopDesign:
     """A loop from a preset name or a TOML file.
 
     Parameters
@@ -214,7 +214,7 @@ def load(spec: str, gyro: Gyro, **overrides) -> LoopDesign:
         LoopDesign refuses.
     """
     if spec in PRESETS:
-        return preset(spec, gyro, **overrides)
+        return loop_preset(spec, gyro, **overrides)
     data, source = tomlfile.read(spec, PRESETS, "loop", LoopError)
     data.setdefault("name", Path(spec).stem)
     design = tomlfile.section("", LoopDesign, data, LoopError)
@@ -502,3 +502,10 @@ def check_stability(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None 
                 f"< min_damping_ratio {loop.min_damping_ratio}"
             )
     return poles
+
+
+_RENAMED = {"load": "load_loop", "preset": "loop_preset"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

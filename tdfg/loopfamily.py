@@ -1,14 +1,14 @@
 """A family of rebalance loops by bandwidth: the report's 25 Hz and 50 Hz loops are two of its members.
 
-Every member has the topology of tdfg.loop.preset (docs/trade.md, T-1):
+Every member has the topology of tdfg.loop.loop_preset (docs/trade.md, T-1):
 
     Fd(s) = kd / (1 + s/w_f),   kd = H_c w_b          (cross axis: precession at about -kd/H)
     Fc(s) = c s / (1 + s/w_f),  c = g_d I w_b         (same axis: nutation damping)
 
 with w_b = 2 pi bandwidth_hz the design bandwidth (the report's "25 Hz" and "50 Hz"), g_d the
 damping gain (3 for the presets), w_f = 2 pi filter_hz (1 kHz), sampled at sample_rate_hz (5 kHz)
-with delay_samples whole samples of delay. ``member(25.0, gyro)`` and ``member(50.0, gyro)`` are
-``tdfg.loop.preset("25hz"/"50hz", gyro)`` coefficient for coefficient.
+with delay_samples whole samples of delay. ``loop_family_member(25.0, gyro)`` and ``loop_family_member(50.0, gyro)`` are
+``tdfg.loop.loop_preset("25hz"/"50hz", gyro)`` coefficient for coefficient.
 
 The accepted range was found from the sampled closed-loop poles (tdfg.loop.closed_loop_poles) of
 the SDG-1: with g_d = 3, 5 kHz and no delay, the least-damped pole has damping ratio 0.05 at
@@ -32,6 +32,7 @@ from scipy.optimize import brentq
 
 from tdfg import loop as loop_mod
 from tdfg import theory
+from tdfg.errors import deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign, LoopError
 
@@ -53,7 +54,7 @@ def _check_range(key: str, value: float, lo: float, hi: float) -> None:
         raise LoopFamilyError(f"{key}: must lie in [{lo:g}, {hi:g}], got {value!r}")
 
 
-def member(
+def loop_family_member(
     bandwidth_hz: float,
     gyro: Gyro,
     damping_gain: float = DEFAULT_DAMPING_GAIN,
@@ -94,7 +95,7 @@ def member(
     Returns
     -------
     LoopDesign
-        The member; ``member(25.0, gyro)`` is ``tdfg.loop.preset("25hz", gyro)``.
+        The member; ``loop_family_member(25.0, gyro)`` is ``tdfg.loop.loop_preset("25hz", gyro)``.
 
     Raises
     ------
@@ -190,7 +191,7 @@ def compensated(
     (phase margin), lead_zero_hz > lead_pole_hz a lag. The damping path Fc is the family's.
     Every member is pole-checked against the gyro (tdfg.loop.check_stability: stable, damping ratio
     >= 0.05); a member that fails, or a parameter out of range, is refused (LoopFamilyError naming it)."""
-    base = member(
+    base = loop_family_member(
         bandwidth_hz,
         gyro,
         damping_gain,
@@ -221,3 +222,10 @@ def compensated(
     )
     _check_poles(gyro, design, f"{design.name}: outside the stable, nutation-damped range")
     return design
+
+
+_RENAMED = {"member": "loop_family_member"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

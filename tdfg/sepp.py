@@ -6,7 +6,7 @@ transfer rows h_a, h_b is <a b> = integral Re(h_a S h_b^H) dw (as tdfg.errormode
 
 Rows of the result (docs/system.md):
 
-* sensor level: each gyro's rectified drift per mechanism (tdfg.errormodel.terms with the density
+* sensor level: each gyro's rectified drift per mechanism (tdfg.errormodel.error_terms with the density
   taken into its case axes), mapped to the vehicle axis it supplies;
 * system level, attitude: the drift of the computed frame from rectification in the strapdown
   computation, 1/2 <phi x w> over the gyros' indicated rates (Sy-2): `undetected_coning` (the
@@ -33,7 +33,7 @@ from tdfg import errormodel, strapdown
 from tdfg import loop as loop_mod
 from tdfg.environment import Environment, Spectrum, band_loss
 from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
-from tdfg.errors import TdfgValueError
+from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
 from tdfg.units import DEG_HR_PER_RAD_S, UG_PER_M_S2
@@ -335,7 +335,7 @@ class Prediction:
 
 
 def sensor_level(system: System, spectrum: Spectrum, gravity_m_s2=None) -> dict[str, np.ndarray]:
-    """Each gyro's errormodel.terms drift with the spectrum in its case axes, mapped to the vehicle
+    """Each gyro's errormodel.error_terms drift with the spectrum in its case axes, mapped to the vehicle
     axes it supplies (Sy-1).
 
     Parameters
@@ -356,7 +356,7 @@ def sensor_level(system: System, spectrum: Spectrum, gravity_m_s2=None) -> dict[
     g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, float)
     for mg in system.gyros:
         r = mg.matrix()
-        res = errormodel.terms(
+        res = errormodel.error_terms(
             mg.gyro,
             mg.loop,
             spectrum=spectrum.transformed(motion_rotation(r)),
@@ -384,7 +384,7 @@ def band_fractions(system: System, spectrum: Spectrum) -> list[tuple[str, np.nda
     ]
 
 
-def predict(
+def predict_system_errors(
     system: System, spectrum: Spectrum, title: str = "", *, lines: bool = False, allow_band_loss: bool = False
 ) -> Prediction:
     """The SEPP table (the report's Table 5.2-2) for a vibration spectrum.
@@ -427,7 +427,7 @@ def predict(
 def predict_environment(
     system: System, env: Environment, title: str = "", lines: bool = True, allow_band_loss: bool = False
 ) -> Prediction:
-    """predict() for an environment on its own grid (Environment.spectrum).
+    """predict_system_errors() for an environment on its own grid (Environment.spectrum).
 
     Parameters
     ----------
@@ -451,4 +451,11 @@ def predict_environment(
     SeppError
         as predict.
     """
-    return predict(system, env.spectrum(), title, lines=lines, allow_band_loss=allow_band_loss)
+    return predict_system_errors(system, env.spectrum(), title, lines=lines, allow_band_loss=allow_band_loss)
+
+
+_RENAMED = {"predict": "predict_system_errors"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tdfg.errors import TdfgValueError
+from tdfg.errors import TdfgValueError, deprecated_alias
 
 
 class StrapdownError(TdfgValueError):
@@ -175,7 +175,7 @@ class StrapdownResult:
         return self.velocity_increments_m_s.sum(axis=0) / (m * self.update_interval_s)
 
 
-def run(
+def compute_strapdown(
     dtheta_rad: np.ndarray,
     dv_m_s: np.ndarray | None,
     sub_interval_s: float,
@@ -291,3 +291,10 @@ def classical_coning_drift(
     exact = rotation_vector_from_quat(quat_multiply(quat_conjugate(q[:-1]), q[1:]))
     err_ref = rotate(q[:-1], phi - exact)
     return float(err_ref[:, 0].mean() / (samples * t))
+
+
+_RENAMED = {"run": "compute_strapdown"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

@@ -31,7 +31,7 @@ from tdfg import errormodel, sepp, strapdown, tomlfile, units
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
-from tdfg.errors import TdfgValueError
+from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.model import ModelOptions
 
 PRESETS = ("sdg1", "sdg1_table")
@@ -139,10 +139,10 @@ def load_system(
                 raise err(f"{key}.supplies[{j}]: name the vehicle axis without a sign, got {v!r}")
             supplies.append(a)
         e = tomlfile.section(key, _GyroEntry, t, err)
-        g = gyro_mod.load(_resolve(e.gyro, gyro_mod.PRESETS, base))
+        g = gyro_mod.load_gyro(_resolve(e.gyro, gyro_mod.PRESETS, base))
         lp_spec = loop_override if loop_override is not None else _resolve(e.loop, loop_mod.PRESETS, base)
         a_sf = e.scale_factor_asymmetry if asymmetry is None else asymmetry
-        lp = loop_mod.load(lp_spec, g, scale_factor_asymmetry=a_sf)
+        lp = loop_mod.load_loop(lp_spec, g, scale_factor_asymmetry=a_sf)
         try:
             gyros.append(sepp.MountedGyro(g, lp, r, tuple(supplies)))
         except sepp.SeppError as exc:
@@ -225,13 +225,13 @@ def in_case_axes(motion: mo.Motion, mg: sepp.MountedGyro) -> mo.Motion:
 
 def predict_lines(system: sepp.System, motion: mo.Motion, title: str = "") -> sepp.Prediction:
     """The SEPP rows for a deterministic motion with lines (a realisation): each gyro's
-    errormodel.terms over the motion in its case axes (with gravity), and the system-level means of
+    errormodel.error_terms over the motion in its case axes (with gravity), and the system-level means of
     the line spectra (1/2) U U^H."""
     sensor: dict[str, np.ndarray] = {}
     g_v = np.asarray(system.gravity_m_s2, float)
     for mg in system.gyros:
         r = mg.matrix()
-        res = errormodel.terms(mg.gyro, mg.loop, in_case_axes(motion, mg), gravity_m_s2=tuple(r.T @ g_v))
+        res = errormodel.error_terms(mg.gyro, mg.loop, in_case_axes(motion, mg), gravity_m_s2=tuple(r.T @ g_v))
         for key, name in sepp.SENSOR_NAMES.items():
             row = sensor.setdefault(name, np.zeros(3))
             for a in mg.supplies:
@@ -283,7 +283,7 @@ class SystemRun:
         }
 
 
-def simulate(
+def simulate_system(
     system: sepp.System,
     realisation,
     settle_s: float | None = None,
@@ -379,8 +379,8 @@ def simulate(
     assert t_end is not None
     dv = realisation.interval_means(t_end, t_sub)[:, 3:] * t_sub
     duration = n_use * t_sub
-    comp = strapdown.run(ind_v, dv, t_sub, cp.samples)
-    truth = strapdown.run(true_v, dv, t_sub, cp.samples)
+    comp = strapdown.compute_strapdown(ind_v, dv, t_sub, cp.samples)
+    truth = strapdown.compute_strapdown(true_v, dv, t_sub, cp.samples)
     total = strapdown.attitude_error_rad(truth.quaternions[-1], comp.quaternions[-1]) / duration
     sensor = (ind_v - true_v).sum(axis=0) / duration
     accel = (comp.velocity_increments_m_s - truth.velocity_increments_m_s).sum(axis=0) / duration
@@ -469,10 +469,10 @@ def plan_simulation(
     max_steps: float | None = None,
     key: str = "period_s",
 ) -> env_mod.Followable:
-    """What simulate would take, checked before any of it (or a prediction) starts: the physics
+    """What simulate_system would take, checked before any of it (or a prediction) starts: the physics
     steps of every gyro (tdfg.sim.check_run_length), the realisation's memory and band
     (tdfg.environment.followable at the computer's rate); whether the system and the period are
-    simulable is check_simulable's (simulate calls it too).
+    simulable is check_simulable's (simulate_system calls it too).
 
     Parameters
     ----------
@@ -551,3 +551,10 @@ def comparison(ensemble: sepp.Prediction, lines: sepp.Prediction, run: SystemRun
         },
         "table": "\n".join(text),
     }
+
+
+_RENAMED = {"simulate": "simulate_system"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

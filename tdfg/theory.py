@@ -10,7 +10,7 @@ Two levels of theory:
 
 Notation: N spin rate (rad/s) about +z; case-frame tilt theta = theta_x + i theta_y; the shaft
 frame turns by N t relative to the case, so theta = exp(i N t) phi (phi: shaft-frame tilt).
-Every function takes a validated gyro (tdfg.gyro.load / Gyro.replace) and, where it depends on
+Every function takes a validated gyro (tdfg.gyro.load_gyro / Gyro.replace) and, where it depends on
 the spin rate, an optional ``spin_rate_rad_s`` (None: the gyro's nominal rate); a non-finite
 spin rate is refused (TheoryError), as is a gyro no spin rate tunes. SI units throughout.
 """

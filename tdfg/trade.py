@@ -33,7 +33,7 @@ import numpy as np
 from tdfg import environment as env_mod
 from tdfg import errormodel, files, loopfamily, sepp, theory
 from tdfg import loop as loop_mod
-from tdfg.errors import TdfgError, TdfgValueError
+from tdfg.errors import TdfgError, TdfgValueError, deprecated_alias
 from tdfg.gyro import MAX_GIMBALS, Gyro
 from tdfg.loop import LINEAR_TILT_RAD
 from tdfg.units import DEG_HR_PER_RAD_S
@@ -94,7 +94,7 @@ def build(base: Gyro, values: dict[str, float]) -> tuple[Gyro, loop_mod.LoopDesi
         raise TradeError(f"gimbals: must be a whole number, got {n!r}")
     g = base if int(n) == base.gimbal.count else base.with_gimbal_count(int(n))
     tuned = g.replace(motor={"spin_rate_rad_s": theory.tuned_speed_averaged_rad_s(g)})
-    loop = loopfamily.member(
+    loop = loopfamily.loop_family_member(
         v["bandwidth_hz"], tuned, v["damping_gain"], scale_factor_asymmetry=v["asymmetry"], check=False
     )
     running = tuned
@@ -232,7 +232,7 @@ def check_sweep(axes: Mapping[str, Sequence[float]], fixed: dict[str, float], ma
         raise TradeError(f"manoeuvre_rate_rad_s: must be a finite rate >= 0, got {m!r}")
 
 
-def sweep(
+def trade_sweep(
     environment: env_mod.Environment,
     gyro: Gyro,
     axes: Mapping[str, Sequence[float]],
@@ -259,7 +259,7 @@ def sweep(
         the steady vehicle rate, rad/s, >= 0, added to the vibration's deflection (deflection_rad):
         a point is feasible when the deflection stays within LINEAR_TILT_RAD.
     lines : bool, optional
-        the environment's peaks as lines in the sensor level (tdfg.sepp.predict; the default, as
+        the environment's peaks as lines in the sensor level (tdfg.sepp.predict_system_errors; the default, as
         ``tdfg sepp``); False: all of the spectrum Gaussian.
     allow_band_loss : bool, optional
         accept a spectrum whose grid keeps less than 1 - MATERIAL_LOSS of a channel's variance.
@@ -483,3 +483,10 @@ def values_from_spec(spec: str) -> list[float]:
         raise
     except ValueError:
         raise TradeError(f"values {spec!r}: expected LO:HI:N[:log] or a comma list of numbers") from None
+
+
+_RENAMED = {"sweep": "trade_sweep"}  # former names, deprecated: one name per function
+
+
+def __getattr__(name: str):
+    return deprecated_alias(__name__, globals(), _RENAMED, name)

@@ -3,7 +3,7 @@
 One gyro (gyro 1, case = vehicle) in one periodic realisation of the environment that its loop can
 follow (tdfg.environment.realise_followable), simulated in closed loop (tdfg.closedloop) over
 exactly one period after settling, against the closed-form drift of the same realisation's lines
-(tdfg.errormodel.terms on VibrationMotion.lines). Each task is a frozen, picklable dataclass and
+(tdfg.errormodel.error_terms on VibrationMotion.lines). Each task is a frozen, picklable dataclass and
 ``run_multibody`` a module-level function, so tasks can be fanned out to worker processes.
 """
 
@@ -88,7 +88,7 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     settle = math.ceil(cl.default_settle_s / loop.sample_period_s) * loop.sample_period_s
     res = cl.run(motion, period, settle_s=settle)
     sim = res.stats.mean_drift_rad_s * DEG_HR_PER_RAD_S
-    terms = errormodel.terms(g, loop, motion, gravity_m_s2=options.gravity_m_s2)
+    terms = errormodel.error_terms(g, loop, motion, gravity_m_s2=options.gravity_m_s2)
     per = {k: (t.drift_rad_s * DEG_HR_PER_RAD_S).tolist() for k, t in terms.items() if k != "loop_lag"}
     pred = np.sum([t.drift_rad_s for k, t in terms.items() if k != "loop_lag"], axis=0) * DEG_HR_PER_RAD_S
     scale = max(float(np.max(np.abs(pred))), 1e-12)

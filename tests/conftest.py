@@ -9,7 +9,7 @@ from tdfg import gyro as gyro_mod
 
 @pytest.fixture(scope="session")
 def sdg1() -> gyro_mod.Gyro:
-    return gyro_mod.load("sdg1")
+    return gyro_mod.load_gyro("sdg1")
 
 
 @pytest.fixture(scope="session")

@@ -91,3 +91,40 @@ def test_no_public_name_shadows_a_submodule():
     for name in tdfg.__all__:
         if importlib.util.find_spec(f"tdfg.{name}") is not None:
             assert getattr(tdfg, name) is importlib.import_module(f"tdfg.{name}"), name
+
+
+FORMER_NAMES = [
+    ("tdfg.gyro", "load", "load_gyro"),
+    ("tdfg.loop", "load", "load_loop"),
+    ("tdfg.loop", "preset", "loop_preset"),
+    ("tdfg.loopfamily", "member", "loop_family_member"),
+    ("tdfg.errormodel", "terms", "error_terms"),
+    ("tdfg.crosscheck", "run_all", "cross_check"),
+    ("tdfg.strapdown", "run", "compute_strapdown"),
+    ("tdfg.sepp", "predict", "predict_system_errors"),
+    ("tdfg.system", "simulate", "simulate_system"),
+    ("tdfg.trade", "sweep", "trade_sweep"),
+]
+
+
+@pytest.mark.parametrize(("module", "old", "new"), FORMER_NAMES)
+def test_one_name_per_function_and_former_names_deprecated(module, old, new):
+    """The public name is the module's own (tdfg.X is tdfg.module.X); the former module name is the
+    same function with a DeprecationWarning that names the current one; nothing else answers."""
+    import importlib
+
+    mod = importlib.import_module(module)
+    public = getattr(tdfg, new)
+    assert public is getattr(mod, new) and public.__name__ == new
+    with pytest.warns(DeprecationWarning, match=f"use {module}.{new}"):
+        assert getattr(mod, old) is public
+    with pytest.raises(AttributeError, match="no attribute"):
+        getattr(mod, old + "_nothing")
+
+
+def test_every_public_function_has_its_own_name():
+    """python-control style: every exported function's __name__ is its public name."""
+    for name in tdfg.__all__:
+        obj = getattr(tdfg, name)
+        if callable(obj) and not isinstance(obj, type) and hasattr(obj, "__name__"):
+            assert obj.__name__ == name, (name, obj.__name__)

@@ -1,6 +1,6 @@
 """tdfg.calibrate: the SEPP rows as linear functionals of the CSD, and the semidefinite fit.
 
-The map is checked against sepp.predict on the ch46c preset's own grid (both loops); the fit by a
+The map is checked against sepp.predict_system_errors on the ch46c preset's own grid (both loops); the fit by a
 round trip (a table printed from a known environment on the support is reproduced within its
 printed precision by the environment calibrate writes, read back through the CSV loader) and by a
 table that is impossible by construction (a pseudo-coning z entry of the sign the model cannot
@@ -24,7 +24,7 @@ def test_linear_map_reproduces_sepp_on_the_ch46c_grid(loop):
     sysd = system_mod.load_system("sdg1", loop_override=loop)
     grid = env.grid_rad_s()
     spectra = env.csd_hz(grid / (2 * math.pi)) / (2 * math.pi)
-    pred = sepp.predict(sysd, env.spectrum())
+    pred = sepp.predict_system_errors(sysd, env.spectrum())
     vals = cal.apply_map(cal.grid_map(sysd, grid), spectra)
     checked = 0
     for block, rows in (
@@ -70,7 +70,7 @@ def test_round_trip_of_a_table_printed_from_a_known_environment(tmp_path):
     # the written file, read back as any environment is, and predicted as `tdfg sepp` does
     path = cal.write_environment(tmp_path / "fit.csv", res, "round trip")
     env = environment.load_environment(str(path))
-    pred = sepp.predict(sysd, env.spectrum())
+    pred = sepp.predict_system_errors(sysd, env.spectrum())
     rows = {"sensor": pred.sensor_drift_rad_s, "system": pred.system_drift_rad_s, "accel": pred.system_accel_m_s2}
     for e in table.entries:
         if e.key in [k.split(".") for k in res.structural]:
@@ -146,7 +146,7 @@ def test_the_ch46c_table_preset_reproduces_table_5_2_2_with_its_system():
     table = cal.load_table("report_5_2_2")
     worst = {}
     for name in ("sdg1_table", "sdg1"):
-        pred = sepp.predict(system_mod.load_system(name), env.spectrum())
+        pred = sepp.predict_system_errors(system_mod.load_system(name), env.spectrum())
         rows = {"sensor": pred.sensor_drift_rad_s, "system": pred.system_drift_rad_s, "accel": pred.system_accel_m_s2}
         excess = []
         for e in table.entries:

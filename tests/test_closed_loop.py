@@ -16,7 +16,7 @@ from tdfg.sim import SimulationError
 
 @pytest.fixture(scope="module")
 def loop25(sdg1):
-    return loop_mod.preset("25hz", sdg1)
+    return loop_mod.loop_preset("25hz", sdg1)
 
 
 @pytest.fixture(scope="module")
@@ -48,13 +48,13 @@ def test_second_order_scale_factor(sdg1, loop_name):
     pole (e^-12 of it) still leaves -1.9e-7 of scale factor over 0.1 s in the 50 Hz loop, -1.5e-9
     after twice that. Each rate within 10 % of the term plus 3e-8 (measured at every rate: +1.8 % in
     the 25 Hz loop, +0.3 ... +0.4 % in the 50 Hz loop), and the W^2 coefficient within 10 %."""
-    lp = loop_mod.preset(loop_name, sdg1)
+    lp = loop_mod.loop_preset(loop_name, sdg1)
     cl = ClosedLoop(sdg1, lp, output_rate_hz=1000.0)
     sim, model = {}, {}
     for w_ in (0.1, 0.3, 0.5):
         motion = ConstantRate((w_, 0.0, 0.0))
         sim[w_] = cl.run(motion, duration_s=0.1, settle_s=2 * cl.default_settle_s).stats.scale_factor_error[0]
-        model[w_] = errormodel.terms(sdg1, lp, motion, only=("spin_load",))["spin_load"].drift_rad_s[0] / w_
+        model[w_] = errormodel.error_terms(sdg1, lp, motion, only=("spin_load",))["spin_load"].drift_rad_s[0] / w_
         assert abs(sim[w_] - model[w_]) <= 0.1 * abs(model[w_]) + 3e-8, (w_, sim[w_], model[w_])
     b_sim = (sim[0.5] - sim[0.3]) / (0.5**2 - 0.3**2)
     b_model = (model[0.5] - model[0.3]) / (0.5**2 - 0.3**2)
@@ -108,7 +108,7 @@ def test_angular_acceleration_sensitivity(sdg1):
     assert abs(expected / rotor_only - 1) > 0.04
     alpha = 0.2  # rad/s^2; the rate reaches 0.04 rad/s, where nonlinear terms are below 1e-3
     ramp = Sampled(np.array([0.0, 1.0]), np.array([[0.0, 0, 0], [alpha, 0, 0]]), np.zeros((2, 3)))
-    cl = ClosedLoop(g, loop_mod.preset("25hz", g), output_rate_hz=5000.0)
+    cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), output_rate_hz=5000.0)
     drift = cl.run(ramp, duration_s=0.1).stats.mean_drift_rad_s
     assert drift[1] / alpha == pytest.approx(expected, rel=5e-3)
     kd = cl.loop.fd_num[0]
@@ -136,9 +136,9 @@ def test_torquer_asymmetry_rectifies(sdg1):
     a, w_amp, freq = 50e-6, 0.5, 4.0
     drift = {}
     for asym in (0.0, a):
-        cl = ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=asym))
+        cl = ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=asym))
         drift[asym] = cl.run(AngularSine("x", w_amp, freq), duration_s=0.5).stats.mean_drift_rad_s
-    g = loop_mod.closed_loop_response(sdg1, loop_mod.preset("25hz", sdg1), freq)
+    g = loop_mod.closed_loop_response(sdg1, loop_mod.loop_preset("25hz", sdg1), freq)
     predicted = -(a / math.pi) * abs(g[0, 0]) * w_amp
     assert drift[a][0] - drift[0.0][0] == pytest.approx(predicted, rel=0.05)
 
@@ -149,15 +149,15 @@ def test_unstable_and_underdamped_loops_are_refused(sdg1, loop25):
     with pytest.raises(LoopError, match=r"unstable: closed-loop pole at s = .*Hz"):
         ClosedLoop(sdg1, pure_cross)
     with pytest.raises(LoopError, match="unstable"):
-        ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, delay_samples=5))
+        ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, delay_samples=5))
     with pytest.raises(LoopError, match="under-damped"):
-        ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, min_damping_ratio=0.6))
+        ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, min_damping_ratio=0.6))
     with pytest.raises(LoopError, match="improper"):
         LoopDesign("d", (1.0, 0.0), (1.0,), (0.0,), (1.0,))
     with pytest.raises(LoopError, match="whole number of physics steps"):
-        ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, sample_rate_hz=3333.0))
+        ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, sample_rate_hz=3333.0))
     with pytest.raises(LoopError, match="unknown preset"):
-        loop_mod.preset("100hz", sdg1)
+        loop_mod.loop_preset("100hz", sdg1)
 
 
 def test_divergence_stops_with_time_and_state(sdg1, loop25):
@@ -223,7 +223,7 @@ def test_torquer_saturation_clips_the_applied_torque(sdg1):
     """With the torquer limited to H_c x 0.05 rad/s, a 0.1 rad/s case rate cannot be rebalanced: the
     applied torque stays at the limit, the rotor runs away, and the run stops with its state."""
     hc = theory.scale_factor_n_m_s(sdg1)
-    cl = ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1, saturation_n_m=0.05 * hc))
+    cl = ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, saturation_n_m=0.05 * hc))
     with pytest.raises(SimulationError, match="diverged"):
         cl.run(ConstantRate((0.1, 0.0, 0.0)), duration_s=2.0, settle_s=0.0)
     applied = cl.sim.data.ctrl[cl.sim.h.torquer_actuators]
@@ -247,7 +247,7 @@ def test_speed_loop_starts_in_its_steady_state(sdg1):
     assert followed_spin_axis_rate_at_start(motion, wb) == pytest.approx(np.real(ts * -1j * a))
     ramp = RateRamp((0.0, 0.0, 2.0), 0.5) + ConstantRate((0.0, 0.0, 0.3))  # W_z(0) = 0.3 - 1.0
     assert followed_spin_axis_rate_at_start(ramp, wb) == pytest.approx(-0.7 - 2.0 / wb)
-    cl = ClosedLoop(g, loop_mod.preset("25hz", g), ModelOptions(platform="driven"))
+    cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), ModelOptions(platform="driven"))
     res = cl.run(motion, 0.1)
     t_end = res.settle_s + 0.1
     spin_rel = float(cl.sim.data.qvel[cl.sim.h.spin_dof])  # the shaft's rate relative to the case
@@ -311,7 +311,7 @@ def test_system_path_follows_the_predicted_increment_transfer(sdg1, loop_name, f
     100 Hz on the 50 Hz loop 1.27e-4 and 0.0185 deg at 2e-5 s, 3.5e-5 and 0.0047 deg at 1e-5 s)."""
     from tdfg import sepp
 
-    lp = loop_mod.preset(loop_name, sdg1)
+    lp = loop_mod.loop_preset(loop_name, sdg1)
     a, b, f = _increment_transfer(sdg1, lp, f_hz, timestep_s)
     g = sum(sepp.case_transfers(sdg1, lp, np.array([2 * math.pi * f])).values())[0]  # all parts: G
     q = a / g[0, 0]
@@ -326,7 +326,7 @@ def test_steady_deflection_under_a_constant_rate(sdg1, loop_name):
     (tdfg.loop.steady_deflection, docs/trade.md T-3): 6.4e-4 rad at 0.1 rad/s in the 25 Hz loop.
     The last 10 ms of a 50 ms run after the default settling, against the simulated case's rate:
     within 1e-6 of the deflection measured (25 and 50 Hz loops, x and y), held to 1e-5."""
-    lp = loop_mod.preset(loop_name, sdg1)
+    lp = loop_mod.loop_preset(loop_name, sdg1)
     cl = ClosedLoop(sdg1, lp, output_rate_hz=1000.0)
     for rate in ((0.1, 0.0, 0.0), (0.0, -0.05, 0.0)):
         a = cl.run(ConstantRate(rate), duration_s=0.05, record=True).arrays()

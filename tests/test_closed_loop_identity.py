@@ -37,26 +37,28 @@ def _driven_noisy(g):
             "seed": 7,
         }
     )
-    lp = loop_mod.preset("25hz", g, delay_samples=1, scale_factor_asymmetry=0.01)
+    lp = loop_mod.loop_preset("25hz", g, delay_samples=1, scale_factor_asymmetry=0.01)
     cl = ClosedLoop(g, lp, output_rate_hz=1000.0)
     return cl.run(AngularSine("x", 0.05, 20.0), duration_s=0.01, settle_s=0.004, record=True)
 
 
 def _quasi_static(g):
     g = g.replace(rotor={"compliance_m_per_n": (2e-7, 3e-7, 1e-6)})
-    cl = ClosedLoop(g, loop_mod.preset("50hz", g), ModelOptions(platform="driven", compliance_model="quasi_static"))
+    cl = ClosedLoop(
+        g, loop_mod.loop_preset("50hz", g), ModelOptions(platform="driven", compliance_model="quasi_static")
+    )
     return cl.run(LinearSine("y", 1e-4, 30.0), duration_s=0.01, settle_s=0.002, record=True)
 
 
 def _sprung(g):
     g = g.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
-    cl = ClosedLoop(g, loop_mod.preset("25hz", g), ModelOptions(platform="driven", compliance_model="sprung"))
+    cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), ModelOptions(platform="driven", compliance_model="sprung"))
     return cl.run(ConstantRate((0.05, -0.02, 0.01)), duration_s=0.01, settle_s=0.0, record=True)
 
 
 def _saturated_free(g):
     hc = theory.scale_factor_n_m_s(g)
-    lp = loop_mod.preset("25hz", g, saturation_n_m=0.005 * hc)
+    lp = loop_mod.loop_preset("25hz", g, saturation_n_m=0.005 * hc)
     cl = ClosedLoop(g, lp, ModelOptions(platform="free"), output_rate_hz=5000.0)
     return cl.run(ConstantRate((0.1, 0.0, 0.0)), duration_s=0.006, settle_s=0.0, record=True)
 

@@ -29,7 +29,7 @@ def _prediction(loop: str) -> sepp.Prediction:
     """`tdfg sepp --env ch46c --loop LOOP`'s prediction (the peaks as lines)."""
     env = environment.load_environment("ch46c")
     system = sy.load_system("sdg1", loop_override=loop)
-    return sepp.predict(system, env.spectrum(), title=sy.describe(system), lines=True)
+    return sepp.predict_system_errors(system, env.spectrum(), title=sy.describe(system), lines=True)
 
 
 def _sensor(loop: str, row: str) -> np.ndarray:
@@ -62,7 +62,9 @@ def _gaussian_reading() -> str:
 
 
 def _tuned_speed() -> str:
-    return f"tuned speed, analytic (exact linear): {theory.tuned_speed_exact_rad_s(gyro_mod.load('sdg1')):.4f} rad/s"
+    return (
+        f"tuned speed, analytic (exact linear): {theory.tuned_speed_exact_rad_s(gyro_mod.load_gyro('sdg1')):.4f} rad/s"
+    )
 
 
 @functools.cache
@@ -73,9 +75,9 @@ def _lab_unbalanced_closed_forms() -> np.ndarray:
     from tdfg.lab import multiposition as mp
     from tdfg.lab import station as st
 
-    g = gyro_mod.load(str(ROOT / "docs/lab_unbalanced.toml"))
+    g = gyro_mod.load_gyro(str(ROOT / "docs/lab_unbalanced.toml"))
     station, pos = st.Station(), mp.positions("full")
-    loop = loop_mod.preset("25hz", g)
+    loop = loop_mod.loop_preset("25hz", g)
     drift = np.array([mp.predicted_drift(g, loop, station, p) for p in pos])
     return mp.fit(mp.design_matrix(station, pos), drift).coefficients * DEG_HR_PER_RAD_S
 
@@ -84,7 +86,7 @@ def _lab_anisoelastic_hc() -> str:
     from tdfg.lab import multiposition as mp
     from tdfg.lab import station as st
 
-    g = gyro_mod.load(str(ROOT / "docs/lab_unbalanced.toml"))
+    g = gyro_mod.load_gyro(str(ROOT / "docs/lab_unbalanced.toml"))
     d = mp.explicit(g, st.Station())["anisoelastic_rad_s_per_g2"] * DEG_HR_PER_RAD_S
     return f"(0.8 % above the rotor's H): {d:.5f}"
 
@@ -102,20 +104,20 @@ def _lab_sdg1_25hz() -> tuple[float, float]:
     from tdfg import loop as loop_mod
     from tdfg.lab import ratetable
 
-    g = gyro_mod.load("sdg1")
-    loop = loop_mod.preset("25hz", g)
+    g = gyro_mod.load_gyro("sdg1")
+    loop = loop_mod.loop_preset("25hz", g)
     return ratetable.full_scale_rad_s(g, loop), loopfamily.closed_loop_bandwidth_hz(g, loop)
 
 
 def _lab_arw() -> str:
     """N = sqrt(S/2)/H_c for torquer and rotor torque densities 1e-14 N^2 m^2/Hz each, deg/sqrt(hr)."""
-    n = math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(gyro_mod.load("sdg1"))
+    n = math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(gyro_mod.load_gyro("sdg1"))
     return f"0.00351 deg/√hr on x and y against {math.degrees(n) * 60:.5f}"
 
 
 def _gimbal_anisoinertia_share(scale: float) -> float:
     """(H_c/N - I)/(C_r - A_r) - 1 = sum(C_g - B_g)/2 / (C_r - A_r), gimbal inertias x scale, SDG-1."""
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     r, gb = g.rotor, g.gimbal
     return (
         scale
@@ -133,16 +135,16 @@ def _spin_load_scale_factor(loop: str, rate_rad_s: float) -> float:
     from tdfg import loop as loop_mod
     from tdfg.motion import ConstantRate
 
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     motion = ConstantRate((rate_rad_s, 0.0, 0.0))
-    term = errormodel.terms(g, loop_mod.preset(loop, g), motion, only=("spin_load",))["spin_load"]
+    term = errormodel.error_terms(g, loop_mod.loop_preset(loop, g), motion, only=("spin_load",))["spin_load"]
     return float(term.drift_rad_s[0]) / rate_rad_s
 
 
 def _tilt_precession() -> tuple[str, str]:
     """docs/relations.md: N θ0²/4 at 1e-4 rad, and the precession the measured tuned-speed shift
     −7.9 θ0² (docs/theory.md, checked against the benchmark above) gives: 7.9 N dp/dN θ0²."""
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     n = theory.tuned_speed_exact_rad_s(g)
     eps = 1e-4
     dp_dn = (theory.precession_rate_rad_s(g, n * (1 + eps)) - theory.precession_rate_rad_s(g, n * (1 - eps))) / (
@@ -311,7 +313,7 @@ def _trade_optimum(env_name: str) -> tuple[float, float]:
     the bandwidth) and evaluated there alone."""
     spectrum = _tabulated(env_name)
     bws = np.geomspace(3.0, 200.0, 100)
-    sdg1 = gyro_mod.load("sdg1")
+    sdg1 = gyro_mod.load_gyro("sdg1")
 
     def system(i):
         return sepp.default_system(*trade.build(sdg1, {"bandwidth_hz": float(bws[i])}))
@@ -375,7 +377,7 @@ def _tabulated(env_name: str):
 def _trade_rows_rad_s(env_name: str, bandwidth_hz: float) -> dict:
     """trade.mechanisms of the trade's point at one design bandwidth (rad/s, vehicle x y z)."""
     spectrum = _tabulated(env_name)
-    system = sepp.default_system(*trade.build(gyro_mod.load("sdg1"), {"bandwidth_hz": bandwidth_hz}))
+    system = sepp.default_system(*trade.build(gyro_mod.load_gyro("sdg1"), {"bandwidth_hz": bandwidth_hz}))
     return trade.mechanisms(system, spectrum)
 
 
@@ -391,8 +393,8 @@ def _trade_point(env_name: str, bandwidth_hz: float) -> dict[str, float]:
 def _damping(bandwidth_hz: float) -> float:
     from tdfg import loopfamily
 
-    g = gyro_mod.load("sdg1")
-    return loopfamily.least_damping_ratio(g, loopfamily.member(bandwidth_hz, g))
+    g = gyro_mod.load_gyro("sdg1")
+    return loopfamily.least_damping_ratio(g, loopfamily.loop_family_member(bandwidth_hz, g))
 
 
 TRADE_MD = (
@@ -523,7 +525,7 @@ def test_theory_md_two_gimbal_wobble_is_current():
     from tdfg import measure
     from tdfg.sim import Simulation
 
-    sdg1 = gyro_mod.load("sdg1")
+    sdg1 = gyro_mod.load_gyro("sdg1")
     split = sdg1.replace(rotor={"polar_inertia_kg_m2": 1.95 * sdg1.rotor.transverse_inertia_kg_m2})
 
     def band(g, tilt):
@@ -624,24 +626,24 @@ def test_trade_md_loop_family_figures_are_current():
     from tdfg import loop as loop_mod
     from tdfg import loopfamily as lf
 
-    g = gyro_mod.load("sdg1")
+    g = gyro_mod.load_gyro("sdg1")
     doc = _text("docs/trade.md").replace("\n", " ")
     bw25 = _lab_sdg1_25hz()[1]
-    bw50 = loopfamily.closed_loop_bandwidth_hz(g, loop_mod.preset("50hz", g))
+    bw50 = loopfamily.closed_loop_bandwidth_hz(g, loop_mod.loop_preset("50hz", g))
     assert f'−3 dB at {bw25:.1f} Hz for the "25 Hz" loop, {bw50:.1f} Hz for the "50 Hz" one' in doc
     c5 = lf.compensated(25.0, g, 3.0, integral_hz=5.0)
     c20 = lf.compensated(25.0, g, 3.0, integral_hz=20.0)
     m = {
-        "m25": lf.least_damping_ratio(g, lf.member(25.0, g)),
+        "m25": lf.least_damping_ratio(g, lf.loop_family_member(25.0, g)),
         "c5": lf.least_damping_ratio(g, c5),
         "c20": lf.least_damping_ratio(g, c20),
-        "m50_1": lf.least_damping_ratio(g, lf.member(50.0, g, 1.0)),
+        "m50_1": lf.least_damping_ratio(g, lf.loop_family_member(50.0, g, 1.0)),
     }
     assert f"design 25 Hz, g_d = 3: −3 dB {bw25:.1f} Hz, least damping {m['m25']:.3f}" in doc
     assert f"integral 23.6 Hz, {m['c5']:.3f}; with 20 Hz " in doc
     assert f"{loopfamily.closed_loop_bandwidth_hz(g, c20):.1f} Hz, {m['c20']:.3f}" in doc
     assert f"damping {m['m50_1']:.3f}" in doc
-    m50_1 = lf.member(50.0, g, 1.0)
+    m50_1 = lf.loop_family_member(50.0, g, 1.0)
     system_md = _text("docs/system.md")
     bw50_1 = loopfamily.closed_loop_bandwidth_hz(g, m50_1)
     row = f"| design | bw50_g1 (best) | 50 | 1 | — | — | {bw50_1:.1f} | {m['m50_1']:.3f} |"
@@ -655,7 +657,7 @@ def test_trade_md_loop_family_figures_are_current():
     re_, im, zeta = (float(x) for x in pole.groups())
     assert f"(a pole at −{-re_:.2f} + {im:.1f}i rad/s, {im / (2 * math.pi):.1f} Hz, damped {zeta:.3f})" in doc
     with pytest.raises(lf.LoopFamilyError, match="unstable"):
-        lf.member(100.0, g, 8.0)  # "g_d = 8 fails at 100 Hz"
+        lf.loop_family_member(100.0, g, 8.0)  # "g_d = 8 fails at 100 Hz"
 
 
 def _printed(value: float, like: str) -> str:
@@ -683,7 +685,7 @@ def test_system_md_strapdown_studies_are_current():
     for x in (0.5, 0.3, 0.2, 0.1, 0.05):
         n, a, t = 3, 0.02, x / omega / 3
         updates = int(20 * 2 * math.pi / x)
-        r = strapdown.run(strapdown.classical_coning_increments(a, omega, t, n * updates), None, t, n)
+        r = strapdown.compute_strapdown(strapdown.classical_coning_increments(a, omega, t, n * updates), None, t, n)
         q_true = strapdown.classical_coning_attitude(a, omega, n * t * np.arange(updates + 1))
         err = strapdown.rotation_vector_from_quat(
             strapdown.quat_multiply(r.quaternions[-1], strapdown.quat_conjugate(q_true[-1]))

@@ -421,7 +421,7 @@ def test_platform_follows_the_realisation(sdg1):
 
     env = load_environment("broadband")
     real = env.realise(0.3, 5000.0, seed=11, max_frequency_hz=300.0)
-    cl = ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1), output_rate_hz=5000.0)
+    cl = ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1), output_rate_hz=5000.0)
     res = cl.run(real.motion(), duration_s=0.3, settle_s=0.0, record=True)
     a = res.recording.arrays()
     t = a["time_s"]
@@ -485,7 +485,7 @@ def test_coarse_table_and_toml_give_the_same_prediction(tmp_path):
     system = sy.load_system("sdg1")
 
     def rows(env):
-        p = sepp.predict(system, env.spectrum())
+        p = sepp.predict_system_errors(system, env.spectrum())
         return [p.sensor_drift_rad_s, p.system_drift_rad_s, p.system_accel_m_s2]
 
     checked = 0

@@ -33,10 +33,10 @@ def test_mechanism_cross_check(check):
 def test_spectral_form_equals_deterministic_for_a_line_spectrum(sdg1):
     """A one-sided density S = (1/2) U U^H concentrated at w0 gives the deterministic mean
     (1/2) Re(a conj b): the random-motion integrals reduce to the sinusoid formulas."""
-    loop = loop_mod.preset("25hz", sdg1)
+    loop = loop_mod.loop_preset("25hz", sdg1)
     motion = AngularSine("y", 0.1, 12.0) + AngularSine("z", 0.1, 12.0, 0.3) + LinearSine("y", 1e-3, 12.0)
     g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
-    det = errormodel.terms(g, loop, motion, gravity_m_s2=(0, 0, 0))
+    det = errormodel.error_terms(g, loop, motion, gravity_m_s2=(0, 0, 0))
     comp = [c for c in errormodel.components(motion, (0, 0, 0)) if c.frequency_rad_s > 0][0]
     w0, width = comp.frequency_rad_s, 1e-3
     grid = np.linspace(w0 - width, w0 + width, 201)
@@ -44,15 +44,15 @@ def test_spectral_form_equals_deterministic_for_a_line_spectrum(sdg1):
     def density(w):  # a narrow triangle of unit area times (1/2) U U^H
         return max(0.0, 1 - abs(w - w0) / width) / width * 0.5 * np.outer(comp.phasor, np.conj(comp.phasor))
 
-    spec = errormodel.terms(g, loop, None, density=density, grid_rad_s=grid, gravity_m_s2=(0, 0, 0))
+    spec = errormodel.error_terms(g, loop, None, density=density, grid_rad_s=grid, gravity_m_s2=(0, 0, 0))
     for name in ("anisoinertia", "cross_coupling", "misalignment", "compliance"):
         np.testing.assert_allclose(spec[name].drift_rad_s, det[name].drift_rad_s, rtol=1e-4, atol=1e-15)
 
 
 def test_report_approximations_are_the_low_frequency_limits(sdg1):
     """Table 4.4-1's forms agree with the full expressions where the report says they hold."""
-    loop = loop_mod.preset("25hz", sdg1)
-    t = errormodel.terms(sdg1, loop, ConstantRate((0.0, 0.1, 0.1)))
+    loop = loop_mod.loop_preset("25hz", sdg1)
+    t = errormodel.error_terms(sdg1, loop, ConstantRate((0.0, 0.1, 0.1)))
     # anisoinertia: the report's C_r/2 vs H_c/N - I = C_r - A_r + sum (C_g - B_g)/2 of rotor + gimbals:
     # C_r = 2 A_r up to rounding, and the gimbals add 0.49 %
     np.testing.assert_allclose(
@@ -97,8 +97,8 @@ def _bilinear_ramp_drift(g, loop_name: str, accel_rad_s2: float, wx: float = 0.1
     k, j, cp = theory.spring_rate_n_m_per_rad(g, n), theory.tuning_inertia_kg_m2(g), hc / n
     wb = 2 * math.pi * g.motor.speed_loop_bandwidth_hz
     wl, wf = 2 * math.pi * loop_mod.PRESET_BANDWIDTH_HZ[loop_name], 2 * math.pi * 1000.0
-    kd, c = hc * wl, 3 * i * wl  # tdfg.loop.preset
-    settle = ClosedLoop(g, loop_mod.preset(loop_name, g)).default_settle_s
+    kd, c = hc * wl, 3 * i * wl  # tdfg.loop.loop_preset
+    settle = ClosedLoop(g, loop_mod.loop_preset(loop_name, g)).default_settle_s
     centre = settle + dur / 2
 
     def rhs(t, y):
@@ -133,12 +133,12 @@ def test_ramp_closed_form_solves_the_bilinear_model(sdg1, c_over_a):
     from tdfg.closedloop import ClosedLoop
     from tdfg.motion import RateRamp
 
-    loop = loop_mod.preset("25hz", g)
+    loop = loop_mod.loop_preset("25hz", g)
     centre = ClosedLoop(g, loop).default_settle_s + 0.1
     pair = []
     for a in (2.0, -2.0):
         motion = ConstantRate((0.1, 0.0, 0.0)) + RateRamp((0.0, 0.0, a), centre)
-        terms = errormodel.terms(g, loop, motion)
+        terms = errormodel.error_terms(g, loop, motion)
         pair.append(
             (_bilinear_ramp_drift(g, "25hz", a), sum(t.drift_rad_s[0] for n, t in terms.items() if n != "loop_lag"))
         )
@@ -215,11 +215,11 @@ def _line_band_env(line: bool, band: bool):
 
 def _asymmetry(gyro, lp, env, lines=True, motion=None):
     if motion is not None:
-        return errormodel.terms(gyro, lp, motion, gravity_m_s2=(0, 0, 0), only=("torquer_asymmetry",))[
+        return errormodel.error_terms(gyro, lp, motion, gravity_m_s2=(0, 0, 0), only=("torquer_asymmetry",))[
             "torquer_asymmetry"
         ].drift_rad_s
     spectrum = env.spectrum() if lines else env.spectrum().without_lines()
-    return errormodel.terms(
+    return errormodel.error_terms(
         gyro,
         lp,
         spectrum=spectrum,
@@ -233,7 +233,7 @@ def test_asymmetry_of_peaks_as_lines(sdg1):
     own one-period <|M|> is exact (benchmarks/asymmetry_lines.py: equal to the multibody's to 1e-5):
     a line within 1e-4 (the Gaussian form is 11.4 % low), a line with a band within 3 standard
     errors of the mean over 20 seeds plus 0.5 % (measured 0.1 % over 60; the Gaussian form 4.5 % low)."""
-    lp = loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=2e-4)
+    lp = loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=2e-4)
     env = _line_band_env(True, False)
     real = env.realise(1.2, 5000.0, 0, max_frequency_hz=358.0)
     own = _asymmetry(sdg1, lp, env, motion=real.motion())
@@ -264,13 +264,13 @@ def test_asymmetry_of_a_line_multibody(sdg1):
     real = env.realise(period, 5000.0, 0, max_frequency_hz=358.0)
     drifts = []
     for a in (2e-4, -2e-4):
-        lp = loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=a)
+        lp = loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=a)
         cl = ClosedLoop(sdg1, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0)), output_rate_hz=5000.0)
         arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
         n = int(round(period * 5000.0))
         drifts.append((arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period)
     sim = (drifts[0] - drifts[1]) / 2
-    pred = _asymmetry(sdg1, loop_mod.preset("25hz", sdg1, scale_factor_asymmetry=2e-4), env)
+    pred = _asymmetry(sdg1, loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=2e-4), env)
     assert abs(pred[0] / sim[0] - 1) <= 5e-3, (pred, sim)
 
 
@@ -291,14 +291,16 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
     n = int(round(period * 5000.0))
 
     def sim(g):
-        cl = ClosedLoop(g, loop_mod.preset("25hz", g), ModelOptions(platform="driven", gravity_m_s2=grav), 5000.0)
+        cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), ModelOptions(platform="driven", gravity_m_s2=grav), 5000.0)
         arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
         return (arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period
 
     base = sim(sdg1)
     for dz in (3e-6, 6e-6):
         g = sdg1.replace(rotor={"com_offset_m": dz})
-        row = errormodel.terms(g, loop_mod.preset("25hz", g), real.motion(), gravity_m_s2=grav)["mass_unbalance"]
+        row = errormodel.error_terms(g, loop_mod.loop_preset("25hz", g), real.motion(), gravity_m_s2=grav)[
+            "mass_unbalance"
+        ]
         change = sim(g) - base
         assert np.all(np.abs(change - row.drift_rad_s) <= 0.03 * np.max(np.abs(row.drift_rad_s))), (dz, change, row)
         assert np.all(np.abs(row.approximation_rad_s) < 1e-3 * np.abs(row.drift_rad_s))

@@ -80,9 +80,9 @@ def test_sepp_from_the_estimate_within_its_propagated_uncertainty(synthetic):
     x, s, is_line = e.nodes()
     nm = cal.node_map(sysd, cal.Support(x, np.ones(len(x), bool), is_line))
     got = cal.evaluate(nm, s)
-    # the same through the written environment and sepp.predict
+    # the same through the written environment and sepp.predict_system_errors
     ee = e.environment()
-    pred = sepp.predict(sysd, ee.spectrum())
+    pred = sepp.predict_system_errors(sysd, ee.spectrum())
     assert got[("sensor", "cross_coupling", 1)] == pytest.approx(pred.sensor_drift_rad_s["cross_coupling"][1], rel=1e-9)
     z = {}
     for key, c in nm.coef.items():

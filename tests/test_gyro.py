@@ -78,9 +78,9 @@ def test_malformed_toml_and_missing_file(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("name = 'x'\n[rotor\nmass_kg = 1\n")
     with pytest.raises(GyroError, match="malformed TOML"):
-        gyro_mod.load(bad)
+        gyro_mod.load_gyro(bad)
     with pytest.raises(GyroError, match="neither a preset"):
-        gyro_mod.load(tmp_path / "absent.toml")
+        gyro_mod.load_gyro(tmp_path / "absent.toml")
 
 
 def test_cli_reports_user_error_without_traceback(tmp_path, capsys):

@@ -451,7 +451,7 @@ def test_impossible_spectra_are_refused_by_the_prediction(sdg1):
     s[:, 0, 3] = s[:, 3, 0] = 1.2 * math.sqrt(1e-8 * 1e2)
     system = sepp.default_system(sdg1, __import__("tdfg").loop_preset("25hz", sdg1))
     with pytest.raises(sepp.SeppError, match="coherence"):
-        sepp.predict(system, environment.Spectrum(grid, s))
+        sepp.predict_system_errors(system, environment.Spectrum(grid, s))
 
 
 @FUZZ

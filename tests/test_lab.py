@@ -62,7 +62,7 @@ def test_quasi_static_compliance_matches_sprung(sdg1):
     closed form m^2 (K_a - K_r) f_x f_z / H_c. Tolerance 1e-4 (the sprung rotor starts at its sag;
     released undisplaced it was 0.2 % off)."""
     g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
-    loop = loop_mod.preset("50hz", g)
+    loop = loop_mod.loop_preset("50hz", g)
     s = 9.80665 / math.sqrt(2)
     grav = (-s, 0.0, -s)
     drift = {}
@@ -70,7 +70,9 @@ def test_quasi_static_compliance_matches_sprung(sdg1):
         cl = ClosedLoop(g, loop, ModelOptions(platform="driven", gravity_m_s2=grav, compliance_model=model))
         drift[model] = cl.run(mo.Motion(), 0.05).stats.mean_drift_rad_s
     closed = g.rotor.mass_kg**2 * 8e-7 * s * s / theory.scale_factor_n_m_s(g)
-    assert errormodel.terms(g, loop, gravity_m_s2=grav)["compliance"].drift_rad_s[0] == pytest.approx(closed, rel=1e-12)
+    assert errormodel.error_terms(g, loop, gravity_m_s2=grav)["compliance"].drift_rad_s[0] == pytest.approx(
+        closed, rel=1e-12
+    )
     assert drift["quasi_static"][0] == pytest.approx(drift["sprung"][0], rel=1e-4)
     assert drift["quasi_static"][0] == pytest.approx(closed, rel=1e-4)
     assert abs(drift["sprung"][1]) < 1e-4 * closed
@@ -82,7 +84,7 @@ def unbalanced(sdg1):
     compliance along the spin axis, through the short multi-position test (12 positions,
     0.05 s windows, 50 Hz loop)."""
     g = sdg1.replace(rotor={"com_offset_m": 1e-6, "compliance_m_per_n": (1e-15, 1e-15, ANCHOR_COMPLIANCE_M_PER_N)})
-    loop = loop_mod.preset("50hz", g)
+    loop = loop_mod.loop_preset("50hz", g)
     station = st.Station(window_s=0.05)
     return g, station, mp.run(g, loop, station, kind="short")
 
@@ -140,7 +142,7 @@ def test_positions_refuse_an_unidentifiable_set():
 def table(sdg1):
     """1 % above tune, torquer asymmetry 1e-4, 50 Hz loop: two rates each way per mount."""
     g = sdg1.replace(motor={"spin_rate_rad_s": 1.01 * sdg1.motor.spin_rate_rad_s})
-    loop = loop_mod.preset("50hz", g, scale_factor_asymmetry=1e-4)
+    loop = loop_mod.loop_preset("50hz", g, scale_factor_asymmetry=1e-4)
     station = st.Station(window_s=0.04)
     return g, loop, rt.run(g, loop, station, fractions=(0.3, 1.0))
 
@@ -199,7 +201,7 @@ def test_random_drift_angle_random_walk(sdg1):
 
     for key in ("torquer_psd_n2_m2_per_hz", "rotor_torque_psd_n2_m2_per_hz"):
         g = sdg1.replace(noise={key: 2e-14, "seed": 5})
-        loop = loop_mod.preset("50hz", g)
+        loop = loop_mod.loop_preset("50hz", g)
         station = st.Station()
         y = noise.series(g, loop, station, 2.0 if key.startswith("torquer") else 1.0)
         coefs, _ = noise.analyse(g, loop, station, [y], True)
@@ -216,7 +218,7 @@ def test_vibration_compliance_at_45_degrees(sdg1):
     from tdfg.lab import vibration
 
     g = sdg1.replace(rotor={"compliance_m_per_n": (1e-15, 1e-15, 1e-7)})
-    loop = loop_mod.preset("50hz", g)
+    loop = loop_mod.loop_preset("50hz", g)
     station = st.Station(window_s=0.05)
     held = st.held(station, st.position("up", x="E", z="U"))
     m = held + vibration._linear(vibration.LINEAR_DIRECTIONS["xz"], 10.0)
@@ -224,7 +226,7 @@ def test_vibration_compliance_at_45_degrees(sdg1):
     pred = sum(
         (
             t.drift_rad_s
-            for n, t in errormodel.terms(g, loop, m, gravity_m_s2=(0, 0, -station.gravity_m_s2)).items()
+            for n, t in errormodel.error_terms(g, loop, m, gravity_m_s2=(0, 0, -station.gravity_m_s2)).items()
             if n != "loop_lag"
         ),
         start=np.zeros(2),
@@ -238,7 +240,7 @@ def test_frequency_response_point(sdg1):
     closed loop (measured within 1e-4)."""
     from tdfg.lab import response
 
-    loop = loop_mod.preset("50hz", sdg1)
+    loop = loop_mod.loop_preset("50hz", sdg1)
     f = loopfamily.closed_loop_bandwidth_hz(sdg1, loop)
     assert abs(loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]) == pytest.approx(1 / math.sqrt(2), rel=1e-9)
     out = response.phasor_run(sdg1, loop, st.Station(), f, 0.05)
@@ -253,7 +255,7 @@ def rate_step(sdg1):
     constants of the slowest closed-loop pole)."""
     from tdfg.lab import step
 
-    loop = loop_mod.preset("25hz", sdg1)
+    loop = loop_mod.loop_preset("25hz", sdg1)
     w = step.STEP_SHARE * rt.full_scale_rad_s(sdg1, loop)
     return w, step.run_step(sdg1, loop, st.Station(), w, st.settle_time_s(sdg1, loop), 0.1)
 
@@ -308,13 +310,15 @@ def test_vibration_compliance_at_n_and_2n(sdg1, of_n):
     from tdfg.lab import vibration
 
     g = sdg1.replace(rotor={"compliance_m_per_n": (1e-15, 1e-15, 1e-7)})
-    loop = loop_mod.preset("50hz", g)
+    loop = loop_mod.loop_preset("50hz", g)
     station = st.Station()
     f = of_n * g.motor.spin_rate_rad_s / (2 * math.pi)
     m = st.held(station, st.position("up", x="E", z="U")) + vibration._linear(vibration.LINEAR_DIRECTIONS["xz"], f)
     r = st.read(g, loop, station, m, round(0.02 * f) / f, st.settle_time_s(g, loop))
     only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
-    pred = sum(t.drift_rad_s for t in errormodel.terms(g, loop, m, gravity_m_s2=(0, 0, -9.80665), only=only).values())
+    pred = sum(
+        t.drift_rad_s for t in errormodel.error_terms(g, loop, m, gravity_m_s2=(0, 0, -9.80665), only=only).values()
+    )
     assert pred[0] > 1e-6
     assert abs(r.drift_fit_rad_s[0] - pred[0]) <= 3 * r.std_error_rad_s[0] + 5e-4 * pred[0]
     assert abs(r.drift_fit_rad_s[1]) < 1e-4 * pred[0]

@@ -15,7 +15,7 @@ from tdfg.errors import TdfgError
 @pytest.mark.parametrize("only", ["typo", "", "Anisoinertia", "anisoinertia "])
 def test_cross_check_refuses_an_unknown_mechanism(only):
     with pytest.raises(crosscheck.CrossCheckError) as exc:
-        crosscheck.run_all(only=only)  # refused before any run: nothing is simulated
+        crosscheck.cross_check(only=only)  # refused before any run: nothing is simulated
     text = str(exc.value)
     assert text.startswith("only:") and repr(only) in text
     for name in ("anisoinertia", "cross_coupling", "misalignment", "torquer_asymmetry"):
@@ -30,7 +30,7 @@ def test_cross_check_selects_a_known_mechanism():
 @pytest.mark.parametrize("timestep_s", [0.0, -1e-5, math.nan, math.inf])
 def test_cross_check_refuses_a_bad_time_step(timestep_s):
     with pytest.raises(crosscheck.CrossCheckError, match="timestep_s"):
-        crosscheck.run_all(only="detuning", timestep_s=timestep_s)
+        crosscheck.cross_check(only="detuning", timestep_s=timestep_s)
 
 
 def test_checks_take_keywords_only():
@@ -60,21 +60,21 @@ def test_mjcf_refuses_a_file_for_its_folder(tmp_path):
     target = tmp_path / "afile"
     target.write_text("keep me")
     with pytest.raises(TdfgError, match="directory"):
-        model.write_mjcf(target, gyro.load("sdg1"))
+        model.write_mjcf(target, gyro.load_gyro("sdg1"))
     assert target.read_text() == "keep me"
 
 
 def test_mjcf_writes_nothing_when_one_file_cannot_be_written(tmp_path):
     (tmp_path / "scene.xml").mkdir()  # a folder where a model file goes
     with pytest.raises(TdfgError, match="scene.xml"):
-        model.write_mjcf(tmp_path, gyro.load("sdg1"))
+        model.write_mjcf(tmp_path, gyro.load_gyro("sdg1"))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.xml"]
 
 
 @pytest.mark.parametrize("count", [0, -1, gyro.MAX_GIMBALS + 1])
 def test_gimbal_count_is_refused_by_the_gyro(count):
     with pytest.raises(gyro.GyroError, match="gimbal.count"):
-        gyro.load("sdg1").with_gimbal_count(count)
+        gyro.load_gyro("sdg1").with_gimbal_count(count)
 
 
 def test_a_second_coning_is_refused_by_the_motion():
@@ -85,7 +85,7 @@ def test_a_second_coning_is_refused_by_the_motion():
 @pytest.mark.parametrize("duration_s", [math.nan, math.inf, 0.001])
 def test_tune_sweep_refuses_a_bad_duration(duration_s):
     with pytest.raises(tuning.TuningError, match="duration_s"):
-        tuning.tune_sweep(gyro.load("sdg1"), duration_s=duration_s)
+        tuning.tune_sweep(gyro.load_gyro("sdg1"), duration_s=duration_s)
 
 
 @pytest.mark.parametrize(
@@ -186,7 +186,7 @@ def test_theory_refuses_a_non_finite_spin_rate(fn, spin):
     from tdfg import theory
 
     with pytest.raises(theory.TheoryError, match="spin_rate_rad_s"):
-        getattr(theory, fn)(gyro.load("sdg1"), spin)
+        getattr(theory, fn)(gyro.load_gyro("sdg1"), spin)
 
 
 def test_scenarios_refuse_an_unknown_name_and_tag():

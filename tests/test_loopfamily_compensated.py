@@ -14,11 +14,11 @@ from tdfg import loopfamily as lf
 
 @pytest.fixture(scope="module")
 def sdg1():
-    return gyro_mod.load("sdg1")
+    return gyro_mod.load_gyro("sdg1")
 
 
 def test_without_compensation_it_is_the_family_member(sdg1):
-    a, b = lf.compensated(50.0, sdg1, 3.0), lf.member(50.0, sdg1, 3.0)
+    a, b = lf.compensated(50.0, sdg1, 3.0), lf.loop_family_member(50.0, sdg1, 3.0)
     assert a.fd_num == b.fd_num and a.fd_den == b.fd_den and a.fc_num == b.fc_num
 
 
@@ -38,7 +38,7 @@ def test_integral_network_raises_the_dc_gain_and_holds_the_low_frequency_rate(sd
 
 def test_measured_bandwidths_and_refusals(sdg1):
     """The figures of docs/trade.md T-7."""
-    assert lf.closed_loop_bandwidth_hz(sdg1, lf.member(50.0, sdg1, 1.0)) == pytest.approx(54.0, abs=0.05)
+    assert lf.closed_loop_bandwidth_hz(sdg1, lf.loop_family_member(50.0, sdg1, 1.0)) == pytest.approx(54.0, abs=0.05)
     c5 = lf.compensated(25.0, sdg1, 3.0, integral_hz=5.0)
     assert lf.closed_loop_bandwidth_hz(sdg1, c5) == pytest.approx(23.6, abs=0.05)
     assert lf.least_damping_ratio(sdg1, c5) == pytest.approx(0.464, abs=5e-4)

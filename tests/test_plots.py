@@ -141,7 +141,7 @@ def test_replay_figure_draws_the_series_of_the_rrd(tmp_path, saved, monkeypatch,
     from tdfg.closedloop import ClosedLoop
     from tdfg.motion import AngularSine
 
-    cl = ClosedLoop(sdg1, loop_mod.preset("25hz", sdg1))
+    cl = ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1))
     res = cl.run(AngularSine("x", 0.05, 12.0), duration_s=0.02, settle_s=0.0, record=True)
     rrd = tmp_path / "out" / "bandwidth" / "bandwidth.rrd"
     rrd.parent.mkdir(parents=True)

@@ -44,7 +44,7 @@ def test_a_closed_loop_run_on_workers_is_bit_for_bit_the_serial_one(sdg1):
 
 
 def _small_run(g, amp=0.05):
-    return closedloop.task(g, loop_mod.preset("25hz", g), AngularSine("y", amp, 20.0), 0.005, settle_s=0.0)
+    return closedloop.task(g, loop_mod.loop_preset("25hz", g), AngularSine("y", amp, 20.0), 0.005, settle_s=0.0)
 
 
 def _bits(res):

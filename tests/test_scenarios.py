@@ -176,7 +176,7 @@ def test_tuning_sweep_headline_detuning_drift(sdg1):
     from tdfg.motion import ConstantRate
     from tdfg.scenarios import tuning_sweep
 
-    loop = loop_mod.preset("25hz", sdg1)
+    loop = loop_mod.loop_preset("25hz", sdg1)
     n = 1.1 * sdg1.motor.spin_rate_rad_s
     res = ClosedLoop(sdg1, loop).run(
         ConstantRate((tuning_sweep.RATE_RAD_S, 0.0, 0.0)), duration_s=0.05, spin_rate_rad_s=n, record=True
@@ -202,7 +202,7 @@ def test_bandwidth_headline_gain_at_12hz(sdg1):
     from tdfg.closedloop import ClosedLoop
     from tdfg.scenarios import bandwidth
 
-    loop = loop_mod.preset("25hz", sdg1)
+    loop = loop_mod.loop_preset("25hz", sdg1)
     res = ClosedLoop(sdg1, loop, output_rate_hz=5000.0).run(bandwidth.vibration(), duration_s=0.5, record=True)
     a = res.arrays()
     t = a["time_s"] - 0.5 / 5000.0  # interval mid-points

@@ -24,8 +24,8 @@ T_SUB = 2e-4  # the rebalance loop's sample period: the computer's sub-interval
 
 @pytest.fixture(scope="module")
 def system():
-    g = gyro_mod.load("sdg1")
-    return sepp.default_system(g, loop_mod.preset("25hz", g))
+    g = gyro_mod.load_gyro("sdg1")
+    return sepp.default_system(g, loop_mod.loop_preset("25hz", g))
 
 
 def test_transfers_equal_closed_loop_response(system):
@@ -107,7 +107,7 @@ def _time_domain(q_ind, lines_w, lines_u, samples=3):
     d_true = _increments(None, lines_w, lines_u[:, :3], k, T_SUB)
     d_ind = _increments(None, lines_w, ind, k, T_SUB)
     dv = _increments(None, lines_w, lines_u[:, 3:], k, T_SUB)
-    r_true, r_ind = sd.run(d_true, dv, T_SUB, samples), sd.run(d_ind, dv, T_SUB, samples)
+    r_true, r_ind = sd.compute_strapdown(d_true, dv, T_SUB, samples), sd.compute_strapdown(d_ind, dv, T_SUB, samples)
     e = sd.rotation_vector_from_quat(sd.quat_multiply(r_ind.quaternions[-1], sd.quat_conjugate(r_true.quaternions[-1])))
     dv_err = r_ind.velocity_increments_m_s.sum(0) - r_true.velocity_increments_m_s.sum(0)
     return e / span, dv_err / span
@@ -228,8 +228,11 @@ def test_density_prediction_converges_to_its_lines(system):
     (sensor, system drift, specific force; the asymmetry, <|M|>, excepted) at sigma = 0.2 Hz lies
     within 1.5 x the Richardson estimate (4/3)|p(sigma) - p(sigma/2)| of the lines' prediction."""
     _, _, peaks, vs = _peaks_density(0.2)
-    lines = sepp.predict(system, Spectrum.of_lines(peaks, vs))
-    preds = [sepp.predict(system, Spectrum.tabulate(d, g)) for d, g, _, _ in (_peaks_density(0.2), _peaks_density(0.1))]
+    lines = sepp.predict_system_errors(system, Spectrum.of_lines(peaks, vs))
+    preds = [
+        sepp.predict_system_errors(system, Spectrum.tabulate(d, g))
+        for d, g, _, _ in (_peaks_density(0.2), _peaks_density(0.1))
+    ]
     for blk in ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2"):
         ref = getattr(lines, blk)
         wide, narrow = (getattr(p, blk) for p in preds)
@@ -339,7 +342,9 @@ def test_cone_about_the_spin_axis_multibody(system, sign):
     tru = a["true_increment_rad"][-n:]
     ind = np.column_stack([a["indicated_increment_rad"][-n:], tru[:, 2]])
     dv = np.zeros_like(tru)
-    e = sd.attitude_error_rad(sd.run(tru, dv, T_SUB, 3).quaternions[-1], sd.run(ind, dv, T_SUB, 3).quaternions[-1])
+    e = sd.attitude_error_rad(
+        sd.compute_strapdown(tru, dv, T_SUB, 3).quaternions[-1], sd.compute_strapdown(ind, dv, T_SUB, 3).quaternions[-1]
+    )
     simulated = (e[2] - (ind - tru)[:, 2].sum()) / (n * T_SUB)
     assert abs(simulated - predicted) <= CONE_SIM_TOL * abs(c_true), (simulated, predicted, c_true)
 
@@ -350,8 +355,8 @@ def test_increment_transfer_is_the_exact_sampled_loop(loop_name):
     increment transfer (tdfg.loop.sampled_increment_response), 1 to 100 Hz: within 1e-5 of |G|
     (measured 2.5e-6 / 4.0e-6 at 100 Hz, growing as f^4 from the held torque's images: 1.9e-4 /
     3.9e-4 at 500 Hz), where leaving out the 1 / sinc^2 errs by (w T)^2 / 12 (1.3e-3 at 100 Hz)."""
-    g = gyro_mod.load("sdg1")
-    lp = loop_mod.preset(loop_name, g)
+    g = gyro_mod.load_gyro("sdg1")
+    lp = loop_mod.loop_preset(loop_name, g)
     for f in (1.0, 5.0, 20.0, 33.0, 100.0):
         w = 2 * math.pi * f
         exact = loop_mod.sampled_increment_response(g, lp, f)

@@ -90,18 +90,18 @@ def test_the_rule_the_views_and_the_refusals():
 
 def test_content_outside_the_grid_or_band_is_refused(sdg1):
     """A spectrum whose grid misses the upper half of ch46c (above 40 Hz) keeps 75 % of f_z's
-    variance: sepp.predict refuses it naming the loss, and takes it when told to."""
+    variance: sepp.predict_system_errors refuses it naming the loss, and takes it when told to."""
     env = environment.load_environment("ch46c")
     full = env.spectrum()
     keep = full.grid_rad_s < 2 * math.pi * 40.0
     cut = Spectrum(full.grid_rad_s[keep], full.values[keep], band_variance=full.band_variance)
     assert np.min(cut.grid_fraction) < 0.9
-    system = sepp.default_system(sdg1, loop_mod.preset("25hz", sdg1))
+    system = sepp.default_system(sdg1, loop_mod.loop_preset("25hz", sdg1))
     with pytest.raises(sepp.SeppError, match="spectral prediction's grid carries only"):
-        sepp.predict(system, cut)
-    sepp.predict(system, cut, allow_band_loss=True)
+        sepp.predict_system_errors(system, cut)
+    sepp.predict_system_errors(system, cut, allow_band_loss=True)
     with pytest.raises(trade.TradeError, match="grid carries only"):
-        trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]}, spectrum=cut)
+        trade.trade_sweep(env, sdg1, {"bandwidth_hz": [25.0]}, spectrum=cut)
 
 
 def test_the_realisation_a_loop_can_follow():
@@ -122,6 +122,6 @@ def test_trade_checks_what_the_command_line_checks(sdg1):
     env = environment.load_environment("harmonic")
     for rate in (math.nan, -1.0, math.inf):
         with pytest.raises(trade.TradeError, match="manoeuvre_rate_rad_s"):
-            trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]}, manoeuvre_rate_rad_s=rate)
+            trade.trade_sweep(env, sdg1, {"bandwidth_hz": [25.0]}, manoeuvre_rate_rad_s=rate)
     with pytest.raises(trade.TradeError, match="period_s"):
         tradesim.MultibodyTask(sdg1, (), "harmonic", period_s=30.0)

@@ -48,7 +48,7 @@ def test_propagated_attitude_drifts_as_predicted():
     t = x / OMEGA / n
     updates = int(20 * 2 * math.pi / x)
     d = sd.classical_coning_increments(ALPHA, OMEGA, t, n * updates)
-    r = sd.run(d, None, t, n)
+    r = sd.compute_strapdown(d, None, t, n)
     q_true = sd.classical_coning_attitude(ALPHA, OMEGA, n * t * np.arange(updates + 1))
     err = sd.rotation_vector_from_quat(sd.quat_multiply(r.quaternions[-1], sd.quat_conjugate(q_true[-1])))
     lead = -sd.RESIDUAL_COEFFICIENT[n] * ALPHA**2 * OMEGA * x**4
@@ -65,7 +65,7 @@ def _sculling(samples, x, ae=1e-4, acc=2.0, omega=OMEGA, updates=4000):
     dth, dv = np.zeros((len(a), 3)), np.zeros((len(a), 3))
     dth[:, 0] = 2 * ae * np.cos(omega * (a + b) / 2) * np.sin(omega * t / 2)
     dv[:, 1] = 2 * acc / omega * np.sin(omega * (a + b) / 2) * np.sin(omega * t / 2)
-    r = sd.run(dth, dv, t, samples)
+    r = sd.compute_strapdown(dth, dv, t, samples)
     xg, wg = np.polynomial.legendre.leggauss(24)
     tk = h * np.arange(updates + 1)
     tq = (tk[:-1, None] + tk[1:, None]) / 2 + (h / 2) * xg[None, :]
@@ -100,4 +100,4 @@ def test_refusals():
     with pytest.raises(sd.StrapdownError, match="multiple"):
         sd.coning_increment(np.zeros((5, 3)), 3)
     with pytest.raises(sd.StrapdownError, match="sub_interval_s"):
-        sd.run(np.zeros((3, 3)), None, 0.0)
+        sd.compute_strapdown(np.zeros((3, 3)), None, 0.0)

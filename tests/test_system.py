@@ -69,7 +69,7 @@ def test_sepp_cli_json_is_the_prediction(capsys):
     assert cli.main(["sepp", "--env", "ch46c", "--loop", "25hz", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     env = environment.load_environment("ch46c")
-    pred = sepp.predict(sy.load_system("sdg1", loop_override="25hz"), env.spectrum(), lines=True)
+    pred = sepp.predict_system_errors(sy.load_system("sdg1", loop_override="25hz"), env.spectrum(), lines=True)
     u = pred.in_units()
     for blk, ref in (
         ("sensor_drift_deg_hr", u["sensor_deg_hr"]),
@@ -90,7 +90,7 @@ def short_run():
     env = environment.load_environment("ch46c")
     real = sy.realise(env, 0.12, 1, system)
     pred = sy.predict_lines(system, real.motion())
-    return system, pred, sy.simulate(system, real, progress=False)
+    return system, pred, sy.simulate_system(system, real, progress=False)
 
 
 def _within(sim, ref, rel):
@@ -120,5 +120,5 @@ def test_a_period_of_partial_updates_is_refused():
     assert sy.check_whole_updates(0.9996, system) == 4998
     real = env.realise(1.0, 5000.0, 0)  # made outside realise: the simulation refuses it before running
     with pytest.raises(sy.SystemDescriptionError, match="not a whole number"):
-        sy.simulate(system, real, progress=False)
+        sy.simulate_system(system, real, progress=False)
     assert cli.main(["sepp", "--period", "1", "--simulate"]) == 2

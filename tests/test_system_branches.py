@@ -2,7 +2,7 @@
 reversed and off identity, gyro 1 with a centre-of-mass offset, a suspension compliance and a spin
 1 % off its tuned speed, the two gyros on different loops (25 Hz, 50 Hz), a 2-sample computer and a
 gravity with three nonzero components. It runs through system.simulate, system.predict_lines and
-sepp.predict, compared entry by entry.
+sepp.predict_system_errors, compared entry by entry.
 
 Tolerances, per entry, from the runs themselves:
 
@@ -48,13 +48,13 @@ def dark_gyro(sdg1):
 def dark_system(sdg1, dark_gyro):
     g1 = sepp.MountedGyro(
         dark_gyro,
-        loop_mod.preset("25hz", dark_gyro, scale_factor_asymmetry=50e-6),
+        loop_mod.loop_preset("25hz", dark_gyro, scale_factor_asymmetry=50e-6),
         sy.mounting_matrix("gyro[0].mounting", MOUNT_1),
         (0, 1),
     )
     g2 = sepp.MountedGyro(
         sdg1,
-        loop_mod.preset("50hz", sdg1, scale_factor_asymmetry=50e-6),
+        loop_mod.loop_preset("50hz", sdg1, scale_factor_asymmetry=50e-6),
         sy.mounting_matrix("gyro[1].mounting", MOUNT_2),
         (2,),
     )
@@ -77,11 +77,11 @@ def dark_runs(dark_system):
     real = sy.realise(env, 0.12, 1, dark_system)
     dt = ModelOptions.timestep_s
     sim = {
-        "A": sy.simulate(dark_system, real, progress=False),
-        "half": sy.simulate(dark_system, _scaled(real, 0.5), progress=False),
-        "rest": sy.simulate(dark_system, _scaled(real, 0.0), progress=False),
-        "fine": sy.simulate(dark_system, real, timestep_s=dt / 2, progress=False),
-        "N1": sy.simulate(_one_sample(dark_system), real, progress=False),
+        "A": sy.simulate_system(dark_system, real, progress=False),
+        "half": sy.simulate_system(dark_system, _scaled(real, 0.5), progress=False),
+        "rest": sy.simulate_system(dark_system, _scaled(real, 0.0), progress=False),
+        "fine": sy.simulate_system(dark_system, real, timestep_s=dt / 2, progress=False),
+        "N1": sy.simulate_system(_one_sample(dark_system), real, progress=False),
     }
     pred = {
         "A": sy.predict_lines(dark_system, real.motion()),
@@ -160,13 +160,13 @@ QUADRATIC = ("anisoinertia", "cross_coupling", "misalignment", "mass_unbalance",
 
 @pytest.mark.parametrize("computer", ["A", "N1"])
 def test_density_path_equals_the_lines_path(dark_system, dark_runs, computer):
-    """sepp.predict takes the density into each case as T S T^T; predict_lines rotates the motion
+    """sepp.predict_system_errors takes the density into each case as T S T^T; predict_lines rotates the motion
     (system.RotatedMotion) and evaluates the lines. The same lines through both: equal (the
     2-sample computer, and the 1-sample one)."""
     real, _, pred = dark_runs
     spectrum = _as_density(real)
     system = dark_system if computer == "A" else _one_sample(dark_system)
-    dens = sepp.predict(system, spectrum)
+    dens = sepp.predict_system_errors(system, spectrum)
     lines = pred[computer]
     for k in QUADRATIC:
         a, b = dens.sensor_drift_rad_s[k], lines.sensor_drift_rad_s[k]
@@ -182,7 +182,7 @@ def test_density_path_equals_the_lines_path(dark_system, dark_runs, computer):
 
 
 def test_sensor_level_is_the_gyro_model_in_case_axes(dark_system, dark_runs):
-    """Each vehicle entry is ± one case entry of errormodel.terms on the case motion, written out
+    """Each vehicle entry is ± one case entry of errormodel.error_terms on the case motion, written out
     here: vehicle axis a = R[a, c] case axis c; the case density P S P^T with P = blockdiag(R^T, R^T)
     and gravity R^T g."""
     real, _, _ = dark_runs
@@ -191,7 +191,7 @@ def test_sensor_level_is_the_gyro_model_in_case_axes(dark_system, dark_runs):
     for mg in dark_system.gyros:
         r = mg.matrix()
         p = np.kron(np.eye(2), r.T)
-        case = errormodel.terms(
+        case = errormodel.error_terms(
             mg.gyro,
             mg.loop,
             spectrum=environment.Spectrum(
@@ -210,7 +210,7 @@ def test_transfer_parts_of_the_detuned_gyro(dark_gyro):
     """The parts of the indicated-rate transfer add to the closed loop for a detuned gyro (the
     detuning part carries -I s), and the mass-unbalance part at zero frequency is the static drift
     of the error model under gravity (specific force -g at rest)."""
-    lp = loop_mod.preset("25hz", dark_gyro)
+    lp = loop_mod.loop_preset("25hz", dark_gyro)
     f_hz = np.array([1.0, 13.2, 60.0])
     parts = sepp.case_transfers(dark_gyro, lp, 2 * math.pi * f_hz)
     assert np.max(np.abs(parts["detuning"])) > 1e-6  # the detuning is resolved
@@ -219,7 +219,7 @@ def test_transfer_parts_of_the_detuned_gyro(dark_gyro):
         ref = ref * float(sepp.increment_gain(lp, np.array([2 * math.pi * f]))[0])  # the computer's increments
         assert np.max(np.abs(sum(p[k][:, :2] for p in parts.values()) - ref)) < 1e-13
     grav = np.array([3.0, 2.0, -9.0])
-    static = errormodel.terms(dark_gyro, lp, None, gravity_m_s2=tuple(grav), only=("mass_unbalance",))
+    static = errormodel.error_terms(dark_gyro, lp, None, gravity_m_s2=tuple(grav), only=("mass_unbalance",))
     dc = np.real(sepp.case_transfers(dark_gyro, lp, np.array([1e-7]))["mass_unbalance"][0] @ np.r_[0, 0, 0, -grav])
     assert np.all(np.abs(static["mass_unbalance"].drift_rad_s) > 1e-6)
     np.testing.assert_allclose(dc, static["mass_unbalance"].drift_rad_s, rtol=1e-6)
@@ -251,7 +251,7 @@ def _algorithm_difference(q, w, u, samples, t_sub):
     k = int(round(3.0 / t_sub))
     d = _increments(w, np.einsum("lij,lj->li", q, u), k, t_sub)
     dv = _increments(w, u[:, 3:], k, t_sub)
-    r_n, r_3 = strapdown.run(d, dv, t_sub, samples), strapdown.run(d, dv, t_sub, 3)
+    r_n, r_3 = strapdown.compute_strapdown(d, dv, t_sub, samples), strapdown.compute_strapdown(d, dv, t_sub, 3)
     att = strapdown.rotation_vector_from_quat(
         strapdown.quat_multiply(r_n.quaternions[-1], strapdown.quat_conjugate(r_3.quaternions[-1]))
     )

@@ -15,8 +15,8 @@ from tdfg.units import DEG_HR_PER_RAD_S
 
 @pytest.mark.parametrize("name", ["25hz", "50hz"])
 def test_family_reproduces_the_presets(sdg1, name):
-    p = loop_mod.preset(name, sdg1)
-    m = loopfamily.member(loop_mod.PRESET_BANDWIDTH_HZ[name], sdg1)
+    p = loop_mod.loop_preset(name, sdg1)
+    m = loopfamily.loop_family_member(loop_mod.PRESET_BANDWIDTH_HZ[name], sdg1)
     for key in ("fd_num", "fd_den", "fc_num", "fc_den", "sample_rate_hz", "delay_samples"):
         assert getattr(m, key) == getattr(p, key), key
     for f in (1.0, 13.2, 60.0, 300.0):
@@ -28,17 +28,21 @@ def test_family_reproduces_the_presets(sdg1, name):
 def test_family_is_damped_across_its_range_and_refuses_outside(sdg1):
     lo, hi = loopfamily.BANDWIDTH_RANGE_HZ
     for bw in np.geomspace(lo, hi, 9):
-        loopfamily.member(float(bw), sdg1)  # refuses a member whose poles are not damped (below)
+        loopfamily.loop_family_member(float(bw), sdg1)  # refuses a member whose poles are not damped (below)
     for bad in (lo * 0.9, hi * 1.1, math.nan):
         with pytest.raises(loopfamily.LoopFamilyError, match="bandwidth_hz"):
-            loopfamily.member(bad, sdg1)
+            loopfamily.loop_family_member(bad, sdg1)
     with pytest.raises(loopfamily.LoopFamilyError, match="damping_gain"):
-        loopfamily.member(25.0, sdg1, damping_gain=0.5)
+        loopfamily.loop_family_member(25.0, sdg1, damping_gain=0.5)
     with pytest.raises(loopfamily.LoopFamilyError, match="bandwidth_hz = 150"):
-        loopfamily.member(150.0, sdg1, damping_gain=8.0)  # in the box, but its poles are not damped
+        loopfamily.loop_family_member(150.0, sdg1, damping_gain=8.0)  # in the box, but its poles are not damped
     # the design bandwidth is not the -3 dB bandwidth: the damping path turns the precession pole
-    assert loopfamily.closed_loop_bandwidth_hz(sdg1, loopfamily.member(25.0, sdg1)) == pytest.approx(20.53, abs=0.02)
-    assert loopfamily.closed_loop_bandwidth_hz(sdg1, loopfamily.member(50.0, sdg1)) == pytest.approx(28.22, abs=0.02)
+    assert loopfamily.closed_loop_bandwidth_hz(sdg1, loopfamily.loop_family_member(25.0, sdg1)) == pytest.approx(
+        20.53, abs=0.02
+    )
+    assert loopfamily.closed_loop_bandwidth_hz(sdg1, loopfamily.loop_family_member(50.0, sdg1)) == pytest.approx(
+        28.22, abs=0.02
+    )
 
 
 @pytest.mark.parametrize(
@@ -112,7 +116,7 @@ def test_two_parameter_sweep(sdg1):
     """A bandwidth x asymmetry grid: the asymmetry changes its own row alone, in proportion, and
     each total is T-2 of its rows (|deterministic sum| + |asymmetry| per axis, then the norm)."""
     env = environment.load_environment("harmonic")
-    res = trade.sweep(env, sdg1, {"bandwidth_hz": [10.0, 40.0], "asymmetry": [0.0, 1e-4]})
+    res = trade.trade_sweep(env, sdg1, {"bandwidth_hz": [10.0, 40.0], "asymmetry": [0.0, 1e-4]})
     assert len(res.points) == 4
     by = {(p["values"]["bandwidth_hz"], p["values"]["asymmetry"]): p for p in res.points}
     for bw in (10.0, 40.0):
@@ -145,7 +149,7 @@ def test_multibody_point_agrees_and_pickles(sdg1, name):
     of mechanisms the first-order model leaves out. With the report's misalignment C - A the
     harmonic point is 6.6 % off."""
     env = environment.load_environment(name)
-    res = trade.sweep(env, sdg1, {"bandwidth_hz": [25.0]})
+    res = trade.trade_sweep(env, sdg1, {"bandwidth_hz": [25.0]})
     task = tradesim.multibody_tasks(res, sdg1, name, [0], seed=2, period_s=0.3)[0]
     assert pickle.loads(pickle.dumps(task)) == task
     out = tradesim.run_multibody(task)

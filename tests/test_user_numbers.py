@@ -115,7 +115,7 @@ def test_trade_cli_total_is_t2_of_the_prediction(capsys, sdg1):
     env = env_mod.load_environment("ch46c")
     g, loop = trade.build(sdg1, {"bandwidth_hz": 25.0})
     system = dataclasses.replace(sepp.default_system(g, loop), gravity_m_s2=(0.0, 0.0, 0.0))
-    p = sepp.predict(system, env.spectrum(), lines=True)
+    p = sepp.predict_system_errors(system, env.spectrum(), lines=True)
     rows = {**p.sensor_drift_rad_s, **p.system_drift_rad_s}
     assert point["total_deg_hr"] == pytest.approx(_t2_total(rows) * DEG_HR_PER_RAD_S, rel=1e-9)
     assert point["total_deg_hr"] == pytest.approx(0.156, abs=5e-4)
@@ -149,7 +149,7 @@ def test_trade_feasibility_boundary_and_optimum(sdg1):
     contiguous run of points within 1.1 x of it."""
     env = env_mod.load_environment("harmonic")
     bws = [6.0, 8.0, 8.1, 8.4, 9.0, 20.0]
-    res = trade.sweep(env, sdg1, {"bandwidth_hz": bws})
+    res = trade.trade_sweep(env, sdg1, {"bandwidth_hz": bws})
     width = env.parts[0].shape.describe()
     rel_width = 0.3 / env.peaks_hz[0]  # the preset's line: 0.3 Hz at 60 Hz
     assert "0.3 Hz" in width
@@ -287,7 +287,7 @@ def test_a_key_per_dataclass_field(sdg1):
     """Every leaf field of the gyro (rotor, gimbals, motor ...) and of a loop enters the task key."""
     from tdfg import loop as loop_mod
 
-    for obj in (sdg1, loop_mod.preset("25hz", sdg1)):
+    for obj in (sdg1, loop_mod.loop_preset("25hz", sdg1)):
         base = runner.task(runner.echo, value=obj).key
         seen = 0
         for path, v in _leaves(obj):

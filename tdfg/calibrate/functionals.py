@@ -10,7 +10,7 @@ The map is built from the project's own transfers, not re-derived: the sensor ro
 model's mechanisms (tdfg.errormodel.MECHANISMS) with a Context whose mean product returns the
 linear functional instead of a number (C-1); the system rows use tdfg.sepp's transfers
 (vehicle_transfers, coning_error_ratio) with the coning and sculling integrals written as
-functionals (C-2). `apply_map` on an environment's tabulated spectrum reproduces sepp.predict on
+functionals (C-2). `apply_map` on an environment's tabulated spectrum reproduces sepp.predict_system_errors on
 the same grid (tested to 1e-12 relative).
 """
 
@@ -195,7 +195,7 @@ class GridMap:
 
 
 def grid_map(system: sepp.System, grid_rad_s: np.ndarray) -> GridMap:
-    """The linear map of every SEPP row on a grid with the trapezoid weights sepp.predict uses."""
+    """The linear map of every SEPP row on a grid with the trapezoid weights sepp.predict_system_errors uses."""
     grid = np.asarray(grid_rad_s, float)
     if np.any(grid <= 0):
         raise CalibrateError("grid_rad_s: frequencies must be positive (the coning integrals divide by w)")

@@ -149,7 +149,7 @@ def _frozen(a: np.ndarray) -> np.ndarray:
 class Spectrum:
     """A one-sided cross-spectral density per rad/s tabulated on a grid, with its integration rule.
 
-    Every spectral analysis (tdfg.sepp.predict, tdfg.errormodel.terms, tdfg.trade.sweep) takes
+    Every spectral analysis (tdfg.sepp.predict_system_errors, tdfg.errormodel.error_terms, tdfg.trade.trade_sweep) takes
     one. Integrals are sums over the grid: integral g(w) S(w) dw = sum_k weights_k g(w_k) S_k,
     the trapezoid rule (trapezoid_weights) unless `weights` is given (lines: weight 1 and
     values (1/2) U U^H, of_lines). Per-Hz views (values_hz) are for the edges only.

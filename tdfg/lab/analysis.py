@@ -19,7 +19,7 @@ MECHANISMS = tuple(n for n in errormodel.MECHANISMS if n != "loop_lag")
 def predicted_drift(
     gyro: Gyro, loop: LoopDesign, motion: mo.Motion, gravity_case_m_s2: tuple[float, float, float]
 ) -> np.ndarray:
-    """The error model's total drift under `motion` (tdfg.errormodel.terms, every mechanism of
+    """The error model's total drift under `motion` (tdfg.errormodel.error_terms, every mechanism of
     MECHANISMS summed).
 
     Parameters
@@ -38,7 +38,7 @@ def predicted_drift(
     (2,) ndarray of float
         the drift about case x and y, rad/s
     """
-    terms = errormodel.terms(gyro, loop, motion, gravity_m_s2=gravity_case_m_s2, only=MECHANISMS)
+    terms = errormodel.error_terms(gyro, loop, motion, gravity_m_s2=gravity_case_m_s2, only=MECHANISMS)
     return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
 
 

@@ -81,8 +81,8 @@ def cmd_lab(args: argparse.Namespace) -> int:
         for ext in ("md", "json", "csv"):
             files.check_writable(Path(out) / f"{stem}.{ext}")
     check_options(args)
-    g = gyro_mod.load(args.gyro)
-    loop = loop_mod.load(args.loop, g)
+    g = gyro_mod.load_gyro(args.gyro)
+    loop = loop_mod.load_loop(args.loop, g)
     window = args.window if args.window is not None else (0.05 if args.quick else 0.1)
     station = st.Station(
         latitude_rad=math.radians(args.latitude),

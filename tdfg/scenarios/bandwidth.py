@@ -34,12 +34,12 @@ def run(
     from tdfg import closedloop
     from tdfg import runner as runner_mod
 
-    g = gyro_mod.load(gyro_spec)
+    g = gyro_mod.load_gyro(gyro_spec)
     names = ("25hz", "50hz")
     tasks = [
         closedloop.task(
             g,
-            loop_mod.preset(name, g),
+            loop_mod.loop_preset(name, g),
             vibration(),
             1 / 12 if quick else 0.5,
             output_rate_hz=5000.0,
@@ -51,7 +51,7 @@ def run(
     results = runner_mod.run(tasks, runner or runner_mod.Runner(jobs=1, progress=progress), "bandwidth")
     rows, detail, replays = [], {}, []
     for name, res in zip(names, results):
-        loop = loop_mod.preset(name, g)
+        loop = loop_mod.loop_preset(name, g)
         a = res.arrays()
         t = a["time_s"] - 0.5 / 5000.0
         sel = t > res.settle_s

@@ -22,9 +22,9 @@ def run(
 ) -> dict:
     from tdfg.closedloop import ClosedLoop
 
-    g = gyro_mod.load(gyro_spec)
+    g = gyro_mod.load_gyro(gyro_spec)
     env = environment.load_environment(ENVIRONMENT)
-    res = trade.sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 12 if quick else 100).tolist()})
+    res = trade.trade_sweep(env, g, {"bandwidth_hz": np.geomspace(3.0, 200.0, 12 if quick else 100).tolist()})
     vals = [p["values"] for p in res.points]
     which = [vals.index(res.optimum["values"]), vals.index(res.optimum["worst_values"])]
     tradesim.verify(res, g, ENVIRONMENT, which=which, period_s=0.2 if quick else 1.0, runner=runner)

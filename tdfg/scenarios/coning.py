@@ -80,8 +80,8 @@ def run(
     from tdfg import closedloop
     from tdfg import runner as runner_mod
 
-    g = gyro_mod.load(gyro_spec)
-    loop = loop_mod.preset("25hz", g)
+    g = gyro_mod.load_gyro(gyro_spec)
+    loop = loop_mod.loop_preset("25hz", g)
     freqs = (10.0,) if quick else (2.0, 5.0, 10.0, 25.0, 40.0)
     motions = [Coning(HALF_ANGLE_RAD, 2 * math.pi * f) for f in freqs]
     tasks = [

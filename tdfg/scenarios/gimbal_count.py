@@ -62,7 +62,7 @@ def variant(base, degrees: tuple[float, ...], quick: bool, record: bool) -> dict
     t, th = sim.record_tilt(0.02 if quick else 0.1, sample_every=5)
     wob_sim = band_ratio(t, th, n_t)
     wob_lin = band_ratio_linear(theory.shaft_frame_model(g, n_t), t)
-    cl = ClosedLoop(g, loop_mod.preset("25hz", g))
+    cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g))
     res = cl.run(
         ConstantRate((0.1, 0.0, 0.0)),
         duration_s=0.01 if quick else 0.1,
@@ -91,7 +91,7 @@ def run(
 ) -> dict:
     from tdfg import runner as runner_mod
 
-    base = gyro_mod.load(gyro_spec)
+    base = gyro_mod.load_gyro(gyro_spec)
     tasks = [
         runner_mod.task(variant, cost=len(degrees), base=base, degrees=degrees, quick=quick, record=True)
         for label, degrees in VARIANTS.items()

@@ -2,7 +2,7 @@
 ch46c environment, 25 Hz and 50 Hz rebalance loops.
 
 For each loop: the spectral prediction per mechanism (tdfg.sepp) beside the report's numbers, and
-the multibody system (tdfg.system.simulate) on one period of a realisation against the spectral
+the multibody system (tdfg.system.simulate_system) on one period of a realisation against the spectral
 prediction for that realisation's lines (totals per block and axis). Quick mode: a 0.06 s period,
 the 25 Hz loop only in multibody. Figures (drift by mechanism and axis) are made by
 docs/make_system_figures.py.
@@ -79,7 +79,7 @@ def run(
         period = 0.06 if quick else 1.2
         real = sy.realise(env, period, 0, system, allow_band_loss=quick)  # quick: a short smoke run, its loss reported
         lines = sy.totals(sy.predict_lines(system, real.motion()))
-        res = sy.simulate(system, real, settle_s=0.05 if quick else None, progress=progress)
+        res = sy.simulate_system(system, real, settle_s=0.05 if quick else None, progress=progress)
         sim = res.as_dict()
         for b, f in (
             ("sensor_drift", units.DEG_HR_PER_RAD_S),

@@ -32,8 +32,8 @@ def run(
     from tdfg.lab import sheet, suite
     from tdfg.lab import station as st
 
-    g = gyro_mod.load(gyro_spec)
-    loop = loop_mod.preset("25hz", g)
+    g = gyro_mod.load_gyro(gyro_spec)
+    loop = loop_mod.loop_preset("25hz", g)
     station = st.Station(window_s=0.02 if quick else 0.1)
     # quick: the short multi-position set alone (a smoke run of the lab's machinery)
     which = ["multiposition"] if quick else None

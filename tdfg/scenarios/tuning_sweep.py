@@ -37,12 +37,12 @@ def run(
     from tdfg import closedloop, tuning
     from tdfg import runner as runner_mod
 
-    g = gyro_mod.load(gyro_spec)
+    g = gyro_mod.load_gyro(gyro_spec)
     fractions = (0.9, 1.0, 1.1) if quick else (0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1)
     options = ModelOptions()
     open_tasks = tuning.sweep_tasks(g, options, fractions, duration_s=0.02 if quick else 0.2)
     spins = [dict(t.inputs)["spin_rate_rad_s"] for t in open_tasks]
-    loop = loop_mod.preset("25hz", g)
+    loop = loop_mod.loop_preset("25hz", g)
     motion = ConstantRate((RATE_RAD_S, 0.0, 0.0))
     duration = 0.01 if quick else 0.1
     closed_tasks = [

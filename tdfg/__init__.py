@@ -79,6 +79,8 @@ _API: dict[str, tuple[str, str]] = {
     # report
     "write_rrd": ("tdfg.replay", "write_rrd"),
     "scenarios": ("tdfg.scenarios", ""),
+    "calibrate": ("tdfg.calibrate", ""),
+    "estimate": ("tdfg.estimate", ""),
 }
 
 __all__ = sorted(_API)

@@ -57,7 +57,7 @@ class RunResult:
     saturated_s : float
         Time the torquer spent at its limit, s.
     max_tilt_rad : float
-        Largest rotor deflection |theta| over the run, rad.
+        Largest rotor deflection (the norm of theta) over the run, rad.
 
     Raises
     ------

@@ -236,6 +236,8 @@ class Context:
 
 
 Mechanism = Callable[[Context], Term]
+#: The registry of mechanisms: name -> the function that gives its Term from a Context (each
+#: registered by @mechanism below, in the report's Ch. 4 order).
 MECHANISMS: dict[str, Mechanism] = {}
 
 
@@ -520,7 +522,7 @@ def error_terms(
     spectrum : Spectrum or None, optional
         a zero-mean random part, the one-sided CSD per rad/s over (W_x, W_y, W_z rad/s,
         f_x, f_y, f_z m/s^2) in case axes; its line parts (Spectrum.lines: a sinusoid of constant
-        amplitude whose frequency wanders over the part) differ from a Gaussian only in <|x|>,
+        amplitude whose frequency wanders over the part) differ from a Gaussian only in the mean of abs(x),
         the torquer asymmetry (docs/error_model.md, "Lines and a Gaussian part").
     density : callable or None, optional
         instead of `spectrum`: ``density(w) -> (6, 6)`` per rad/s, tabulated on `grid_rad_s`

@@ -64,7 +64,7 @@ class LoopDesign:
     delay_samples : int
         Whole samples of output delay, 0 to MAX_DELAY_SAMPLES.
     scale_factor_asymmetry : float
-        (SF+ - SF-)/SF: the torque is M (1 +- a/2) for M >< 0; |a| < 0.1.
+        (SF+ - SF-)/SF: the torque is M (1 +- a/2) for M >< 0; abs(a) < 0.1.
     saturation_n_m : float
         Torquer limit, N m (> 0; inf: none).
     min_damping_ratio : float

@@ -210,7 +210,18 @@ class Coning(Motion):
         return out
 
     def attitude(self, t: np.ndarray) -> np.ndarray:
-        """q(t), (k, 4), MuJoCo order."""
+        """The case attitude q(t) of the cone, as a unit quaternion.
+
+        Parameters
+        ----------
+        t : (k,) ndarray of float
+            times, s.
+
+        Returns
+        -------
+        (k, 4) ndarray of float
+            unit quaternions (w, x, y, z), MuJoCo's order, case to the platform's reference.
+        """
         a, w = self.half_angle_rad, self.rate_rad_s
         t = np.atleast_1d(np.asarray(t, dtype=float))
         return np.stack(
@@ -227,7 +238,13 @@ class Coning(Motion):
         return self.attitude(np.array([0.0]))[0]
 
     def true_coning_rate_rad_s(self) -> float:
-        """Rectified coning rate about the cone axis, W (1 - cos a) = 2 W sin^2(a/2) (docs/relations.md C)."""
+        """Rectified coning rate about the cone axis, W (1 - cos a) = 2 W sin^2(a/2) (docs/relations.md C).
+
+        Returns
+        -------
+        float
+            rad/s, about the cone's axis (z), with the sign of the cone's rate.
+        """
         return self.rate_rad_s * (1 - math.cos(self.half_angle_rad))
 
     def max_frequency_rad_s(self):

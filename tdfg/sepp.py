@@ -399,7 +399,7 @@ def predict_system_errors(
         the table's title.
     lines : bool, optional
         take the spectrum's line parts (an environment's peaks) as lines in the sensor level
-        (only the torquer asymmetry's <|M|> tells them apart); False: all of it Gaussian.
+        (only the mean of abs(M) in the torquer asymmetry tells them apart); False: all of it Gaussian.
     allow_band_loss : bool, optional
         accept a spectrum whose grid, or the computer's band, keeps less than 1 - MATERIAL_LOSS
         of a channel's variance (band_fractions).

@@ -460,7 +460,7 @@ def precession_mode(model: ShaftFrameModel) -> tuple[float, float]:
     Returns
     -------
     tuple of (float, float)
-        (precession rate, rad/s; wobble ratio |c-/c+|, dimensionless).
+        (precession rate, rad/s; wobble ratio abs(c-/c+), dimensionless).
 
     Raises
     ------

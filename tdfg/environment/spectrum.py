@@ -165,7 +165,7 @@ class Spectrum:
         their products.
     lines : tuple of (k, 6, 6) ndarray of complex, optional
         the parts of `values` that are lines (a rotor harmonic's constant amplitude, its frequency
-        wandering over the part); the rest is Gaussian. Only <|x|> tells them apart
+        wandering over the part); the rest is Gaussian. Only the mean of abs(x) tells them apart
         (docs/error_model.md, "Lines and a Gaussian part"); an analysis uses them where asked.
     weights : (k,) ndarray of float, optional
         the integration weights, rad/s; default the trapezoid rule on the grid.

@@ -18,11 +18,10 @@ import types
 from pathlib import Path
 
 import pytest
+from numpydoc import docscrape
+from numpydoc import validate as numpydoc_validate
 
 import tdfg
-
-numpydoc_validate = pytest.importorskip("numpydoc.validate")
-docscrape = pytest.importorskip("numpydoc.docscrape")
 
 ROOT = Path(__file__).resolve().parents[1]
 CHECKS = {"GL08", "SS01", "PR01", "PR02", "PR07", "RT01"}
@@ -99,7 +98,6 @@ def test_every_exported_name_is_in_the_api_reference():
 
 
 def test_the_api_reference_builds_without_a_warning(tmp_path):
-    pytest.importorskip("sphinx")
     cmd = [sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html", str(ROOT / "docs" / "api")]
     run = subprocess.run([*cmd, str(tmp_path / "html")], capture_output=True, text=True, cwd=ROOT, timeout=600)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-4000:]

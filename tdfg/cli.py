@@ -373,10 +373,8 @@ def cmd_sepp(args: argparse.Namespace) -> int:
     from tdfg import environment, sepp, trade
     from tdfg import system as system_mod
 
-    if args.period is not None and not (math.isfinite(args.period) and args.period > 0):
-        raise OptionError(f"--period: must be a positive finite number of seconds, got {args.period!r}")
-    if args.asymmetry is not None and not (math.isfinite(args.asymmetry) and abs(args.asymmetry) < 0.1):
-        raise OptionError(f"--asymmetry: must be a finite fraction below 0.1, got {args.asymmetry!r}")
+    if args.period is not None:
+        system_mod.check_period(args.period, "--period")
     t0 = time.monotonic()
     env = environment.load_environment(args.env)
     sysd = system_mod.load_system(args.system, loop_override=args.loop, asymmetry=args.asymmetry)

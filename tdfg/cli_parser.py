@@ -259,8 +259,10 @@ def _sepp(sub: Any) -> argparse.ArgumentParser:
     sp.add_argument("--env", default="ch46c", help=ENV_HELP)
     sp.add_argument("--system", default="sdg1", help="system preset or TOML file (default sdg1)")
     sp.add_argument("--loop", default=None, help="replace every gyro's loop (25hz, 50hz or a file)")
-    sp.add_argument(
+    keyed(
+        sp,
         "--asymmetry",
+        "scale_factor_asymmetry",
         type=float,
         default=None,
         help="torquer scale-factor asymmetry of every gyro (default: the system's, the report's 50e-6)",

@@ -461,6 +461,32 @@ def realise(
     )
 
 
+def check_period(period_s: float, key: str = "period_s") -> float:
+    """Refuse a realisation period that is not a positive finite number of seconds.
+
+    Parameters
+    ----------
+    period_s : float
+        the period, s.
+    key : str, optional
+        its name in the message (an option).
+
+    Returns
+    -------
+    float
+        the period, s.
+
+    Raises
+    ------
+    SystemDescriptionError
+        for a period that is not a positive finite number (or not a number).
+    """
+    p = period_s
+    if isinstance(p, bool) or not isinstance(p, (int, float)) or not (math.isfinite(p) and p > 0):
+        raise SystemDescriptionError(f"{key}: must be a positive finite number of seconds, got {p!r}")
+    return float(p)
+
+
 def plan_simulation(
     system: sepp.System,
     env: env_mod.Environment,
@@ -495,7 +521,8 @@ def plan_simulation(
     Raises
     ------
     SystemDescriptionError
-        for a period that realises no line the loops resolve.
+        for a period that is not a positive finite number of seconds, or realises no line the
+        loops resolve.
     SimulationError
         for a run above max_steps.
     EnvError
@@ -503,6 +530,7 @@ def plan_simulation(
     """
     from tdfg import sim
 
+    check_period(period_s, key)
     sim.check_run_length(
         system.gyros[0].gyro,
         ModelOptions.timestep_s,

@@ -35,6 +35,20 @@ from tdfg import tomlfile
 from tdfg.errors import TdfgValueError
 from tdfg.hermitian import psd_projection
 
+#: the names a user calls; the Welch helpers and the command line (add_options, cmd_estimate) are
+#: importable too
+__all__ = [
+    "Estimate",
+    "EstimateError",
+    "Recording",
+    "estimate",
+    "functional_sd",
+    "read_recording",
+    "realisation_of",
+    "recording_from_realisation",
+    "write_recording",
+]
+
 
 class EstimateError(TdfgValueError):
     """An unusable recording or estimation option; the message names it."""
@@ -45,6 +59,21 @@ HEADER = ("time_s",) + env_mod.CHANNELS
 
 @dataclass(frozen=True)
 class Recording:
+    """A recorded (or simulated) 6-channel time history at the IMU, uniformly sampled.
+
+    Parameters
+    ----------
+    time_s : (n,) ndarray of float
+        the sample times, s, increasing in uniform steps
+    channels : (n, 6) ndarray of float
+        the samples of W_x, W_y, W_z (angular rates, rad/s) and f_x, f_y, f_z (specific forces,
+        m/s^2), vehicle axes
+    sample_rate_hz : float
+        the sampling rate, Hz (1 / the time step)
+    source : str
+        where it came from: a path or ``realisation``
+    """
+
     time_s: np.ndarray  # (n,)
     channels: np.ndarray  # (n, 6)
     sample_rate_hz: float
@@ -52,11 +81,50 @@ class Recording:
 
 
 def recording_from_realisation(r: env_mod.Realisation) -> Recording:
-    """The sampled IMU channels of a realisation (rate, specific force with its lever-arm terms)."""
+    """The sampled IMU channels of a realisation as a recording.
+
+    Parameters
+    ----------
+    r : tdfg.environment.Realisation
+        a realisation of an environment (Environment.realise): its rates (n, 3), rad/s, and
+        specific forces at the IMU (n, 3), m/s^2, with their lever-arm terms
+
+    Returns
+    -------
+    Recording
+        the n samples (n, 6) at the realisation's times, s, and sample rate, Hz, source
+        ``realisation``
+
+    Raises
+    ------
+    EstimateError
+        never: a realisation's samples are uniform and finite by construction
+    """
     return Recording(r.time_s.copy(), np.hstack([r.rate_rad_s, r.specific_force_m_s2]), r.sample_rate_hz, "realisation")
 
 
 def write_recording(path: str | Path, rec: Recording) -> Path:
+    """Write a recording as a CSV file (read_recording's format), atomically (tdfg.files).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        the CSV file to write (replaced if it exists)
+    rec : Recording
+        the samples: header time_s,W_x,W_y,W_z,f_x,f_y,f_z, then one row per sample, s, rad/s and
+        m/s^2, 17 significant digits (exact to the last bit)
+
+    Returns
+    -------
+    pathlib.Path
+        the path written
+
+    Raises
+    ------
+    OutputError
+        `path` is a folder, a link or another non-regular file, or its folder cannot be made or
+        written (tdfg.files)
+    """
     from tdfg import files
 
     lines = [",".join(HEADER)]
@@ -66,7 +134,26 @@ def write_recording(path: str | Path, rec: Recording) -> Path:
 
 
 def read_recording(path: str | Path) -> Recording:
-    """A recording CSV: header time_s,W_x,W_y,W_z,f_x,f_y,f_z; uniform time steps (1e-6 relative)."""
+    """A recording from a CSV file: header time_s,W_x,W_y,W_z,f_x,f_y,f_z, one row per sample.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        the CSV file: times s, rates rad/s, specific forces m/s^2 (vehicle axes at the IMU);
+        lines starting with ``#`` are comments
+
+    Returns
+    -------
+    Recording
+        the samples (n, 6), n >= 64, their times (n,), s, and the sample rate, Hz
+
+    Raises
+    ------
+    EstimateError
+        the file is missing, a folder, a FIFO, unreadable or not UTF-8; the header differs; a cell
+        is not a number, NaN or infinite; fewer than 64 rows of 7 numbers; or the time steps are
+        not uniform (to 1e-6 relative) and positive
+    """
     p = Path(path)
     text = tomlfile.read_text(p, "recording", EstimateError)  # checked first: a FIFO would block the read
     rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
@@ -111,9 +198,46 @@ def bin_correlation(window: np.ndarray, lag: int) -> float:
 
 @dataclass(frozen=True)
 class Estimate:
-    """Welch's estimate: frequency_hz (K,) and csd_hz (K, 6, 6) (tdfg convention, per Hz, one-sided,
-    DC left out), its degrees of freedom nu = 2 K_eff, the auto-spectra's confidence bounds at
-    `confidence`, the detected lines (frequency, band CSD (6, 6)) and the floor under them."""
+    """Welch's estimate of a recording's CSD, with its degrees of freedom, confidence bounds and lines.
+
+    Made by `estimate`. The CSD is one-sided, per Hz, in tdfg's convention S_ab = E[X_a X_b^*]
+    (E-9), on the channels W_x, W_y, W_z (rad/s) and f_x, f_y, f_z (m/s^2), DC left out.
+
+    Parameters
+    ----------
+    frequency_hz : (K,) ndarray of float
+        the bins' frequencies, Hz, in steps of df_hz
+    csd_hz : (K, 6, 6) ndarray of complex
+        the estimated CSD per Hz, Hermitian
+    floor_hz : (K, 6, 6) ndarray of complex
+        the broadband floor per Hz: the CSD with each line's bins interpolated from its
+        neighbours (positive semidefinite)
+    line_bins : (K,) ndarray of bool
+        the bins inside a line's lobe
+    lines : tuple of (float, (6, 6) ndarray of complex)
+        per detected line: its power-weighted frequency, Hz, and its band CSD over the floor
+        (integrated over the band, not per Hz; positive semidefinite) (E-11)
+    line_dof : tuple of float
+        per line, its degrees of freedom 2 K_line, from the segments' own line powers (E-10)
+    dof : float
+        nu = 2 K_eff, the broadband bins' degrees of freedom (E-10)
+    confidence : float
+        the two-sided confidence of auto_low and auto_high, in (0, 1)
+    auto_low : (K, 6) ndarray of float
+        the lower confidence bound of each channel's auto-spectrum, per Hz
+    auto_high : (K, 6) ndarray of float
+        the upper confidence bound of each channel's auto-spectrum, per Hz
+    segment : int
+        samples per Welch segment
+    overlap : int
+        samples shared by consecutive segments
+    window : str
+        the window's scipy.signal.get_window name
+    bin_rho2 : tuple of float
+        ``|rho|^2`` of two bins 1, 2 and 3 apart for a white input (the window's bin correlations)
+    sample_rate_hz : float
+        the recording's sampling rate, Hz
+    """
 
     frequency_hz: np.ndarray
     csd_hz: np.ndarray
@@ -133,10 +257,17 @@ class Estimate:
 
     @property
     def df_hz(self) -> float:
+        """The bin width, Hz (sample_rate_hz / segment)."""
         return float(self.frequency_hz[1] - self.frequency_hz[0])
 
     def cross_sd(self) -> tuple[np.ndarray, np.ndarray]:
-        """Standard deviations of Re and Im of every entry (K, 6, 6), complex Wishart (E-10)."""
+        """The standard deviations of the real and imaginary parts of every CSD entry (complex Wishart, E-10).
+
+        Returns
+        -------
+        tuple of ((K, 6, 6) ndarray of float, (K, 6, 6) ndarray of float)
+            the standard deviations of Re S_ab and Im S_ab, per Hz: sqrt((S_aa S_bb +- Re S_ab^2) / nu)
+        """
         s = self.csd_hz
         d = np.real(np.einsum("kii->ki", s))
         prod = d[:, :, None] * d[:, None, :]
@@ -144,8 +275,26 @@ class Estimate:
         return np.sqrt(np.maximum(prod + re2, 0) / self.dof), np.sqrt(np.maximum(prod - re2, 0) / self.dof)
 
     def nodes(self, line_halfwidth_bins: float = 0.25) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(nodes_hz, csd_hz per node, line mask): the floor on the bins, each line a triangle of
-        half-width line_halfwidth_bins x df at its frequency, area its band CSD (E-11)."""
+        """The estimate as nodes of a piecewise-linear CSD: the floor on the bins and each line a triangle (E-11).
+
+        Each line is a triangle of half-width ``line_halfwidth_bins * df_hz`` at its frequency, on
+        the floor interpolated there, whose area is its band CSD; the bins inside a triangle are
+        dropped.
+
+        Parameters
+        ----------
+        line_halfwidth_bins : float
+            a line's half-width, bins (positive; narrower than a bin by default)
+
+        Returns
+        -------
+        nodes_hz : (m,) ndarray of float
+            the nodes, Hz, increasing
+        csd_hz : (m, 6, 6) ndarray of complex
+            the CSD at each node, per Hz
+        is_line : (m,) ndarray of bool
+            the lines' peak nodes
+        """
         f, floor = self.frequency_hz, self.floor_hz
         nodes = {float(x): floor[i] for i, x in enumerate(f)}
         is_line = {float(x): False for x in f}
@@ -163,6 +312,23 @@ class Estimate:
         return np.array(xs), np.array([nodes[v] for v in xs]), np.array([is_line[v] for v in xs])
 
     def environment(self, name: str = "estimated") -> env_mod.Environment:
+        """The estimate as an environment: the CSD table of `nodes` (default line half-width).
+
+        Parameters
+        ----------
+        name : str
+            the environment's name
+
+        Returns
+        -------
+        tdfg.environment.Environment
+            the CSD (m, 6, 6) per Hz tabulated on the nodes (m,), Hz, no lever arm
+
+        Raises
+        ------
+        EnvError
+            the CSD is beyond the environment's limits (from_csd validates it)
+        """
         x, s, _ = self.nodes()
         return env_mod.from_csd(x, s, name=name)
 
@@ -384,9 +550,33 @@ def _herm(c: np.ndarray) -> np.ndarray:
 
 
 def functional_sd(est: Estimate, coef: np.ndarray, line_halfwidth_bins: float = 0.25) -> float:
-    """Standard deviation of L = Re sum_n sum_ab C_n,ab X_n,ab over the estimate's nodes (coef on
-    est.nodes(), per Hz): tr(H S H S) / K_eff per bin with the window's bin correlations to three
-    bins apart, and each line's band CSD as one Wishart of K_eff (E-12)."""
+    """The standard deviation of a linear functional of the estimated CSD, such as a SEPP row (E-12).
+
+    L = Re sum_n sum_ab C_n,ab X_n,ab over the node CSDs X_n of ``est.nodes(line_halfwidth_bins)``:
+    var L = sum tr(H S H S) / K_eff over the floor's bins, with the window's bin correlations to
+    three bins apart, plus each line's band CSD as one Wishart of its own degrees of freedom.
+
+    Parameters
+    ----------
+    est : Estimate
+        the estimate, with its degrees of freedom and lines
+    coef : (m, 6, 6) ndarray of complex
+        C, the functional's coefficients on the m nodes of ``est.nodes(line_halfwidth_bins)``, in
+        L's unit per unit of the CSD (per Hz), as tdfg.calibrate.node_map gives for a support on
+        those nodes
+    line_halfwidth_bins : float
+        the lines' half-width, bins, as given to Estimate.nodes
+
+    Returns
+    -------
+    float
+        the standard deviation of L, in L's unit
+
+    Raises
+    ------
+    ValueError
+        `coef` does not have the shape (m, 6, 6) of the nodes (numpy)
+    """
     x, s, is_line = est.nodes(line_halfwidth_bins)
     k_eff = est.dof / 2
     h = _herm(coef)
@@ -410,10 +600,32 @@ def functional_sd(est: Estimate, coef: np.ndarray, line_halfwidth_bins: float = 
 
 
 def realisation_of(rec: Recording, max_frequency_hz: float | None = None, name: str = "recording"):
-    """The recording as one period of a periodic motion (tdfg.environment.Realisation): its DFT
-    lines k / T without DC (exact for a periodic record, such as one period of a realisation; a
-    measured record has a step at its ends), up to max_frequency_hz; the specific force is taken
-    as measured at the IMU (no lever arm)."""
+    """The recording as one period of a periodic motion, to drive a simulation with (tdfg.system.simulate_system).
+
+    Its DFT lines k / T without DC, up to max_frequency_hz: exact for a periodic record, such as
+    one period of a realisation (a measured record has a step at its ends); the specific force is
+    taken as measured at the IMU (no lever arm).
+
+    Parameters
+    ----------
+    rec : Recording
+        the n samples (n, 6): rates rad/s, specific forces m/s^2, at rec.sample_rate_hz, Hz
+    max_frequency_hz : float or None
+        the highest line kept, Hz (default: every line below Nyquist)
+    name : str
+        the realisation's name
+
+    Returns
+    -------
+    tdfg.environment.Realisation
+        n samples at the recording's rate over the period T = n / sample_rate_hz, s, with the
+        lines' frequencies, Hz, and phasors
+
+    Raises
+    ------
+    EstimateError
+        never: every recording has its DFT lines
+    """
     n = len(rec.time_s)
     spec = np.fft.rfft(rec.channels, axis=0) * 2 / n  # phasors: x = sum Re(z e^{i w t})
     k = np.arange(1, (n + 1) // 2)

@@ -15,14 +15,16 @@ By job, lowest first:
 * ``output``: the fitted environment as a CSD CSV table, the result as text;
 * ``cli``: ``tdfg calibrate``.
 
-Every public name of these modules is importable from ``tdfg.calibrate``.
+The names a user calls are in ``__all__`` (and the API reference); the modules' other public names
+(the grid map, the command line, the tables' constants) are importable from ``tdfg.calibrate`` too.
 """
 
-from tdfg.calibrate.cli import add_parser, cmd_calibrate
-from tdfg.calibrate.functionals import SENSOR_LINEAR, GridMap, Lin, apply_map, grid_map, row_values
-from tdfg.calibrate.nodes import NodeMap, Support, environment_grid_hz, evaluate, levels, node_map, support
-from tdfg.calibrate.output import CSV_PAIRS, csd_csv_text, format_result, write_environment
-from tdfg.calibrate.program import (
+# every public name of the modules; __all__ (below) names those a user calls
+from tdfg.calibrate.cli import add_parser, cmd_calibrate  # noqa: F401
+from tdfg.calibrate.functionals import SENSOR_LINEAR, GridMap, Lin, apply_map, grid_map, row_values  # noqa: F401
+from tdfg.calibrate.nodes import NodeMap, Support, environment_grid_hz, evaluate, levels, node_map, support  # noqa: F401
+from tdfg.calibrate.output import CSV_PAIRS, csd_csv_text, format_result, write_environment  # noqa: F401
+from tdfg.calibrate.program import (  # noqa: F401
     FORCE_SCALE_M_S2,
     OBJECTIVES,
     OFF_HARMONIC_PENALTY,
@@ -31,7 +33,7 @@ from tdfg.calibrate.program import (
     Result,
     calibrate,
 )
-from tdfg.calibrate.table import (
+from tdfg.calibrate.table import (  # noqa: F401
     ASYMMETRY,
     BLOCK_SCALE,
     BLOCK_UNITS,
@@ -49,42 +51,18 @@ from tdfg.calibrate.table import (
 )
 
 __all__ = [
-    "ASYMMETRY",
-    "BLOCKS",
-    "BLOCK_SCALE",
-    "BLOCK_UNITS",
-    "CSV_PAIRS",
-    "DASHES",
-    "DEFAULT_DASH",
-    "FORCE_SCALE_M_S2",
-    "OBJECTIVES",
-    "OFF_HARMONIC_PENALTY",
-    "RATE_SCALE_RAD_S",
-    "SENSOR_LINEAR",
-    "TABLE_PRESETS",
     "CalibrateError",
     "Entry",
     "ErrorTable",
-    "GridMap",
-    "Lin",
     "NodeMap",
     "Problem",
     "Result",
     "Support",
-    "add_parser",
-    "apply_map",
     "calibrate",
-    "cmd_calibrate",
-    "csd_csv_text",
-    "environment_grid_hz",
     "evaluate",
     "format_result",
-    "grid_map",
-    "levels",
     "load_table",
     "node_map",
-    "read_table_csv",
-    "row_values",
     "support",
     "table_from_dict",
     "table_of",

@@ -23,18 +23,41 @@ from tdfg.units import STANDARD_GRAVITY_M_S2
 
 @dataclass(frozen=True)
 class Support:
-    """Nodes (Hz, increasing, positive) of the piecewise-linear CSD; `free` marks the nodes whose
-    6 x 6 matrix is a variable (the others are zero: the feet of a line); `harmonic` the line nodes."""
+    """The frequency nodes of a piecewise-linear CSD that calibrate fits (make one with `support`).
+
+    Parameters
+    ----------
+    nodes_hz : (n,) ndarray of float
+        the nodes, Hz, positive and increasing
+    free : (n,) ndarray of bool
+        the nodes whose 6 x 6 CSD is a variable of the program; the others are zero (the feet of
+        a line)
+    harmonic : (n,) ndarray of bool
+        the nodes at the centre of a line (a harmonic)
+    """
 
     nodes_hz: np.ndarray
     free: np.ndarray
     harmonic: np.ndarray
 
     def widths_hz(self) -> np.ndarray:
-        """integral of each node's hat function (Hz): the trapezoid rule's weights."""
+        """The integral of each node's hat function: the trapezoid rule's weights.
+
+        Returns
+        -------
+        (n,) ndarray of float
+            the widths, Hz
+        """
         return env_mod.trapezoid_weights(self.nodes_hz)
 
     def describe(self) -> str:
+        """A one-line description: the lines' frequencies, the broadband node count and the span.
+
+        Returns
+        -------
+        str
+            such as ``2 lines at 20, 40 Hz; 30 broadband nodes; 1-200 Hz`` (Result.support)
+        """
         h = self.nodes_hz[self.harmonic]
         nb = int(np.sum(self.free & ~self.harmonic))
         lines = f"{len(h)} lines at {', '.join(f'{f:g}' for f in h)} Hz" if len(h) else "no lines"
@@ -47,8 +70,34 @@ def support(
     broadband_hz: tuple[float, float, int] | None = None,
     line_width: float = 0.005,
 ) -> Support:
-    """Lines at harmonics_hz (triangles of half-width line_width x f, zero at their feet) and
-    broadband nodes geomspace(lo, hi, n) (a broadband node inside a line's triangle is dropped)."""
+    """The frequency support of a calibrated environment: lines at harmonics and broadband nodes.
+
+    Each line is a triangle of half-width ``line_width * f`` at its harmonic f, zero at its feet;
+    the broadband nodes are ``geomspace(lo, hi, n)``, less those inside a line's triangle, and
+    with them the feet of the lines inside [lo, hi] are free too (docs/system.md, C-3).
+
+    Parameters
+    ----------
+    harmonics_hz : tuple of float
+        the lines' frequencies, Hz, positive and distinct
+    broadband_hz : tuple of (float, float, int) or None
+        (lo, hi, n): n >= 2 geometrically spaced broadband nodes from lo to hi, Hz, 0 < lo < hi;
+        None for lines only
+    line_width : float
+        a line's half-width as a fraction of its frequency, in (0, 0.2)
+
+    Returns
+    -------
+    Support
+        the nodes (n,), Hz, increasing, with their free and harmonic masks (n,)
+
+    Raises
+    ------
+    CalibrateError
+        `line_width` out of (0, 0.2), harmonics that are not positive and distinct, a broadband
+        range that is not (lo, hi, n) with 0 < lo < hi and n >= 2, neither lines nor broadband,
+        or two nodes that coincide (overlapping lines)
+    """
     if not (0 < line_width < 0.2):
         raise CalibrateError(f"line_width: a fraction in (0, 0.2), got {line_width!r}")
     h = sorted(float(f) for f in harmonics_hz)
@@ -87,8 +136,28 @@ def environment_grid_hz(nodes_hz: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class NodeMap:
-    """The rows as affine functionals of the node CSDs X_n (per Hz): value = const + sum_n Re
-    sum_ab C[n, a, b] X_n,ab (C-3)."""
+    """The SEPP rows as affine functionals of the node CSDs of a support (C-3); make one with `node_map`.
+
+    A row's value, SI, is ``const[key] + Re sum_n sum_ab coef[key][n, a, b] X[n, a, b]`` for node
+    CSDs X (n, 6, 6) per Hz (vehicle axes: rates rad/s, specific forces m/s^2); rows keyed
+    (block, mechanism, axis) as ErrorTable entries. `evaluate` computes them all.
+
+    Parameters
+    ----------
+    support : Support
+        the nodes (n,), Hz
+    const : dict of (str, str, int) to float
+        each row's constant (its value with no vibration), SI: rad/s (sensor, system), m/s^2
+        (accel)
+    coef : dict of (str, str, int) to (n, 6, 6) ndarray of complex
+        each row's coefficients on the node CSDs, row unit per unit of the CSD (per Hz)
+    variance : dict of int to (n, 6, 6) ndarray of complex
+        per vehicle axis, the coefficients of the torque variance behind its asymmetry entry,
+        N^2 m^2 per unit of the CSD
+    asymmetry_gain : dict of int to float
+        per vehicle axis, (a/2) sqrt(2/pi) / H_c, rad/s per N m: the asymmetry drift is
+        gain x sqrt(variance)
+    """
 
     support: Support
     const: dict[tuple[str, str, int], float]
@@ -98,7 +167,30 @@ class NodeMap:
 
 
 def node_map(system: sepp.System, sup: Support) -> NodeMap:
-    """grid_map on the environment grid of the nodes, projected onto the nodes' hat functions."""
+    """The SEPP rows of `system` as affine functionals of the node CSDs of `sup` (C-3).
+
+    The rows' map on the grid an environment tabulated on the nodes is predicted on, projected
+    onto the nodes' hat functions, so that it is exact for the environment file written.
+
+    Parameters
+    ----------
+    system : tdfg.sepp.System
+        the gyros, loops, mounting and strapdown computer whose rows are mapped
+    sup : Support
+        the frequency nodes (n,), Hz
+
+    Returns
+    -------
+    NodeMap
+        every row's constant (SI) and coefficients (n, 6, 6) on the node CSDs (per Hz), the torque
+        variances and asymmetry gains per vehicle axis
+
+    Raises
+    ------
+    CalibrateError
+        a gyro of `system` has a constant torque at rest (mass unbalance under gravity): its
+        asymmetry row is then no function of the torque variance alone
+    """
     g_hz = environment_grid_hz(sup.nodes_hz)
     gm = grid_map(system, 2 * math.pi * g_hz)
     # interpolation P (grid x nodes): S_hz(g) = sum_n P[g, n] X_n; S_rad = S_hz / 2 pi
@@ -119,7 +211,27 @@ def node_map(system: sepp.System, sup: Support) -> NodeMap:
 
 
 def evaluate(nm: NodeMap, x_nodes: np.ndarray) -> dict[tuple[str, str, int], float]:
-    """Every row (SI) for node CSDs x_nodes (n, 6, 6) per Hz; asymmetry as magnitudes."""
+    """Every SEPP row of a node map for given node CSDs: the model's table, SI.
+
+    Parameters
+    ----------
+    nm : NodeMap
+        the rows as functionals of the node CSDs (node_map)
+    x_nodes : (n, 6, 6) ndarray of complex
+        the CSD at each of the map's n nodes, per Hz, vehicle axes (rates rad/s, specific forces
+        m/s^2), Hermitian positive semidefinite (Result.csd_hz)
+
+    Returns
+    -------
+    dict of (str, str, int) to float
+        each row, keyed (block, mechanism, axis): drifts rad/s (sensor, system), specific force
+        errors m/s^2 (accel); the asymmetry rows as magnitudes (the asymmetry factor k = 1)
+
+    Raises
+    ------
+    ValueError
+        `x_nodes` does not broadcast against the map's (n, 6, 6) coefficients (numpy)
+    """
     return row_values(nm.const, nm.coef, nm.variance, nm.asymmetry_gain, x_nodes)
 
 

@@ -13,13 +13,56 @@ csd_csv_text = env_mod.csd_csv_text  # the project's CSD table, beside read_csd_
 
 
 def write_environment(path: str | Path, result: Result, comment: str = "") -> Path:
-    """The fitted environment as a CSD CSV table, written atomically (tdfg.files)."""
+    """Write the fitted environment as the project's CSD CSV table, atomically (tdfg.files).
+
+    The file (frequency_hz and the 21 entries S:A:B, A <= B, per Hz, 17 significant digits) loads
+    everywhere an environment does (tdfg.load_environment).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        the CSV file to write (replaced if it exists)
+    result : Result
+        the calibration whose csd_hz (n, 6, 6), per Hz, on nodes_hz (n,), Hz, is written
+    comment : str
+        lines written as comments (each after a ``#``) above the header (none when empty)
+
+    Returns
+    -------
+    pathlib.Path
+        the path written
+
+    Raises
+    ------
+    OutputError
+        `path` is a folder, a link or another non-regular file, or its folder cannot be made or
+        written (tdfg.files)
+    """
     return files.write_text(path, csd_csv_text(result.nodes_hz, result.csd_hz, comment))
 
 
 def format_result(res: Result) -> str:
-    """The result as `tdfg calibrate` prints it: the verdict, the support, the structurally zero and
-    resisting entries, each entry printed against the model, and the environment's rms levels."""
+    """The result as `tdfg calibrate` prints it.
+
+    The verdict, the support, the structurally zero and resisting entries, each entry printed
+    against the model (deg/hr or ug) with its relative excess, and the environment's rms levels
+    (rate deg/s, angular acceleration rad/s^2, specific force g).
+
+    Parameters
+    ----------
+    res : Result
+        the calibration to print
+
+    Returns
+    -------
+    str
+        the text, several lines, without a final newline
+
+    Raises
+    ------
+    KeyError
+        `res.levels` lacks a level (a Result made by calibrate always has them)
+    """
     lines = [
         (
             "FEASIBLE: every entry within its printed precision"

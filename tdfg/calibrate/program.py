@@ -48,11 +48,52 @@ class Problem:
 
 @dataclass
 class Result:
-    """What calibrate found. feasible: every entry within its tolerance (misfit 0); misfit: the
-    smallest achievable largest excess |model - printed| - tolerance, relative to |printed| (to the
-    dash bound for a dash); resisting: the entries whose constraints bind at that optimum with
-    their dual weights (the certificate: they sum to 1, and no environment on the support does
-    better than `misfit`); fitted: per entry (label, printed, model, excess relative)."""
+    """What calibrate found: the verdict, its certificate, the fitted entries and the environment.
+
+    Parameters
+    ----------
+    feasible : bool
+        every entry within its tolerance (misfit 0, to 1e-6)
+    misfit : float
+        t*, the smallest achievable largest excess ``|model - printed| - tolerance``, relative
+        to ``|printed|`` (to the dash bound for a dash), dimensionless
+    resisting : list of (str, float)
+        the entries whose bounds bind at that optimum with their shares of the dual weight,
+        largest first, summing to 1: the certificate that no environment on the support does
+        better than `misfit` (empty when feasible)
+    fitted : list of dict
+        per fitted entry: ``entry`` (its label), ``printed`` (the printed value, None for a dash),
+        ``tolerance``, ``model`` (the fitted environment's value, deg/hr or ug like the entry)
+        and ``excess_relative`` (its excess over the tolerance relative to ``|printed|`` or the
+        dash bound, dimensionless)
+    structural : list of str
+        the labels of the entries the model misses whatever the environment (a constant row),
+        left out of the program unless asked for
+    nodes_hz : (n,) ndarray of float
+        the support's nodes, Hz, increasing
+    csd_hz : (n, 6, 6) ndarray of complex
+        the fitted environment: the CSD at each node, per Hz, vehicle axes (rates rad/s,
+        specific forces m/s^2), Hermitian positive semidefinite, zero at the nodes not free
+    asymmetry_factor : float
+        k, the torquer-asymmetry factor used (or found, with a range), dimensionless
+    objective : str
+        stage 2's plausibility objective (OBJECTIVES)
+    objective_value : float
+        its value at the optimum, dimensionless (variances over the reference scales)
+    solver : str
+        the cvxpy solver used
+    support : str
+        the support's description (Support.describe)
+    levels : dict
+        the environment's rms levels: ``rate_rms_rad_s``, ``rate_rms_deg_s``,
+        ``angular_accel_rms_rad_s2``, ``force_rms_g`` (lists of 3, vehicle x, y, z) and, where
+        the support has lines, ``rate_variance_share_on_lines`` (a fraction)
+    status : tuple of (str, str)
+        the solver's status of stage 1 (misfit) and stage 2 (plausibility): ``optimal`` or
+        ``optimal_inaccurate``
+    hard_met : bool
+        False where the entries asked to be held hard could not all be, and every entry was soft
+    """
 
     feasible: bool
     misfit: float
@@ -71,9 +112,35 @@ class Result:
     hard_met: bool = True  # False: the entries asked to be held hard could not be, all were soft
 
     def environment(self, name: str = "calibrated") -> env_mod.Environment:
+        """The fitted environment, tabulated on the support's nodes.
+
+        Parameters
+        ----------
+        name : str
+            the environment's name
+
+        Returns
+        -------
+        tdfg.environment.Environment
+            the CSD table csd_hz (n, 6, 6) per Hz on nodes_hz (n,), Hz, no lever arm
+
+        Raises
+        ------
+        EnvError
+            the CSD is beyond the environment's limits (from_csd validates it)
+        """
         return env_mod.from_csd(self.nodes_hz, self.csd_hz, name=name)
 
     def as_dict(self) -> dict:
+        """The result as JSON-ready data (``tdfg calibrate --json``), without the CSD itself.
+
+        Returns
+        -------
+        dict
+            feasible, misfit, resisting (entry, weight), structurally_zero, asymmetry_factor,
+            objective, objective_value, solver, status, hard_met, support, levels and the fitted
+            entries (``entries``), each as the fields of the same name
+        """
         return {
             "feasible": self.feasible,
             "misfit": self.misfit,
@@ -115,8 +182,8 @@ def calibrate(
     """The environment on `sup` that reproduces every table of `problems`, as a semidefinite program.
 
     One environment for all tables, each table with its own system (docs/system.md, C-4).
-    Stage 1 minimises t subject to |model_r - printed_r| <= tol_r + t s_r for every linear entry
-    (s_r = |printed_r|, or the dash bound) and k sqrt(V_r) within the same band for each asymmetry
+    Stage 1 minimises t subject to ``|model_r - printed_r| <= tol_r + t s_r`` for every linear entry
+    (``s_r = |printed_r|``, or the dash bound) and k sqrt(V_r) within the same band for each asymmetry
     entry (V_r its torque variance in drift units); S_n = D Y_n D / width_n, Y_n >= 0. t* = 0:
     feasible. Stage 2 minimises the plausibility objective at t <= t* (1 + 1e-4) + 1e-7.
 

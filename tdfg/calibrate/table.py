@@ -34,8 +34,24 @@ DASHES = ("-", "—", "–")
 
 @dataclass(frozen=True)
 class Entry:
-    """One printed entry: value None for a dash (|x| < tolerance), tolerance the half-width of the
-    last printed digit (or a stated uncertainty), in the block's printed unit."""
+    """One printed entry of an error table, in its block's printed unit.
+
+    Parameters
+    ----------
+    block : str
+        ``sensor``, ``system`` (both deg/hr) or ``accel`` (ug): BLOCKS
+    mechanism : str
+        the row, a SEPP mechanism of that block such as ``cross_coupling`` or
+        ``torquer_asymmetry`` (ASYMMETRY)
+    axis : int
+        the vehicle axis, 0, 1 or 2 (x, y, z)
+    value : float or None
+        the printed value, deg/hr (sensor, system) or ug (accel); None for a dash, a bound
+        ``|x| < tolerance``
+    tolerance : float
+        the half-width of the last printed digit (or a stated uncertainty, or the dash bound), in
+        the same unit, positive
+    """
 
     block: str
     mechanism: str
@@ -45,10 +61,12 @@ class Entry:
 
     @property
     def key(self) -> tuple[str, str, int]:
+        """The entry's (block, mechanism, axis): the key of the rows of evaluate and apply_map."""
         return (self.block, self.mechanism, self.axis)
 
     @property
     def label(self) -> str:
+        """The entry's name as results print it, ``block.mechanism.axis`` (axis x, y or z)."""
         return f"{self.block}.{self.mechanism}.{'xyz'[self.axis]}"
 
 
@@ -72,7 +90,22 @@ class ErrorTable:
     source: str = ""
 
     def get(self, block: str, mechanism: str, axis: int) -> Entry | None:
-        """The entry of `block`, `mechanism` and vehicle `axis` (0, 1, 2), None where the table has none."""
+        """The entry of `block`, `mechanism` and vehicle `axis`, None where the table has none.
+
+        Parameters
+        ----------
+        block : str
+            ``sensor``, ``system`` or ``accel``
+        mechanism : str
+            the row's mechanism, such as ``cross_coupling``
+        axis : int
+            the vehicle axis, 0, 1 or 2 (x, y, z)
+
+        Returns
+        -------
+        Entry or None
+            the entry, its value and tolerance in the block's printed unit (deg/hr or ug)
+        """
         for e in self.entries:
             if e.key == (block, mechanism, axis):
                 return e
@@ -81,8 +114,24 @@ class ErrorTable:
     def flipped(
         self, blocks: tuple[str, ...] = BLOCKS, axes: tuple[int, ...] = (0, 1, 2), name: str = ""
     ) -> ErrorTable:
-        """The table with the signs of the entries in `blocks` on `axes` reversed (a sign convention);
-        the asymmetry entries, magnitudes, are kept."""
+        """The table with the signs of the entries in `blocks` on `axes` reversed (a sign convention).
+
+        The asymmetry entries, magnitudes, and every dash and tolerance are kept.
+
+        Parameters
+        ----------
+        blocks : tuple of str
+            the blocks whose signs are reversed (default all: ``sensor``, ``system``, ``accel``)
+        axes : tuple of int
+            the vehicle axes (0, 1, 2 for x, y, z) whose signs are reversed (default all)
+        name : str
+            the new table's name (default: this table's)
+
+        Returns
+        -------
+        ErrorTable
+            the same entries, source and tolerances, the chosen values negated
+        """
         out = []
         for e in self.entries:
             flip = e.block in blocks and e.axis in axes and e.mechanism != ASYMMETRY and e.value is not None
@@ -90,7 +139,18 @@ class ErrorTable:
         return ErrorTable(name or self.name, tuple(out), self.source)
 
     def tightened(self, factor: float) -> ErrorTable:
-        """Every tolerance times factor (a fit that rounds to the printed digits: factor 0.5)."""
+        """The table with every tolerance times `factor`, the values kept.
+
+        Parameters
+        ----------
+        factor : float
+            the tolerances' factor, dimensionless (a fit that rounds to the printed digits: 0.5)
+
+        Returns
+        -------
+        ErrorTable
+            the same name, source and values, tolerances in the blocks' printed units times `factor`
+        """
         es = (Entry(e.block, e.mechanism, e.axis, e.value, e.tolerance * factor) for e in self.entries)
         return ErrorTable(self.name, tuple(es), self.source)
 
@@ -145,8 +205,31 @@ _TOP_KEYS = ("name", "description", "precision", "dash", *BLOCKS)
 
 
 def table_from_dict(data: dict[str, Any], source: str = "") -> ErrorTable:
-    """A table from a parsed TOML document (docs/system.md, C-4): name, optional [precision] and
-    [dash] per block, and [sensor], [system], [accel] tables of mechanism = [x, y, z]."""
+    """An error table from a parsed TOML document (docs/system.md, C-4).
+
+    Parameters
+    ----------
+    data : dict
+        the document: ``name`` (str), optional ``[precision]`` and ``[dash]`` tables per block
+        (positive numbers in the block's printed unit, deg/hr or ug), and ``[sensor]``,
+        ``[system]``, ``[accel]`` tables of mechanism = [x, y, z]: each cell a printed string
+        (``'0.065'``, whose digits give its precision), a dash ``'-'``, or a number (with
+        ``[precision]`` for its block)
+    source : str
+        where it came from, kept as ErrorTable.source (a path or ``preset:NAME``)
+
+    Returns
+    -------
+    ErrorTable
+        the entries in the blocks' printed units (deg/hr, ug) with their tolerances
+
+    Raises
+    ------
+    CalibrateError
+        an unknown key or mechanism, a row that is not [x, y, z], a cell that is neither a finite
+        number nor a dash, a bare number without its block's precision, a precision or dash bound
+        that is not positive, or no entry at all (the message names the key)
+    """
     tomlfile.check_keys("", data, _TOP_KEYS, CalibrateError)
     name = data.get("name", "table")
     if not isinstance(name, str) or not name:
@@ -247,8 +330,32 @@ def load_table(spec: str | Path) -> ErrorTable:
 
 
 def table_of(values: dict[tuple[str, str, int], float], template: ErrorTable, name: str = "generated") -> ErrorTable:
-    """A table in `template`'s layout printed from values (SI, apply_map's): each entry rounded to
-    its template precision, a dash below the dash bound: what a report would print."""
+    """The table a report would print for computed rows, in `template`'s layout and precision.
+
+    Each value is converted to its block's printed unit, rounded to the template entry's
+    precision (twice its tolerance; the default dash bound's for a dash), and printed as a dash
+    where it rounds to zero.
+
+    Parameters
+    ----------
+    values : dict of (str, str, int) to float
+        the rows in SI, keyed (block, mechanism, axis): drifts rad/s (sensor, system), specific
+        force errors m/s^2 (accel), as evaluate or apply_map return them
+    template : ErrorTable
+        the entries to print and their precision
+    name : str
+        the new table's name
+
+    Returns
+    -------
+    ErrorTable
+        the printed entries, deg/hr and ug, source ``generated``
+
+    Raises
+    ------
+    KeyError
+        `values` has no row for an entry of `template` (evaluate and apply_map give every row)
+    """
     out = []
     for e in template.entries:
         v = values[e.key] * BLOCK_SCALE[e.block]

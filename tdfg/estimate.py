@@ -150,7 +150,7 @@ def read_recording(path: str | Path) -> Recording:
     Raises
     ------
     EstimateError
-        the file is missing, a folder, a FIFO, unreadable or not UTF-8; the header differs; a cell
+        the file is missing, a folder, a FIFO, too large, unreadable or not UTF-8; the header differs; a cell
         is not a number, NaN or infinite; fewer than 64 rows of 7 numbers; or the time steps are
         not uniform (to 1e-6 relative) and positive
     """
@@ -574,7 +574,7 @@ def functional_sd(est: Estimate, coef: np.ndarray, line_halfwidth_bins: float = 
 
     Raises
     ------
-    ValueError
+    ValueError or IndexError
         `coef` does not have the shape (m, 6, 6) of the nodes (numpy)
     """
     x, s, is_line = est.nodes(line_halfwidth_bins)

@@ -189,7 +189,8 @@ def node_map(system: sepp.System, sup: Support) -> NodeMap:
     ------
     CalibrateError
         a gyro of `system` has a constant torque at rest (mass unbalance under gravity): its
-        asymmetry row is then no function of the torque variance alone
+        asymmetry row is then no function of the torque variance alone; or a node of `sup` is at
+        or below 0 Hz (the coning integrals divide by the frequency)
     """
     g_hz = environment_grid_hz(sup.nodes_hz)
     gm = grid_map(system, 2 * math.pi * g_hz)

@@ -311,12 +311,7 @@ def cmd_trade(args: argparse.Namespace) -> int:
     if args.multibody:
         from tdfg import runner
 
-        if res.optimum["values"] is None:
-            raise OptionError(
-                "--multibody: no point of the sweep is feasible (the rotor's deflection exceeds the linear "
-                "range everywhere; --manoeuvre-rate): nothing to verify"
-            )
-        for i in tradesim.default_multibody_points(res):
+        for i in tradesim.default_multibody_points(res):  # refuses a sweep with no feasible point
             values = {**res.fixed, **res.points[i]["values"]}
             fraction = tradesim.multibody_fraction(env, g, values, args.period)
             _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", args.allow_band_loss)

@@ -1,4 +1,4 @@
-"""Report: tables on the terminal, JSON and CSV files written atomically (temp file + rename)."""
+"""Report: tables on the terminal and in Markdown, JSON and CSV files written atomically (temp file + rename)."""
 
 from __future__ import annotations
 
@@ -54,13 +54,14 @@ def write_csv(path: str | Path, header: Sequence[str], rows: Sequence[Sequence[A
 
 def table(
     header: Sequence[str],
-    rows: Sequence[Sequence[Any]],
+    rows: Sequence[Sequence[Any] | str],
     formats: Sequence[str] | None = None,
     *,
     widths: Sequence[int] | None = None,
     align: str | None = None,
     sep: str = "  ",
     notes: Sequence[str] | None = None,
+    markdown: bool = False,
 ) -> str:
     """A fixed-width text table: the one formatter of every table tdfg prints.
 
@@ -68,20 +69,26 @@ def table(
     ----------
     header : sequence of str
         The column titles.
-    rows : sequence of sequences
+    rows : sequence of sequences or str
         The cells, row by row; a number is formatted by its column's format, anything else by
-        ``str``. A row may be shorter than the header: its line ends after its last cell.
+        ``str``. A row may be shorter than the header: its line ends after its last cell. A row
+        given as a str is a line printed as it is (a heading between groups of rows); it takes no
+        part in the column widths.
     formats : sequence of str, optional
         A format spec per column for numbers (default ``'.6g'`` for every column).
     widths : sequence of int, optional
         The least width of each column (default 0: each column is as wide as its widest cell or
         title).
     align : str, optional
-        One character per column, ``'>'`` (right, the default) or ``'<'`` (left).
+        One character per column, ``'>'`` (right, the default) or ``'<'`` (left). In the Markdown
+        form, given only to put alignment colons in the separator line (``---:``, ``:---``).
     sep : str, optional
         What stands between two columns (default two spaces).
     notes : sequence of str, optional
         One text per row, appended as it is after the row's last cell (``''``: none).
+    markdown : bool, optional
+        The Markdown form instead (default False): ``| a | b |`` lines, cells unpadded, the title
+        line followed by the separator line ``|---|---|``; `widths`, `sep` and `notes` do not apply.
 
     Returns
     -------
@@ -91,7 +98,8 @@ def table(
     Raises
     ------
     ValueError
-        When `formats`, `widths` or `align` do not give one entry per column, or `notes` one per row.
+        When `formats`, `widths` or `align` do not give one entry per column, or `notes` one per
+        row; when `widths`, `sep` or `notes` is given with `markdown`.
     """
     n = len(header)
     formats = list(formats) if formats is not None else [".6g"] * n
@@ -101,16 +109,27 @@ def table(
         raise ValueError(f"table: formats, widths and align need one entry per column ({n})")
     if notes is not None and len(notes) != len(rows):
         raise ValueError(f"table: notes need one entry per row ({len(rows)}), got {len(notes)}")
+    if markdown and (widths is not None or sep != "  " or notes is not None):
+        raise ValueError("table: widths, sep and notes do not apply to the Markdown form")
     cells = [
-        [
+        r
+        if isinstance(r, str)
+        else [
             f"{v:{f}}" if isinstance(v, (float, int, np.floating)) and not isinstance(v, bool) else str(v)
             for v, f in zip(r, formats)
         ]
         for r in rows
     ]
-    width = [max(least[i], len(h), *(len(c[i]) for c in cells if i < len(c))) for i, h in enumerate(header)]
+    if markdown:
+        rule = "|" + "".join(("---" if align is None else {"<": ":---", ">": "---:"}[a]) + "|" for a in sides)
+        body = [c if isinstance(c, str) else "| " + " | ".join(c) + " |" for c in cells]
+        return "\n".join(["| " + " | ".join(header) + " |", rule, *body])
+    grid = [c for c in cells if not isinstance(c, str)]
+    width = [max(least[i], len(h), *(len(c[i]) for c in grid if i < len(c))) for i, h in enumerate(header)]
 
     def line(texts: Sequence[str]) -> str:
+        if isinstance(texts, str):
+            return texts
         return sep.join(t.ljust(w) if a == "<" else t.rjust(w) for t, w, a in zip(texts, width, sides))
 
     lines = [line(header)]

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tdfg import errormodel, strapdown
+from tdfg import errormodel, report, strapdown
 from tdfg import loop as loop_mod
 from tdfg.environment import Environment, Spectrum, band_loss
 from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
@@ -308,19 +308,16 @@ class Prediction:
             lines.append(f"Vehicle: {vehicle}")
         if gyro:
             lines.append(f"Gyro: {gyro}")
-        lines += [
-            "Accelerometer: Perfect Accelerometer Assumed",
-            "",
-            f"{'Principal Sources of Vibration-Induced Error':<46}{'x':>9}{'y':>9}{'z':>9}",
-        ]
+        lines += ["Accelerometer: Perfect Accelerometer Assumed", ""]
+        rows: list[list | str] = []
 
-        def block(heading, rows, rename):
-            lines.append(heading)
-            for key, v in rows.items():
+        def block(heading, entries, rename):
+            rows.append(heading)
+            for key, v in entries.items():
                 if principal_only and not np.any(np.abs(v) >= threshold):
                     continue
-                cells = "".join(f"{'—' if abs(x) < threshold else f'{x:.3f}':>9}" for x in v)
-                lines.append(f"  * {rename.get(key, key.replace('_', ' ').title()):<42}{cells}")
+                name = rename.get(key, key.replace("_", " ").title())
+                rows.append([f"  * {name}", *("—" if abs(x) < threshold else x for x in v)])
 
         names = {
             "torquer_asymmetry": "Rebalance Loop Asymmetry",
@@ -331,6 +328,9 @@ class Prediction:
         block("Gyro Drift Rates (deg/hr)", u["sensor_deg_hr"], names)
         block("System Drift Rates (deg/hr)", u["system_deg_hr"], names)
         block("System Acceleration Errors (µg)", u["system_accel_ug"], names)
+        header = ["Principal Sources of Vibration-Induced Error", "x", "y", "z"]
+        fmts = ["", ".3f", ".3f", ".3f"]
+        lines.append(report.table(header, rows, fmts, widths=[46, 9, 9, 9], align="<>>>", sep=""))
         return "\n".join(lines)
 
 

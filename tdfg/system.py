@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
-from tdfg import errormodel, sepp, strapdown, tomlfile, units
+from tdfg import errormodel, report, sepp, strapdown, tomlfile, units
 from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
@@ -536,20 +536,22 @@ def comparison(ensemble: sepp.Prediction, lines: sepp.Prediction, run: SystemRun
     and, under 'table', the text table of the totals (simulated, lines, their ratio, ensemble)."""
     ens, lin, sim = totals(ensemble), totals(lines), run.as_dict()
     attrs = ("sensor_drift_rad_s", "system_drift_rad_s", "system_accel_m_s2")
-    text = [f"{'':28}{'axis':>5}{'simulated':>12}{'lines':>12}{'sim/lines':>11}{'ensemble':>12}"]
+    rows = []
     for b, _, title in BLOCKS:
         f = units.UG_PER_M_S2 if b == "system_accel" else units.DEG_HR_PER_RAD_S
         for k in range(3):
             s_, l_, e_ = sim[b][k] * f, lin[b][k] * f, ens[b][k] * f
-            ratio = f"{s_ / l_:11.3f}" if l_ != 0 else f"{'-':>11}"
-            text.append(f"{title if k == 0 else '':28}{'xyz'[k]:>5}{s_:12.4f}{l_:12.4f}{ratio}{e_:12.4f}")
+            rows.append([title if k == 0 else "", "xyz"[k], s_, l_, s_ / l_ if l_ != 0 else "-", e_])
+    header = ["", "axis", "simulated", "lines", "sim/lines", "ensemble"]
+    fmts = ["", "", ".4f", ".4f", ".3f", ".4f"]
+    text = report.table(header, rows, fmts, widths=[28, 5, 12, 12, 11, 12], align="<>>>>>", sep="")
     return {
         "simulated": {key: _in_units({"total": sim[b]}, b) for b, key, _ in BLOCKS},
         "predicted_for_realisation": {
             key: {**_in_units(getattr(lines, attr), b), **_in_units({"total": lin[b]}, b)}
             for (b, key, _), attr in zip(BLOCKS, attrs)
         },
-        "table": "\n".join(text),
+        "table": text,
     }
 
 

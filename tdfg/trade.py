@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
-from tdfg import errormodel, files, loopfamily, sepp, theory
+from tdfg import errormodel, files, loopfamily, report, sepp, theory
 from tdfg import loop as loop_mod
 from tdfg.errors import TdfgError, TdfgValueError, deprecated_alias
 from tdfg.gyro import MAX_GIMBALS, Gyro
@@ -364,15 +364,24 @@ def table(result: TradeResult, principal: float = 0.002) -> str:
         if any(np.linalg.norm(p["system_drift_deg_hr"][k]) >= principal for p in result.points)
     ]
     short = {k: k.replace("pseudo_coning_", "pc_").replace("angular_acceleration_sensitivity", "aas") for k in names}
-    head = "".join(f"{k:>14}" for k in keys) + f"{'total':>10}" + "".join(f"{short[k][:16]:>18}" for k in names)
+    rows = [
+        [
+            *(p["values"][k] for k in keys),
+            p["total_deg_hr"],
+            *(np.linalg.norm(p["system_drift_deg_hr"][k]) for k in names),
+        ]
+        for p in result.points
+    ]
     lines = [
         f"system drift (deg/hr, |vector| over vehicle axes per mechanism) in {result.environment}, gyro {result.gyro}",
-        head,
+        report.table(
+            [*keys, "total", *(short[k][:16] for k in names)],
+            rows,
+            [".6g"] * len(keys) + [".4f"] * (1 + len(names)),
+            widths=[14] * len(keys) + [10] + [18] * len(names),
+            sep="",
+        ),
     ]
-    for p in result.points:
-        cells = "".join(f"{p['values'][k]:14.6g}" for k in keys) + f"{p['total_deg_hr']:10.4f}"
-        cells += "".join(f"{np.linalg.norm(p['system_drift_deg_hr'][k]):18.4f}" for k in names)
-        lines.append(cells)
     o = result.optimum
     if o["values"] is None:
         lines.append(

@@ -140,11 +140,16 @@ def multibody_tasks(
 
 
 def default_multibody_points(result: TradeResult) -> list[int]:
-    """The first point, the optimum, the worst point and the last, without repeats."""
-    vals = [p["values"] for p in result.points]
+    """The first point, the optimum, the worst point and the last, without repeats; a TradeError
+    when no point of the sweep is feasible (nothing to verify)."""
     o = result.optimum
-    best = [] if o["values"] is None else [vals.index(o["values"])]
-    picks = [0, *best, vals.index(o["worst_values"]), len(vals) - 1]
+    if o["values"] is None:
+        raise TradeError(
+            "multibody: no point of the sweep is feasible (the rotor's deflection exceeds the linear range "
+            "everywhere; manoeuvre_rate_rad_s): nothing to verify"
+        )
+    vals = [p["values"] for p in result.points]
+    picks = [0, vals.index(o["values"]), vals.index(o["worst_values"]), len(vals) - 1]
     return sorted(set(picks))
 
 
@@ -163,11 +168,6 @@ def verify(
     total and the ensemble sensor-level drift of gyro 1."""
     from tdfg import runner as runner_mod
 
-    if which is None and result.optimum["values"] is None:
-        raise TradeError(
-            "multibody: no point of the sweep is feasible (the rotor's deflection exceeds the linear range "
-            "everywhere; manoeuvre_rate_rad_s): nothing to verify"
-        )
     idx = default_multibody_points(result) if which is None else list(which)
     tasks = [
         runner_mod.task(run_multibody, cost=t.period_s, task=t)

@@ -169,6 +169,26 @@ def test_table_layout():
     ]
 
 
+def test_table_heading_rows_take_no_part_in_the_widths():
+    text = report.table(["name", "x"], ["a heading longer than the table", ["a", 1.0]], ["", ".1f"], align="<>")
+    assert text.splitlines() == ["name    x", "a heading longer than the table", "a     1.0"]
+
+
+def test_table_markdown_form():
+    rows = [["x", 1.5], "| a line as it is |", ["long name", "—"]]
+    assert report.table(["name", "value"], rows, ["", ".2f"], markdown=True).splitlines() == [
+        "| name | value |",
+        "|---|---|",
+        "| x | 1.50 |",
+        "| a line as it is |",
+        "| long name | — |",
+    ]
+    assert report.table(["a", "b"], [[1, 2]], align="<>", markdown=True).splitlines()[1] == "|:---|---:|"
+    for extra in ({"widths": [1, 1]}, {"sep": " "}, {"notes": [""]}):
+        with pytest.raises(ValueError, match="Markdown form"):
+            report.table(["a", "b"], [[1, 2]], markdown=True, **extra)
+
+
 @pytest.mark.parametrize(
     "fn",
     [

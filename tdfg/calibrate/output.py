@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from tdfg import environment as env_mod
-from tdfg import files
+from tdfg import files, report
 from tdfg.calibrate.program import Result
 
 CSV_PAIRS = env_mod.CSV_PAIRS
@@ -37,10 +37,19 @@ def format_result(res: Result) -> str:
         lines.append(
             "resisting entries (dual weight of the bound): " + ", ".join(f"{k} {w:.3f}" for k, w in res.resisting)
         )
-    lines.append(f"{'entry':<46}{'printed':>10}{'model':>12}{'excess':>9}")
-    for f in res.fitted:
-        p = "—" if f["printed"] is None else f"{f['printed']:g}"
-        lines.append(f"{f['entry']:<46}{p:>10}{f['model']:12.4f}{f['excess_relative']:9.3f}")
+    lines.append(
+        report.table(
+            ["entry", "printed", "model", "excess"],
+            [
+                [f["entry"], "—" if f["printed"] is None else f"{f['printed']:g}", f["model"], f["excess_relative"]]
+                for f in res.fitted
+            ],
+            ["", "", ".4f", ".3f"],
+            widths=[46, 10, 12, 9],
+            align="<>>>",
+            sep="",
+        )
+    )
     lv = res.levels
     lines.append(
         "levels: rate rms deg/s "

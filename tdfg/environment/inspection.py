@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tdfg import files
+from tdfg import files, report
 from tdfg.environment.description import Environment
 from tdfg.environment.spectrum import CHANNELS
 from tdfg.errors import TdfgError
@@ -64,12 +64,22 @@ def format_summary(env: Environment) -> str:
     if env.description:
         lines.append(f"  {env.description}")
     lines.append("  lever arm (m): [{:g}, {:g}, {:g}]".format(*env.lever_arm_m))
-    lines.append(f"  {'axis':>4} {'rate rms deg/s':>15} {'ang. accel rms rad/s^2':>23} {'specific force rms g':>21}")
-    for ax in "xyz":
-        lines.append(
-            f"  {ax:>4} {math.degrees(s['rms'][f'W_{ax}']):15.4f} "
-            f"{s['angular_accel_rms_rad_s2'][f'W_{ax}']:23.4f} {s['rms'][f'f_{ax}'] / STANDARD_GRAVITY_M_S2:21.4f}"
-        )
+    levels = report.table(
+        ["axis", "rate rms deg/s", "ang. accel rms rad/s^2", "specific force rms g"],
+        [
+            [
+                ax,
+                math.degrees(s["rms"][f"W_{ax}"]),
+                s["angular_accel_rms_rad_s2"][f"W_{ax}"],
+                s["rms"][f"f_{ax}"] / STANDARD_GRAVITY_M_S2,
+            ]
+            for ax in "xyz"
+        ],
+        ["", ".4f", ".4f", ".4f"],
+        widths=[4, 15, 23, 21],
+        sep=" ",
+    )
+    lines += ["  " + line for line in levels.split("\n")]
     lines.append("  parts: " + "; ".join(s["parts"]))
     if s["peaks_hz"]:
         lines.append("  peaks (Hz): " + ", ".join(f"{f:.2f}" for f in s["peaks_hz"]))

@@ -134,10 +134,8 @@ def markdown(title: str, conditions: dict[str, Any], coefficients: list[Coeffici
         shown = report.json_text(v).strip() if isinstance(v, (list, dict, bool)) else _fmt(v)
         lines.append(f"- {k}: {shown}")
     lines += ["", "## Coefficients", ""]
-    lines.append("| " + " | ".join(HEADER) + " |")
-    lines.append("|" + "---|" * len(HEADER))
-    for r in rows(coefficients, gravity_m_s2):
-        lines.append("| " + " | ".join(_fmt(r[h]) for h in HEADER) + " |")
+    cells = [[_fmt(r[h]) for h in HEADER] for r in rows(coefficients, gravity_m_s2)]
+    lines.append(report.table(HEADER, cells, markdown=True))
     notes = [(c.symbol, c.note) for c in coefficients if c.note]
     if notes:
         lines += ["", "## Notes", ""]

@@ -112,6 +112,20 @@ def test_sweep_json_and_refusals(capsys):
         assert word in capsys.readouterr().err
 
 
+def test_a_sweep_with_no_feasible_point_is_refused_once_by_the_library(sdg1, capsys):
+    """No point holds the linear range at 50 rad/s: the table says so, and the multibody
+    verification (library and CLI alike, before any run) refuses with the library's message."""
+    env = environment.load_environment("harmonic")
+    res = trade.trade_sweep(env, sdg1, {"bandwidth_hz": [10.0, 40.0]}, manoeuvre_rate_rad_s=50.0)
+    assert res.optimum["values"] is None and "no feasible point" in trade.table(res)
+    with pytest.raises(trade.TradeError, match="no point of the sweep is feasible"):
+        tradesim.verify(res, sdg1, "harmonic")
+    args = ["trade", "--env", "harmonic", "--sweep", "bandwidth_hz=10,40", "--manoeuvre-rate", "50", "--multibody"]
+    assert cli.main([*args, "--no-cache"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "multibody: no point of the sweep is feasible" in err
+
+
 def test_two_parameter_sweep(sdg1):
     """A bandwidth x asymmetry grid: the asymmetry changes its own row alone, in proportion, and
     each total is T-2 of its rows (|deterministic sum| + |asymmetry| per axis, then the norm)."""

@@ -553,7 +553,7 @@ def test_sepp_simulate_refuses_a_realisation_that_loses_content(here, capsys, no
     monkeypatch.undo()
     from tdfg import system
 
-    monkeypatch.setattr(system, "simulate", lambda *a, **k: (_ for _ in ()).throw(AssertionError("ran")))
+    monkeypatch.setattr(system, "simulate_system", lambda *a, **k: (_ for _ in ()).throw(AssertionError("ran")))
     rc, _, err = call(["sepp", "--simulate", "--period", "0.05"], capsys)  # the 1P line at 4.4 Hz is lost
     assert_refused(rc, err, "variance")
 
@@ -563,7 +563,9 @@ def test_sepp_simulate_refuses_partial_updates_before_predicting(capsys, monkeyp
     prediction runs, with the nearest valid periods."""
     from tdfg import sepp
 
-    monkeypatch.setattr(sepp, "predict", lambda *a, **k: (_ for _ in ()).throw(AssertionError("predicted")))
+    monkeypatch.setattr(
+        sepp, "predict_system_errors", lambda *a, **k: (_ for _ in ()).throw(AssertionError("predicted"))
+    )
     rc, _, err = call(["sepp", "--simulate", "--period", "1.0001"], capsys)
     assert_refused(rc, err, "nearest valid periods: 0.9996 s, 1.0002 s")
 

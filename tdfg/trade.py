@@ -116,6 +116,13 @@ def _mean(a: np.ndarray, b: np.ndarray, s: np.ndarray, wt: np.ndarray) -> float:
     return float(np.sum(wt * np.real(np.einsum("ni,nij,nj->n", a, s, np.conj(b)))))
 
 
+def _sigma(mg: sepp.MountedGyro, spectrum: env_mod.Spectrum, h: np.ndarray) -> float:
+    """The larger over the two sensed axes of sqrt(<h h>): the 1-sigma of a response h (n, 2, 6)
+    to the case motion of gyro mg (the spectrum turned into its case axes)."""
+    s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
+    return max(math.sqrt(max(_mean(h[:, j], h[:, j], s_case, spectrum.weights), 0.0)) for j in (0, 1))
+
+
 def mechanisms(system: sepp.System, spectrum: env_mod.Spectrum) -> dict[str, np.ndarray]:
     """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2):
     tdfg.sepp's sensor level without gravity and its attitude rows."""
@@ -137,13 +144,10 @@ def deflection_rad(
     """The largest rotor deflection of either gyro: the steady deflection under a constant rate of
     manoeuvre_rate_rad_s about an input axis plus 3 sigma of the vibration's (T-3). The linear error
     model and the loop design assume it below tdfg.loop.LINEAR_TILT_RAD."""
-    w, wt = spectrum.grid_rad_s, spectrum.weights
     worst = 0.0
     for mg in system.gyros:
         g, loop = mg.gyro, mg.loop
-        th = errormodel.Signals(g, loop).theta(w)
-        s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
-        sigma = max(math.sqrt(max(_mean(th[:, j], th[:, j], s_case, wt), 0.0)) for j in (0, 1))
+        sigma = _sigma(mg, spectrum, errormodel.Signals(g, loop).theta(spectrum.grid_rad_s))
         th0 = loop_mod.steady_deflection(g, loop)  # rad per rad/s (T-3)
         steady = float(np.max(np.linalg.norm(th0, axis=0))) * manoeuvre_rate_rad_s
         worst = max(worst, steady + 3 * sigma)
@@ -154,13 +158,10 @@ def linear_range_faults(system: sepp.System, spectrum: env_mod.Spectrum) -> list
     """Where a linear prediction does not hold in this environment (as a run's faults, tdfg.closedloop):
     a gyro whose torquer's 3-sigma demand H_c x (indicated rate, Sy-3) exceeds its saturation, or a
     rotor whose 3-sigma deflection (deflection_rad at rest, T-3) exceeds LINEAR_TILT_RAD."""
-    w, wt = spectrum.grid_rad_s, spectrum.weights
     out = []
     for i, mg in enumerate(system.gyros):
         g, loop = mg.gyro, mg.loop
-        s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
-        rate = sepp.case_transfers(g, loop, w)["rate"]
-        sigma = max(math.sqrt(max(_mean(rate[:, j], rate[:, j], s_case, wt), 0.0)) for j in (0, 1))
+        sigma = _sigma(mg, spectrum, sepp.case_transfers(g, loop, spectrum.grid_rad_s)["rate"])
         torque = 3 * theory.scale_factor_n_m_s(g) * sigma
         if torque > loop.saturation_n_m:
             out.append(

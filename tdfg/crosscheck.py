@@ -20,6 +20,7 @@ from tdfg import loop as loop_mod
 from tdfg import motion as mo
 from tdfg.closedloop import ClosedLoop
 from tdfg.crossrun import COLUMNS, HEADER, Check, CheckResult, CrossCheckError, Setup, simulate_run, table
+from tdfg.environment.realisation import Realisation
 from tdfg.errors import deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.model import ModelOptions
@@ -86,15 +87,19 @@ def band_density(rms_rad_s: float, sign: int, band_hz=BAND_HZ, direction=DIRECTI
     return density, np.linspace(lo, hi, 4001)
 
 
-def realisation(density, duration_s: float, rng_seed: int = 7, band_hz=BAND_HZ) -> mo.Motion:
-    """A sample of the motion: lines at multiples of 1/duration_s with U = sqrt(2 S dw) and random
-    phases (fixed generator state), so that the run is one whole period of it."""
+def realisation(
+    density, duration_s: float, rng_seed: int = 7, band_hz=BAND_HZ, sample_rate_hz: float = 5000.0
+) -> mo.Motion:
+    """A sample of the motion, one period of duration_s: lines k / duration_s in band_hz whose W
+    phasors are U = sqrt(2 S dw) along the rank-one density's direction (its W_y column over
+    sqrt(S_yy)), with random phases (fixed generator state), made by the environment's synthesis
+    (tdfg.environment.Realisation.from_phasors) at sample_rate_hz and driven on a grid of half its
+    sample period, so that a loop sampled at sample_rate_hz reads it at its grid points."""
     df = 1.0 / duration_s
     rng = np.random.default_rng(rng_seed)
-    parts = []
-    for f in np.arange(math.ceil(band_hz[0] / df), math.floor(band_hz[1] / df) + 1) * df:
-        w = 2 * math.pi * f
-        s_mat = density(w)
+    lines, phasors = [], []
+    for k in range(math.ceil(band_hz[0] / df), math.floor(band_hz[1] / df) + 1):
+        s_mat = density(2 * math.pi * (k * df))
         if s_mat[1, 1].real <= 0:
             continue
         u = (
@@ -103,18 +108,18 @@ def realisation(density, duration_s: float, rng_seed: int = 7, band_hz=BAND_HZ) 
             / math.sqrt(s_mat[1, 1].real)
             * np.exp(2j * math.pi * rng.random())
         )
-        for axis in (1, 2):  # AngularSine's phasor is -i A e^{ip}
-            parts.append(mo.AngularSine("xyz"[axis], abs(u[axis]), f, float(np.angle(1j * u[axis]))))
-    out: mo.Motion = parts[0]
-    for p_ in parts[1:]:
-        out = out + p_
-    return out
+        lines.append(k)
+        phasors.append(np.concatenate([[0.0], u[1:3], np.zeros(3)]))  # W_y and W_z
+    n = round(duration_s * sample_rate_hz)
+    return Realisation.from_phasors(n, sample_rate_hz, np.array(lines), np.array(phasors)).motion(oversample=2)
 
 
 def _random_band(base, level, sign, duration_s):
     g = base
     density, grid = band_density(level, sign)
-    return Setup(g, loop_mod.loop_preset("25hz", g), realisation(density, duration_s), density=density, grid_rad_s=grid)
+    loop = loop_mod.loop_preset("25hz", g)
+    m = realisation(density, duration_s, sample_rate_hz=loop.sample_rate_hz)
+    return Setup(g, loop, m, density=density, grid_rad_s=grid)
 
 
 # The anisoinertia row's band: low in the loop's bandwidth and W_z in phase with W_y, so that theta
@@ -126,8 +131,9 @@ DIRECTION_ANISO = np.array([0.0, 1.0, 0.7, 0.0, 0.0, 0.0])
 def _random_band_aniso(base, level, sign, duration_s):
     g = base
     density, grid = band_density(level, sign, BAND_ANISO_HZ, DIRECTION_ANISO)
-    m = realisation(density, duration_s, band_hz=BAND_ANISO_HZ)
-    return Setup(g, loop_mod.loop_preset("50hz", g), m, density=density, grid_rad_s=grid)
+    loop = loop_mod.loop_preset("50hz", g)
+    m = realisation(density, duration_s, band_hz=BAND_ANISO_HZ, sample_rate_hz=loop.sample_rate_hz)
+    return Setup(g, loop, m, density=density, grid_rad_s=grid)
 
 
 def rod_gyro(base: Gyro, c_over_a: float = 0.8) -> Gyro:

@@ -11,10 +11,14 @@ import numpy as np
 
 from tdfg.environment.realisation import realise
 from tdfg.environment.shapes import Part, Peak, Table, table_grid_hz
-from tdfg.environment.spectrum import CHANNELS, Spectrum, fraction_of
+from tdfg.environment.spectrum import CHANNELS, EnvError, Spectrum, fraction_of
 
 if TYPE_CHECKING:
     from tdfg.environment.realisation import Realisation
+
+# Plausibility limits of the total levels (far beyond any vehicle, well inside floating point)
+MAX_RATE_RMS_RAD_S = 100.0
+MAX_FORCE_RMS_M_S2 = 1e4  # about 1000 g
 
 
 def _cross_matrix(r: np.ndarray) -> np.ndarray:
@@ -51,7 +55,9 @@ class Environment:
     Raises
     ------
     EnvError
-        never from the constructor itself: load_environment, from_dict and from_csd validate.
+        for total levels that are not finite or exceed the plausibility limits (MAX_RATE_RMS_RAD_S,
+        MAX_FORCE_RMS_M_S2), naming the channel; load_environment, from_dict and from_csd validate
+        the rest.
     """
 
     name: str
@@ -61,6 +67,20 @@ class Environment:
     rotor_frequency_hz: float | None = None
     description: str = ""
     source: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        with np.errstate(all="ignore"):
+            cov = np.diag(self.covariance())
+            acc = np.diag(self.angular_accel_covariance())
+        for c, v, top in zip(CHANNELS, cov, (MAX_RATE_RMS_RAD_S,) * 3 + (MAX_FORCE_RMS_M_S2,) * 3):
+            unit = "rad/s" if c.startswith("W") else "m/s^2"
+            if not (math.isfinite(v) and math.sqrt(max(v, 0.0)) <= top):
+                raise EnvError(
+                    f"{self.source or self.name}: {c} rms {math.sqrt(max(v, 0.0)) if math.isfinite(v) else v:.3g} "
+                    f"{unit} is outside the plausible range (at most {top:g} {unit})"
+                )
+        if not np.all(np.isfinite(acc)):
+            raise EnvError(f"{self.source or self.name}: the angular acceleration's variance is not finite")
 
     # ------------------------------------------------------------------ the spectrum
     @property

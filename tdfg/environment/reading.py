@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from tdfg import files, tomlfile
-from tdfg.environment.description import Environment
+from tdfg.environment.description import MAX_FORCE_RMS_M_S2, MAX_RATE_RMS_RAD_S, Environment
 from tdfg.environment.shapes import DB_PER_OCTAVE, Band, Part, Peak, Table
 from tdfg.environment.spectrum import CHANNELS, PSD_TOLERANCE, EnvError, check_spectra
 
@@ -30,8 +30,6 @@ PRESETS = ("ch46c", "broadband", "harmonic", "ch46c_table")
 # Plausibility limits of a description (far beyond any vehicle, well inside floating point)
 MAX_FREQUENCY_HZ = 1e6
 MIN_FREQUENCY_HZ = 1e-6  # a nonzero frequency below this is refused
-MAX_RATE_RMS_RAD_S = 100.0
-MAX_FORCE_RMS_M_S2 = 1e4  # about 1000 g
 MAX_LEVER_ARM_M = 100.0
 MAX_ROLLOFF_DB_PER_OCTAVE = 100.0  # steeper: write inf (a sharp edge); keeps hi^b finite up to 1e6 Hz
 MAX_PARTS = 200  # [[broadband]] and [[peak]] tables together (the grid grows with each)
@@ -61,24 +59,6 @@ def _frequency(key: str, value: Any, zero: bool = False) -> float:
         low = "0 or " if zero else ""
         raise EnvError(f"{key}: {value!r} Hz is outside {low}[{MIN_FREQUENCY_HZ:g}, {MAX_FREQUENCY_HZ:g}] Hz")
     return f
-
-
-def _check_levels(env: Environment) -> Environment:
-    """Refuse an environment whose total levels are not finite or exceed the plausibility limits
-    (MAX_RATE_RMS_RAD_S, MAX_FORCE_RMS_M_S2), naming the channel."""
-    with np.errstate(all="ignore"):
-        cov = np.diag(env.covariance())
-        acc = np.diag(env.angular_accel_covariance())
-    for c, v, top in zip(CHANNELS, cov, (MAX_RATE_RMS_RAD_S,) * 3 + (MAX_FORCE_RMS_M_S2,) * 3):
-        unit = "rad/s" if c.startswith("W") else "m/s^2"
-        if not (math.isfinite(v) and math.sqrt(max(v, 0.0)) <= top):
-            raise EnvError(
-                f"{env.source or env.name}: {c} rms {math.sqrt(max(v, 0.0)) if math.isfinite(v) else v:.3g} {unit} "
-                f"is outside the plausible range (at most {top:g} {unit})"
-            )
-    if not np.all(np.isfinite(acc)):
-        raise EnvError(f"{env.source or env.name}: the angular acceleration's variance is not finite")
-    return env
 
 
 def _part_matrix(key: str, t: dict) -> np.ndarray:
@@ -371,16 +351,14 @@ def from_dict(data: dict[str, Any], source: str = "", base: Path | None = None) 
         table = read_csd_csv(p if p.is_absolute() or base is None else base / p, key="table")
     if not parts and table is None:
         raise EnvError("environment: no [[broadband]], [[peak]] or table: nothing vibrates")
-    return _check_levels(
-        Environment(
-            name=name,
-            parts=tuple(parts),
-            table=table,
-            lever_arm_m=tuple(lever.tolist()),
-            rotor_frequency_hz=rotor,
-            description=desc,
-            source=source,
-        )
+    return Environment(
+        name=name,
+        parts=tuple(parts),
+        table=table,
+        lever_arm_m=tuple(lever.tolist()),
+        rotor_frequency_hz=rotor,
+        description=desc,
+        source=source,
     )
 
 
@@ -396,7 +374,7 @@ def from_csd(frequency_hz, csd, name: str = "tabulated", lever_arm_m=(0.0, 0.0, 
         raise EnvError("csd: frequencies must be non-negative and increasing")
     check_spectra("csd", s, [f" at f = {f[r]:g} Hz" for r in range(len(f))])
     lever = _vector("lever_arm_m", list(lever_arm_m), largest=MAX_LEVER_ARM_M)
-    return _check_levels(Environment(name=name, table=Table(f, s, "arrays"), lever_arm_m=tuple(lever.tolist())))
+    return Environment(name=name, table=Table(f, s, "arrays"), lever_arm_m=tuple(lever.tolist()))
 
 
 def load_environment(spec: str | Path) -> Environment:
@@ -420,9 +398,7 @@ def load_environment(spec: str | Path) -> Environment:
     """
     path = Path(spec)
     if not (isinstance(spec, str) and spec in PRESETS) and path.suffix.lower() == ".csv" and path.is_file():
-        return _check_levels(
-            Environment(name=path.stem, table=read_csd_csv(path, key=str(path.name)), source=str(path))
-        )
+        return Environment(name=path.stem, table=read_csd_csv(path, key=str(path.name)), source=str(path))
     data, source = tomlfile.read(spec, PRESETS, "environment", EnvError, prefix="env_")
     base = Path(str(resources.files("tdfg.presets"))) if source.startswith("preset:") else path.parent
     return from_dict(data, source=source, base=base)

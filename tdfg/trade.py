@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from tdfg import environment as env_mod
-from tdfg import errormodel, files, loopfamily, sepp, theory
+from tdfg import errormodel, files, loopfamily, means, sepp, theory
 from tdfg import loop as loop_mod
 from tdfg.errors import TdfgError, TdfgValueError, deprecated_alias
 from tdfg.gyro import MAX_GIMBALS, Gyro
@@ -111,16 +111,12 @@ def _describe(values: dict[str, float]) -> str:
     return ", ".join(f"{k} = {x:g}" for k, x in values.items()) or "defaults"
 
 
-def _mean(a: np.ndarray, b: np.ndarray, s: np.ndarray, wt: np.ndarray) -> float:
-    """<a b> = sum wt Re(a S b^H) for rows (n, 6)."""
-    return float(np.sum(wt * np.real(np.einsum("ni,nij,nj->n", a, s, np.conj(b)))))
-
-
 def _sigma(mg: sepp.MountedGyro, spectrum: env_mod.Spectrum, h: np.ndarray) -> float:
     """The larger over the two sensed axes of sqrt(<h h>): the 1-sigma of a response h (n, 2, 6)
-    to the case motion of gyro mg (the spectrum turned into its case axes)."""
-    s_case = spectrum.transformed(sepp.motion_rotation(mg.matrix())).values
-    return max(math.sqrt(max(_mean(h[:, j], h[:, j], s_case, spectrum.weights), 0.0)) for j in (0, 1))
+    on the spectrum's grid to the case motion of gyro mg (the spectrum turned into its case axes)."""
+    case = spectrum.transformed(sepp.motion_rotation(mg.matrix()))
+    rows = [lambda _, hj=h[:, j]: hj for j in (0, 1)]  # the response on the grid, axis by axis
+    return max(math.sqrt(max(means.mean_product_spectral(r, r, case), 0.0)) for r in rows)
 
 
 def mechanisms(system: sepp.System, spectrum: env_mod.Spectrum) -> dict[str, np.ndarray]:

@@ -58,8 +58,20 @@ class ConstantRate(Motion):
         return "constant rate [{:g}, {:g}, {:g}] rad/s".format(*self.rate_rad_s)
 
 
+class _Sine(Motion):
+    """What a sinusoid about or along one axis at frequency_hz shares (AngularSine, LinearSine)."""
+
+    frequency_hz: float
+
+    def _w(self) -> float:
+        return 2 * math.pi * self.frequency_hz
+
+    def max_frequency_rad_s(self):
+        return self._w()
+
+
 @dataclass(frozen=True)
-class AngularSine(Motion):
+class AngularSine(_Sine):
     """A sinusoidal case rate about one case axis: amplitude sin(2 pi f t + phase).
 
     Parameters
@@ -87,18 +99,12 @@ class AngularSine(Motion):
     def __post_init__(self):
         check_sine(self, "amplitude_rad_s")
 
-    def _w(self):
-        return 2 * math.pi * self.frequency_hz
-
     def angular_rate(self, t):
         return on_axis(self.axis, t, self.amplitude_rad_s * np.sin(self._w() * np.asarray(t) + self.phase_rad))
 
     def angular_accel(self, t):
         w = self._w()
         return on_axis(self.axis, t, self.amplitude_rad_s * w * np.cos(w * np.asarray(t) + self.phase_rad))
-
-    def max_frequency_rad_s(self):
-        return self._w()
 
     def lines(self):  # A sin(wt + p) = Re(-i A e^{ip} e^{iwt})
         return line(self._w(), self.axis, -1j * self.amplitude_rad_s * np.exp(1j * self.phase_rad))
@@ -111,7 +117,7 @@ class AngularSine(Motion):
 
 
 @dataclass(frozen=True)
-class LinearSine(Motion):
+class LinearSine(_Sine):
     """A sinusoidal case translation along one world axis: displacement amplitude sin(2 pi f t + phase).
 
     The case starts at its mean position with the matching velocity.
@@ -141,9 +147,6 @@ class LinearSine(Motion):
     def __post_init__(self):
         check_sine(self, "amplitude_m")
 
-    def _w(self):
-        return 2 * math.pi * self.frequency_hz
-
     def linear_velocity(self, t):
         w = self._w()
         return on_axis(self.axis, t, self.amplitude_m * w * np.cos(w * np.asarray(t) + self.phase_rad))
@@ -151,9 +154,6 @@ class LinearSine(Motion):
     def linear_accel(self, t):
         w = self._w()
         return on_axis(self.axis, t, -self.amplitude_m * w * w * np.sin(w * np.asarray(t) + self.phase_rad))
-
-    def max_frequency_rad_s(self):
-        return self._w()
 
     def lines(self):  # a = -A w^2 sin(wt + p)
         w = self._w()

@@ -43,15 +43,12 @@ def _outputs(*paths) -> None:
 
 def _band_check(fraction, what: str, allow: bool) -> None:
     """Refuse (or, with --allow-band-loss, warn on one line) when `what` loses a material part of a
-    channel's variance (tdfg.environment.band_loss)."""
+    channel's variance (tdfg.environment.refuse_loss)."""
     from tdfg import environment
 
-    loss = environment.band_loss(fraction, what)
-    if loss is None:
-        return
-    if not allow:
-        raise OptionError(f"{loss}: the rest lies outside its band (--allow-band-loss to accept it)")
-    print(f"tdfg: warning: {loss}", file=sys.stderr)
+    loss = environment.refuse_loss(fraction, what, allow, OptionError, "--allow-band-loss")
+    if loss is not None:
+        print(f"tdfg: warning: {loss}", file=sys.stderr)
 
 
 def _load_gyro(spec: str, gimbals: int | None) -> gyro_mod.Gyro:

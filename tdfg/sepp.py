@@ -31,7 +31,7 @@ import numpy as np
 
 from tdfg import errormodel, strapdown
 from tdfg import loop as loop_mod
-from tdfg.environment import Environment, Spectrum, band_loss
+from tdfg.environment import Environment, Spectrum, refuse_loss
 from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
 from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
@@ -416,9 +416,7 @@ def predict_system_errors(
     """
     spectrum.check("spectra", SeppError)  # Hermitian and positive semidefinite, checked unit-free
     for what, fraction in band_fractions(system, spectrum):
-        loss = band_loss(fraction, what)
-        if loss is not None and not allow_band_loss:
-            raise SeppError(f"{loss}: the rest lies outside its band (allow_band_loss to accept it)")
+        refuse_loss(fraction, what, allow_band_loss, SeppError)
     sensor = sensor_level(system, spectrum if lines else spectrum.without_lines())
     att, acc = system_level(system, spectrum)
     return Prediction(sensor, att, acc, title)

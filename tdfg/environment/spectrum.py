@@ -127,12 +127,19 @@ def fraction_of(part: np.ndarray, total: np.ndarray) -> np.ndarray:
     return np.clip(frac, 0.0, 1.0)
 
 
-def refuse_loss(fraction: np.ndarray, what: str, allow: bool, error: type[TdfgValueError] = EnvError) -> str | None:
-    """Refuse (`error`) a material loss of variance (band_loss) unless `allow`; returns the loss
-    sentence (None: nothing material lost) for the caller to report."""
+def refuse_loss(
+    fraction: np.ndarray,
+    what: str,
+    allow: bool,
+    error: type[TdfgValueError] = EnvError,
+    option: str = "allow_band_loss",
+) -> str | None:
+    """Refuse (`error`) a material loss of variance (band_loss) unless `allow` (the message names
+    `option`, what accepts it); returns the loss sentence (None: nothing material lost) for the
+    caller to report."""
     loss = band_loss(fraction, what)
     if loss is not None and not allow:
-        raise error(f"{loss}: the rest lies outside its band (allow_band_loss to accept it)")
+        raise error(f"{loss}: the rest lies outside its band ({option} to accept it)")
     return loss
 
 

@@ -76,32 +76,28 @@ class Signals:
         self._grid = None
         f = self._f(w)
         self._grid, self._grid_f = w, f
-        self._grid_theta = self._solve_theta(w)
+        self._grid_theta = self._solve_theta(w, f)
 
     def theta(self, w) -> np.ndarray:
         """(2, 6) (or (k, 2, 6)): rotor deflection per unit motion, theta = (A + F)^-1 (H_c J - I s) W."""
         if np.ndim(w):
             return self._theta_grid(np.asarray(w, float))
         if w not in self._cache:
-            s = 1j * w
-            a = (self.i * s * s + self.k) * np.eye(2) + self.h * s * loop_mod.R2
-            f = self._f(w)
-            t = np.zeros((2, 6), complex)
-            t[:, :2] = np.linalg.solve(a + f, self.hc * loop_mod.J2 - self.i * s * np.eye(2))
-            self._cache[w] = t
+            self._cache[w] = self._solve_theta(np.array([w], float), self._f(w)[None])[0]
         return self._cache[w]
 
     def _theta_grid(self, w: np.ndarray) -> np.ndarray:
         if w is self._grid:
             return self._grid_theta
-        return self._solve_theta(w)
+        return self._solve_theta(w, self._f(w))
 
-    def _solve_theta(self, w: np.ndarray) -> np.ndarray:
+    def _solve_theta(self, w: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """theta (k, 2, 6) at the frequencies w (k,), the loop's transfer f (k, 2, 2) there."""
         s = 1j * w
         a = (self.i * s * s + self.k)[:, None, None] * np.eye(2) + (self.h * s)[:, None, None] * loop_mod.R2
         t = np.zeros((len(w), 2, 6), complex)
         rhs = self.hc * loop_mod.J2 - (self.i * s)[:, None, None] * np.eye(2)
-        t[:, :, :2] = np.linalg.solve(a + self._f(w), rhs)
+        t[:, :, :2] = np.linalg.solve(a + f, rhs)
         return t
 
     def torque(self, w) -> np.ndarray:

@@ -228,14 +228,17 @@ class DiscreteLoop:
     step: np.ndarray  # (ns + 2, ns + 2)
     nstate: int
 
-    def transfer(self, z: complex) -> np.ndarray:
-        """2x2 discrete transfer matrix theta -> M at z."""
+    def transfer(self, z) -> np.ndarray:
+        """2x2 discrete transfer matrix theta -> M at z: (2, 2) at a complex z, (k, 2, 2) at an
+        array z (k,) (one batched solve)."""
+        z = np.asarray(z, complex)
         ns = self.nstate
         a, b = self.step[:ns, :ns], self.step[:ns, ns:]
         c, d = self.step[ns:, :ns], self.step[ns:, ns:]
         if ns == 0:
-            return d.astype(complex)
-        return c @ np.linalg.solve(z * np.eye(ns) - a, b) + d
+            return np.broadcast_to(d.astype(complex), z.shape + d.shape).copy()
+        m = z[..., None, None] * np.eye(ns) - a
+        return c @ np.linalg.solve(m, np.broadcast_to(b, z.shape + b.shape)) + d
 
 
 def _ss(num, den):
@@ -364,18 +367,9 @@ def loop_transfer(loop: LoopDesign, s: complex) -> np.ndarray:
 
 def loop_transfer_grid(loop: LoopDesign, s: np.ndarray) -> np.ndarray:
     """loop_transfer on an array of s = j w (k,) -> (k, 2, 2), in one batched solve."""
-    dl = discretise(loop)
     s = np.asarray(s, complex)
     t = loop.sample_period_s
-    z = np.exp(s * t)
-    ns = dl.nstate
-    a, b = dl.step[:ns, :ns], dl.step[:ns, ns:]
-    c, d = dl.step[ns:, :ns], dl.step[ns:, ns:]
-    if ns:
-        m = z[:, None, None] * np.eye(ns) - a
-        out = c @ np.linalg.solve(m, np.broadcast_to(b, (len(z),) + b.shape)) + d
-    else:
-        out = np.broadcast_to(d.astype(complex), (len(z), 2, 2))
+    out = discretise(loop).transfer(np.exp(s * t))
     zoh = np.where(s != 0, (1 - np.exp(-s * t)) / np.where(s != 0, s * t, 1.0), 1.0)
     return out * (zoh * np.exp(-s * loop.delay_samples * t))[:, None, None]
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tdfg import environment as env_mod
 from tdfg import errormodel
 from tdfg import motion as mo
 from tdfg.closedloop import ClosedLoop
@@ -48,6 +49,10 @@ class Setup:
     spin_rate_rad_s: float | None = None
     density: Callable[[float], np.ndarray] | None = None
     grid_rad_s: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if (self.density is None) != (self.grid_rad_s is None):
+            raise CrossCheckError("Setup: density and grid_rad_s go together (the spectrum and its grid)")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -209,13 +214,12 @@ def _simulate(st: Setup, duration_s: float):
         freqs.append(spin)
     t_ref = st.motion.ramp_centre_s()
     sim = [_drift_and_error(t, rate_err[:, k], freqs, t_ref) for k in (0, 1)]
-    if st.density is not None:  # predict from the spectrum, not from the realisation that was simulated
+    if st.density is not None and st.grid_rad_s is not None:  # predict from the spectrum, not the realisation
         terms = errormodel.error_terms(
             st.gyro,
             st.loop,
             None,
-            density=st.density,
-            grid_rad_s=st.grid_rad_s,
+            spectrum=env_mod.Spectrum.tabulate(st.density, st.grid_rad_s),
             spin_rate_rad_s=st.spin_rate_rad_s,
             gravity_m_s2=grav,
         )

@@ -27,7 +27,7 @@ from tdfg import loop as loop_mod
 from tdfg import means, theory
 from tdfg import model as model_mod
 from tdfg import motion as mo
-from tdfg.environment.spectrum import EnvError, Spectrum
+from tdfg.environment.spectrum import Spectrum
 from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
@@ -499,8 +499,6 @@ def error_terms(
     motion: mo.Motion | None = None,
     *,
     spectrum: Spectrum | None = None,
-    density: Callable[[float], np.ndarray] | None = None,
-    grid_rad_s: np.ndarray | None = None,
     spin_rate_rad_s: float | None = None,
     gravity_m_s2=(0.0, 0.0, -9.81),
     only: tuple[str, ...] | None = None,
@@ -520,11 +518,6 @@ def error_terms(
         f_x, f_y, f_z m/s^2) in case axes; its line parts (Spectrum.lines: a sinusoid of constant
         amplitude whose frequency wanders over the part) differ from a Gaussian only in the mean of abs(x),
         the torquer asymmetry (docs/error_model.md, "Lines and a Gaussian part").
-    density : callable or None, optional
-        instead of `spectrum`: ``density(w) -> (6, 6)`` per rad/s, tabulated on `grid_rad_s`
-        (Spectrum.tabulate), all of it Gaussian.
-    grid_rad_s : (k,) ndarray of float or None, optional
-        the grid of `density`, rad/s, increasing.
     spin_rate_rad_s : float or None, optional
         the running spin rate, rad/s (default: the gyro's).
     gravity_m_s2 : (3,) sequence of float, optional
@@ -540,8 +533,7 @@ def error_terms(
     Raises
     ------
     ErrorModelError
-        for an unknown mechanism, a density without its grid or with a spectrum, or a density
-        that is not a finite (6, 6) matrix on the grid.
+        for an unknown mechanism.
     MotionError
         for a motion with no closed-form components.
     """
@@ -549,13 +541,6 @@ def error_terms(
     unknown = [n for n in names if n not in MECHANISMS]
     if unknown:
         raise ErrorModelError(f"only: unknown mechanism(s) {unknown}; known: {', '.join(MECHANISMS)}")
-    if density is not None:
-        if spectrum is not None or grid_rad_s is None:
-            raise ErrorModelError("density: give it with its grid_rad_s, and not beside a spectrum")
-        try:
-            spectrum = Spectrum.tabulate(density, grid_rad_s)
-        except EnvError as exc:
-            raise ErrorModelError(str(exc)) from None
     ctx = Context(gyro, loop, motion, spectrum, spin_rate_rad_s, gravity_m_s2)
     return {n: MECHANISMS[n](ctx) for n in names}
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from tdfg import crosscheck as terms_mod
-from tdfg import crossrun, errormodel
+from tdfg import crossrun, environment, errormodel
 from tdfg import loop as loop_mod
 from tdfg.motion import AngularSine, ConstantRate, LinearSine
 
@@ -44,7 +44,8 @@ def test_spectral_form_equals_deterministic_for_a_line_spectrum(sdg1):
     def density(w):  # a narrow triangle of unit area times (1/2) U U^H
         return max(0.0, 1 - abs(w - w0) / width) / width * 0.5 * np.outer(comp.phasor, np.conj(comp.phasor))
 
-    spec = errormodel.error_terms(g, loop, None, density=density, grid_rad_s=grid, gravity_m_s2=(0, 0, 0))
+    spectrum = environment.Spectrum.tabulate(density, grid)
+    spec = errormodel.error_terms(g, loop, None, spectrum=spectrum, gravity_m_s2=(0, 0, 0))
     for name in ("anisoinertia", "cross_coupling", "misalignment", "compliance"):
         np.testing.assert_allclose(spec[name].drift_rad_s, det[name].drift_rad_s, rtol=1e-4, atol=1e-15)
 

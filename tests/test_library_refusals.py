@@ -217,3 +217,22 @@ def test_scenarios_refuse_an_unknown_name_and_tag():
     with pytest.raises(scenarios.ScenarioError, match="^tag: .*closed-loop"):
         scenarios.names("closed_loop")
     assert "coning" in scenarios.names("coning")
+
+
+def test_a_cross_check_setup_takes_its_spectrum_with_its_grid():
+    """A random-band run without its grid (or a grid without its density) would be predicted as a
+    deterministic one: refused when the Setup is made."""
+    import numpy as np
+
+    from tdfg import crossrun
+    from tdfg import gyro as gyro_mod
+    from tdfg import loop as loop_mod
+    from tdfg import motion as mo
+
+    g = gyro_mod.load_gyro("sdg1")
+    lp = loop_mod.loop_preset("25hz", g)
+    m = mo.ConstantRate((0.0, 0.0, 0.0))
+    with pytest.raises(crossrun.CrossCheckError, match="density and grid_rad_s go together"):
+        crossrun.Setup(g, lp, m, density=lambda w: np.zeros((6, 6)))
+    with pytest.raises(crossrun.CrossCheckError, match="density and grid_rad_s go together"):
+        crossrun.Setup(g, lp, m, grid_rad_s=np.linspace(1.0, 2.0, 3))

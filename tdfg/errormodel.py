@@ -27,7 +27,7 @@ from tdfg import loop as loop_mod
 from tdfg import means, theory
 from tdfg import model as model_mod
 from tdfg import motion as mo
-from tdfg.environment.spectrum import EnvError, Spectrum
+from tdfg.environment.spectrum import EnvError, Spectrum, checked_spectrum
 from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
@@ -540,8 +540,9 @@ def error_terms(
     Raises
     ------
     ErrorModelError
-        for an unknown mechanism, a density without its grid or with a spectrum, or a density
-        that is not a finite (6, 6) matrix on the grid.
+        for an unknown mechanism, a density without its grid or with a spectrum, a density
+        that is not a finite (6, 6) matrix on the grid, or a spectrum (or density) that is not a
+        Spectrum or not Hermitian positive semidefinite, its line parts alike (Spectrum.check).
     MotionError
         for a motion with no closed-form components.
     """
@@ -556,6 +557,8 @@ def error_terms(
             spectrum = Spectrum.tabulate(density, grid_rad_s)
         except EnvError as exc:
             raise ErrorModelError(str(exc)) from None
+    if spectrum is not None:  # Hermitian positive semidefinite: a variance is never negative
+        checked_spectrum(spectrum, "spectrum" if density is None else "density", ErrorModelError)
     ctx = Context(gyro, loop, motion, spectrum, spin_rate_rad_s, gravity_m_s2)
     return {n: MECHANISMS[n](ctx) for n in names}
 

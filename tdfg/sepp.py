@@ -31,7 +31,7 @@ import numpy as np
 
 from tdfg import errormodel, report, strapdown
 from tdfg import loop as loop_mod
-from tdfg.environment import Environment, Spectrum, refuse_loss
+from tdfg.environment import Environment, Spectrum, checked_spectrum, refuse_loss
 from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
 from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
@@ -248,8 +248,13 @@ def system_level(
     -------
     (dict of str to (3,) ndarray, dict of str to (3,) ndarray)
         attitude drift (rad/s) and specific-force error (m/s^2) per row, vehicle axes.
+
+    Raises
+    ------
+    SeppError
+        for a `spectrum` that is not a Spectrum or not Hermitian positive semidefinite.
     """
-    sp = spectrum.positive()
+    sp = checked_spectrum(spectrum, "spectrum", SeppError).positive()
     w, spectra, weights = sp.grid_rad_s, sp.values, sp.weights
     tr = vehicle_transfers(system, w)
     truth = np.zeros((len(w), 3, 6), complex)
@@ -411,10 +416,11 @@ def predict_system_errors(
     Raises
     ------
     SeppError
-        for values that are not Hermitian positive semidefinite, or a material loss of variance
+        for a `spectrum` that is not a Spectrum, values or line parts that are not Hermitian
+        positive semidefinite (or lines above the values), or a material loss of variance
         unless allow_band_loss.
     """
-    spectrum.check("spectra", SeppError)  # Hermitian and positive semidefinite, checked unit-free
+    checked_spectrum(spectrum, "spectrum", SeppError)  # Hermitian and positive semidefinite, checked unit-free
     for what, fraction in band_fractions(system, spectrum):
         refuse_loss(fraction, what, allow_band_loss, SeppError)
     sensor = sensor_level(system, spectrum if lines else spectrum.without_lines())

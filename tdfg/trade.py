@@ -271,14 +271,20 @@ def trade_sweep(
     ------
     TradeError
         naming the parameter: unknown, swept and fixed, no values, out of range, a manoeuvre rate
-        that is not finite and >= 0, or a material loss of variance on the grid.
+        that is not finite and >= 0, a material loss of variance on the grid, or a `spectrum`
+        that is not a valid Spectrum (Spectrum.check) or is named for another environment.
     LoopFamilyError
         for a point that is not a stable, nutation-damped design.
     """
     fixed = dict(fixed or {})
     check_sweep(axes, fixed, manoeuvre_rate_rad_s)
     t0 = time.monotonic()
-    spectrum = environment.spectrum() if spectrum is None else spectrum
+    if spectrum is None:
+        spectrum = environment.spectrum()
+    else:  # the caller's: of this environment (the result carries its name), and a valid one
+        env_mod.checked_spectrum(spectrum, "spectrum", TradeError)
+        if spectrum.name and spectrum.name != environment.name:
+            raise TradeError(f"spectrum: it is of {spectrum.name!r}, not of the environment {environment.name!r}")
     spectrum = spectrum if lines else spectrum.without_lines()
     env_mod.refuse_loss(spectrum.grid_fraction, "the spectral prediction's grid", allow_band_loss, TradeError)
     points = []

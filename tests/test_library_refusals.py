@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import math
 
+import numpy as np
 import pytest
 
 from tdfg import cli, cli_parser, crosscheck, gyro, model, motion, replay, report, runner, tuning
@@ -217,3 +218,125 @@ def test_scenarios_refuse_an_unknown_name_and_tag():
     with pytest.raises(scenarios.ScenarioError, match="^tag: .*closed-loop"):
         scenarios.names("closed_loop")
     assert "coning" in scenarios.names("coning")
+
+
+# ----------------------------------------------------------------------------- the Spectrum and its analyses
+
+
+@pytest.fixture(scope="module")
+def ch46c():
+    from tdfg import environment
+
+    env = environment.load_environment("ch46c")
+    return env, env.spectrum()
+
+
+@pytest.fixture(scope="module")
+def system25(ch46c):
+    import tdfg
+    from tdfg import loop as loop_mod
+    from tdfg import sepp
+
+    gyro = tdfg.load_gyro("sdg1")
+    return gyro, sepp.default_system(gyro, loop_mod.loop_preset("25hz", gyro))
+
+
+def test_spectrum_refuses_what_no_analysis_could_integrate(ch46c):
+    """Negative frequencies (the system level drops them, the sensor level integrates them),
+    negative or all-zero weights, a NaN line part, a string: each names its argument."""
+    from tdfg.environment import EnvError, Spectrum
+
+    _, s = ch46c
+    g, v = s.grid_rad_s, s.values
+    cases = [
+        ({"grid_rad_s": g - g[10], "values": v}, "grid_rad_s: a one-sided spectrum has no negative frequency"),
+        ({"grid_rad_s": g, "values": v, "weights": -s.weights}, "weights: an integration weight is negative"),
+        ({"grid_rad_s": g, "values": v, "weights": 0 * s.weights}, "weights: all zero"),
+        ({"grid_rad_s": g, "values": v, "lines": (v * np.nan,)}, "lines: NaN or infinite"),
+        ({"grid_rad_s": g, "values": "abc"}, "values: expected numbers"),
+        ({"grid_rad_s": "abc", "values": v}, "grid_rad_s: expected numbers"),
+    ]
+    for kw, message in cases:
+        with pytest.raises(EnvError, match=message):
+            Spectrum(**kw)
+    assert len(Spectrum(g[[0, 1]] * 0 + [0.0, 1.0], v[:2]).positive().grid_rad_s) == 1  # w = 0 is kept, then left out
+
+
+def test_spectrum_methods_refuse_bad_arguments(ch46c):
+    """A complex transform lost its imaginary part (a zero spectrum); a wrong shape, a NaN band
+    edge (NaN fractions) and a reversed band were numpy's errors or plausible numbers."""
+    from tdfg.environment import EnvError
+
+    _, s = ch46c
+    for t in (1j * np.eye(6), np.eye(3), "x"):
+        with pytest.raises(EnvError, match="t: "):
+            s.transformed(t)
+    with pytest.raises(EnvError, match="y: expected values on the grid"):
+        s.integrate(np.ones(3))
+    for lo, hi, key in ((math.nan, 1.0, "lo_rad_s"), (0.0, "a", "hi_rad_s"), (100.0, 1.0, "lo_rad_s")):
+        with pytest.raises(EnvError, match=key):
+            s.variance_fraction(lo, hi)
+    assert np.array_equal(s.transformed(2 * np.eye(6)).values, 4 * s.values)  # any real linear map: T S T^T
+
+
+def test_analyses_refuse_a_spectrum_that_is_not_one(ch46c, system25):
+    """An Environment (or an array) where a Spectrum belongs was an AttributeError/TypeError."""
+    from tdfg import errormodel, sepp, trade
+
+    env, _ = ch46c
+    gyro, system = system25
+    with pytest.raises(sepp.SeppError, match=r"spectrum: expected a tdfg.Spectrum \(give env.spectrum\(\)\)"):
+        sepp.predict_system_errors(system, env)
+    with pytest.raises(sepp.SeppError, match="spectrum: expected a tdfg.Spectrum"):
+        sepp.system_level(system, np.zeros((3, 6, 6)))
+    with pytest.raises(errormodel.ErrorModelError, match="spectrum: expected a tdfg.Spectrum"):
+        errormodel.error_terms(gyro, system.gyros[0].loop, spectrum=env)
+    with pytest.raises(trade.TradeError, match="spectrum: expected a tdfg.Spectrum"):
+        trade.trade_sweep(env, gyro, {"bandwidth_hz": [25.0]}, spectrum=env)
+
+
+def test_line_parts_are_checked_like_the_values(ch46c, system25):
+    """Lines three times the values were clipped to a Gaussian part of zero (a plausible torquer
+    asymmetry); a negative line part was a math domain error; an indefinite spectrum given to
+    error_terms or sensor_level was one too."""
+    from tdfg import errormodel, sepp
+    from tdfg.environment import Spectrum
+
+    _, s = ch46c
+    gyro, system = system25
+    g, v = s.grid_rad_s, s.values
+    over = Spectrum(g, v, tuple(3 * x for x in s.lines))
+    with pytest.raises(sepp.SeppError, match="spectrum lines at .* auto-spectrum exceeds the values'"):
+        sepp.predict_system_errors(system, over, lines=True)
+    with pytest.raises(sepp.SeppError, match="spectrum line part 0 at .*: an auto-spectrum is negative"):
+        sepp.predict_system_errors(system, Spectrum(g, v, tuple(-x for x in s.lines)), lines=True)
+    bad = v.copy()
+    bad[:, 0, 0] *= -1
+    loop = system.gyros[0].loop
+    with pytest.raises(errormodel.ErrorModelError, match="spectrum at .*: an auto-spectrum is negative"):
+        errormodel.error_terms(gyro, loop, spectrum=Spectrum(g, bad))
+    with pytest.raises(errormodel.ErrorModelError, match="spectrum lines at"):
+        errormodel.error_terms(gyro, loop, spectrum=over)
+    with pytest.raises(errormodel.ErrorModelError, match="negative"):
+        sepp.sensor_level(system, Spectrum(g, bad))
+    with pytest.raises(sepp.SeppError, match="negative"):
+        sepp.system_level(system, Spectrum(g, bad))
+    sepp.predict_system_errors(system, s, lines=True)  # the environment's own lines pass
+
+
+def test_trade_refuses_a_spectrum_of_another_environment(ch46c, system25):
+    """The sweep labelled ch46c's result with harmonic's numbers (0.046 for 0.156 deg/hr); an
+    indefinite spectrum was swept."""
+    from tdfg import environment, trade
+    from tdfg.environment import Spectrum
+
+    env, s = ch46c
+    gyro, _ = system25
+    with pytest.raises(trade.TradeError, match="spectrum: it is of 'harmonic', not of the environment 'ch46c'"):
+        trade.trade_sweep(
+            env, gyro, {"bandwidth_hz": [25.0]}, spectrum=environment.load_environment("harmonic").spectrum()
+        )
+    bad = s.values.copy()
+    bad[:, 3, 3] *= -1
+    with pytest.raises(trade.TradeError, match="negative"):
+        trade.trade_sweep(env, gyro, {"bandwidth_hz": [25.0]}, spectrum=Spectrum(s.grid_rad_s, bad, name="ch46c"))

@@ -146,6 +146,14 @@ def refuse_loss(
 # --------------------------------------------------------------------------- the spectrum
 
 
+def _numbers(key: str, a, dtype: type) -> np.ndarray:
+    """`a` as an array of `dtype`, or a refusal naming `key` (a string, None or another object)."""
+    try:
+        return np.asarray(a, dtype)
+    except (TypeError, ValueError) as exc:
+        raise EnvError(f"{key}: expected numbers, got {type(a).__name__} ({exc})") from None
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     a = np.array(a)
     a.flags.writeable = False
@@ -203,22 +211,32 @@ class Spectrum:
     name: str = ""
 
     def __post_init__(self) -> None:
-        g = np.asarray(self.grid_rad_s, float)
-        s = np.asarray(self.values, complex)
+        g = _numbers("grid_rad_s", self.grid_rad_s, float)
+        s = _numbers("values", self.values, complex)
         if g.ndim != 1 or s.shape != (len(g), 6, 6):
             raise EnvError(f"spectrum: expected a grid (k,) and values (k, 6, 6), got {g.shape} and {s.shape}")
         if not (np.all(np.isfinite(g)) and np.all(np.isfinite(s))):
             raise EnvError("spectrum: NaN or infinite entries on the grid")
+        if np.any(g < 0):
+            raise EnvError(f"grid_rad_s: a one-sided spectrum has no negative frequency, got {g.min():g} rad/s")
         object.__setattr__(self, "_rule_trapezoid", self.weights is None)
         if self.weights is None:
             wt = trapezoid_weights(g)
         else:
-            wt = np.asarray(self.weights, float)
+            wt = _numbers("weights", self.weights, float)
             if wt.shape != g.shape or not np.all(np.isfinite(wt)):
                 raise EnvError(f"spectrum: weights must be finite, one per grid point ({len(g)}), got {wt.shape}")
-        lines = tuple(np.asarray(x, complex) for x in self.lines)
+            if np.any(wt < 0):
+                raise EnvError(f"weights: an integration weight is negative ({wt.min():g} rad/s)")
+            if len(wt) and not np.any(wt > 0):
+                raise EnvError("weights: all zero (the spectrum would integrate to nothing)")
+        if isinstance(self.lines, np.ndarray):
+            raise EnvError("lines: expected a tuple of (k, 6, 6) line parts, got one array")
+        lines = tuple(_numbers("lines", x, complex) for x in self.lines)
         if any(x.shape != s.shape for x in lines):
             raise EnvError(f"spectrum: each line part must be (k, 6, 6) on the grid of {len(g)}")
+        if not all(np.all(np.isfinite(x)) for x in lines):
+            raise EnvError("lines: NaN or infinite entries in a line part")
         for name, value in (("grid_rad_s", g), ("values", s), ("weights", wt)):
             object.__setattr__(self, name, _frozen(value))
         object.__setattr__(self, "lines", tuple(_frozen(x) for x in lines))
@@ -321,10 +339,13 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for a transform that is not (6, 6) (numpy).
+        EnvError
+            for a transform that is not a real, finite (6, 6) matrix.
         """
-        t = np.asarray(t, float)
+        t = _numbers("t", t, complex)
+        if t.shape != (6, 6) or not np.all(np.isfinite(t)) or np.any(t.imag != 0):
+            raise EnvError(f"t: expected a real, finite (6, 6) transform of the channels, got shape {t.shape}")
+        t = t.real
         return self._with(t @ self.values @ t.T, tuple(t @ x @ t.T for x in self.lines), None)
 
     def without_lines(self) -> Spectrum:
@@ -381,10 +402,12 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for values whose first axis is not the grid's (numpy).
+        EnvError
+            for values whose first axis is not the grid's.
         """
         y = np.asarray(y)
+        if y.ndim == 0 or len(y) != len(self.grid_rad_s):
+            raise EnvError(f"y: expected values on the grid of {len(self.grid_rad_s)} points, got shape {y.shape}")
         if self.__dict__["_rule_trapezoid"]:
             return np.trapezoid(y, self.grid_rad_s, axis=0)
         return np.tensordot(self.weights, y, axes=(0, 0))
@@ -399,8 +422,8 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for band edges that are not numbers (numpy).
+        EnvError
+            never: the values were checked when the spectrum was made.
         """
         return np.real(self.integrate(self.values))
 
@@ -422,9 +445,14 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for band edges that are not numbers (numpy).
+        EnvError
+            for band edges that are not numbers, or a lower edge above the upper.
         """
+        for key, edge in (("lo_rad_s", lo_rad_s), ("hi_rad_s", hi_rad_s)):
+            if isinstance(edge, bool) or not isinstance(edge, (int, float)) or math.isnan(edge):
+                raise EnvError(f"{key}: a band edge must be a number of rad/s, got {edge!r}")
+        if lo_rad_s > hi_rad_s:
+            raise EnvError(f"lo_rad_s: the band [{lo_rad_s:g}, {hi_rad_s:g}] rad/s has its lower edge above its upper")
         if self.band_variance is not None:
             total = np.asarray(self.band_variance(0.0, math.inf), float)
             part = np.asarray(self.band_variance(lo_rad_s, hi_rad_s), float)
@@ -469,15 +497,59 @@ class Spectrum:
         Raises
         ------
         EnvError
-            (or `error`) naming the frequency and the worst pair.
+            (or `error`) naming the frequency and the worst pair; for a line part that is not
+            Hermitian positive semidefinite, or whose auto-spectra exceed the values' (the lines
+            are parts of the values).
         """
+        where = [f" at {w:g} rad/s" for w in self.grid_rad_s]
         try:
-            check_spectra(key, self.values, [f" at {w:g} rad/s" for w in self.grid_rad_s])
+            check_spectra(key, self.values, where)
+            for n, part in enumerate(self.lines):
+                check_spectra(f"{key} line part {n}", part, where)
+            if self.lines:
+                auto = np.real(np.einsum("kii->ki", self.values))
+                over = np.real(np.einsum("kii->ki", sum(self.lines))) - auto * (1 + 1e-9)
+                if np.any(over > 0):
+                    r, c = np.unravel_index(int(np.argmax(over)), over.shape)
+                    raise EnvError(
+                        f"{key} lines{where[r]}: the line parts' {CHANNELS[c]} auto-spectrum exceeds the values' "
+                        f"(the lines are a part of the values)"
+                    )
         except EnvError as exc:
             if error is EnvError:
                 raise
             raise error(str(exc)) from None
         return self
+
+
+def checked_spectrum(spectrum: Spectrum, key: str = "spectrum", error: type[TdfgValueError] = EnvError) -> Spectrum:
+    """The spectrum an analysis was given, refused unless it is a Spectrum whose values and line
+    parts are Hermitian positive semidefinite (Spectrum.check).
+
+    Parameters
+    ----------
+    spectrum : Spectrum
+        what the analysis was given.
+    key : str, optional
+        its name in messages.
+    error : type, optional
+        the TdfgValueError subclass to raise.
+
+    Returns
+    -------
+    Spectrum
+        `spectrum` itself.
+
+    Raises
+    ------
+    EnvError
+        (or `error`) for anything that is not a Spectrum (an Environment: give env.spectrum()), or
+        values that Spectrum.check refuses.
+    """
+    if not isinstance(spectrum, Spectrum):
+        hint = " (give env.spectrum())" if hasattr(spectrum, "spectrum") else ""
+        raise error(f"{key}: expected a tdfg.Spectrum{hint}, got {type(spectrum).__name__}")
+    return spectrum.check(key, error)
 
 
 def line_spectra(phasors: np.ndarray) -> np.ndarray:

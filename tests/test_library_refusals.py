@@ -340,3 +340,36 @@ def test_trade_refuses_a_spectrum_of_another_environment(ch46c, system25):
     bad[:, 3, 3] *= -1
     with pytest.raises(trade.TradeError, match="negative"):
         trade.trade_sweep(env, gyro, {"bandwidth_hz": [25.0]}, spectrum=Spectrum(s.grid_rad_s, bad, name="ch46c"))
+
+
+@pytest.mark.parametrize(
+    "rates, kw, key",
+    [
+        ([], {}, "loop_sample_rates_hz"),
+        ([0.0], {}, "loop_sample_rates_hz"),
+        ([5000.0, -1.0], {}, "loop_sample_rates_hz"),
+        ([math.nan], {}, "loop_sample_rates_hz"),
+        (["5000"], {}, "loop_sample_rates_hz"),
+        ([True], {}, "loop_sample_rates_hz"),
+        ([5000.0], {"sample_rate_hz": 0.0}, "sample_rate_hz"),
+        ([5000.0], {"sample_rate_hz": -1.0}, "sample_rate_hz"),
+        ([5000.0], {"sample_rate_hz": math.nan}, "sample_rate_hz"),
+    ],
+)
+def test_followable_refuses_bad_rates(ch46c, rates, kw, key):
+    """Empty or zero rates were ValueError/ZeroDivisionError; negative, NaN or True ones blamed the period."""
+    from tdfg import environment
+
+    env, _ = ch46c
+    with pytest.raises(environment.EnvError, match=f"^{key}: "):
+        environment.followable(env, 1.2, rates, **kw)
+
+
+@pytest.mark.parametrize("period", ["1", True])
+def test_followable_refuses_a_period_that_is_not_a_number(ch46c, period):
+    """A string was a TypeError; True was taken as 1 s."""
+    from tdfg import environment
+
+    env, _ = ch46c
+    with pytest.raises(environment.EnvError, match="period_s: must be a positive finite number"):
+        environment.realise_followable(env, period, 1, [5000.0])

@@ -10,6 +10,7 @@ tdfg.loop.max_motion_frequency_hz), refusing one that loses a material part of t
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -355,6 +356,11 @@ class Followable:
         return f"the {self.period_s:g} s realisation of {name} up to {self.max_frequency_hz:g} Hz"
 
 
+def _positive_number(x) -> bool:
+    """Whether `x` is a positive finite real number (not a bool, a string or None)."""
+    return isinstance(x, numbers.Real) and not isinstance(x, bool) and math.isfinite(x) and float(x) > 0
+
+
 def followable(
     env: Environment,
     period_s: float,
@@ -388,13 +394,19 @@ def followable(
     Raises
     ------
     EnvError
-        for a period that is not positive and finite or shorter than 8 samples.
+        for a period that is not positive and finite or shorter than 8 samples, or rates that
+        are not positive finite numbers (none given among them).
     TdfgValueError
         (tdfg.limits) for a realisation too large for memory.
     """
-    f_max = min(loop_mod.max_motion_frequency_hz(r) for r in loop_sample_rates_hz)
-    rate = min(loop_sample_rates_hz) / 2 if sample_rate_hz is None else sample_rate_hz
-    if not (math.isfinite(period_s) and period_s > 0):
+    rates = list(loop_sample_rates_hz)
+    if not rates or not all(_positive_number(r) for r in rates):
+        raise EnvError(f"loop_sample_rates_hz: expected positive finite rates, Hz, one per loop, got {rates!r}")
+    if sample_rate_hz is not None and not _positive_number(sample_rate_hz):
+        raise EnvError(f"sample_rate_hz: must be a positive finite number of Hz, got {sample_rate_hz!r}")
+    f_max = min(loop_mod.max_motion_frequency_hz(r) for r in rates)
+    rate = min(rates) / 2 if sample_rate_hz is None else sample_rate_hz
+    if not _positive_number(period_s):
         raise EnvError(f"{key}: must be a positive finite number of seconds, got {period_s!r}")
     if not period_s * rate >= 8:
         raise EnvError(

@@ -13,6 +13,11 @@ from typing import Any
 import numpy as np
 
 from tdfg import files
+from tdfg.errors import TdfgValueError
+
+
+class ReportError(TdfgValueError):
+    """A table whose options or rows do not fit its columns; the message names the argument."""
 
 
 def plain(x: Any) -> Any:
@@ -52,6 +57,21 @@ def write_csv(path: str | Path, header: Sequence[str], rows: Sequence[Sequence[A
     return files.write_text(path, csv_text(header, rows))
 
 
+def _cell(v: Any, spec: str, column: int) -> str:
+    """One cell's text: a number by its column's format spec, anything else by str."""
+    if not isinstance(v, (float, int, np.floating)) or isinstance(v, bool):
+        return str(v)
+    try:
+        return f"{v:{spec}}"
+    except ValueError as exc:
+        raise ReportError(f"formats: column {column}'s {spec!r} does not format {v!r} ({exc})") from None
+
+
+def _md_row(texts: Sequence[str]) -> str:
+    """A Markdown row, a '|' inside a cell escaped (it would otherwise start another column)."""
+    return "| " + " | ".join(str(x).replace("|", "\\|") for x in texts) + " |"
+
+
 def table(
     header: Sequence[str],
     rows: Sequence[Sequence[Any] | str],
@@ -88,7 +108,8 @@ def table(
         One text per row, appended as it is after the row's last cell (``''``: none).
     markdown : bool, optional
         The Markdown form instead (default False): ``| a | b |`` lines, cells unpadded, the title
-        line followed by the separator line ``|---|---|``; `widths`, `sep` and `notes` do not apply.
+        line followed by the separator line ``|---|---|``, a ``|`` inside a cell escaped as ``\\|``;
+        `widths`, `sep` and `notes` do not apply.
 
     Returns
     -------
@@ -97,33 +118,32 @@ def table(
 
     Raises
     ------
-    ValueError
+    ReportError
         When `formats`, `widths` or `align` do not give one entry per column, or `notes` one per
-        row; when `widths`, `sep` or `notes` is given with `markdown`.
+        row; when a row has more cells than the header or a number its column's format cannot
+        format; when `widths`, `sep` or `notes` is given
+        with `markdown` (a ReportError is also a ValueError).
     """
     n = len(header)
     formats = list(formats) if formats is not None else [".6g"] * n
     least = list(widths) if widths is not None else [0] * n
     sides = align if align is not None else ">" * n
     if not (len(formats) == len(least) == len(sides) == n) or set(sides) - {"<", ">"}:
-        raise ValueError(f"table: formats, widths and align need one entry per column ({n})")
+        raise ReportError(f"table: formats, widths and align need one entry per column ({n})")
     if notes is not None and len(notes) != len(rows):
-        raise ValueError(f"table: notes need one entry per row ({len(rows)}), got {len(notes)}")
+        raise ReportError(f"table: notes need one entry per row ({len(rows)}), got {len(notes)}")
     if markdown and (widths is not None or sep != "  " or notes is not None):
-        raise ValueError("table: widths, sep and notes do not apply to the Markdown form")
-    cells = [
-        r
-        if isinstance(r, str)
-        else [
-            f"{v:{f}}" if isinstance(v, (float, int, np.floating)) and not isinstance(v, bool) else str(v)
-            for v, f in zip(r, formats)
-        ]
-        for r in rows
-    ]
+        raise ReportError("table: widths, sep and notes do not apply to the Markdown form")
+    if isinstance(rows, str):
+        raise ReportError("rows: expected a sequence of rows, got one str")
+    long = [k for k, r in enumerate(rows) if not isinstance(r, str) and len(r) > n]
+    if long:
+        raise ReportError(f"rows: row {long[0]} has {len(rows[long[0]])} cells, more than the {n} columns")
+    cells = [r if isinstance(r, str) else [_cell(v, f, i) for i, (v, f) in enumerate(zip(r, formats))] for r in rows]
     if markdown:
         rule = "|" + "".join(("---" if align is None else {"<": ":---", ">": "---:"}[a]) + "|" for a in sides)
-        body = [c if isinstance(c, str) else "| " + " | ".join(c) + " |" for c in cells]
-        return "\n".join(["| " + " | ".join(header) + " |", rule, *body])
+        body = [c if isinstance(c, str) else _md_row(c) for c in cells]
+        return "\n".join([_md_row(header), rule, *body])
     grid = [c for c in cells if not isinstance(c, str)]
     width = [max(least[i], len(h), *(len(c[i]) for c in grid if i < len(c))) for i, h in enumerate(header)]
 

@@ -373,3 +373,17 @@ def test_followable_refuses_a_period_that_is_not_a_number(ch46c, period):
     env, _ = ch46c
     with pytest.raises(environment.EnvError, match="period_s: must be a positive finite number"):
         environment.realise_followable(env, period, 1, [5000.0])
+
+
+def test_table_refuses_rows_longer_than_the_header():
+    """Cells beyond the header were dropped silently; a format that does not fit was Python's ValueError."""
+    from tdfg.errors import TdfgError
+
+    for md in (False, True):
+        with pytest.raises(report.ReportError, match="rows: row 1 has 4 cells, more than the 3 columns"):
+            report.table(["a", "b", "c"], [[1, 2, 3], [1, 2, 3, 4]], markdown=md)
+    with pytest.raises(TdfgError, match="formats: column 0's 'd' does not format 1.5"):
+        report.table(["a"], [[1.5]], ["d"])
+    with pytest.raises(report.ReportError, match="rows: expected a sequence of rows"):
+        report.table(["a"], "abc")
+    assert report.table(["a|b"], [["x|y"]], markdown=True).splitlines() == ["| a\\|b |", "|---|", "| x\\|y |"]

@@ -102,12 +102,20 @@ def write_recording(path: str | Path, rec: Recording) -> Path:
 
     Raises
     ------
+    EstimateError
+        for times that are not (n,) or channels not (n, 6), or a NaN or infinite sample
     OutputError
         `path` is a folder, a link or another non-regular file, or its folder cannot be made or
         written (tdfg.files)
     """
     from tdfg import files
 
+    t, x = np.asarray(rec.time_s, float), np.asarray(rec.channels, float)
+    if t.ndim != 1 or x.shape != (len(t), 6) or not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
+        raise EstimateError(
+            f"rec: expected finite times (n,) and channels (n, 6), got {t.shape} and {x.shape} "
+            "(read_recording could not read it back)"
+        )
     lines = [",".join(HEADER)]
     for t, row in zip(rec.time_s, rec.channels):
         lines.append(",".join([f"{t:.17g}"] + [f"{v:.17g}" for v in row]))
@@ -140,6 +148,10 @@ def read_recording(path: str | Path) -> Recording:
     rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
     if not rows or tuple(h.strip() for h in rows[0]) != HEADER:
         raise EstimateError(f"recording: {p}: the header must be {','.join(HEADER)}")
+    short = [k for k, r in enumerate(rows[1:]) if len(r) != len(HEADER)]
+    if short:
+        k = short[0]
+        raise EstimateError(f"recording: {p}: data row {k + 1} has {len(rows[k + 1])} cells, not {len(HEADER)}")
     try:
         data = np.array([[float(c) for c in r] for r in rows[1:]])
     except ValueError as exc:
@@ -186,8 +198,12 @@ def realisation_of(rec: Recording, max_frequency_hz: float | None = None, name: 
     Raises
     ------
     EstimateError
-        never: every recording has its DFT lines
+        for a max_frequency_hz that is not a positive number (it would keep no line)
     """
+    if max_frequency_hz is not None and (
+        isinstance(max_frequency_hz, bool) or not isinstance(max_frequency_hz, (int, float)) or not max_frequency_hz > 0
+    ):
+        raise EstimateError(f"max_frequency_hz: must be a positive number of Hz, got {max_frequency_hz!r}")
     n = len(rec.time_s)
     spec = np.fft.rfft(rec.channels, axis=0) * 2 / n  # phasors: x = sum Re(z e^{i w t})
     k = np.arange(1, (n + 1) // 2)

@@ -387,3 +387,27 @@ def test_table_refuses_rows_longer_than_the_header():
     with pytest.raises(report.ReportError, match="rows: expected a sequence of rows"):
         report.table(["a"], "abc")
     assert report.table(["a|b"], [["x|y"]], markdown=True).splitlines() == ["| a\\|b |", "|---|", "| x\\|y |"]
+
+
+def test_recordings_refuse_what_cannot_be_read_back(tmp_path):
+    """A short row was 'a cell is not a number'; NaN samples or (n, 3) channels were written (and
+    then refused by read_recording); max_frequency_hz NaN or <= 0 made a motion with no line."""
+    from tdfg import environment, recording
+
+    rec = recording.recording_from_realisation(environment.load_environment("ch46c").realise(0.5, 500.0, 1))
+    path = recording.write_recording(tmp_path / "r.csv", rec)
+    lines = path.read_text().splitlines()
+    lines[5] = ",".join(lines[5].split(",")[:-1])
+    (tmp_path / "short.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(recording.EstimateError, match="data row 5 has 6 cells, not 7"):
+        recording.read_recording(tmp_path / "short.csv")
+    for bad in (
+        recording.Recording(rec.time_s, rec.channels * np.nan, 500.0),
+        recording.Recording(rec.time_s, rec.channels[:, :3], 500.0),
+    ):
+        with pytest.raises(recording.EstimateError, match="rec: expected finite times"):
+            recording.write_recording(tmp_path / "w.csv", bad)
+    assert not (tmp_path / "w.csv").exists()
+    for f in (math.nan, -1.0, 0.0):
+        with pytest.raises(recording.EstimateError, match="max_frequency_hz"):
+            recording.realisation_of(rec, f)

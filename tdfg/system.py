@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -482,7 +483,7 @@ def check_period(period_s: float, key: str = "period_s") -> float:
         for a period that is not a positive finite number (or not a number).
     """
     p = period_s
-    if isinstance(p, bool) or not isinstance(p, (int, float)) or not (math.isfinite(p) and p > 0):
+    if isinstance(p, bool) or not isinstance(p, numbers.Real) or not (math.isfinite(p) and p > 0):
         raise SystemDescriptionError(f"{key}: must be a positive finite number of seconds, got {p!r}")
     return float(p)
 
@@ -521,8 +522,8 @@ def plan_simulation(
     Raises
     ------
     SystemDescriptionError
-        for a period that is not a positive finite number of seconds, or realises no line the
-        loops resolve.
+        for a period that is not a positive finite number of seconds, is shorter than the
+        computer's sub-interval, or realises no line the loops resolve.
     SimulationError
         for a run above max_steps.
     EnvError
@@ -538,6 +539,10 @@ def plan_simulation(
         sim.MAX_STEPS if max_steps is None else max_steps,
     )
     t_sub = system.computer.sub_interval_s
+    if round(period_s / t_sub) < 1:
+        raise SystemDescriptionError(
+            f"{key}: {period_s:g} s is shorter than the computer's sub-interval {t_sub:g} s (computer.sub_interval_s)"
+        )
     rates = [mg.loop.sample_rate_hz for mg in system.gyros]
     plan = env_mod.followable(env, round(period_s / t_sub) * t_sub, rates, sample_rate_hz=1.0 / t_sub, key=key)
     if not any(plan.fraction > 0):

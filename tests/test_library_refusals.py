@@ -411,3 +411,17 @@ def test_recordings_refuse_what_cannot_be_read_back(tmp_path):
     for f in (math.nan, -1.0, 0.0):
         with pytest.raises(recording.EstimateError, match="max_frequency_hz"):
             recording.realisation_of(rec, f)
+
+
+def test_plan_simulation_names_a_period_below_the_sub_interval(ch46c, system25):
+    """1e-4 s (under the 50 Hz computer's sub-interval) was refused as 'got 0.0'; a numpy integer
+    period was refused as not a number."""
+    from tdfg import system as system_mod
+
+    env, _ = ch46c
+    _, system = system25
+    with pytest.raises(
+        system_mod.SystemDescriptionError, match="period_s: 0.0001 s is shorter than the computer's sub-interval"
+    ):
+        system_mod.plan_simulation(system, env, 1e-4)
+    assert system_mod.check_period(np.int64(2)) == 2.0

@@ -297,19 +297,23 @@ def test_analyses_refuse_a_spectrum_that_is_not_one(ch46c, system25):
 
 def test_line_parts_are_checked_like_the_values(ch46c, system25):
     """Lines three times the values were clipped to a Gaussian part of zero (a plausible torquer
-    asymmetry); a negative line part was a math domain error; an indefinite spectrum given to
-    error_terms or sensor_level was one too."""
-    from tdfg import errormodel, sepp
+    asymmetry); a negative or non-Hermitian line part was a math domain error; an indefinite
+    spectrum given to error_terms or sensor_level was one too. The environments' own line parts
+    pass, broadband's among them (its 60 Hz peak underflows far from 60 Hz)."""
+    from tdfg import environment, errormodel, sepp
     from tdfg.environment import Spectrum
 
     _, s = ch46c
     gyro, system = system25
     g, v = s.grid_rad_s, s.values
     over = Spectrum(g, v, tuple(3 * x for x in s.lines))
-    with pytest.raises(sepp.SeppError, match="spectrum lines at .* auto-spectrum exceeds the values'"):
+    with pytest.raises(sepp.SeppError, match="spectrum lines at .*: indefinite .*the line parts exceed the values"):
         sepp.predict_system_errors(system, over, lines=True)
-    with pytest.raises(sepp.SeppError, match="spectrum line part 0 at .*: an auto-spectrum is negative"):
+    with pytest.raises(sepp.SeppError, match="spectrum line part 0 at .*: indefinite"):
         sepp.predict_system_errors(system, Spectrum(g, v, tuple(-x for x in s.lines)), lines=True)
+    skew = tuple(x + 1e-3 * np.max(np.abs(x)) * np.triu(np.ones((6, 6)), 1) for x in s.lines)
+    with pytest.raises(sepp.SeppError, match="spectrum line part 0 at .*: not Hermitian"):
+        sepp.predict_system_errors(system, Spectrum(g, v, skew), lines=True)
     bad = v.copy()
     bad[:, 0, 0] *= -1
     loop = system.gyros[0].loop
@@ -321,7 +325,9 @@ def test_line_parts_are_checked_like_the_values(ch46c, system25):
         sepp.sensor_level(system, Spectrum(g, bad))
     with pytest.raises(sepp.SeppError, match="negative"):
         sepp.system_level(system, Spectrum(g, bad))
-    sepp.predict_system_errors(system, s, lines=True)  # the environment's own lines pass
+    sepp.predict_system_errors(system, s, lines=True)  # the environments' own lines pass
+    for name in environment.PRESETS:
+        environment.load_environment(name).spectrum().check()
 
 
 def test_trade_refuses_a_spectrum_of_another_environment(ch46c, system25):

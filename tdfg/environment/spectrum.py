@@ -69,6 +69,31 @@ def check_spectra(key: str, s: np.ndarray, where: list[str] | None = None) -> No
         )
 
 
+def _check_line_parts(key: str, values: np.ndarray, lines: tuple[np.ndarray, ...], where: list[str]) -> None:
+    """Refuse line parts that are not Hermitian positive semidefinite, or whose sum exceeds the
+    values (the Gaussian rest values - sum(lines) indefinite). Unit-free on each channel's scale
+    over the whole grid, sqrt(max_k S_aa(w_k)): a line part's far tail, where its entries
+    underflow, is judged against the whole spectrum, not against its own rounding."""
+    scale = np.sqrt(np.max(np.real(np.einsum("kii->ki", values)), axis=0))
+    silent = scale <= 0
+    inv = np.where(silent, 0.0, 1.0 / np.where(silent, 1.0, scale))
+    parts = [(f"{key} line part {n}", x) for n, x in enumerate(lines)]
+    parts.append((f"{key} lines", values - sum(lines)))  # the Gaussian rest
+    for name, x in parts:
+        if np.any(np.abs(x[:, silent, :]) > 0) or np.any(np.abs(x[:, :, silent]) > 0):
+            raise EnvError(f"{name}: content in a channel the values leave silent (the lines are a part of the values)")
+        n = inv[None, :, None] * x * inv[None, None, :]
+        asym = np.max(np.abs(n - np.conj(np.swapaxes(n, 1, 2))), axis=(1, 2))
+        lam = np.linalg.eigvalsh(n)[:, 0]
+        bad = (asym > PSD_TOLERANCE) | (lam < -PSD_TOLERANCE)
+        if np.any(bad):
+            r = int(np.nonzero(bad)[0][0])
+            why = "not Hermitian" if asym[r] > PSD_TOLERANCE else f"indefinite (eigenvalue {lam[r]:.3g})"
+            if name.endswith(" lines"):
+                why += ": the line parts exceed the values (the lines are a part of the values)"
+            raise EnvError(f"{name}{where[r]}: {why}, on each channel's scale over the grid")
+
+
 def _where(where: list[str] | None, r: int) -> str:
     return where[r] if where is not None and r < len(where) else f" (matrix {r})"
 
@@ -504,17 +529,8 @@ class Spectrum:
         where = [f" at {w:g} rad/s" for w in self.grid_rad_s]
         try:
             check_spectra(key, self.values, where)
-            for n, part in enumerate(self.lines):
-                check_spectra(f"{key} line part {n}", part, where)
             if self.lines:
-                auto = np.real(np.einsum("kii->ki", self.values))
-                over = np.real(np.einsum("kii->ki", sum(self.lines))) - auto * (1 + 1e-9)
-                if np.any(over > 0):
-                    r, c = np.unravel_index(int(np.argmax(over)), over.shape)
-                    raise EnvError(
-                        f"{key} lines{where[r]}: the line parts' {CHANNELS[c]} auto-spectrum exceeds the values' "
-                        f"(the lines are a part of the values)"
-                    )
+                _check_line_parts(key, self.values, self.lines, where)
         except EnvError as exc:
             if error is EnvError:
                 raise

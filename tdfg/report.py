@@ -124,6 +124,9 @@ def table(
         format; when `widths`, `sep` or `notes` is given
         with `markdown` (a ReportError is also a ValueError).
     """
+    if isinstance(header, str):
+        raise ReportError("header: expected a sequence of column titles, got one str")
+    header = [str(h) for h in header]
     n = len(header)
     formats = list(formats) if formats is not None else [".6g"] * n
     least = list(widths) if widths is not None else [0] * n

@@ -392,6 +392,9 @@ def test_table_refuses_rows_longer_than_the_header():
         report.table(["a"], [[1.5]], ["d"])
     with pytest.raises(report.ReportError, match="rows: expected a sequence of rows"):
         report.table(["a"], "abc")
+    with pytest.raises(report.ReportError, match="header: expected a sequence of column titles"):
+        report.table("abc", [[1, 2, 3]])
+    assert report.table([1, 2], [[3, 4]]) == "1  2\n3  4"
     assert report.table(["a|b"], [["x|y"]], markdown=True).splitlines() == ["| a\\|b |", "|---|", "| x\\|y |"]
 
 
@@ -431,3 +434,23 @@ def test_plan_simulation_names_a_period_below_the_sub_interval(ch46c, system25):
     ):
         system_mod.plan_simulation(system, env, 1e-4)
     assert system_mod.check_period(np.int64(2)) == 2.0
+
+
+def test_lines_and_exact_integrals_are_refused_where_they_cannot_hold(ch46c):
+    """A line at 0 rad/s entered error_terms at half its mean product (a constant is a motion
+    component); phasors of the wrong count were a reshape error; a band_variance that is not a
+    function was a TypeError, one giving NaN passed the band bookkeeping as 'nothing lost'."""
+    from tdfg.environment import EnvError, Spectrum
+
+    _, s = ch46c
+    u = np.array([[0.01, 0, 0, 0, 0, 1.0]])
+    with pytest.raises(EnvError, match="w_rad_s: a line's frequency must be positive"):
+        Spectrum.of_lines([0.0], u)
+    with pytest.raises(EnvError, match="phasors: expected \\(n, 6\\) for the 2 lines"):
+        Spectrum.of_lines([10.0, 20.0], u)
+    with pytest.raises(EnvError, match="band_variance: expected a function"):
+        Spectrum(s.grid_rad_s, s.values, band_variance=3)
+    nan = Spectrum(s.grid_rad_s, s.values, band_variance=lambda lo, hi: np.full(6, np.nan))
+    for view in (lambda: nan.grid_fraction, lambda: nan.variance_fraction(0.0, 100.0)):
+        with pytest.raises(EnvError, match="band_variance: expected 6 finite variances"):
+            view()

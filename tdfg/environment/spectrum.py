@@ -244,6 +244,10 @@ class Spectrum:
             raise EnvError("spectrum: NaN or infinite entries on the grid")
         if np.any(g < 0):
             raise EnvError(f"grid_rad_s: a one-sided spectrum has no negative frequency, got {g.min():g} rad/s")
+        if self.band_variance is not None and not callable(self.band_variance):
+            raise EnvError(
+                f"band_variance: expected a function (lo_rad_s, hi_rad_s) -> (6,), got {self.band_variance!r}"
+            )
         object.__setattr__(self, "_rule_trapezoid", self.weights is None)
         if self.weights is None:
             wt = trapezoid_weights(g)
@@ -317,10 +321,17 @@ class Spectrum:
         Raises
         ------
         EnvError
-            for shapes that do not match.
+            for shapes that do not match, or a frequency that is not positive.
         """
-        w = np.asarray(w_rad_s, float).reshape(-1)
-        return cls(w, line_spectra(np.asarray(phasors, complex).reshape(len(w), 6)), weights=np.ones(len(w)), name=name)
+        w = _numbers("w_rad_s", w_rad_s, float).reshape(-1)
+        u = _numbers("phasors", phasors, complex)
+        if u.size != 6 * len(w):
+            raise EnvError(f"phasors: expected (n, 6) for the {len(w)} lines, got shape {u.shape}")
+        if np.any(~(w > 0)):
+            raise EnvError(
+                f"w_rad_s: a line's frequency must be positive (a constant is a motion component), got {w!r}"
+            )
+        return cls(w, line_spectra(u.reshape(len(w), 6)), weights=np.ones(len(w)), name=name)
 
     # ------------------------------------------------------------------ views and transforms
     @property
@@ -471,7 +482,8 @@ class Spectrum:
         Raises
         ------
         EnvError
-            for band edges that are not numbers, or a lower edge above the upper.
+            for band edges that are not numbers, a lower edge above the upper, or a band_variance
+            that does not give 6 finite variances >= 0.
         """
         for key, edge in (("lo_rad_s", lo_rad_s), ("hi_rad_s", hi_rad_s)):
             if isinstance(edge, bool) or not isinstance(edge, (int, float)) or math.isnan(edge):
@@ -479,14 +491,22 @@ class Spectrum:
         if lo_rad_s > hi_rad_s:
             raise EnvError(f"lo_rad_s: the band [{lo_rad_s:g}, {hi_rad_s:g}] rad/s has its lower edge above its upper")
         if self.band_variance is not None:
-            total = np.asarray(self.band_variance(0.0, math.inf), float)
-            part = np.asarray(self.band_variance(lo_rad_s, hi_rad_s), float)
+            total = self._exact(0.0, math.inf)
+            part = self._exact(lo_rad_s, hi_rad_s)
         else:
             auto = np.real(np.einsum("kii->ki", self.values))
             inside = (self.grid_rad_s >= lo_rad_s) & (self.grid_rad_s <= hi_rad_s)
             total = self.weights @ auto
             part = self.weights @ (auto * inside[:, None])
         return fraction_of(part, total)
+
+    def _exact(self, lo_rad_s: float, hi_rad_s: float) -> np.ndarray:
+        """band_variance(lo, hi), refused unless 6 finite variances >= 0."""
+        assert self.band_variance is not None
+        v = _numbers("band_variance", self.band_variance(lo_rad_s, hi_rad_s), float)
+        if v.shape != (6,) or not np.all(np.isfinite(v)) or np.any(v < 0):
+            raise EnvError(f"band_variance: expected 6 finite variances >= 0 per channel, got {v!r}")
+        return v
 
     @property
     def grid_fraction(self) -> np.ndarray:
@@ -498,7 +518,7 @@ class Spectrum:
                 cached = np.ones(6)
             else:
                 got = np.real(self.integrate(np.einsum("kii->ki", self.values)))
-                total = np.asarray(self.band_variance(0.0, math.inf), float)
+                total = self._exact(0.0, math.inf)
                 cached = fraction_of(got, total)
             object.__setattr__(self, "_grid_fraction", _frozen(cached))
         return cached

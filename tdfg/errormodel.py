@@ -18,6 +18,7 @@ docs/error_model.md.
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -540,12 +541,20 @@ def error_terms(
     Raises
     ------
     ErrorModelError
-        for an unknown mechanism, a density without its grid or with a spectrum, a density
+        for a spin rate that is not a positive finite number, gravity that is not 3 finite
+        numbers, an unknown mechanism, a density without its grid or with a spectrum, a density
         that is not a finite (6, 6) matrix on the grid, or a spectrum (or density) that is not a
         Spectrum or not Hermitian positive semidefinite, its line parts alike (Spectrum.check).
     MotionError
         for a motion with no closed-form components.
     """
+    if spin_rate_rad_s is not None and not (
+        isinstance(spin_rate_rad_s, numbers.Real) and math.isfinite(spin_rate_rad_s) and spin_rate_rad_s > 0
+    ):
+        raise ErrorModelError(f"spin_rate_rad_s: must be a positive finite number of rad/s, got {spin_rate_rad_s!r}")
+    g = np.asarray(gravity_m_s2, dtype=object)
+    if g.shape != (3,) or not all(isinstance(x, numbers.Real) and math.isfinite(x) for x in g):
+        raise ErrorModelError(f"gravity_m_s2: expected 3 finite numbers, m/s^2, got {gravity_m_s2!r}")
     names = tuple(MECHANISMS) if only is None else only
     unknown = [n for n in names if n not in MECHANISMS]
     if unknown:

@@ -25,6 +25,7 @@ closed_loop_response / sinc^2 at every frequency (tested).
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -356,9 +357,19 @@ def sensor_level(system: System, spectrum: Spectrum, gravity_m_s2=None) -> dict[
     -------
     dict of str to (3,) ndarray of float
         drift per mechanism (SENSOR_NAMES' values), rad/s, vehicle axes.
+
+    Raises
+    ------
+    SeppError
+        for gravity that is not 3 finite numbers.
+    ErrorModelError
+        for a spectrum that is not a valid Spectrum (tdfg.errormodel.error_terms).
     """
     out: dict[str, np.ndarray] = {}
-    g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, float)
+    g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, dtype=object)
+    if g_v.shape != (3,) or not all(isinstance(x, numbers.Real) and math.isfinite(x) for x in g_v):
+        raise SeppError(f"gravity_m_s2: expected 3 finite numbers, m/s^2, got {gravity_m_s2!r}")
+    g_v = g_v.astype(float)
     for mg in system.gyros:
         r = mg.matrix()
         res = errormodel.error_terms(
@@ -453,8 +464,12 @@ def predict_environment(
     Raises
     ------
     SeppError
-        as predict.
+        for an `env` that is not an Environment; otherwise as predict_system_errors.
     """
+    if not isinstance(env, Environment):
+        raise SeppError(
+            f"env: expected a tdfg.Environment (a Spectrum goes to predict_system_errors), got {type(env).__name__}"
+        )
     return predict_system_errors(system, env.spectrum(), title, lines=lines, allow_band_loss=allow_band_loss)
 
 

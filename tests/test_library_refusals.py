@@ -454,3 +454,24 @@ def test_lines_and_exact_integrals_are_refused_where_they_cannot_hold(ch46c):
     for view in (lambda: nan.grid_fraction, lambda: nan.variance_fraction(0.0, 100.0)):
         with pytest.raises(EnvError, match="band_variance: expected 6 finite variances"):
             view()
+
+
+def test_error_terms_refuse_a_spin_rate_or_gravity_they_cannot_use(ch46c, system25):
+    """Spin 0 was a ZeroDivisionError, a negative spin a plausible drift; NaN gravity gave NaN
+    drifts and a (2,) gravity a matmul error in sensor_level; an environment's prediction given a
+    Spectrum was an AttributeError."""
+    from tdfg import errormodel, sepp
+
+    env, s = ch46c
+    gyro, system = system25
+    loop = system.gyros[0].loop
+    for spin in (0.0, -1000.0, math.nan, "600"):
+        with pytest.raises(errormodel.ErrorModelError, match="spin_rate_rad_s: must be a positive finite number"):
+            errormodel.error_terms(gyro, loop, spectrum=s, spin_rate_rad_s=spin)
+    for gravity in ((0.0, 0.0, math.nan), (0.0, 1.0), "down"):
+        with pytest.raises(errormodel.ErrorModelError, match="gravity_m_s2: expected 3 finite numbers"):
+            errormodel.error_terms(gyro, loop, spectrum=s, gravity_m_s2=gravity)
+        with pytest.raises(sepp.SeppError, match="gravity_m_s2: expected 3 finite numbers"):
+            sepp.sensor_level(system, s, gravity_m_s2=gravity)
+    with pytest.raises(sepp.SeppError, match="env: expected a tdfg.Environment"):
+        sepp.predict_environment(system, s)

@@ -281,10 +281,9 @@ def trade_sweep(
     t0 = time.monotonic()
     if spectrum is None:
         spectrum = environment.spectrum()
-    else:  # the caller's: of this environment (the result carries its name), and a valid one
-        env_mod.checked_spectrum(spectrum, "spectrum", TradeError)
-        if spectrum.name and spectrum.name != environment.name:
-            raise TradeError(f"spectrum: it is of {spectrum.name!r}, not of the environment {environment.name!r}")
+    elif isinstance(spectrum, env_mod.Spectrum) and spectrum.name and spectrum.name != environment.name:
+        raise TradeError(f"spectrum: it is of {spectrum.name!r}, not of the environment {environment.name!r}")
+    env_mod.checked_spectrum(spectrum, "spectrum", TradeError)  # once: the points' analyses then need not
     spectrum = spectrum if lines else spectrum.without_lines()
     env_mod.refuse_loss(spectrum.grid_fraction, "the spectral prediction's grid", allow_band_loss, TradeError)
     points = []

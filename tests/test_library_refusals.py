@@ -475,3 +475,26 @@ def test_error_terms_refuse_a_spin_rate_or_gravity_they_cannot_use(ch46c, system
             sepp.sensor_level(system, s, gravity_m_s2=gravity)
     with pytest.raises(sepp.SeppError, match="env: expected a tdfg.Environment"):
         sepp.predict_environment(system, s)
+
+
+def test_a_checked_spectrum_is_decomposed_once(ch46c, system25, monkeypatch):
+    """What is made from a checked spectrum (transformed into each gyro's case axes, without its
+    lines, its positive points) is positive semidefinite by construction and not checked again;
+    a spectrum made from an unchecked one is."""
+    from tdfg import sepp
+    from tdfg.environment import Spectrum
+    from tdfg.environment import spectrum as spectrum_mod
+
+    _, s = ch46c
+    _, system = system25
+    fresh = Spectrum(s.grid_rad_s, s.values, s.lines, band_variance=s.band_variance, name=s.name)
+    calls = []
+    real = spectrum_mod.check_spectra
+    monkeypatch.setattr(spectrum_mod, "check_spectra", lambda *a, **k: calls.append(1) or real(*a, **k))
+    sepp.predict_system_errors(system, fresh, lines=True)
+    assert len(calls) == 1
+    sepp.sensor_level(system, fresh.transformed(np.eye(6)))
+    sepp.sensor_level(system, fresh.without_lines())
+    assert len(calls) == 1
+    sepp.sensor_level(system, Spectrum(s.grid_rad_s, s.values).transformed(np.eye(6)))
+    assert len(calls) == 1 + len(system.gyros)  # each gyro's case-axes spectrum checked

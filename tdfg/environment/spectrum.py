@@ -357,7 +357,16 @@ class Spectrum:
     def _with(self, values: np.ndarray, lines: tuple[np.ndarray, ...], band_variance) -> Spectrum:
         """The same grid and rule (trapezoid stays trapezoid) with other values."""
         weights = None if self.__dict__["_rule_trapezoid"] else self.weights
-        return Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name)  # type: ignore[arg-type]
+        out = Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name)  # type: ignore[arg-type]
+        return out._checked_if(self)
+
+    def _checked_if(self, source: Spectrum) -> Spectrum:
+        """Mark this spectrum checked where `source` was: T S T^H, a subset of the points or the
+        values without their lines are Hermitian positive semidefinite when S is (each line part
+        and the Gaussian rest alike), so check() need not decompose them again."""
+        if source.__dict__.get("_checked"):
+            object.__setattr__(self, "_checked", True)
+        return self
 
     def transformed(self, t: np.ndarray) -> Spectrum:
         """The spectrum of the channels T x (e.g. vehicle axes into case axes): T S T^H.
@@ -420,7 +429,7 @@ class Spectrum:
             self.weights[keep],
             self.band_variance,
             self.name,
-        )
+        )._checked_if(self)
 
     # ------------------------------------------------------------------ integrals and bookkeeping
     def integrate(self, y: np.ndarray) -> np.ndarray:
@@ -546,6 +555,8 @@ class Spectrum:
             Hermitian positive semidefinite, or whose auto-spectra exceed the values' (the lines
             are parts of the values).
         """
+        if self.__dict__.get("_checked"):  # checked before, or made from a checked one (_checked_if)
+            return self
         where = [f" at {w:g} rad/s" for w in self.grid_rad_s]
         try:
             check_spectra(key, self.values, where)
@@ -555,6 +566,7 @@ class Spectrum:
             if error is EnvError:
                 raise
             raise error(str(exc)) from None
+        object.__setattr__(self, "_checked", True)
         return self
 
 

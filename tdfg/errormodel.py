@@ -18,6 +18,7 @@ docs/error_model.md.
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -27,7 +28,7 @@ from tdfg import loop as loop_mod
 from tdfg import means, theory
 from tdfg import model as model_mod
 from tdfg import motion as mo
-from tdfg.environment.spectrum import Spectrum
+from tdfg.environment.spectrum import Spectrum, checked_spectrum
 from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
@@ -533,14 +534,25 @@ def error_terms(
     Raises
     ------
     ErrorModelError
-        for an unknown mechanism.
+        for a spin rate that is not a positive finite number, gravity that is not 3 finite
+        numbers, an unknown mechanism, or a spectrum that is not a Spectrum or not Hermitian
+        positive semidefinite, its line parts alike (Spectrum.check).
     MotionError
         for a motion with no closed-form components.
     """
+    if spin_rate_rad_s is not None and not (
+        isinstance(spin_rate_rad_s, numbers.Real) and math.isfinite(spin_rate_rad_s) and spin_rate_rad_s > 0
+    ):
+        raise ErrorModelError(f"spin_rate_rad_s: must be a positive finite number of rad/s, got {spin_rate_rad_s!r}")
+    g = np.asarray(gravity_m_s2, dtype=object)
+    if g.shape != (3,) or not all(isinstance(x, numbers.Real) and math.isfinite(x) for x in g):
+        raise ErrorModelError(f"gravity_m_s2: expected 3 finite numbers, m/s^2, got {gravity_m_s2!r}")
     names = tuple(MECHANISMS) if only is None else only
     unknown = [n for n in names if n not in MECHANISMS]
     if unknown:
         raise ErrorModelError(f"only: unknown mechanism(s) {unknown}; known: {', '.join(MECHANISMS)}")
+    if spectrum is not None:  # Hermitian positive semidefinite: a variance is never negative
+        checked_spectrum(spectrum, "spectrum", ErrorModelError)
     ctx = Context(gyro, loop, motion, spectrum, spin_rate_rad_s, gravity_m_s2)
     return {n: MECHANISMS[n](ctx) for n in names}
 

@@ -25,13 +25,14 @@ closed_loop_response / sinc^2 at every frequency (tested).
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from tdfg import errormodel, report, strapdown
 from tdfg import loop as loop_mod
-from tdfg.environment import Environment, Spectrum, refuse_loss
+from tdfg.environment import Environment, Spectrum, checked_spectrum, refuse_loss
 from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
 from tdfg.errors import TdfgValueError, deprecated_alias
 from tdfg.gyro import Gyro
@@ -248,8 +249,13 @@ def system_level(
     -------
     (dict of str to (3,) ndarray, dict of str to (3,) ndarray)
         attitude drift (rad/s) and specific-force error (m/s^2) per row, vehicle axes.
+
+    Raises
+    ------
+    SeppError
+        for a `spectrum` that is not a Spectrum or not Hermitian positive semidefinite.
     """
-    sp = spectrum.positive()
+    sp = checked_spectrum(spectrum, "spectrum", SeppError).positive()
     w, spectra, weights = sp.grid_rad_s, sp.values, sp.weights
     tr = vehicle_transfers(system, w)
     truth = np.zeros((len(w), 3, 6), complex)
@@ -351,9 +357,19 @@ def sensor_level(system: System, spectrum: Spectrum, gravity_m_s2=None) -> dict[
     -------
     dict of str to (3,) ndarray of float
         drift per mechanism (SENSOR_NAMES' values), rad/s, vehicle axes.
+
+    Raises
+    ------
+    SeppError
+        for gravity that is not 3 finite numbers.
+    ErrorModelError
+        for a spectrum that is not a valid Spectrum (tdfg.errormodel.error_terms).
     """
     out: dict[str, np.ndarray] = {}
-    g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, float)
+    g_v = np.asarray(system.gravity_m_s2 if gravity_m_s2 is None else gravity_m_s2, dtype=object)
+    if g_v.shape != (3,) or not all(isinstance(x, numbers.Real) and math.isfinite(x) for x in g_v):
+        raise SeppError(f"gravity_m_s2: expected 3 finite numbers, m/s^2, got {gravity_m_s2!r}")
+    g_v = g_v.astype(float)
     for mg in system.gyros:
         r = mg.matrix()
         res = errormodel.error_terms(
@@ -411,10 +427,11 @@ def predict_system_errors(
     Raises
     ------
     SeppError
-        for values that are not Hermitian positive semidefinite, or a material loss of variance
+        for a `spectrum` that is not a Spectrum, values or line parts that are not Hermitian
+        positive semidefinite (or lines above the values), or a material loss of variance
         unless allow_band_loss.
     """
-    spectrum.check("spectra", SeppError)  # Hermitian and positive semidefinite, checked unit-free
+    checked_spectrum(spectrum, "spectrum", SeppError)  # Hermitian and positive semidefinite, checked unit-free
     for what, fraction in band_fractions(system, spectrum):
         refuse_loss(fraction, what, allow_band_loss, SeppError)
     sensor = sensor_level(system, spectrum if lines else spectrum.without_lines())
@@ -447,8 +464,12 @@ def predict_environment(
     Raises
     ------
     SeppError
-        as predict.
+        for an `env` that is not an Environment; otherwise as predict_system_errors.
     """
+    if not isinstance(env, Environment):
+        raise SeppError(
+            f"env: expected a tdfg.Environment (a Spectrum goes to predict_system_errors), got {type(env).__name__}"
+        )
     return predict_system_errors(system, env.spectrum(), title, lines=lines, allow_band_loss=allow_band_loss)
 
 

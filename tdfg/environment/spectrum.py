@@ -69,6 +69,31 @@ def check_spectra(key: str, s: np.ndarray, where: list[str] | None = None) -> No
         )
 
 
+def _check_line_parts(key: str, values: np.ndarray, lines: tuple[np.ndarray, ...], where: list[str]) -> None:
+    """Refuse line parts that are not Hermitian positive semidefinite, or whose sum exceeds the
+    values (the Gaussian rest values - sum(lines) indefinite). Unit-free on each channel's scale
+    over the whole grid, sqrt(max_k S_aa(w_k)): a line part's far tail, where its entries
+    underflow, is judged against the whole spectrum, not against its own rounding."""
+    scale = np.sqrt(np.max(np.real(np.einsum("kii->ki", values)), axis=0))
+    silent = scale <= 0
+    inv = np.where(silent, 0.0, 1.0 / np.where(silent, 1.0, scale))
+    parts = [(f"{key} line part {n}", x) for n, x in enumerate(lines)]
+    parts.append((f"{key} lines", values - sum(lines)))  # the Gaussian rest
+    for name, x in parts:
+        if np.any(np.abs(x[:, silent, :]) > 0) or np.any(np.abs(x[:, :, silent]) > 0):
+            raise EnvError(f"{name}: content in a channel the values leave silent (the lines are a part of the values)")
+        n = inv[None, :, None] * x * inv[None, None, :]
+        asym = np.max(np.abs(n - np.conj(np.swapaxes(n, 1, 2))), axis=(1, 2))
+        lam = np.linalg.eigvalsh(n)[:, 0]
+        bad = (asym > PSD_TOLERANCE) | (lam < -PSD_TOLERANCE)
+        if np.any(bad):
+            r = int(np.nonzero(bad)[0][0])
+            why = "not Hermitian" if asym[r] > PSD_TOLERANCE else f"indefinite (eigenvalue {lam[r]:.3g})"
+            if name.endswith(" lines"):
+                why += ": the line parts exceed the values (the lines are a part of the values)"
+            raise EnvError(f"{name}{where[r]}: {why}, on each channel's scale over the grid")
+
+
 def _where(where: list[str] | None, r: int) -> str:
     return where[r] if where is not None and r < len(where) else f" (matrix {r})"
 
@@ -146,6 +171,14 @@ def refuse_loss(
 # --------------------------------------------------------------------------- the spectrum
 
 
+def _numbers(key: str, a, dtype: type) -> np.ndarray:
+    """`a` as an array of `dtype`, or a refusal naming `key` (a string, None or another object)."""
+    try:
+        return np.asarray(a, dtype)
+    except (TypeError, ValueError) as exc:
+        raise EnvError(f"{key}: expected numbers, got {type(a).__name__} ({exc})") from None
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     a = np.array(a)
     a.flags.writeable = False
@@ -203,22 +236,36 @@ class Spectrum:
     name: str = ""
 
     def __post_init__(self) -> None:
-        g = np.asarray(self.grid_rad_s, float)
-        s = np.asarray(self.values, complex)
+        g = _numbers("grid_rad_s", self.grid_rad_s, float)
+        s = _numbers("values", self.values, complex)
         if g.ndim != 1 or s.shape != (len(g), 6, 6):
             raise EnvError(f"spectrum: expected a grid (k,) and values (k, 6, 6), got {g.shape} and {s.shape}")
         if not (np.all(np.isfinite(g)) and np.all(np.isfinite(s))):
             raise EnvError("spectrum: NaN or infinite entries on the grid")
+        if np.any(g < 0):
+            raise EnvError(f"grid_rad_s: a one-sided spectrum has no negative frequency, got {g.min():g} rad/s")
+        if self.band_variance is not None and not callable(self.band_variance):
+            raise EnvError(
+                f"band_variance: expected a function (lo_rad_s, hi_rad_s) -> (6,), got {self.band_variance!r}"
+            )
         object.__setattr__(self, "_rule_trapezoid", self.weights is None)
         if self.weights is None:
             wt = trapezoid_weights(g)
         else:
-            wt = np.asarray(self.weights, float)
+            wt = _numbers("weights", self.weights, float)
             if wt.shape != g.shape or not np.all(np.isfinite(wt)):
                 raise EnvError(f"spectrum: weights must be finite, one per grid point ({len(g)}), got {wt.shape}")
-        lines = tuple(np.asarray(x, complex) for x in self.lines)
+            if np.any(wt < 0):
+                raise EnvError(f"weights: an integration weight is negative ({wt.min():g} rad/s)")
+            if len(wt) and not np.any(wt > 0):
+                raise EnvError("weights: all zero (the spectrum would integrate to nothing)")
+        if isinstance(self.lines, np.ndarray):
+            raise EnvError("lines: expected a tuple of (k, 6, 6) line parts, got one array")
+        lines = tuple(_numbers("lines", x, complex) for x in self.lines)
         if any(x.shape != s.shape for x in lines):
             raise EnvError(f"spectrum: each line part must be (k, 6, 6) on the grid of {len(g)}")
+        if not all(np.all(np.isfinite(x)) for x in lines):
+            raise EnvError("lines: NaN or infinite entries in a line part")
         for name, value in (("grid_rad_s", g), ("values", s), ("weights", wt)):
             object.__setattr__(self, name, _frozen(value))
         object.__setattr__(self, "lines", tuple(_frozen(x) for x in lines))
@@ -274,10 +321,17 @@ class Spectrum:
         Raises
         ------
         EnvError
-            for shapes that do not match.
+            for shapes that do not match, or a frequency that is not positive.
         """
-        w = np.asarray(w_rad_s, float).reshape(-1)
-        return cls(w, line_spectra(np.asarray(phasors, complex).reshape(len(w), 6)), weights=np.ones(len(w)), name=name)
+        w = _numbers("w_rad_s", w_rad_s, float).reshape(-1)
+        u = _numbers("phasors", phasors, complex)
+        if u.size != 6 * len(w):
+            raise EnvError(f"phasors: expected (n, 6) for the {len(w)} lines, got shape {u.shape}")
+        if np.any(~(w > 0)):
+            raise EnvError(
+                f"w_rad_s: a line's frequency must be positive (a constant is a motion component), got {w!r}"
+            )
+        return cls(w, line_spectra(u.reshape(len(w), 6)), weights=np.ones(len(w)), name=name)
 
     # ------------------------------------------------------------------ views and transforms
     @property
@@ -303,7 +357,16 @@ class Spectrum:
     def _with(self, values: np.ndarray, lines: tuple[np.ndarray, ...], band_variance) -> Spectrum:
         """The same grid and rule (trapezoid stays trapezoid) with other values."""
         weights = None if self.__dict__["_rule_trapezoid"] else self.weights
-        return Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name)  # type: ignore[arg-type]
+        out = Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name)  # type: ignore[arg-type]
+        return out._checked_if(self)
+
+    def _checked_if(self, source: Spectrum) -> Spectrum:
+        """Mark this spectrum checked where `source` was: T S T^H, a subset of the points or the
+        values without their lines are Hermitian positive semidefinite when S is (each line part
+        and the Gaussian rest alike), so check() need not decompose them again."""
+        if source.__dict__.get("_checked"):
+            object.__setattr__(self, "_checked", True)
+        return self
 
     def transformed(self, t: np.ndarray) -> Spectrum:
         """The spectrum of the channels T x (e.g. vehicle axes into case axes): T S T^H.
@@ -321,10 +384,13 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for a transform that is not (6, 6) (numpy).
+        EnvError
+            for a transform that is not a real, finite (6, 6) matrix.
         """
-        t = np.asarray(t, float)
+        t = _numbers("t", t, complex)
+        if t.shape != (6, 6) or not np.all(np.isfinite(t)) or np.any(t.imag != 0):
+            raise EnvError(f"t: expected a real, finite (6, 6) transform of the channels, got shape {t.shape}")
+        t = t.real
         return self._with(t @ self.values @ t.T, tuple(t @ x @ t.T for x in self.lines), None)
 
     def without_lines(self) -> Spectrum:
@@ -363,7 +429,7 @@ class Spectrum:
             self.weights[keep],
             self.band_variance,
             self.name,
-        )
+        )._checked_if(self)
 
     # ------------------------------------------------------------------ integrals and bookkeeping
     def integrate(self, y: np.ndarray) -> np.ndarray:
@@ -381,10 +447,12 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for values whose first axis is not the grid's (numpy).
+        EnvError
+            for values whose first axis is not the grid's.
         """
         y = np.asarray(y)
+        if y.ndim == 0 or len(y) != len(self.grid_rad_s):
+            raise EnvError(f"y: expected values on the grid of {len(self.grid_rad_s)} points, got shape {y.shape}")
         if self.__dict__["_rule_trapezoid"]:
             return np.trapezoid(y, self.grid_rad_s, axis=0)
         return np.tensordot(self.weights, y, axes=(0, 0))
@@ -399,8 +467,8 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for band edges that are not numbers (numpy).
+        EnvError
+            never: the values were checked when the spectrum was made.
         """
         return np.real(self.integrate(self.values))
 
@@ -422,18 +490,32 @@ class Spectrum:
 
         Raises
         ------
-        ValueError
-            for band edges that are not numbers (numpy).
+        EnvError
+            for band edges that are not numbers, a lower edge above the upper, or a band_variance
+            that does not give 6 finite variances >= 0.
         """
+        for key, edge in (("lo_rad_s", lo_rad_s), ("hi_rad_s", hi_rad_s)):
+            if isinstance(edge, bool) or not isinstance(edge, (int, float)) or math.isnan(edge):
+                raise EnvError(f"{key}: a band edge must be a number of rad/s, got {edge!r}")
+        if lo_rad_s > hi_rad_s:
+            raise EnvError(f"lo_rad_s: the band [{lo_rad_s:g}, {hi_rad_s:g}] rad/s has its lower edge above its upper")
         if self.band_variance is not None:
-            total = np.asarray(self.band_variance(0.0, math.inf), float)
-            part = np.asarray(self.band_variance(lo_rad_s, hi_rad_s), float)
+            total = self._exact(0.0, math.inf)
+            part = self._exact(lo_rad_s, hi_rad_s)
         else:
             auto = np.real(np.einsum("kii->ki", self.values))
             inside = (self.grid_rad_s >= lo_rad_s) & (self.grid_rad_s <= hi_rad_s)
             total = self.weights @ auto
             part = self.weights @ (auto * inside[:, None])
         return fraction_of(part, total)
+
+    def _exact(self, lo_rad_s: float, hi_rad_s: float) -> np.ndarray:
+        """band_variance(lo, hi), refused unless 6 finite variances >= 0."""
+        assert self.band_variance is not None
+        v = _numbers("band_variance", self.band_variance(lo_rad_s, hi_rad_s), float)
+        if v.shape != (6,) or not np.all(np.isfinite(v)) or np.any(v < 0):
+            raise EnvError(f"band_variance: expected 6 finite variances >= 0 per channel, got {v!r}")
+        return v
 
     @property
     def grid_fraction(self) -> np.ndarray:
@@ -445,7 +527,7 @@ class Spectrum:
                 cached = np.ones(6)
             else:
                 got = np.real(self.integrate(np.einsum("kii->ki", self.values)))
-                total = np.asarray(self.band_variance(0.0, math.inf), float)
+                total = self._exact(0.0, math.inf)
                 cached = fraction_of(got, total)
             object.__setattr__(self, "_grid_fraction", _frozen(cached))
         return cached
@@ -469,15 +551,53 @@ class Spectrum:
         Raises
         ------
         EnvError
-            (or `error`) naming the frequency and the worst pair.
+            (or `error`) naming the frequency and the worst pair; for a line part that is not
+            Hermitian positive semidefinite, or whose auto-spectra exceed the values' (the lines
+            are parts of the values).
         """
+        if self.__dict__.get("_checked"):  # checked before, or made from a checked one (_checked_if)
+            return self
+        where = [f" at {w:g} rad/s" for w in self.grid_rad_s]
         try:
-            check_spectra(key, self.values, [f" at {w:g} rad/s" for w in self.grid_rad_s])
+            check_spectra(key, self.values, where)
+            if self.lines:
+                _check_line_parts(key, self.values, self.lines, where)
         except EnvError as exc:
             if error is EnvError:
                 raise
             raise error(str(exc)) from None
+        object.__setattr__(self, "_checked", True)
         return self
+
+
+def checked_spectrum(spectrum: Spectrum, key: str = "spectrum", error: type[TdfgValueError] = EnvError) -> Spectrum:
+    """The spectrum an analysis was given, refused unless it is a Spectrum whose values and line
+    parts are Hermitian positive semidefinite (Spectrum.check).
+
+    Parameters
+    ----------
+    spectrum : Spectrum
+        what the analysis was given.
+    key : str, optional
+        its name in messages.
+    error : type, optional
+        the TdfgValueError subclass to raise.
+
+    Returns
+    -------
+    Spectrum
+        `spectrum` itself.
+
+    Raises
+    ------
+    EnvError
+        (or `error`) for anything that is not a Spectrum (an Environment: give env.spectrum()), or
+        values that Spectrum.check refuses.
+    """
+    if not isinstance(spectrum, Spectrum):
+        hint = " (give env.spectrum())" if hasattr(spectrum, "spectrum") else ""
+        raise error(f"{key}: expected a tdfg.Spectrum{hint}, got {type(spectrum).__name__}")
+    return spectrum.check(key, error)
 
 
 def line_spectra(phasors: np.ndarray) -> np.ndarray:

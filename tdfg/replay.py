@@ -152,13 +152,6 @@ def _hinge_axes(m: mujoco.MjModel, i: int) -> rr.LineStrips3D:
     )
 
 
-def _flexure_radius(m: mujoco.MjModel, i: int) -> float:
-    try:
-        return float(np.linalg.norm(m.geom(f"gimbal{i}_inner_flexure_a").pos))
-    except KeyError:
-        return 0.01
-
-
 def _log_geometry(rec: rr.RecordingStream, m: mujoco.MjModel, gimbals: int) -> dict[str, list[int]]:
     """Static shapes in each body's frame, in both views; returns each view's bodies."""
     bodies: dict[str, list[int]] = {v: [] for v in VIEWS}

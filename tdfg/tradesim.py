@@ -9,7 +9,6 @@ exactly one period after settling, against the closed-form drift of the same rea
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from collections.abc import Sequence
@@ -183,7 +182,3 @@ def verify(
     result.multibody = outs
     result.wall_time_s += time.monotonic() - t0
     return outs
-
-
-def replace_values(task: MultibodyTask, **values: float) -> MultibodyTask:
-    return dataclasses.replace(task, values=tuple(sorted({**dict(task.values), **values}.items())))

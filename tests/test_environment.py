@@ -112,7 +112,7 @@ def test_lever_arm_enters_the_csd_linearly(broadband):
 def test_ch46c_reproduces_table_5_2_2_asymmetry(ch46c):
     """The ch46c angular levels were inferred from Table 5.2-2's rebalance-loop asymmetry drifts
     (0.065 / 0.061 / 0.035 deg/hr; E-8) with the peaks as lines, the floor Gaussian: the report's
-    system (gyro 1 -> x, y; gyro 2 -> z) gives them back within 0.3 % (the levels carry 5
+    system (gyro 1 -> x, y; gyro 2 -> z) gives them back within 1e-4 (measured 4.5e-5 on y; the levels carry 5
     significant digits). Read all-Gaussian the same preset gives 6.1 / 5.9 / 3.2 % less: the
     calibration is in the lines form, not the Gaussian one."""
     from tdfg import sepp
@@ -121,7 +121,7 @@ def test_ch46c_reproduces_table_5_2_2_asymmetry(ch46c):
     system = system_mod.load_system("sdg1", loop_override="25hz", asymmetry=50e-6)
     deg_hr = 180 / math.pi * 3600
     lines = sepp.predict_environment(system, ch46c).sensor_drift_rad_s["torquer_asymmetry"]
-    assert np.abs(lines) * deg_hr == pytest.approx([0.065, 0.061, 0.035], rel=3e-3)
+    assert np.abs(lines) * deg_hr == pytest.approx([0.065, 0.061, 0.035], rel=1e-4)
     gauss = sepp.predict_environment(system, ch46c, lines=False).sensor_drift_rad_s["torquer_asymmetry"]
     assert np.abs(gauss) * deg_hr == pytest.approx([0.0610, 0.0574, 0.0339], abs=5e-5)
 

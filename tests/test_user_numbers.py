@@ -91,12 +91,12 @@ REPORT_ASYMMETRY_DEG_HR = (0.065, 0.061, 0.035)
 
 def test_sepp_cli_numbers(capsys):
     """`tdfg sepp --env ch46c --loop 25hz`: the asymmetry row is the report's (the calibration's
-    target, 0.3 %, with the peaks as lines); the printed cross coupling z (0.079) is that of the
+    target, within 1e-4, with the peaks as lines); the printed cross coupling z (0.079) is that of the
     calibration's fit (the report: 0.081)."""
     assert cli.main(["sepp", "--env", "ch46c", "--loop", "25hz", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     asym = np.asarray(out["sensor_drift_deg_hr"]["torquer_asymmetry"])
-    np.testing.assert_allclose(np.abs(asym), REPORT_ASYMMETRY_DEG_HR, rtol=3e-3)
+    np.testing.assert_allclose(np.abs(asym), REPORT_ASYMMETRY_DEG_HR, rtol=1e-4)
     assert asym[0] < 0 < asym[1] and asym[2] < 0  # -a on gyro 1's x; gyro 2's case x supplies z
     assert out["sensor_drift_deg_hr"]["cross_coupling"][2] == pytest.approx(0.079, abs=5e-4)
 

@@ -265,7 +265,16 @@ def test_interrupts_end_with_one_line(tmp_path):
     done = subprocess.run([sys.executable, "-c", order], env=env, capture_output=True, text=True, timeout=60)
     assert done.stdout.strip() == "True", done.stderr  # installed before the heavy imports
     during = "import os, signal, tdfg._interrupts\nos.kill(os.getpid(), signal.SIGINT)\nimport tdfg.cli\n"
-    done = subprocess.run([sys.executable, "-c", during], env=env, capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-c", during],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        # a shell's background job starts with SIGINT ignored, which Python (and tdfg) respect: the
+        # child is given Ctrl-C's default so that the test means the same wherever the suite runs
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     assert done.returncode == 130 and done.stderr == "tdfg: interrupted; no partial output was written\n", done.stderr
     cache = tmp_path / "cache"
     proc = subprocess.Popen(

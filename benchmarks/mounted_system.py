@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from tdfg import environment, mount, units
+from tdfg import environment, mount, mountreaction, units
 from tdfg import system as sy
 
 
@@ -69,32 +69,37 @@ def main() -> None:
         structure = environment.Realisation.from_phasors(n, rate, k, a.level * structure.phasors, name=env.name)
     real = mount.mounted_realisation(structure, m)  # what me.realise gives for the same seed
     frac = environment.realised_fraction(me, real)
-    pred = sy.predict_lines(system, real.motion())
+    preds = {"rigid block's T": sy.predict_lines(system, real.motion())}
+    if a.multibody_mount:  # each gyro on its own block, its reaction in T (Mo-8)
+        preds = {"T with each gyro's reaction (Mo-8)": mountreaction.predict_on_blocks(system, structure, m)} | preds
     t0 = time.monotonic()
     if a.multibody_mount:  # the block on its joints in each gyro's model, the gyro riding on it
         run = sy.simulate_system(system, structure, progress=False, mount=m)
     else:  # the cases driven with the block's steady state through T (Mo-5)
         run = sy.simulate_system(system, real, progress=False)
     wall = time.monotonic() - t0
-    tot, sim = sy.totals(pred), run.as_dict()
+    sim = run.as_dict()
     how = "block on joints (Mo-7)" if a.multibody_mount else "case motion through T (Mo-5)"
     print(
         f"{env.name} x{a.level:g} on {m.name}, damping {a.damping:g}, {how}: {a.period:g} s, seed 1, {wall:.0f} s wall"
     )
     print(f"faults {list(run.faults)}")
     print("realised variance:", environment.format_fraction(frac))
-    for key, scale, unit in (
-        ("sensor_drift", units.DEG_HR_PER_RAD_S, "deg/hr"),
-        ("system_drift", units.DEG_HR_PER_RAD_S, "deg/hr"),
-        ("system_accel", units.UG_PER_M_S2, "ug"),
-    ):
-        p, s = tot[key] * scale, sim[key] * scale
-        rel = np.abs(s - p).max() / np.abs(p).max()
-        print(
-            f"{key:13s} predicted {np.array2string(p, precision=4)} simulated {np.array2string(s, precision=4)} {unit}"
-        )
-        diff = np.array2string(s - p, precision=4)
-        print(f"{'':13s} largest difference {100 * rel:.2f} % of the block's largest entry; difference {diff}")
+    for label, pred in preds.items():
+        tot = sy.totals(pred)
+        print(f"prediction: {label}")
+        for key, scale, unit in (
+            ("sensor_drift", units.DEG_HR_PER_RAD_S, "deg/hr"),
+            ("system_drift", units.DEG_HR_PER_RAD_S, "deg/hr"),
+            ("system_accel", units.UG_PER_M_S2, "ug"),
+        ):
+            p, s = tot[key] * scale, sim[key] * scale
+            rel = np.abs(s - p).max() / np.abs(p).max()
+            print(
+                f"{key:13s} predicted {np.array2string(p, precision=4)} simulated {np.array2string(s, precision=4)} {unit}"
+            )
+            diff = np.array2string(s - p, precision=4)
+            print(f"{'':13s} largest difference {100 * rel:.2f} % of the block's largest entry; difference {diff}")
 
 
 if __name__ == "__main__":

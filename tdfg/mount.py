@@ -150,22 +150,30 @@ class Mount:
         lam, vec = scipy.linalg.eigh(k, self.mass_matrix())
         return np.sqrt(np.maximum(lam, 0.0)) / (2 * math.pi), vec
 
-    def displacement_transfer(self, w_rad_s) -> np.ndarray:
-        """H(w) (k, 6, 6): the block's (theta, x_cm) per structure (theta_b, x_b at O) (Mo-2)."""
+    def displacement_transfer(self, w_rad_s, load=None) -> np.ndarray:
+        """H(w) (k, 6, 6): the block's (theta, x_cm) per structure (theta_b, x_b at O) (Mo-2); with
+        `load` (k, 3, 3), a torque on the block per unit block rate (mount axes) from bodies inside
+        it that do not turn with it rigidly (Mo-8: J theta'' = ... + load i w theta)."""
         w = np.atleast_1d(np.asarray(w_rad_s, float))
         k, c, kb, cb = self.stiffness_matrices()
         m = self.mass_matrix()
         lhs = k[None] - (w**2)[:, None, None] * m[None] + 1j * w[:, None, None] * c[None]
+        if load is not None:
+            lhs = lhs.astype(complex)
+            lhs[:, :3, :3] -= 1j * w[:, None, None] * np.asarray(load, complex)
         rhs = kb[None] + 1j * w[:, None, None] * cb[None]
         return np.linalg.solve(lhs, rhs)
 
-    def transmissibility(self, f_hz) -> np.ndarray:
+    def transmissibility(self, f_hz, load=None) -> np.ndarray:
         """T(f) (k, 6, 6) from the structure's (W, f) at O to the case's (W, f) at the case point (Mo-3).
 
         Parameters
         ----------
         f_hz : (k,) array_like of float
             frequencies, Hz, positive.
+        load : (k, 3, 3) array_like of complex or None, optional
+            the torque on the block per unit block rate (N m per rad/s, mount axes) of bodies that
+            do not turn with it rigidly: the gyros' reaction (tdfg.mountreaction, Mo-8).
 
         Returns
         -------
@@ -181,7 +189,7 @@ class Mount:
         if not np.all(np.isfinite(f) & (f > 0)):
             raise MountError("f_hz: the transmissibility needs positive finite frequencies")
         w = 2 * math.pi * f
-        h = self.displacement_transfer(w)
+        h = self.displacement_transfer(w, load)
         t = np.empty_like(h)
         iw = (1j * w)[:, None, None]
         t[:, :3, :3] = h[:, :3, :3]
@@ -350,7 +358,7 @@ def _flush(s: np.ndarray) -> np.ndarray:
     return s
 
 
-def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "") -> env_mod.Realisation:
+def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "", load=None) -> env_mod.Realisation:
     """A structure realisation's steady state at the mounted case: each line's phasor Z_k through
     T(f_k) (Mo-5); the quadratic lever-arm term of the structure is not carried (second order).
 
@@ -362,6 +370,8 @@ def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "")
         the mount.
     name : str, optional
         the realisation's name.
+    load : callable or None, optional
+        f_hz (k,) -> (k, 3, 3): the reaction of bodies inside the block (Mount.transmissibility, Mo-8).
 
     Returns
     -------
@@ -374,7 +384,9 @@ def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "")
     """
     n = len(real.time_s)
     k = np.rint(real.frequency_hz * real.period_s).astype(int)
-    z = np.einsum("kij,kj->ki", mount.transmissibility(real.frequency_hz), real.phasors) if len(k) else real.phasors
+    f = real.frequency_hz
+    t = mount.transmissibility(f, None if load is None else load(f)) if len(k) else None
+    z = np.einsum("kij,kj->ki", t, real.phasors) if len(k) else real.phasors
     return env_mod.Realisation.from_phasors(n, real.sample_rate_hz, k, z, (0.0, 0.0, 0.0), real.seed, name or real.name)
 
 

@@ -250,8 +250,9 @@ def motion_rotation(r: np.ndarray) -> np.ndarray:
     return t
 
 
-def vehicle_transfers(system: System, w_rad_s: np.ndarray) -> dict[str, np.ndarray]:
-    """Indicated vehicle rate per unit vehicle motion, (n, 3, 6) per part; parts add to the total."""
+def vehicle_transfers(system: System, w_rad_s: np.ndarray, blocks=None) -> dict[str, np.ndarray]:
+    """Indicated vehicle rate per unit vehicle motion, (n, 3, 6) per part; parts add to the total
+    (`blocks`: as system_level's)."""
     w = np.asarray(w_rad_s, float)
     out = {key: np.zeros((len(w), 3, 6), complex) for key in ("rate",) + LINEAR_MECHANISMS}
     done: list[tuple[MountedGyro, dict[str, np.ndarray]]] = []  # the report's two gyros share one design
@@ -261,10 +262,13 @@ def vehicle_transfers(system: System, w_rad_s: np.ndarray) -> dict[str, np.ndarr
             tr = case_transfers(mg.gyro, mg.loop, w)
             done.append((mg, tr))
         t6 = motion_rotation(mg.matrix())
+        if blocks is not None:
+            t6 = t6 @ blocks[system.gyros.index(mg)](w)
         for a in mg.supplies:
             c, sign = mg.case_axis(a)
             for key, val in tr.items():
-                out[key][:, a, :] = sign * val[:, c, :] @ t6
+                row = val[:, c, :]
+                out[key][:, a, :] = sign * (row @ t6 if t6.ndim == 2 else np.einsum("kj,kji->ki", row, t6))
     return out
 
 
@@ -293,7 +297,7 @@ def sculling_rate(
 
 
 def system_level(
-    system: System, spectrum: Spectrum, *, accel: bool = True
+    system: System, spectrum: Spectrum, *, accel: bool = True, blocks=None
 ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
     """The system-level rows: the computed frame's drift and the processed specific force's error.
 
@@ -307,6 +311,9 @@ def system_level(
         zero mean); line parts play no role here (mean products only).
     accel : bool, optional
         also the specific-force rows (False: the attitude rows alone, the second dict empty).
+    blocks : sequence of callable or None, optional
+        per gyro, w (n,) -> (n, 6, 6): its own block's motion per unit motion (each axis's true
+        rate its gyro's block's; docs/mount.md, Mo-8). None: the gyros share the case.
 
     Returns
     -------
@@ -320,9 +327,11 @@ def system_level(
     """
     sp = checked_spectrum(spectrum, "spectrum", SeppError).positive()
     w, spectra, weights = sp.grid_rad_s, sp.values, sp.weights
-    tr = vehicle_transfers(system, w)
+    tr = vehicle_transfers(system, w, blocks)
     truth = np.zeros((len(w), 3, 6), complex)
     truth[:, :, :3] = np.eye(3)
+    for mg, block in zip(system.gyros, blocks or ()):
+        truth[:, list(mg.supplies), :] = block(w)[:, list(mg.supplies), :]
     rate = tr["rate"]
     att: dict[str, np.ndarray] = {}
     acc: dict[str, np.ndarray] = {}

@@ -317,6 +317,11 @@ class SystemRun:
         }
 
 
+#: The driven structure's mass and inertia under a mount, times the block's: at the default 20 kg the
+#: block's reaction moved the driven platform by 2 % of the commanded motion at 200 Hz (docs/mount.md, Mo-8).
+DRIVEN_STRUCTURE_SCALE = 1000.0
+
+
 def simulate_system(
     system: sepp.System,
     realisation,
@@ -392,8 +397,14 @@ def simulate_system(
     for mg in system.gyros:
         gc = mg.matrix().T @ g_v
         opts = ModelOptions(platform="driven", timestep_s=timestep_s, gravity_m_s2=(gc[0], gc[1], gc[2]))
-        if mount is not None:
-            opts = dataclasses.replace(opts, case_mount=mountmodel.case_mount(mount, mg.matrix(), mg.gyro))
+        if mount is not None:  # a structure heavy beside the block: the block's reaction does not move it
+            heavy = DRIVEN_STRUCTURE_SCALE * mount.mass_kg, DRIVEN_STRUCTURE_SCALE * np.abs(mount.inertia_kg_m2).max()
+            opts = dataclasses.replace(
+                opts,
+                case_mount=mountmodel.case_mount(mount, mg.matrix(), mg.gyro),
+                driven_mass_kg=heavy[0],
+                driven_inertia_kg_m2=heavy[1],
+            )
         loops.append(ClosedLoop(mg.gyro, mg.loop, opts, output_rate_hz=1.0 / t_sub))
     # one settle for all gyros, so that their measured windows are the same interval of the motion
     # (the cross-axis products of the strapdown computation pair samples of different gyros)

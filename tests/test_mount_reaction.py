@@ -1,0 +1,118 @@
+"""The gyros' reaction on the mount's block (docs/mount.md, Mo-8): a gyro riding on the multibody
+block against T(w) with that gyro's reaction, measured by phasors at the block's rocking modes."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from tdfg import environment as env_mod
+from tdfg import gyro as gyro_mod
+from tdfg import loop as loop_mod
+from tdfg import mount as mt
+from tdfg import mountmodel as mm
+from tdfg import mountreaction as mr
+from tdfg.closedloop import ClosedLoop
+from tdfg.model import ModelOptions
+from tdfg.system import RotatedMotion
+
+PERIOD_S, RATE_HZ = 0.1, 5000.0
+# structure lines (harmonic, axis): 110 Hz along x by the 108 Hz rocking mode, 120 and 170 Hz along y
+LINES = ((11, 0), (12, 1), (17, 1))
+GYRO2 = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])  # system sdg1's gyro 2: spin on y
+
+
+def mount_():
+    return mt.four_point_mount(
+        mass_kg=2.0,
+        inertia_kg_m2=(0.010, 0.012, 0.015),
+        half_span_m=(0.08, 0.06),
+        frequency_hz=150.0,
+        damping_ratio=0.3,
+        offset_m=(0.0, 0.0, 0.03),
+    )
+
+
+def _phasors(x, t, k):
+    e = np.exp(-2j * math.pi * k / PERIOD_S * t)
+    return 2 * (e @ x) / len(t)
+
+
+@pytest.fixture(scope="module", params=[np.eye(3), GYRO2], ids=["spin on z", "spin on y"])
+def riding(request):
+    """One SDG-1 (25 Hz loop) riding on the block, the structure driven by three lines of 1 m/s^2:
+    per line, the case's rate phasor and the driven structure's own (W, f) phasors at O."""
+    r = request.param
+    g = gyro_mod.load_gyro("sdg1")
+    lp = loop_mod.load_loop("25hz", g)
+    m = mount_()
+    n = int(PERIOD_S * RATE_HZ)
+    ks = np.array([k for k, _ in LINES])
+    z = np.zeros((len(LINES), 6), complex)
+    for j, (_, ax) in enumerate(LINES):
+        z[j, 3 + ax] = 1.0
+    real = env_mod.Realisation.from_phasors(n, RATE_HZ, ks, z)
+    opts = dataclasses.replace(
+        ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0), driven_mass_kg=2000.0, driven_inertia_kg_m2=12.0),
+        case_mount=mm.case_mount(m, r, g),
+    )
+    cl = ClosedLoop(g, lp, opts, output_rate_hz=RATE_HZ)
+    motion = RotatedMotion(real.motion(), tuple(tuple(float(v) for v in row) for row in r.T))
+    res = cl.run(motion, PERIOD_S, settle_s=max(cl.default_settle_s, mm.settle_time_s(m)), record=True, progress=False)
+    a = res.arrays()
+    t = a["time_s"][-n:]
+    w = 2 * math.pi * ks / PERIOD_S
+    half = w / (2 * RATE_HZ)  # the recorded rate is each output interval's mean, stamped at its end
+    rate = np.array([_phasors(a["true_rate_rad_s"][-n:] @ r.T, t, k) for k in ks])
+    rate *= (np.exp(1j * half) * half / np.sin(half))[:, None]
+    model = cl.sim.model
+    qp = a["qpos"][-n:]
+    slides = [int(model.jnt_qposadr[model.joint(f"platform_{c}").id]) for c in "xyz"]
+    ball = int(model.jnt_qposadr[model.joint("platform_ball").id])
+    pos = np.array([_phasors(qp[:, slides] @ r.T, t, k) for k in ks])
+    ang = np.array([_phasors(2 * qp[:, ball + 1 : ball + 4] @ r.T, t, k) for k in ks])
+    wb = 1j * w[:, None] * ang
+    fb = -(w**2)[:, None] * pos - 1j * w[:, None] * np.cross(wb, m.case_m)  # at O, from the case point
+    return r, m, ks / PERIOD_S, rate, np.concatenate([wb, fb], axis=1)
+
+
+def _miss(riding, sign):
+    r, m, f, rate, structure = riding
+    g = gyro_mod.load_gyro("sdg1")
+    load = sign * (r @ mr.case_reaction(g, loop_mod.load_loop("25hz", g), f) @ r.T) if sign else None
+    pred = np.einsum("kij,kj->ki", m.transmissibility(f, load)[:, :3, :], structure)
+    return np.abs(rate - pred).max(axis=1) / np.abs(pred).max(axis=1)
+
+
+#: measured 4.5e-4 (170 Hz, damping 0.1, dt 2e-5 s): the rigid-block T misses by 1.5-3.4 % there
+TOLERANCE = 1e-3
+
+
+def test_the_riding_gyros_reaction_is_in_t(riding):
+    """Mo-8: the block's case rate per the driven structure's measured motion is T with the gyro's
+    reaction (the rotor's gyroscopic couple and inertia through its rebalance loop, its spin
+    assembly's polar inertia through the speed loop) to 1e-3 of each line's peak."""
+    assert _miss(riding, 1.0).max() < TOLERANCE
+
+
+@pytest.mark.parametrize("sign", [0.0, -1.0], ids=["reaction left out", "reaction's sign flipped"])
+def test_without_the_reaction_t_misses_the_riding_block(riding, sign):
+    assert _miss(riding, sign).max() > 5 * TOLERANCE
+
+
+def test_the_reaction_limits():
+    """Far below the loop's bandwidth the rotor's couple is H_c (s x W) (case x rate -> +y torque);
+    far above it the rotor's transverse inertia leaves the block (G -> I s); about the spin axis
+    the spin assembly's polar inertia leaves it above the speed loop's bandwidth."""
+    from tdfg import theory
+
+    g = gyro_mod.load_gyro("sdg1")
+    lp = loop_mod.load_loop("25hz", g)
+    lo, hi = mr.case_reaction(g, lp, [0.01, 2000.0])
+    hc, i = theory.scale_factor_n_m_s(g), theory.transverse_inertia_kg_m2(g)
+    np.testing.assert_allclose(lo[:2, :2], [[0.0, -hc], [hc, 0.0]], atol=1e-3 * hc)
+    s = 2j * math.pi * 2000.0
+    np.testing.assert_allclose(hi[:2, :2], i * s * np.eye(2), atol=0.1 * abs(i * s))
+    c_s = 1.4076e-4 + 3 * 5.12e-7 + 2.0e-6  # rotor + gimbals + shaft, by hand from the sdg1 preset
+    assert hi[2, 2] == pytest.approx(c_s * s, rel=0.01)

@@ -95,9 +95,8 @@ def main() -> None:
         ):
             p, s = tot[key] * scale, sim[key] * scale
             rel = np.abs(s - p).max() / np.abs(p).max()
-            print(
-                f"{key:13s} predicted {np.array2string(p, precision=4)} simulated {np.array2string(s, precision=4)} {unit}"
-            )
+            ps, ss = np.array2string(p, precision=4), np.array2string(s, precision=4)
+            print(f"{key:13s} predicted {ps} simulated {ss} {unit}")
             diff = np.array2string(s - p, precision=4)
             print(f"{'':13s} largest difference {100 * rel:.2f} % of the block's largest entry; difference {diff}")
 

@@ -384,9 +384,10 @@ def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "",
     """
     n = len(real.time_s)
     k = np.rint(real.frequency_hz * real.period_s).astype(int)
-    f = real.frequency_hz
-    t = mount.transmissibility(f, None if load is None else load(f)) if len(k) else None
-    z = np.einsum("kij,kj->ki", t, real.phasors) if len(k) else real.phasors
+    z = real.phasors
+    if len(k):
+        f = real.frequency_hz
+        z = np.einsum("kij,kj->ki", mount.transmissibility(f, None if load is None else load(f)), z)
     return env_mod.Realisation.from_phasors(n, real.sample_rate_hz, k, z, (0.0, 0.0, 0.0), real.seed, name or real.name)
 
 

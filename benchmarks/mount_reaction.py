@@ -9,7 +9,7 @@ amplitude per its command, and the largest miss of the block's rate phasor (per 
 measured motion) as a share of its peak, for T with the reaction, the rigid T and the flipped sign.
 
 Run: PYTHONPATH=. python benchmarks/mount_reaction.py [--damping 0.1] [--spin-axis z] [--spin 628]
-[--structure-kg 2000]
+[--structure-kg 2000] [--amplitude 1]
 """
 
 from __future__ import annotations
@@ -42,6 +42,7 @@ def main() -> None:
     ap.add_argument("--spin-axis", choices=("z", "y"), default="z")
     ap.add_argument("--spin", type=float, default=None, help="running spin rate, rad/s (default the gyro's)")
     ap.add_argument("--structure-kg", type=float, default=2000.0, help="the driven structure's mass")
+    ap.add_argument("--amplitude", type=float, default=1.0, help="each line's amplitude, m/s^2")
     a = ap.parse_args()
     r = np.eye(3) if a.spin_axis == "z" else np.array([[0.0, 1, 0], [0, 0, 1], [1, 0, 0]])
     g = gyro_mod.load_gyro("sdg1")
@@ -58,7 +59,7 @@ def main() -> None:
     ks = np.array([k for k, _ in LINES])
     z = np.zeros((len(LINES), 6), complex)
     for j, (_, ax) in enumerate(LINES):
-        z[j, 3 + ax] = 1.0
+        z[j, 3 + ax] = a.amplitude
     real = environment.Realisation.from_phasors(n, RATE_HZ, ks, z)
     base = ModelOptions(
         platform="driven",
@@ -86,7 +87,8 @@ def main() -> None:
     load = r @ mr.case_reaction(g, lp, f, a.spin) @ r.T
     print(
         f"SDG-1 spin along {a.spin_axis}, spin {a.spin or g.motor.spin_rate_rad_s:g} rad/s, damping {a.damping:g}, "
-        f"structure {a.structure_kg:g} kg, {PERIOD_S:g} s, dt {base.timestep_s:g} s, faults {res.faults()}"
+        f"structure {a.structure_kg:g} kg, lines {a.amplitude:g} m/s^2, {PERIOD_S:g} s, dt {base.timestep_s:g} s, "
+        f"faults {res.faults()}"
     )
     print("  Hz axis  structure/command  miss: with reaction   rigid T   flipped   (vs command: rigid, reaction)")
     for j, (_, ax) in enumerate(LINES):
@@ -94,8 +96,8 @@ def main() -> None:
         for ld in (load, None, -load):
             p = np.einsum("kij,kj->ki", m.transmissibility(f, ld)[:, :3, :], structure)[j]
             miss.append(np.abs(rate[j] - p).max() / np.abs(p).max())
-        cmd = [np.abs(rate[j] - m.transmissibility(f, ld)[j, :3, 3 + ax]).max() for ld in (None, load)]
-        cmd = [c / np.abs(m.transmissibility(f, load)[j, :3, 3 + ax]).max() for c in cmd]
+        cmd = [np.abs(rate[j] - a.amplitude * m.transmissibility(f, ld)[j, :3, 3 + ax]).max() for ld in (None, load)]
+        cmd = [c / np.abs(a.amplitude * m.transmissibility(f, load)[j, :3, 3 + ax]).max() for c in cmd]
         print(
             f"{f[j]:5.0f} {'xyz'[ax]:>4s}  {abs(structure[j, 3 + ax]):.5f} {np.angle(structure[j, 3 + ax]):+.4f}"
             f"  {miss[0]:18.2e} {miss[1]:9.2e} {miss[2]:9.2e}   ({cmd[0]:.2e}, {cmd[1]:.2e})"

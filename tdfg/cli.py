@@ -11,6 +11,7 @@ import functools
 import json
 import math
 import operator
+import os
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -307,10 +308,6 @@ def cmd_trade(args: argparse.Namespace) -> int:
     if args.mount is not None:  # the structure's vibration through the mount (tdfg.mount)
         from tdfg import mount
 
-        if args.multibody:
-            raise OptionError(
-                "--mount: the trade's multibody points take an unmounted environment (use sepp --simulate)"
-            )
         env = mount.mounted(env, mount.load_mount(args.mount))
     points = math.prod(len(v) for v in axes.values())
     if points > args.max_points:
@@ -333,7 +330,10 @@ def cmd_trade(args: argparse.Namespace) -> int:
             _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", args.allow_band_loss)
 
         with runner.from_arguments(args, "out/trade/.cache", None if not args.json else False) as r:
-            tradesim.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r, allow_band_loss=True)
+            mount_file = None if args.mount is None else os.path.abspath(args.mount)  # for the workers
+            tradesim.verify(
+                res, g, args.env, seed=args.seed, period_s=args.period, runner=r, allow_band_loss=True, mount=mount_file
+            )
             print(runner.report_line(r, "trade multibody"), file=sys.stderr)
     ranking = _rank_position(args, res, g, spectrum) if args.rank_position is not None else None
     if args.plot is not None:
@@ -418,17 +418,18 @@ def _table_out(args: argparse.Namespace, u: dict | None = None, name: str = "") 
     return str(files.write_text(args.table_out, table_text(blocks, f"sepp {name}")))
 
 
-def _case_environment(spec: str, mount_file: str | None):
+def _case_environment(spec: str, mount_file: str | None, sysd=None):
     """The environment at the case: `spec`, through the isolator mount (tdfg.mount) where one is given
-    (`spec` is then the structure's vibration at the mount)."""
+    (`spec` is then the structure's vibration at the mount), the block carrying `sysd`'s gyros (Mo-8)."""
     from tdfg import environment
 
     env = environment.load_environment(spec)
     if mount_file is None:
         return env
-    from tdfg import mount
+    from tdfg import mount, mountreaction
 
-    return mount.mounted(env, mount.load_mount(mount_file))
+    load = None if sysd is None else (lambda f: mountreaction.system_load(sysd, f))
+    return mount.mounted(env, mount.load_mount(mount_file), load)
 
 
 def cmd_sepp(args: argparse.Namespace) -> int:
@@ -441,8 +442,8 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         system_mod.check_period(args.period, "--period")
     _table_out(args)
     t0 = time.monotonic()
-    env = _case_environment(args.env, args.mount)
     sysd = system_mod.load_system(args.system, loop_override=args.loop, asymmetry=args.asymmetry)
+    env = _case_environment(args.env, args.mount, sysd)
     spectrum = env.spectrum()
     for what, fraction in sepp.band_fractions(sysd, spectrum):
         _band_check(fraction, what, args.allow_band_loss)

@@ -353,7 +353,7 @@ def _trade(sub: Any) -> argparse.ArgumentParser:
         "tdfg trade --env broadband --sweep bandwidth_hz=3:200:100:log --plot trade.png (docs/trade.md)",
     )
     tr.add_argument("--env", default="ch46c", help=ENV_HELP)
-    tr.add_argument("--mount", default=None, help="an isolator mount (TOML, docs/mount.md); spectral points only")
+    tr.add_argument("--mount", default=None, help="an isolator mount (TOML, docs/mount.md): --env is the structure's")
     gyro_option(tr)
     keyed(tr, "--sweep", "sweep", action="append", default=[], metavar="KEY=VALUES", help="a swept parameter (1 or 2)")
     tr.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="a fixed parameter")

@@ -236,10 +236,14 @@ class MountedEnvironment(Environment):
         the structure's environment (at O: its lever arm is the mount's position).
     mount : Mount or None
         the mount.
+    load : callable or None, optional
+        f_hz (k,) -> (k, 3, 3): the reaction on the block of the gyros it carries (Mo-8,
+        tdfg.mountreaction.system_load); None: a rigid block.
     """
 
     structure: Environment | None = field(default=None, compare=False)
     mount: Mount | None = field(default=None, compare=False)
+    load: Any = field(default=None, compare=False)
 
     def _parts(self) -> tuple[Environment, Mount]:
         if self.structure is None or self.mount is None:
@@ -248,7 +252,8 @@ class MountedEnvironment(Environment):
 
     def _t(self, f: np.ndarray) -> np.ndarray:
         env, mount = self._parts()
-        return mount.transmissibility(np.maximum(f, 1e-9))
+        f = np.maximum(f, 1e-9)
+        return mount.transmissibility(f, None if self.load is None else self.load(f))
 
     def csd_hz(self, f_hz: np.ndarray) -> np.ndarray:
         env, _ = self._parts()
@@ -284,7 +289,7 @@ class MountedEnvironment(Environment):
             mass = float(shape.cumulative(np.array([hi_hz]))[0] - shape.cumulative(np.array([lo_hz]))[0])
             if mass > 0:  # the structure's own lever arm (E-4), then the mount
                 f0 = shape.frequency_hz
-                t = mount.transmissibility([f0])[0] @ (np.eye(6) + 2j * math.pi * f0 * env._lever)
+                t = self._t(np.array([f0]))[0] @ (np.eye(6) + 2j * math.pi * f0 * env._lever)
                 out += mass * t @ p.matrix @ np.conj(t.T)
         g = self.grid_hz()
         g = np.unique(np.concatenate([[lo_hz, min(hi_hz, g[-1])], g[(g > lo_hz) & (g < hi_hz)]]))
@@ -338,7 +343,7 @@ class MountedEnvironment(Environment):
         """
         env, mount = self._parts()
         real = env.realise(duration_s, sample_rate_hz, seed, max_frequency_hz=max_frequency_hz, gaussian=gaussian)
-        return mounted_realisation(real, mount, self.name)
+        return mounted_realisation(real, mount, self.name, self.load)
 
 
 #: An auto-spectrum below this (SI^2 per Hz) is zero: a peak's far tail, where T S T^H underflows
@@ -391,7 +396,7 @@ def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "",
     return env_mod.Realisation.from_phasors(n, real.sample_rate_hz, k, z, (0.0, 0.0, 0.0), real.seed, name or real.name)
 
 
-def mounted(env: Environment, mount: Mount) -> MountedEnvironment:
+def mounted(env: Environment, mount: Mount, load=None) -> MountedEnvironment:
     """The environment at the case of `mount` on a structure vibrating as `env` (Mo-3).
 
     Parameters
@@ -400,6 +405,9 @@ def mounted(env: Environment, mount: Mount) -> MountedEnvironment:
         the structure's environment at the mount's point O.
     mount : Mount
         the mount.
+    load : callable or None, optional
+        f_hz (k,) -> (k, 3, 3): the gyros' reaction on the block (Mo-8,
+        ``lambda f: tdfg.mountreaction.system_load(system, f)``); None: a rigid block.
 
     Returns
     -------
@@ -425,6 +433,7 @@ def mounted(env: Environment, mount: Mount) -> MountedEnvironment:
         rotor_frequency_hz=env.rotor_frequency_hz,
         structure=env,
         mount=mount,
+        load=load,
     )
 
 

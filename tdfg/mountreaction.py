@@ -10,14 +10,16 @@ momentum changes at
 
     dh/dt = I (theta'' + W') + H R theta' - H_c J W,  theta = (A + F)^-1 (H_c J - I s) W
 
-(A the rotor's averaged dynamics, F the sampled loop: tdfg.loop), and about the spin axis the
-spinning assembly (polar inertia C_s) follows the case's rate through the speed loop, w_b / (s + w_b).
+(A the rotor's averaged dynamics, F the sampled loop: tdfg.loop); the rest of the spinning
+assembly's momentum, C_s N - H_c (the shaft's, and the gimbals' share the rotor's equation does not
+carry; C_s the polar inertia of rotor, gimbals and shaft), turns with the case through the bearings,
+and about the spin axis the assembly follows the case's rate through the speed loop, w_b / (s + w_b).
 The torque on the case beyond the rigid -I W' and -C_s W_z' is, per unit case rate,
 
-    G_xy = H_c J - (I s^2 + H s R) (A + F)^-1 (H_c J - I s),   G_zz = C_s s^2 / (s + w_b)   (Mo-8)
+    G_xy = C_s N J - (I s^2 + H s R) (A + F)^-1 (H_c J - I s),   G_zz = C_s s^2 / (s + w_b)   (Mo-8)
 
 which enters the block's rotational equation in mount axes as R_c G R_c^T (R_c the gyro's case
-to vehicle rotation): the gyroscopic couple H_c (s x W) below the rebalance loop's bandwidth,
+to vehicle rotation): the gyroscopic couple C_s N (s x W) below the rebalance loop's bandwidth,
 the rotor's inertia falling out of the block above it.
 """
 
@@ -86,9 +88,10 @@ def case_reaction(gyro: Gyro, loop: LoopDesign, f_hz, spin_rate_rad_s: float | N
     a = (i * s * s + d * s + k)[:, None, None] * eye + (h * s + lam)[:, None, None] * r2
     theta = np.linalg.solve(a + loop_mod.loop_transfer_grid(loop, s), hc * j2 - (i * s)[:, None, None] * eye)
     out = np.zeros((len(f), 3, 3), complex)
-    out[:, :2, :2] = hc * j2 - ((i * s * s)[:, None, None] * eye + (h * s)[:, None, None] * r2) @ theta
+    c_s = spinning_polar_inertia_kg_m2(gyro)  # the spinning assembly's momentum C_s N, the rotor's H_c of it
+    out[:, :2, :2] = c_s * n * j2 - ((i * s * s)[:, None, None] * eye + (h * s)[:, None, None] * r2) @ theta
     wb = 2 * np.pi * gyro.motor.speed_loop_bandwidth_hz
-    out[:, 2, 2] = spinning_polar_inertia_kg_m2(gyro) * s * s / (s + wb)
+    out[:, 2, 2] = c_s * s * s / (s + wb)
     return out
 
 

@@ -37,6 +37,35 @@ class MultibodyTask:
     period_s: float = 1.0
     timestep_s: float = ModelOptions.timestep_s
     allow_band_loss: bool = False
+    mount: str | None = None  # an isolator mount's file: `environment` is the structure's (docs/mount.md)
+
+
+def task_environment(environment: str, mount: str | None = None) -> env_mod.Environment:
+    """The environment at the case: by name, through the mount's rigid-block T where a mount file is
+    given (as the trade's spectral points take it, tdfg.mount.mounted).
+
+    Parameters
+    ----------
+    environment : str
+        the environment's name or file (the structure's, with a mount).
+    mount : str or None, optional
+        the mount's TOML file.
+
+    Returns
+    -------
+    Environment
+
+    Raises
+    ------
+    EnvError, MountError
+        for an environment or a mount that cannot be loaded.
+    """
+    env = env_mod.load_environment(environment)
+    if mount is None:
+        return env
+    from tdfg import mount as mount_mod
+
+    return mount_mod.mounted(env, mount_mod.load_mount(mount))
 
     def __post_init__(self) -> None:
         check_period(self.period_s)
@@ -76,7 +105,7 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     t0 = time.monotonic()
     values = dict(task.values)
     g, loop = build(task.gyro, values)
-    environment = env_mod.load_environment(task.environment)
+    environment = task_environment(task.environment, task.mount)
     period = realisation_period_s(environment, task.period_s, loop.sample_rate_hz / 2)
     real = env_mod.realise_followable(
         environment, period, task.seed, [loop.sample_rate_hz], allow_band_loss=task.allow_band_loss
@@ -125,14 +154,22 @@ def multibody_tasks(
     seed: int = 1,
     period_s: float = 1.0,
     allow_band_loss: bool = False,
+    mount: str | None = None,
 ) -> list[MultibodyTask]:
-    """Tasks for the points of `result` at indices `which` (fixed values included)."""
+    """Tasks for the points of `result` at indices `which` (fixed values included), on `mount` (a
+    file) where one is given."""
     out = []
     for i in which:
         values = {**result.fixed, **result.points[i]["values"]}
         out.append(
             MultibodyTask(
-                gyro, tuple(sorted(values.items())), environment, seed, period_s, allow_band_loss=allow_band_loss
+                gyro,
+                tuple(sorted(values.items())),
+                environment,
+                seed,
+                period_s,
+                allow_band_loss=allow_band_loss,
+                mount=mount,
             )
         )
     return out
@@ -161,20 +198,22 @@ def verify(
     period_s: float = 1.0,
     runner=None,
     allow_band_loss: bool = False,
+    mount: str | None = None,
 ) -> list[dict[str, Any]]:
     """Run the multibody points (default: default_multibody_points) as tasks of `runner`
     (tdfg.runner.Runner; None: serially here), and attach them to `result`, each with the point's
-    total and the ensemble sensor-level drift of gyro 1."""
+    total and the ensemble sensor-level drift of gyro 1; with a `mount` file, gyro 1's case moves
+    as the mounted environment's realisation (task_environment, docs/mount.md Mo-5)."""
     from tdfg import runner as runner_mod
 
     idx = default_multibody_points(result) if which is None else list(which)
     tasks = [
         runner_mod.task(run_multibody, cost=t.period_s, task=t)
-        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s, allow_band_loss)
+        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s, allow_band_loss, mount)
     ]
     t0 = time.monotonic()
     outs = runner_mod.run(tasks, runner, "trade multibody", progress=False)
-    env = env_mod.load_environment(environment)
+    env = task_environment(environment, mount)
     for i, out in zip(idx, outs):
         out["point"] = i
         out["total_deg_hr"] = result.points[i]["total_deg_hr"]

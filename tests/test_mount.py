@@ -220,7 +220,13 @@ def test_cli_sepp_with_a_mount_prints_the_table(tmp_path, capsys):
     assert main(["sepp", "--env", str(prof), "--mount", str(tmp_path / "none.toml")]) == 2
     trade = ["trade", "--env", str(prof), "--mount", str(docs), "--sweep", "bandwidth_hz=25,50"]
     assert main(trade) == 0 and "on 60 Hz mount" in capsys.readouterr().out
-    assert main(trade + ["--multibody"]) == 2  # its points reload the environment by name: refused
+    from tdfg import tradesim  # the multibody points rebuild the mounted environment in the workers
+
+    me = tradesim.task_environment(str(prof), str(docs))
+    assert isinstance(me, mt.MountedEnvironment) and me.name.endswith(
+        "on 60 Hz mount, CM 3 cm above the elastic centre"
+    )
+    assert tradesim.MultibodyTask(None, (), str(prof), mount=str(docs)).mount == str(docs)
 
 
 def test_the_case_mount_reaches_the_gyro_model_and_keeps_the_block_whole():

@@ -85,14 +85,15 @@ def _miss(riding, sign):
     return np.abs(rate - pred).max(axis=1) / np.abs(pred).max(axis=1)
 
 
-#: measured 4.5e-4 (170 Hz, damping 0.1, dt 2e-5 s): the rigid-block T misses by 1.5-3.4 % there
-TOLERANCE = 1e-3
+#: the block's own step error, 0.25 (w dt)^2 at the highest line (170 Hz, dt 2e-5 s: 1.1e-4), as
+#: tests/test_mount.py bounds the block alone; measured 1e-5 (the rigid T misses by 0.74-1.25 %)
+TOLERANCE = 0.25 * (2 * math.pi * 170.0 * ModelOptions().timestep_s) ** 2
 
 
 def test_the_riding_gyros_reaction_is_in_t(riding):
     """Mo-8: the block's case rate per the driven structure's measured motion is T with the gyro's
     reaction (the rotor's gyroscopic couple and inertia through its rebalance loop, its spin
-    assembly's polar inertia through the speed loop) to 1e-3 of each line's peak."""
+    assembly's polar inertia through the speed loop) within the block's step error."""
     assert _miss(riding, 1.0).max() < TOLERANCE
 
 
@@ -102,17 +103,42 @@ def test_without_the_reaction_t_misses_the_riding_block(riding, sign):
 
 
 def test_the_reaction_limits():
-    """Far below the loop's bandwidth the rotor's couple is H_c (s x W) (case x rate -> +y torque);
-    far above it the rotor's transverse inertia leaves the block (G -> I s); about the spin axis
-    the spin assembly's polar inertia leaves it above the speed loop's bandwidth."""
+    """Far below the loop's bandwidth the spinning assembly's couple is C_s N (s x W) (a case x rate
+    puts +C_s N on y); far above it the rotor's transverse inertia leaves the block (G -> I s, beside
+    the couple of the momentum the rotor's equation does not carry, C_s N - H_c); about the spin
+    axis the assembly's polar inertia leaves it above the speed loop's bandwidth."""
     from tdfg import theory
 
     g = gyro_mod.load_gyro("sdg1")
     lp = loop_mod.load_loop("25hz", g)
     lo, hi = mr.case_reaction(g, lp, [0.01, 2000.0])
-    hc, i = theory.scale_factor_n_m_s(g), theory.transverse_inertia_kg_m2(g)
-    np.testing.assert_allclose(lo[:2, :2], [[0.0, -hc], [hc, 0.0]], atol=1e-3 * hc)
-    s = 2j * math.pi * 2000.0
-    np.testing.assert_allclose(hi[:2, :2], i * s * np.eye(2), atol=0.1 * abs(i * s))
     c_s = 1.4076e-4 + 3 * 5.12e-7 + 2.0e-6  # rotor + gimbals + shaft, by hand from the sdg1 preset
+    h_s = c_s * 628.0
+    np.testing.assert_allclose(lo[:2, :2], [[0.0, -h_s], [h_s, 0.0]], atol=1e-3 * h_s)
+    s = 2j * math.pi * 2000.0
+    hc, i = theory.scale_factor_n_m_s(g), theory.transverse_inertia_kg_m2(g)
+    rest = (h_s - hc) * np.array([[0.0, -1.0], [1.0, 0.0]])
+    np.testing.assert_allclose(hi[:2, :2], i * s * np.eye(2) + rest, atol=0.1 * abs(i * s))
     assert hi[2, 2] == pytest.approx(c_s * s, rel=0.01)
+
+
+def test_the_mounted_environment_carries_the_systems_reaction():
+    """sepp --mount: the block carries all the system's gyros, T with the sum of their reactions in
+    the spectrum, its band integral and its realisation alike (Mo-3, Mo-8)."""
+    from tdfg.system import load_system
+
+    system = load_system("sdg1")
+    env = env_mod.load_environment("mil810h:UH-1:general")
+    m = mount_()
+    me = mt.mounted(env, m, lambda f: mr.system_load(system, f))
+    f = np.array([27.7, 110.8])
+    t = m.transmissibility(f, mr.system_load(system, f))
+    np.testing.assert_allclose(me.csd_hz(f), t @ env.csd_hz(f) @ np.conj(np.swapaxes(t, 1, 2)), rtol=1e-12)
+    load = mr.system_load(system, f)
+    np.testing.assert_allclose(load, sum(mr.block_load(mg, f) for mg in system.gyros), rtol=1e-15)
+    structure = env.realise(0.1, 5000.0, seed=1)
+    real = me.realise(0.1, 5000.0, seed=1)
+    rigid = mt.mounted_realisation(structure, m)
+    assert np.abs(real.phasors - rigid.phasors).max() > 1e-3 * np.abs(rigid.phasors).max()  # it matters
+    tk = m.transmissibility(structure.frequency_hz, mr.system_load(system, structure.frequency_hz))
+    np.testing.assert_allclose(real.phasors, np.einsum("kij,kj->ki", tk, structure.phasors), rtol=1e-12, atol=1e-15)

@@ -98,8 +98,9 @@ def main() -> None:
             miss.append(np.abs(rate[j] - p).max() / np.abs(p).max())
         cmd = [np.abs(rate[j] - a.amplitude * m.transmissibility(f, ld)[j, :3, 3 + ax]).max() for ld in (None, load)]
         cmd = [c / np.abs(a.amplitude * m.transmissibility(f, load)[j, :3, 3 + ax]).max() for c in cmd]
+        follow = structure[j, 3 + ax] / a.amplitude
         print(
-            f"{f[j]:5.0f} {'xyz'[ax]:>4s}  {abs(structure[j, 3 + ax]) / a.amplitude:.5f} {np.angle(structure[j, 3 + ax]):+.4f}"
+            f"{f[j]:5.0f} {'xyz'[ax]:>4s}  {abs(follow):.5f} {np.angle(follow):+.4f}"
             f"  {miss[0]:18.2e} {miss[1]:9.2e} {miss[2]:9.2e}   ({cmd[0]:.2e}, {cmd[1]:.2e})"
         )
 

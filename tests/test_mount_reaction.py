@@ -142,3 +142,32 @@ def test_the_mounted_environment_carries_the_systems_reaction():
     assert np.abs(real.phasors - rigid.phasors).max() > 1e-3 * np.abs(rigid.phasors).max()  # it matters
     tk = m.transmissibility(structure.frequency_hz, mr.system_load(system, structure.frequency_hz))
     np.testing.assert_allclose(real.phasors, np.einsum("kij,kj->ki", tk, structure.phasors), rtol=1e-12, atol=1e-15)
+
+
+#: the driven structure's own shortfall of its commanded amplitude near 110 Hz, 9.3e-4 (the force
+#: held over the control period; benchmarks/mount_reaction.py): the totals, quadratic, twice that
+SYSTEM_TOLERANCE = 3 * 9.3e-4
+
+
+def test_the_mounted_multibody_system_is_its_prediction_entry_by_entry():
+    """Mo-7 and Mo-8: the two-gyro system, each gyro on its own block over the driven structure
+    (lines of 3 m/s^2 at 100 Hz along x and 116.7 Hz along y, by the rocking modes), against
+    predict_on_blocks for the same realisation, every block of totals within twice the structure's
+    shortfall (measured 0.19 / 0.21 / 0.07 %); the rigid block's prediction misses by 1.0 / 1.5 %."""
+    from tdfg import system as sy
+
+    system = sy.load_system("sdg1")
+    m = mount_()
+    z = np.zeros((2, 6), complex)
+    z[0, 3], z[1, 4] = 3.0, 3.0j
+    structure = env_mod.Realisation.from_phasors(300, 5000.0, np.array([6, 7]), z)  # 0.06 s
+    run = sy.simulate_system(system, structure, progress=False, mount=m)
+    assert run.faults == ()
+    sim = run.as_dict()
+    rigid = sy.totals(sy.predict_lines(system, mt.mounted_realisation(structure, m).motion()))
+    pred = sy.totals(mr.predict_on_blocks(system, structure, m))
+    for key in ("sensor_drift", "system_drift", "system_accel"):
+        scale = np.abs(pred[key]).max()
+        assert np.abs(sim[key] - pred[key]).max() < SYSTEM_TOLERANCE * scale, key
+        if key != "system_accel":  # the sculling block sits 0.25 % off: too near to tell apart
+            assert np.abs(sim[key] - rigid[key]).max() > 3 * SYSTEM_TOLERANCE * scale, key

@@ -318,7 +318,7 @@ class SystemRun:
 
 
 #: The driven structure's mass and inertia under a mount, times the block's: at the default 20 kg the
-#: block's reaction moved the driven platform by 2 % of the commanded motion at 200 Hz (docs/mount.md, Mo-8).
+#: block's reaction moved the driven platform by 2.7 % of the commanded motion at 200 Hz (docs/mount.md, Mo-8).
 DRIVEN_STRUCTURE_SCALE = 1000.0
 
 

@@ -459,8 +459,8 @@ class Prediction:
         block("System Acceleration Errors (µg)", u["system_accel_ug"], names)
         header = ["Principal Sources of Vibration-Induced Error", "x", "y", "z"]
         fmts = ["", *[f".{digits}f"] * 3]
-        width = max(9, digits + 6)
-        lines.append(report.table(header, rows, fmts, widths=[46, width, width, width], align="<>>>", sep=""))
+        width = max(8, digits + 5)  # and one space before each column: wide values never run together
+        lines.append(report.table(header, rows, fmts, widths=[46, width, width, width], align="<>>>", sep=" "))
         return "\n".join(lines)
 
 

@@ -362,3 +362,18 @@ def test_increment_transfer_is_the_exact_sampled_loop(loop_name):
         exact = loop_mod.sampled_increment_response(g, lp, f)
         pred = sum(sepp.case_transfers(g, lp, np.array([w])).values())[0][:, :2]
         assert np.abs(pred - exact).max() <= 1e-5 * np.abs(exact).max(), f
+
+
+def test_table_keeps_wide_entries_apart():
+    """An entry wider than its column (a mounted system's -19065.751 µg) widens the column and
+    still stands apart from its neighbour: every row splits back into its three numbers."""
+    from tdfg.sepp import Prediction
+
+    g = 9.80665e-6  # one µg in m/s^2, written by hand
+    p = Prediction(
+        sensor_drift_rad_s={"anisoinertia": np.array([1e-6, -2e-6, 3e-6])},
+        system_drift_rad_s={"undetected_coning": np.array([1e-3, -5e-4, -9e-4])},
+        system_accel_m_s2={"undetected_sculling": np.array([2609.578, -8.717, -19065.751]) * g},
+    )
+    row = next(line for line in p.table().splitlines() if "Sculling" in line)
+    assert [float(x) for x in row.split("Motion")[1].split()] == [2609.578, -8.717, -19065.751]

@@ -263,3 +263,20 @@ def test_the_case_mount_reaches_the_gyro_model_and_keeps_the_block_whole():
             None,
             g,
         )
+
+
+def test_the_documented_mil810h_mount_command(capsys):
+    """docs/mount.md's command: UH-1 general on the damped mount prints the table and exits 0; the
+    same mount at damping 0.1 prints it, then refuses it (the rotor's 3-sigma deflection passes the
+    linear range), exit 1."""
+    from pathlib import Path
+
+    from tdfg.cli import main
+
+    docs = Path(__file__).resolve().parents[1] / "docs"
+    assert main(["sepp", "--env", "mil810h:UH-1:general", "--mount", str(docs / "mount_damped.toml")]) == 0
+    out = capsys.readouterr().out
+    assert "Undetected Sculling Motion" in out and "damping 0.3, CM 3 cm above the elastic centre" in out
+    assert main(["sepp", "--env", "mil810h:UH-1:general", "--mount", str(docs / "mount_offset.toml")]) == 1
+    captured = capsys.readouterr()
+    assert "Undetected Sculling Motion" in captured.out and "0.0107 rad exceeds the linear range" in captured.err

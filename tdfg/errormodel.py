@@ -32,7 +32,6 @@ from tdfg.environment.spectrum import Spectrum, checked_spectrum
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
 from tdfg.loop import LoopDesign
-from tdfg.means import folded_gaussian, mean_abs_lines, mean_abs_mixture
 
 ErrorModelError = TdfgValueError  # the one kind of bad input (tdfg.InputError), under the name this module raises
 
@@ -92,16 +91,26 @@ class Signals:
 
     def _solve_theta(self, w: np.ndarray, f: np.ndarray) -> np.ndarray:
         """theta (k, 2, 6) at the frequencies w (k,), the loop's transfer f (k, 2, 2) there."""
-        s = 1j * w
-        a = (self.i * s * s + self.k)[:, None, None] * np.eye(2) + (self.h * s)[:, None, None] * loop_mod.R2
         t = np.zeros((len(w), 2, 6), complex)
-        rhs = self.hc * loop_mod.J2 - (self.i * s)[:, None, None] * np.eye(2)
-        t[:, :, :2] = np.linalg.solve(a + f, rhs)
+        rhs = self.hc * loop_mod.J2 - (self.i * 1j * w)[:, None, None] * np.eye(2)
+        t[:, :, :2] = np.linalg.solve(self._dynamics(w) + f, rhs)
         return t
+
+    def _dynamics(self, w: np.ndarray) -> np.ndarray:
+        """(k, 2, 2) the rotor's (I s^2 + K) 1 + H s R at s = i w."""
+        s = 1j * w
+        return (self.i * s * s + self.k)[:, None, None] * np.eye(2) + (self.h * s)[:, None, None] * loop_mod.R2
 
     def torque(self, w) -> np.ndarray:
         """(2, 6): rebalance torque M = F theta."""
         return self._f(w) @ self.theta(w)
+
+    def rotor_torque_response(self, w) -> np.ndarray:
+        """(2, 2) (or (k, 2, 2)): rebalance torque per unit torque on the rotor, F (A + F)^-1, A the
+        rotor's dynamics (_dynamics); F(0) (K + F(0))^-1 = 1 but for the detuned spring's share."""
+        f = self._f(w) if np.ndim(w) else self._f(w)[None]
+        out = f @ np.linalg.inv(self._dynamics(np.atleast_1d(np.asarray(w, float))) + f)
+        return out if np.ndim(w) else out[0]
 
     def torque_dc_gain(self) -> np.ndarray:
         """(2, 2) DC gain theta -> M of the discrete loop (F(0))."""
@@ -479,13 +488,35 @@ def spin_load(c: Context) -> Term:
 
 @mechanism
 def torquer_asymmetry(c: Context) -> Term:
-    """Torquer scale-factor asymmetry: M_act = M (1 +- a/2) for M >< 0. The loop nulls the mean
-    actual torque, so <M_cmd> = -(a/2) <|M|>: drift_x = -(a/2) <|My|>/H_c, drift_y = +(a/2) <|Mx|>/H_c."""
+    """Torquer scale-factor asymmetry: M_act = M (1 +- a/2) for M >< 0. The loop's mean actual torque
+    is what it must hold, so <M_cmd> = M_need - (a/2) <|M|>: drift_x = -(a/2) <|M_y|>/H_c, drift_y =
+    +(a/2) <|M_x|>/H_c, M the commanded torque: the motion's F theta and the held torques, the mass
+    unbalance's -e = m dz (f_y, -f_x) (gravity and vibration) and the compliance's mean, through
+    F (A + F)^-1 (docs/error_model.md, "Torquer asymmetry on held torques"); approx: the motion's."""
     a, sg = c.loop.scale_factor_asymmetry, c.sg
-    mx_abs = _mean_abs(lambda w: sg.torque(w)[..., 0, :], c)
-    my_abs = _mean_abs(lambda w: sg.torque(w)[..., 1, :], c)
-    d = np.array([-(a / 2) * my_abs / c.hc, (a / 2) * mx_abs / c.hc])
-    return Term("torquer_asymmetry", d, d, "<|M|> over the motion (Gaussian for a spectrum)")
+    mdz = c.m * c.gyro.rotor.com_offset_m
+
+    def row(k: int, held: bool) -> Row:  # the motion's torque, and the mass unbalance's held by the loop
+        def r(w):
+            out = sg.torque(w)[..., k, :].copy()
+            if held:
+                t = sg.rotor_torque_response(w)[..., k, :]  # (..., 2) per unit rotor torque
+                out[..., 3] -= mdz * t[..., 1]
+                out[..., 4] += mdz * t[..., 0]
+            return out
+
+        return r
+
+    comp = compliance(c).drift_rad_s  # the compliance's mean torque e = H_c (d_y, -d_x), held as -e
+    held_dc = np.real(sg.rotor_torque_response(0.0)) @ (-c.hc * np.array([comp[1], -comp[0]]))
+
+    def drift(held: bool, offset: np.ndarray) -> np.ndarray:
+        m_abs = [means.mean_abs(row(k, held), c.comps, c.spectrum, float(offset[k])) for k in (0, 1)]
+        return np.array([-(a / 2) * m_abs[1] / c.hc, (a / 2) * m_abs[0] / c.hc])
+
+    approx = drift(False, np.zeros(2))
+    full = approx if a == 0 or (mdz == 0 and not np.any(held_dc)) else drift(True, held_dc)
+    return Term("torquer_asymmetry", full, approx, "full: <|M|> of the motion's and the held torques; approx: motion")
 
 
 @mechanism
@@ -587,27 +618,3 @@ def error_terms(
 
 def _dc(comps: list[Component]) -> np.ndarray:
     return sum((c.phasor for c in comps if c.frequency_rad_s == 0), start=np.zeros(6, complex))
-
-
-def _mean_abs(row: Row, ctx: Context) -> float:
-    """<|x|> of a signal: exact over a long window for deterministic components; for a random part,
-    that of a Gaussian with the deterministic mean, its line parts as lines (tdfg.means)."""
-    comps = ctx.comps
-    dc = float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
-    lines = [c for c in comps if c.frequency_rad_s != 0]
-    osc: list[tuple[float, complex]] = []
-    if lines:  # the rows take an array of frequencies (as on a spectral grid)
-        w = np.array([c.frequency_rad_s for c in lines])
-        u = np.array([c.phasor for c in lines])
-        p = np.sum(np.broadcast_to(row(w), u.shape) * u, axis=-1)
-        osc = [(float(wk), complex(pk)) for wk, pk in zip(w, p)]
-    spectrum = ctx.spectrum
-    if spectrum is None:
-        return mean_abs_lines(dc, osc)
-    spectral = mean_product_spectral(row, row, spectrum)
-    if spectrum.lines:
-        var_lines = [mean_product_spectral(row, row, spectrum, s) for s in spectrum.lines]
-        gauss_var = max(spectral - sum(var_lines), 0.0)
-        amps = [math.sqrt(2 * v) for v in var_lines] + [abs(p) for _, p in osc]
-        return mean_abs_mixture(dc, amps, math.sqrt(gauss_var))
-    return folded_gaussian(dc, spectral + sum(0.5 * abs(p) ** 2 for _, p in osc))

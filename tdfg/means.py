@@ -134,3 +134,27 @@ def mean_abs_lines(dc: float, lines: list[tuple[float, complex]]) -> float:
     t = np.linspace(0.0, 400 * math.pi / float(w.min()), 400001)
     sig = dc + sum(np.real(pk * np.exp(1j * wk * t)) for wk, pk in zip(w, p))
     return float(np.mean(np.abs(sig)))
+
+
+def mean_abs(row: Row, comps: list[mo.Component], spectrum: Spectrum | None, offset: float = 0.0) -> float:
+    """<|x|> of a signal x = offset + the row's response to the motion: exact over a long window
+    for deterministic components (mean_abs_lines); with a random part, that of a Gaussian with the
+    deterministic mean, the spectrum's line parts as lines (mean_abs_mixture). `offset` is a
+    constant the signal carries beside the motion (a held torque)."""
+    dc = offset + float(sum(np.real(row(0.0) @ c.phasor) for c in comps if c.frequency_rad_s == 0))
+    lines = [c for c in comps if c.frequency_rad_s != 0]
+    osc: list[tuple[float, complex]] = []
+    if lines:  # the rows take an array of frequencies (as on a spectral grid)
+        w = np.array([c.frequency_rad_s for c in lines])
+        u = np.array([c.phasor for c in lines])
+        p = np.sum(np.broadcast_to(row(w), u.shape) * u, axis=-1)
+        osc = [(float(wk), complex(pk)) for wk, pk in zip(w, p)]
+    if spectrum is None:
+        return mean_abs_lines(dc, osc)
+    spectral = mean_product_spectral(row, row, spectrum)
+    if spectrum.lines:
+        var_lines = [mean_product_spectral(row, row, spectrum, s) for s in spectrum.lines]
+        gauss_var = max(spectral - sum(var_lines), 0.0)
+        amps = [math.sqrt(2 * v) for v in var_lines] + [abs(p) for _, p in osc]
+        return mean_abs_mixture(dc, amps, math.sqrt(gauss_var))
+    return folded_gaussian(dc, spectral + sum(0.5 * abs(p) ** 2 for _, p in osc))

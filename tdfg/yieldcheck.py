@@ -4,10 +4,13 @@ Each chosen build (tdfg.tolerance.build) is held in dividing-head positions at t
 (tdfg.lab.station.read through the runner: ``--jobs``, ``--cluster ray``) and its measured drift,
 indicated - true rate over the window, is set beside the fast path's (docs/yield.md, Y-7):
 
-    drift = P0 (H_c J W + T) / H_c - W,   T = H_c (-d_y, d_x),   d = D_g f + D_g2 f_z (f_x, f_y),
+    drift = R M / H_c - W,   (K 1 + lam R + D F0) theta = H_c J W + T,   M = F0 theta,
+    T = H_c (-d_y, d_x),   d = D_g f + D_g2 f_z (f_x, f_y),   D = 1 + (a/2) diag(sign M),
 
-P0 the settled loop's reading of a constant torque on the rotor (tdfg.yieldstudy.dc_transfer: the
-detuned spring K passes part of it to the other axis, K / kd), W the Earth's rate of the position,
+F0 the settled loop's gain (tdfg.yieldstudy.dc_loop: the detuned spring K passes part of the held
+torque to the other axis, K / kd), D the asymmetric torquer acting (1 +- a/2) on the command of
+each sign, a the build's asymmetry, on the sum of the held torques: the Earth rate's and the g
+torque's (docs/yield.md, Y-7a), W the Earth's rate of the position,
 H_c the build's own scale factor (as the closed loop reads it), D_g and D_g2 the build's g and g^2
 coefficients (the tuned rotor's drift d from the torque T), f the specific force in case axes.
 The agreement asked of each reading is three of its standard errors plus the size of each
@@ -34,12 +37,7 @@ from tdfg.lab import station as st
 from tdfg.loop import LoopDesign
 
 #: The error model's mechanisms the fast path holds (the rest are its omissions, bounded per reading).
-FAST = ("detuning", "mass_unbalance", "compliance")
-#: Held at the design's value in the builds read: on the dividing head the multibody's torquer
-#: asymmetry acts on the commanded torque's ripple as well as on its mean (measured: a relative
-#: change of -0.81 a of the g drift, against the -a/2 of a constant torque and the error model's
-#: asymmetry term, which takes <|M|> from the motion alone); docs/yield.md, Y-7.
-HELD = ("torquer_asymmetry_ratio",)
+FAST = ("detuning", "mass_unbalance", "compliance", "torquer_asymmetry")
 #: The dividing-head positions of the check: each input axis up and down (f along +-x, +-y).
 POSITIONS = ("+x up", "-x up", "+y up", "-y up")
 
@@ -77,14 +75,18 @@ def fast_drift(
     one = tol.Population(pop.tolerances, {k: v[i : i + 1] for k, v in pop.values.items()}, pop.seed, pop.sampling)
     c = ys.coefficients(gyro, loop, one)
     hc, spring = ys.build_dynamics(gyro, one)
-    p0 = ys.dc_transfer(gyro, loop, one, spring)[0]
+    f0, stiff = (m[0] for m in ys.dc_loop(gyro, loop, one, spring))
     w = np.asarray(true_rate_rad_s, float)[:2]
     fv = np.asarray(force_m_s2, float)
     # the g and g^2 drifts of a tuned rotor, d = (-e_y, e_x) / H_c, are the torque -e on the rotor
     d = c["g_drift_rad_s_per_m_s2"][0] * fv[:2] + c["g2_drift_rad_s_per_m2_s4"][0] * fv[2] * fv[:2]
-    torque = hc[0] * np.array([-d[1], d[0]])
-    indicated = p0 @ (hc[0] * loop_mod.J2 @ w + torque) / hc[0]  # read with the build's own H_c
-    return indicated - w
+    need = hc[0] * loop_mod.J2 @ w + hc[0] * np.array([-d[1], d[0]])  # what the loop holds
+    # the asymmetric torquer acts (1 +- a/2) on the command M of each sign: (K + lam R + D F0) theta
+    # = need, M = F0 theta, D = 1 + (a/2) sign(M) (docs/yield.md, Y-7a)
+    m = f0 @ np.linalg.solve(stiff + f0, need)
+    half = c["asymmetry_ratio"][0] / 2 * np.sign(m)
+    m = f0 @ np.linalg.solve(stiff + (1.0 + half)[:, None] * f0, need)
+    return loop_mod.R2 @ m / hc[0] - w  # read with the build's own H_c
 
 
 def multibody_check(
@@ -95,7 +97,7 @@ def multibody_check(
     station: st.Station,
     runner: runner_mod.Runner | None = None,
     positions: tuple[str, ...] = POSITIONS,
-    hold: tuple[str, ...] = HELD,
+    hold: tuple[str, ...] = (),
 ) -> list[CheckRow]:
     """Read builds `indices` of `pop` in `positions` (multiposition's short set) and compare (module docstring).
 
@@ -116,7 +118,7 @@ def multibody_check(
     positions : tuple of str, optional
         Names of tdfg.lab.multiposition.positions("short").
     hold : tuple of str, optional
-        Tolerances held at the design's value in the builds read (HELD: the torquer asymmetry).
+        Tolerances held at the design's value in the builds read (none by default).
 
     Returns
     -------

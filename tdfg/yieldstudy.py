@@ -122,16 +122,24 @@ def coefficients(gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population) -> 
     return {k: np.asarray(out[k], float) for k in COEFFICIENTS}
 
 
-def dc_transfer(gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population, spring: np.ndarray) -> np.ndarray:
-    """(n, 2, 2) P0 = R F(0) (K 1 + lam R + F(0))^-1: the settled torque reading per unit constant
-    torque on the rotor (tdfg.loop._plant_matrices at s = 0; the indicated rate is P0 (H_c J W + T) / H_c)."""
+def dc_loop(
+    gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population, spring: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """((n, 2, 2) F(0), (n, 2, 2) K 1 + lam R): the discrete loop's DC gain with the build's gain
+    error, and the rotor's static stiffness (tdfg.loop._plant_matrices at s = 0)."""
     f = gyro.flexure
     ds = gyro.gimbal.count * (f.inner_damping_n_m_s_per_rad + f.outer_damping_n_m_s_per_rad) / 2
     lam = np.full(pop.size, ds * gyro.motor.spin_rate_rad_s)
     f0 = np.real(loop_mod.discretise(loop).transfer(1.0 + 0j))  # the discrete loop's DC gain
     f0 = (1.0 + pop.value("loop_gain_error_ratio"))[:, None, None] * f0
-    a = spring[:, None, None] * np.eye(2) + lam[:, None, None] * loop_mod.R2 + f0
-    return loop_mod.R2 @ f0 @ np.linalg.inv(a)
+    return f0, spring[:, None, None] * np.eye(2) + lam[:, None, None] * loop_mod.R2
+
+
+def dc_transfer(gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population, spring: np.ndarray) -> np.ndarray:
+    """(n, 2, 2) P0 = R F(0) (K 1 + lam R + F(0))^-1: the settled torque reading per unit constant
+    torque on the rotor (tdfg.loop._plant_matrices at s = 0; the indicated rate is P0 (H_c J W + T) / H_c)."""
+    f0, a = dc_loop(gyro, loop, pop, spring)
+    return loop_mod.R2 @ f0 @ np.linalg.inv(a + f0)
 
 
 def dc_response(
@@ -180,6 +188,10 @@ class SystemModel:
     curv: dict[str, dict[str, np.ndarray]]
     steps: dict[str, float]
     evaluations: int
+    # the torquer-asymmetry row's dependence on m dz (its <|M|> holds the mass unbalance's torque,
+    # docs/yield.md, Y-7a): (3,) gradient and curvature per kg m about the reference m dz, or None
+    held_grad: np.ndarray | None = None
+    held_curv: np.ndarray | None = None
 
     def rows(self, pop: tol.Population, fac: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Every mechanism's rows (n, 3) for the population (fac: factors())."""
@@ -189,6 +201,9 @@ class SystemModel:
             for p in self.grad:
                 q = pop.value(p)[:, None]
                 r += self.grad[p][mech] * q + 0.5 * self.curv[p][mech] * q * q
+            if mech == trade.ASYMMETRY and self.held_grad is not None and self.held_curv is not None:
+                q = (fac["mdz"] - self.reference["mdz"])[:, None]
+                r += self.held_grad * q + 0.5 * self.held_curv * q * q
             key = FACTOR_ROWS.get(mech)
             if key is not None:
                 ref = self.reference[key]
@@ -277,7 +292,17 @@ def system_model(
         grad[p] = {m: (hi[m] - lo[m]) / (2 * step) for m in r0}
         curv[p] = {m: (hi[m] + lo[m] - 2 * r0[m]) / step**2 for m in r0}
         steps[p] = step
-    return SystemModel(reference, r0, grad, curv, steps, 1 + 2 * len(steps))
+    model = SystemModel(reference, r0, grad, curv, steps, 1 + 2 * len(steps))
+    if "com_offset_m" in tolerances.names and trade.ASYMMETRY in r0:  # the asymmetry row's m dz
+        t = tolerances["com_offset_m"]
+        step = 3.0 * (abs(t.mean) + t.std)
+        dz = ref.get("com_offset_m", 0.0)
+        hi, lo = (at({"com_offset_m": dz + sgn * step})[trade.ASYMMETRY] for sgn in (1.0, -1.0))
+        dq = gyro.rotor.mass_kg * step
+        model.held_grad = (hi - lo) / (2 * dq)
+        model.held_curv = (hi + lo - 2 * r0[trade.ASYMMETRY]) / dq**2
+        model.evaluations += 2
+    return model
 
 
 def exact_system_drift(

@@ -275,6 +275,35 @@ def test_asymmetry_of_a_line_multibody(sdg1):
     assert abs(pred[0] / sim[0] - 1) <= 5e-3, (pred, sim)
 
 
+def test_asymmetry_holds_the_mass_unbalance_torque_multibody(sdg1):
+    """The torquer asymmetry acts on every torque the loop holds, the pendulous torque m dz f too
+    (docs/error_model.md, "Torquer asymmetry on held torques"). A linear sine along case x, 20 m/s^2
+    at 10 Hz, no gravity, dz = 6 um: the motion needs no torque (the motion-only term is zero) but
+    the y torquer holds m dz f_x through F (A + F)^-1. The half difference of runs with a = +-2e-4
+    over one period: x -1.985e-8 rad/s, 2.4e-5 from the closed form, y 7.5e-5 of x's size
+    (benchmarks/asymmetry_static.py: 4e-6 at 5 Hz); allowed 2e-4 of x's, the first-order form's
+    a-cubed residual and the window's transient far below it (m dz 1 % off fails)."""
+    from tdfg.closedloop import ClosedLoop
+    from tdfg.model import ModelOptions
+
+    g = sdg1.replace(rotor={"com_offset_m": 6e-6})
+    hz = 10.0
+    motion = LinearSine("x", 20.0 / (2 * math.pi * hz) ** 2, hz)
+    period, n = 1 / hz, int(round(5000.0 / hz))
+    drifts = []
+    for a in (2e-4, -2e-4):
+        lp = loop_mod.loop_preset("25hz", g, scale_factor_asymmetry=a)
+        cl = ClosedLoop(g, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0)), output_rate_hz=5000.0)
+        arr = cl.run(motion, period, record=True, progress=False).arrays()
+        drifts.append((arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period)
+    sim = (drifts[0] - drifts[1]) / 2
+    lp = loop_mod.loop_preset("25hz", g, scale_factor_asymmetry=2e-4)
+    term = errormodel.error_terms(g, lp, motion, gravity_m_s2=(0.0, 0.0, 0.0), only=("torquer_asymmetry",))
+    pred = term["torquer_asymmetry"].drift_rad_s
+    assert np.all(np.abs(sim - pred) <= 2e-4 * abs(pred[0])), (sim, pred)
+    assert abs(sim[0]) > 1e-8 and np.all(term["torquer_asymmetry"].approximation_rad_s == 0.0)
+
+
 def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
     """A rotor centre-of-mass offset dz in ch46c (0.3 s, seed 0; spin vertical): the change of the
     multibody drift from dz = 0 is the mass-unbalance row, which now takes the mean specific force

@@ -185,14 +185,15 @@ def model(ch46c):
 
 
 def test_system_model_against_the_full_prediction(model, ch46c):
-    # measured: 6.5e-5 relative at most over 8 builds of this set (second-order cross terms
-    # left out); a 1e-3 change of any row's coefficient exceeds the 3e-4 asked
+    # measured: 5.7e-5 relative at most over 8 builds of this set, dz from -6 to 6 um (second-order
+    # cross terms left out); a 1e-3 change of any row's coefficient exceeds the 1.5e-4 asked, and so
+    # does leaving out the asymmetry row's m dz (its <|M|> holds the pendulous torque: 3.1e-4 here)
     pop = tol.sample(_set(), 2, 5)
     pop.values["com_offset_m"][:] = (-4e-6, 3e-6)
     fast = model.system_drift(SDG1, LOOP, pop)
     exact = ys.exact_system_drift(SDG1, LOOP, pop, range(2), ch46c.spectrum())
-    np.testing.assert_allclose(fast, exact, rtol=3e-4)
-    assert model.evaluations == 7
+    np.testing.assert_allclose(fast, exact, rtol=1.5e-4)
+    assert model.evaluations == 9  # 1 + 2 x 3 dynamic parameters + 2 for the asymmetry row's m dz
 
 
 def test_yield_study_reproducible_and_counts(model, ch46c, tmp_path):
@@ -247,18 +248,21 @@ def test_allocation_meets_the_analytic_width():
 
 
 def test_fast_path_against_the_dividing_head():
-    # a build with a negative offset, a stiffness error, a gimbal mismatch and a loop gain error (the
-    # torquer asymmetry held at the design's: yieldcheck.HELD), spin axis horizontal, x up. Measured:
-    # x (the g drift, 8.27e-5 rad/s) 3.3e-7 relative from the fast path, allowed 7.4e-7 (3 standard
-    # errors + the omitted mechanisms); y: the detuned spring's cross path K/kd of the balancing
-    # torque, fast -1.05e-9, measured -1.17e-9, allowed 2.2e-10 (the error model's mass unbalance,
-    # without the loop, gives -2.2e-10)
+    # a build with a positive offset, a stiffness error, a gimbal mismatch, a loop gain error and a
+    # large torquer asymmetry (5e-4), spin axis horizontal, x up: the g torque (-7.4e-6 N m) and the
+    # Earth rate's (+4.6e-6 N m) share the y torquer with opposite signs. Measured: x (the g drift,
+    # -8.28e-5 rad/s) 4.5e-12 rad/s from the fast path, allowed 1.6e-11 (3 standard errors + the
+    # omitted mechanisms); the asymmetry's share, -(a/2) |M_y| / H_c = -7.9e-9 rad/s, on the sum of
+    # the held torques: taken on the g torque alone (-a/2 of a constant torque, 2.1e-8) or on each
+    # torque separately (3.4e-8) it fails by 1000x the allowance; y: the detuned spring's cross path
+    # K/kd of the balancing torque, fast 1.24e-10, measured 1.58e-10, allowed 7.9e-11 (the error
+    # model's mass unbalance, which has no loop, gives -2.2e-10; leaving the path out fails the test)
     pop = _pop(
         {
-            "com_offset_m": [-3e-6],
+            "com_offset_m": [3e-6],
             "stiffness_error_ratio": [2e-3],
             "gimbal_inertia_mismatch_kg_m2": [4e-9],
-            "torquer_asymmetry_ratio": [5e-5],
+            "torquer_asymmetry_ratio": [5e-4],
             "loop_gain_error_ratio": [0.03],
             "input_axis_misalignment_rad": [0.0],
         }
@@ -267,6 +271,8 @@ def test_fast_path_against_the_dividing_head():
     for r in rows:
         assert r.agrees(), r.to_dict()
         assert np.max(np.abs(r.measured_rad_s)) > 1e3 * np.max(r.allowed_rad_s)  # the g drift itself is resolved
+        share = 5e-4 / 2 * 2.79e-6 / theory.scale_factor_n_m_s(SDG1)  # the asymmetry's, by hand
+        assert share > 100 * r.allowed_rad_s[0]
 
 
 # --------------------------------------------------------------------------- the command

@@ -275,6 +275,37 @@ def test_fast_path_against_the_dividing_head():
         assert share > 100 * r.allowed_rad_s[0]
 
 
+@pytest.mark.parametrize("dz", [-3e-6, 1e-6, 3e-6])
+def test_error_models_asymmetry_is_the_held_torques_first_order(dz):
+    # the error model's torquer asymmetry (first order in a, <|M|> of every held torque) against the
+    # fast path's static solve with the asymmetric torquer (which the multibody reads: the test
+    # above, benchmarks/asymmetry_static.py), on a detuned build, both signs of a and of the g torque
+    # against the Earth rate's, three positions: measured |a|/2 of the larger entry (the solve's
+    # second order) + 4e-6 (the detuned spring's cross share); the motion's torque alone fails
+    ts = _set({k: TOLS[k] for k in ("com_offset_m", "torquer_asymmetry_ratio", "stiffness_error_ratio")})
+    station = st.Station()
+    known = {p.name: p for p in mp.positions("short")}
+    for a in (5e-5, -5e-4):
+        vals = {"com_offset_m": [dz], "stiffness_error_ratio": [2e-3]}
+        pop = tol.Population(ts, {k: np.asarray(v) for k, v in {**vals, "torquer_asymmetry_ratio": [a]}.items()}, 0, "")
+        pop0 = tol.Population(
+            ts, {k: np.asarray(v) for k, v in {**vals, "torquer_asymmetry_ratio": [0.0]}.items()}, 0, ""
+        )
+        g, lp = tol.build(SDG1, LOOP, pop.row(0))
+        for name in ("+x up", "-y up", "+x+z up"):
+            pos = known[name]
+            w, f = pos.earth_rate_case(station), pos.specific_force_case(station)
+            exact = yc.fast_drift(SDG1, LOOP, pop, 0, w, f) - yc.fast_drift(SDG1, LOOP, pop0, 0, w, f)
+            terms = tdfg.error_terms(g, lp, st.held(station, pos), gravity_m_s2=tuple(-f), only=("torquer_asymmetry",))
+            term = terms["torquer_asymmetry"].drift_rad_s
+            assert np.all(np.abs(term - exact) <= (abs(a) / 2 * 1.05 + 1e-5) * np.max(np.abs(exact))), (
+                a,
+                name,
+                term,
+                exact,
+            )
+
+
 # --------------------------------------------------------------------------- the command
 
 

@@ -122,10 +122,28 @@ def mechanisms(system: sepp.System, spectrum: env_mod.Spectrum) -> dict[str, np.
     """Each mechanism's motion-induced drift of the computed frame, rad/s per vehicle axis (T-2):
     tdfg.sepp's sensor level without gravity and its attitude rows."""
     out = dict(sepp.sensor_level(system, spectrum, gravity_m_s2=(0.0, 0.0, 0.0)))
+    if holds_static_torque(system):  # the asymmetry's <|M|> is not linear in the held gravity torque
+        out[ASYMMETRY] = sepp.sensor_level(system, spectrum)[ASYMMETRY] - asymmetry_at_rest(system, spectrum)
     att, _ = sepp.system_level(system, spectrum, accel=False)
     for k, v in att.items():
         out[k if k in ("undetected_coning", "algorithm") else f"pseudo_coning_{k}"] = v
     return {k: out.get(k, np.zeros(3)) for k in (*SENSOR_ROWS, *SYSTEM_ROWS)}
+
+
+def holds_static_torque(system: sepp.System) -> bool:
+    """Whether an asymmetric torquer of the system holds a static torque in the system's gravity (a
+    rotor mass unbalance or compliance): its asymmetry row is then the prediction in gravity minus
+    the same at rest, (a/2) (<|M|> - |M_rest|) / H_c, not the gravity-free row (docs/trade.md, T-2)."""
+    return bool(np.any(system.gravity_m_s2)) and any(
+        mg.loop.scale_factor_asymmetry != 0 and (mg.gyro.rotor.com_offset_m != 0 or mg.gyro.rotor.compliance_m_per_n)
+        for mg in system.gyros
+    )
+
+
+def asymmetry_at_rest(system: sepp.System, spectrum: env_mod.Spectrum) -> np.ndarray:
+    """(3,) the torquer-asymmetry row of the system at rest in its gravity (the static held torque's
+    (a/2) |M_rest| / H_c, vehicle axes, rad/s): what a calibration at rest takes into the bias."""
+    return sepp.sensor_level(system, spectrum.transformed(np.zeros((6, 6))))[ASYMMETRY]
 
 
 #: The largest sustained vehicle rate the loop must hold within the linear range (assumed: about

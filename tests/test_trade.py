@@ -179,7 +179,11 @@ def test_an_unbalanced_gyro_keeps_static_gravity_out_of_the_trade_rows(sdg1, off
     in the rows it must not appear: rows = sensor_level(moving) - sensor_level(at rest) for every
     mechanism, and, the mass-unbalance torque being linear in the zero-mean vibration (4.2-3), the
     rows equal the balanced gyro's to 1e-5 (measured 2e-6: the offset's parallel-axis inertia
-    m delta^2, 4e-6 of the rotor's transverse inertia, detunes it slightly)."""
+    m delta^2, 4e-6 of the rotor's transverse inertia, detunes it slightly), all but the torquer
+    asymmetry's: its <|M|> is not linear in the held gravity torque mu (errormodel.torquer_asymmetry),
+    and its motion-induced row, (a/2) (<|mu + M|> - |mu|) / H_c, is the balanced gyro's less the
+    rest row (a/2) |mu| / H_c, to the folded Gaussian's mu^2 / (2 sigma^2) share of it (measured
+    2.6 % of the rest row on z, 20 um; asked 10 %)."""
     env = environment.load_environment("harmonic")
     spectrum = env.spectrum()
     gyro = sdg1.replace(rotor={"com_offset_m": offset_m})
@@ -194,5 +198,11 @@ def test_an_unbalanced_gyro_keeps_static_gravity_out_of_the_trade_rows(sdg1, off
     for k, v in moving.items():
         assert np.allclose(rows[k], (v - rest[k]) * DEG_HR_PER_RAD_S, rtol=0, atol=1e-9 * scale), k
     balanced = trade.trade_sweep(env, sdg1, {"bandwidth_hz": [25.0]}, spectrum=spectrum).points[0]
-    assert np.allclose(res.points[0]["axis_deg_hr"], balanced["axis_deg_hr"], rtol=1e-5, atol=0)
+    for k, v in balanced["system_drift_deg_hr"].items():
+        if k != trade.ASYMMETRY:
+            assert np.allclose(rows[k], v, rtol=0, atol=1e-5 * max(balanced["axis_deg_hr"])), k
+    at_rest = rest[trade.ASYMMETRY] * DEG_HR_PER_RAD_S
+    assert abs(at_rest[2]) > 1e-3  # (a/2) |m dz g| / H_c on vehicle z: 2.8e-3 deg/hr
+    diff = np.asarray(rows[trade.ASYMMETRY]) - (np.asarray(balanced["system_drift_deg_hr"][trade.ASYMMETRY]) - at_rest)
+    assert np.all(np.abs(diff) <= 0.1 * np.max(np.abs(at_rest))), (diff, at_rest)
     assert max(res.points[0]["axis_deg_hr"]) < 1.0  # tenths of a deg/hr at most, not the static hundreds

@@ -79,6 +79,17 @@ PARAMETERS: dict[str, Parameter] = {
         ),
     )
 }
+#: Build parameters that are not offered, with the reason the loader gives (docs/yield.md, "What
+#: the fast path does not hold").
+NOT_OFFERED = {
+    "hinge_angle_error_rad": (
+        "not offered: the closed forms average over the spin, and a gimbal's hinge-angle error acts "
+        "through the twice-spin (2N) torque its spacing no longer cancels; that torque rectifies only "
+        "under case motion near 2N, for which no closed form is verified here; at rest it is second "
+        "order (0.01 rad on one SDG-1 gimbal: the exact tuned speed 0.2 d^2 = 2e-5 relative, the "
+        "dividing-head reading 1e-12 rad/s, 1e-8 of the g drift: benchmarks/hinge_angle.py)"
+    ),
+}
 DISTRIBUTIONS = ("normal", "uniform", "bound")
 _WIDTH = {"normal": "sigma", "uniform": "half_width", "bound": "bound"}
 
@@ -160,10 +171,14 @@ def tolerances_from_dict(data: dict[str, Any], source: str = "") -> ToleranceSet
     Raises
     ------
     ToleranceError
-        For an unknown parameter or key, a missing or unknown distribution, a width that is not
+        For a parameter not offered (NOT_OFFERED, with its reason), an unknown parameter or key,
+        a missing or unknown distribution, a width that is not
         a positive finite number (a bound or uniform of width 0 is a fixed value: give none), a
         mean and width beyond the parameter's plausible span, or no parameter at all.
     """
+    for name in data:
+        if name in NOT_OFFERED:
+            raise ToleranceError(f"{name}: {NOT_OFFERED[name]}")
     tomlfile.check_keys("", data, tuple(PARAMETERS), ToleranceError)
     if not data:
         raise ToleranceError(f"{source or 'tolerances'}: no parameter given (known: {', '.join(PARAMETERS)})")

@@ -6,7 +6,8 @@ Writes OUT/ch46c.json (the yield study, Sobol indices, allocation, multibody che
 report's table implies) and docs/yield_cdf.png; prints the tables. Settings: the SDG-1 preset, its
 25 Hz loop, docs/yield_tolerances_sdg1.toml, docs/yield_budget_ch46c.toml, 4000 builds (seed 0,
 PCG64), 16 through the full spectral prediction, Sobol N = 1024, allocation on 4000 builds checked on
-4000 fresh ones (seed 1); the multibody: K builds, four dividing-head positions each, 0.05 s windows.
+4000 fresh ones (seed 1); the multibody: K builds, four dividing-head positions each, 0.05 s windows,
+every tolerance varying (the torquer asymmetry too), with the asymmetry's share of each reading.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from tdfg import loop as loop_mod
 from tdfg import report, sensitivity, yieldbudget, yieldcheck, yieldstudy
 from tdfg import runner as runner_mod
 from tdfg import tolerance as tol
+from tdfg.lab import multiposition
 from tdfg.lab import station as st
 from tdfg.units import DEG_HR_PER_RAD_S
 
@@ -76,12 +78,25 @@ def main() -> int:
         rel = max(
             float(np.max(np.abs(x.measured_rad_s - x.fast_rad_s)) / np.max(np.abs(x.measured_rad_s))) for x in rows_mb
         )
+        # the asymmetry's share of each reading (the fast path with and without it) against the
+        # reading's allowance, and how many readings the fast path without it would fail
+        held = tol.Population(tols, {**pop.values, "torquer_asymmetry_ratio": np.zeros(pop.size)}, 0, "")
+        share, fail = [], 0
+        for x in rows_mb:
+            rd_pos = next(p for p in multiposition.positions("short") if p.name == x.position)
+            st0 = st.Station(window_s=0.05)
+            w, f = rd_pos.earth_rate_case(st0), rd_pos.specific_force_case(st0)
+            without = yieldcheck.fast_drift(g, lp, held, x.sample, w, f)
+            share.append(float(np.max(np.abs(x.fast_rad_s - without) / x.allowed_rad_s)))
+            fail += bool(np.any(np.abs(x.measured_rad_s - without) > x.allowed_rad_s))
         data["multibody_summary"] = {
             "builds": len(valid),
             "readings": len(rows_mb),
             "agree": sum(x.agrees() for x in rows_mb),
             "worst_share_of_allowed": worst,
             "worst_relative_to_reading": rel,
+            "asymmetry_over_allowed": [min(share), float(np.median(share)), max(share)],
+            "fail_without_asymmetry": fail,
         }
         print(data["multibody_summary"])
     (out / "ch46c.json").write_text(report.json_text(data), encoding="utf-8")

@@ -131,9 +131,28 @@ def mechanisms(system: sepp.System, spectrum: env_mod.Spectrum) -> dict[str, np.
 
 
 def holds_static_torque(system: sepp.System) -> bool:
-    """Whether an asymmetric torquer of the system holds a static torque in the system's gravity (a
-    rotor mass unbalance or compliance): its asymmetry row is then the prediction in gravity minus
-    the same at rest, (a/2) (<|M|> - |M_rest|) / H_c, not the gravity-free row (docs/trade.md, T-2)."""
+    """Whether an asymmetric torquer of the system holds a static torque in the system's gravity.
+
+    A rotor mass unbalance or compliance under gravity: its asymmetry row is then the prediction in
+    gravity minus the same at rest, (a/2) (<|M|> - |M_rest|) / H_c, not the gravity-free row
+    (docs/trade.md, T-2).
+
+    Parameters
+    ----------
+    system : sepp.System
+        The gyros, their loops and the system's gravity.
+
+    Returns
+    -------
+    bool
+        True where some gyro with a torquer asymmetry has a centre-of-mass offset or a compliance
+        and the system's gravity is not zero.
+
+    Raises
+    ------
+    AttributeError
+        Never for a sepp.System.
+    """
     return bool(np.any(system.gravity_m_s2)) and any(
         mg.loop.scale_factor_asymmetry != 0 and (mg.gyro.rotor.com_offset_m != 0 or mg.gyro.rotor.compliance_m_per_n)
         for mg in system.gyros
@@ -141,8 +160,26 @@ def holds_static_torque(system: sepp.System) -> bool:
 
 
 def asymmetry_at_rest(system: sepp.System, spectrum: env_mod.Spectrum) -> np.ndarray:
-    """(3,) the torquer-asymmetry row of the system at rest in its gravity (the static held torque's
-    (a/2) |M_rest| / H_c, vehicle axes, rad/s): what a calibration at rest takes into the bias."""
+    """The torquer-asymmetry row of the system at rest in its gravity.
+
+    Parameters
+    ----------
+    system : sepp.System
+        The gyros, their loops and the system's gravity.
+    spectrum : Spectrum
+        Any spectrum on the prediction's grid (its motion is set to zero).
+
+    Returns
+    -------
+    (3,) ndarray of float
+        The static held torque's (a/2) |M_rest| / H_c per vehicle axis, rad/s: what a calibration
+        at rest takes into the bias.
+
+    Raises
+    ------
+    ErrorModelError
+        For a spectrum that is not a valid Spectrum (tdfg.sepp.sensor_level).
+    """
     return sepp.sensor_level(system, spectrum.transformed(np.zeros((6, 6))))[ASYMMETRY]
 
 

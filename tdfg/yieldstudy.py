@@ -18,7 +18,10 @@ two-gyro system, both gyros the same build) comes from SystemModel: each mechani
 tdfg.sepp at the design, exactly proportional to the build's m dz (mass unbalance and its
 pseudo-coning), torquer asymmetry and K_a - K_r (compliance), and a second-order expansion in the
 parameters that change the dynamics (stiffness, gimbal inertia mismatch, loop gain) from central
-differences of the full prediction. ``exact_system_drift`` runs tdfg.sepp per sample to check it.
+differences of the full prediction. The torquer-asymmetry row also depends on m dz, its <|M|>
+holding the pendulous torque (docs/yield.md, Y-7a): its prediction in gravity is expanded to second
+order in m dz, and the rest row it is taken less (tdfg.trade.asymmetry_at_rest, exactly
+proportional to |m dz|) scaled. ``exact_system_drift`` runs tdfg.sepp per sample to check it.
 """
 
 from __future__ import annotations
@@ -52,7 +55,8 @@ COEFFICIENTS = (
 )
 #: The parameters that change the rotor's dynamics (expanded to second order in SystemModel).
 DYNAMIC = ("stiffness_error_ratio", "gimbal_inertia_mismatch_kg_m2", "loop_gain_error_ratio")
-#: Rows of tdfg.trade.mechanisms exactly proportional to one factor of the build.
+#: Rows of tdfg.trade.mechanisms exactly proportional to one factor of the build (the asymmetry
+#: row times its m dz expansion: SystemModel.held_grad).
 FACTOR_ROWS = {
     "mass_unbalance": "mdz",
     "pseudo_coning_mass_unbalance": "mdz",
@@ -240,7 +244,8 @@ def system_model(
 ) -> SystemModel:
     """Build the SystemModel of a design and tolerance set in an environment's spectrum: 1 + 2 x
     (dynamic parameters given) full predictions (tdfg.sepp), central differences at +-3 (|mean| +
-    std), halved (up to six times) where a build there is refused.
+    std), halved (up to six times) where a build there is refused; 2 more for the asymmetry row's
+    m dz where the offset is a tolerance.
 
     Parameters
     ----------

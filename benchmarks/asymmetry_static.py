@@ -78,7 +78,12 @@ def case(dz: float, a: float, pos_name: str, loop_name: str) -> dict:
     }
 
 
-VIBRATION = ((6e-6, 10.0, 5.0), (6e-6, 20.0, 5.0), (-6e-6, 20.0, 5.0), (6e-6, 20.0, 15.0))  # dz, f m/s^2, Hz
+VIBRATION = (
+    (6e-6, 10.0, 5.0),
+    (6e-6, 20.0, 5.0),
+    (-6e-6, 20.0, 5.0),
+    (6e-6, 20.0, 20.0),
+)  # dz, f m/s^2, Hz (whole periods at 5 kHz)
 
 
 def vibration(dz: float, accel_m_s2: float, freq_hz: float, a: float = 2e-4) -> tuple[float, float, float]:

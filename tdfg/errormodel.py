@@ -493,8 +493,7 @@ def torquer_asymmetry(c: Context) -> Term:
     +(a/2) <|M_x|>/H_c, M the commanded torque: the motion's F theta and the held torques, the mass
     unbalance's -e = m dz (f_y, -f_x) (gravity and vibration) and the compliance's mean, through
     F (A + F)^-1 (docs/error_model.md, "Torquer asymmetry on held torques"); approx: the motion's."""
-    a, sg = c.loop.scale_factor_asymmetry, c.sg
-    mdz = c.m * c.gyro.rotor.com_offset_m
+    a, sg, mdz = c.loop.scale_factor_asymmetry, c.sg, c.m * c.gyro.rotor.com_offset_m
 
     def row(k: int, held: bool) -> Row:  # the motion's torque, and the mass unbalance's held by the loop
         def r(w):
@@ -507,7 +506,8 @@ def torquer_asymmetry(c: Context) -> Term:
 
         return r
 
-    comp = compliance(c).drift_rad_s  # the compliance's mean torque e = H_c (d_y, -d_x), held as -e
+    held_c = a != 0 and c.gyro.rotor.compliance_matrix() is not None  # its mean e = H_c (d_y, -d_x), held as -e
+    comp = compliance(c).drift_rad_s if held_c else np.zeros(2)
     held_dc = np.real(sg.rotor_torque_response(0.0)) @ (-c.hc * np.array([comp[1], -comp[0]]))
 
     def drift(held: bool, offset: np.ndarray) -> np.ndarray:

@@ -196,7 +196,7 @@ class SystemModel:
     # docs/yield.md, Y-7a): (3,) gradient and curvature per kg m about the reference m dz, or None
     held_grad: np.ndarray | None = None
     held_curv: np.ndarray | None = None
-    rest: np.ndarray | None = None  # (3,) the asymmetry's rest row at the reference m dz (trade.asymmetry_at_rest)
+    rest_per_mdz: np.ndarray | None = None  # (3,) the asymmetry's rest row per kg m of |m dz| (trade.asymmetry_at_rest)
 
     def rows(self, pop: tol.Population, fac: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Every mechanism's rows (n, 3) for the population (fac: factors())."""
@@ -209,8 +209,8 @@ class SystemModel:
             if mech == trade.ASYMMETRY and self.held_grad is not None and self.held_curv is not None:
                 q = (fac["mdz"] - self.reference["mdz"])[:, None]
                 r += self.held_grad * q + 0.5 * self.held_curv * q * q
-                if self.rest is not None:
-                    r -= self.rest * (np.abs(fac["mdz"] / self.reference["mdz"])[:, None] - 1.0)
+                if self.rest_per_mdz is not None:
+                    r -= self.rest_per_mdz * (np.abs(fac["mdz"]) - abs(self.reference["mdz"]))[:, None]
             key = FACTOR_ROWS.get(mech)
             if key is not None:
                 ref = self.reference[key]
@@ -305,14 +305,17 @@ def system_model(
         t = tolerances["com_offset_m"]
         step = 3.0 * (abs(t.mean) + t.std)
         dz = ref.get("com_offset_m", 0.0)
-        hi, lo = (at({"com_offset_m": dz + sgn * step})[trade.ASYMMETRY] for sgn in (1.0, -1.0))
+        a_hi, a_lo = (at({"com_offset_m": dz + sgn * step})[trade.ASYMMETRY] for sgn in (1.0, -1.0))
         dq, mdz = gyro.rotor.mass_kg * step, reference["mdz"]
-        system = sepp.default_system(*tol.build(gyro, loop, ref))
-        model.rest = trade.asymmetry_at_rest(system, spectrum) if trade.holds_static_torque(system) else np.zeros(3)
         # the row is the prediction in gravity less the rest row (a/2) |mu| / H_c, mu = m dz g held:
-        # exactly proportional to |m dz|; the first is smooth in m dz and expanded
+        # exactly proportional to |m dz| (taken per unit at the larger of m dz and m dz + dq); the
+        # first is smooth in m dz and expanded
+        at_dz = dz if abs(mdz) >= abs(mdz + dq) else dz + step
+        system = sepp.default_system(*tol.build(gyro, loop, {**ref, "com_offset_m": at_dz}))
+        rest = trade.asymmetry_at_rest(system, spectrum) if trade.holds_static_torque(system) else np.zeros(3)
+        model.rest_per_mdz = rest / max(abs(mdz), abs(mdz + dq))
         g0, g_hi, g_lo = (
-            r + model.rest * abs(q / mdz) for r, q in ((r0[trade.ASYMMETRY], mdz), (hi, mdz + dq), (lo, mdz - dq))
+            r + model.rest_per_mdz * abs(q) for r, q in ((r0[trade.ASYMMETRY], mdz), (a_hi, mdz + dq), (a_lo, mdz - dq))
         )
         model.held_grad = (g_hi - g_lo) / (2 * dq)
         model.held_curv = (g_hi + g_lo - 2 * g0) / dq**2

@@ -55,7 +55,10 @@ def _pop(values: dict[str, list[float]]) -> tol.Population:
         ({"com_offset_m": {"distribution": "normal", "sigma_m": 0.01}}, "com_offset_m"),
         ({"com_offset_m": 1e-6}, "com_offset_m"),
         ({}, "no parameter"),
-        ({"hinge_angle_error_rad": {"distribution": "normal", "sigma_rad": 1e-3}}, "hinge_angle_error_rad: not offered"),
+        (
+            {"hinge_angle_error_rad": {"distribution": "normal", "sigma_rad": 1e-3}},
+            "hinge_angle_error_rad: not offered",
+        ),
     ],
 )
 def test_tolerance_description_refusals_name_the_key(data, key):

@@ -191,7 +191,7 @@ def model(ch46c):
 def test_system_model_against_the_full_prediction(model, ch46c):
     # measured: 5.7e-5 relative at most over 8 builds of this set, dz from -6 to 6 um (second-order
     # cross terms left out); a 1e-3 change of any row's coefficient exceeds the 1.5e-4 asked, and so
-    # does leaving out the asymmetry row's m dz (its <|M|> holds the pendulous torque: 3.1e-4 here)
+    # does leaving out the asymmetry row's m dz (its <|M|> holds the pendulous torque: 1.0e-3 here)
     pop = tol.sample(_set(), 2, 5)
     pop.values["com_offset_m"][:] = (-4e-6, 3e-6)
     fast = model.system_drift(SDG1, LOOP, pop)

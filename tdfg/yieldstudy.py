@@ -18,7 +18,10 @@ two-gyro system, both gyros the same build) comes from SystemModel: each mechani
 tdfg.sepp at the design, exactly proportional to the build's m dz (mass unbalance and its
 pseudo-coning), torquer asymmetry and K_a - K_r (compliance), and a second-order expansion in the
 parameters that change the dynamics (stiffness, gimbal inertia mismatch, loop gain) from central
-differences of the full prediction. ``exact_system_drift`` runs tdfg.sepp per sample to check it.
+differences of the full prediction. The torquer-asymmetry row also depends on m dz, its <|M|>
+holding the pendulous torque (docs/yield.md, Y-7a): its prediction in gravity is expanded to second
+order in m dz, and the rest row it is taken less (tdfg.trade.asymmetry_at_rest, exactly
+proportional to |m dz|) scaled. ``exact_system_drift`` runs tdfg.sepp per sample to check it.
 """
 
 from __future__ import annotations
@@ -52,7 +55,8 @@ COEFFICIENTS = (
 )
 #: The parameters that change the rotor's dynamics (expanded to second order in SystemModel).
 DYNAMIC = ("stiffness_error_ratio", "gimbal_inertia_mismatch_kg_m2", "loop_gain_error_ratio")
-#: Rows of tdfg.trade.mechanisms exactly proportional to one factor of the build.
+#: Rows of tdfg.trade.mechanisms exactly proportional to one factor of the build (the asymmetry
+#: row times its m dz expansion: SystemModel.held_grad).
 FACTOR_ROWS = {
     "mass_unbalance": "mdz",
     "pseudo_coning_mass_unbalance": "mdz",
@@ -122,16 +126,24 @@ def coefficients(gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population) -> 
     return {k: np.asarray(out[k], float) for k in COEFFICIENTS}
 
 
-def dc_transfer(gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population, spring: np.ndarray) -> np.ndarray:
-    """(n, 2, 2) P0 = R F(0) (K 1 + lam R + F(0))^-1: the settled torque reading per unit constant
-    torque on the rotor (tdfg.loop._plant_matrices at s = 0; the indicated rate is P0 (H_c J W + T) / H_c)."""
+def dc_loop(
+    gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population, spring: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """((n, 2, 2) F(0), (n, 2, 2) K 1 + lam R): the discrete loop's DC gain with the build's gain
+    error, and the rotor's static stiffness (tdfg.loop._plant_matrices at s = 0)."""
     f = gyro.flexure
     ds = gyro.gimbal.count * (f.inner_damping_n_m_s_per_rad + f.outer_damping_n_m_s_per_rad) / 2
     lam = np.full(pop.size, ds * gyro.motor.spin_rate_rad_s)
     f0 = np.real(loop_mod.discretise(loop).transfer(1.0 + 0j))  # the discrete loop's DC gain
     f0 = (1.0 + pop.value("loop_gain_error_ratio"))[:, None, None] * f0
-    a = spring[:, None, None] * np.eye(2) + lam[:, None, None] * loop_mod.R2 + f0
-    return loop_mod.R2 @ f0 @ np.linalg.inv(a)
+    return f0, spring[:, None, None] * np.eye(2) + lam[:, None, None] * loop_mod.R2
+
+
+def dc_transfer(gyro: Gyro, loop: loop_mod.LoopDesign, pop: tol.Population, spring: np.ndarray) -> np.ndarray:
+    """(n, 2, 2) P0 = R F(0) (K 1 + lam R + F(0))^-1: the settled torque reading per unit constant
+    torque on the rotor (tdfg.loop._plant_matrices at s = 0; the indicated rate is P0 (H_c J W + T) / H_c)."""
+    f0, a = dc_loop(gyro, loop, pop, spring)
+    return loop_mod.R2 @ f0 @ np.linalg.inv(a + f0)
 
 
 def dc_response(
@@ -180,6 +192,11 @@ class SystemModel:
     curv: dict[str, dict[str, np.ndarray]]
     steps: dict[str, float]
     evaluations: int
+    # the torquer-asymmetry row's dependence on m dz (its <|M|> holds the mass unbalance's torque,
+    # docs/yield.md, Y-7a): (3,) gradient and curvature per kg m about the reference m dz, or None
+    held_grad: np.ndarray | None = None
+    held_curv: np.ndarray | None = None
+    rest_per_mdz: np.ndarray | None = None  # (3,) the asymmetry's rest row per kg m of |m dz| (trade.asymmetry_at_rest)
 
     def rows(self, pop: tol.Population, fac: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Every mechanism's rows (n, 3) for the population (fac: factors())."""
@@ -189,6 +206,11 @@ class SystemModel:
             for p in self.grad:
                 q = pop.value(p)[:, None]
                 r += self.grad[p][mech] * q + 0.5 * self.curv[p][mech] * q * q
+            if mech == trade.ASYMMETRY and self.held_grad is not None and self.held_curv is not None:
+                q = (fac["mdz"] - self.reference["mdz"])[:, None]
+                r += self.held_grad * q + 0.5 * self.held_curv * q * q
+                if self.rest_per_mdz is not None:
+                    r -= self.rest_per_mdz * (np.abs(fac["mdz"]) - abs(self.reference["mdz"]))[:, None]
             key = FACTOR_ROWS.get(mech)
             if key is not None:
                 ref = self.reference[key]
@@ -222,7 +244,8 @@ def system_model(
 ) -> SystemModel:
     """Build the SystemModel of a design and tolerance set in an environment's spectrum: 1 + 2 x
     (dynamic parameters given) full predictions (tdfg.sepp), central differences at +-3 (|mean| +
-    std), halved (up to six times) where a build there is refused.
+    std), halved (up to six times) where a build there is refused; 2 more for the asymmetry row's
+    m dz where the offset is a tolerance.
 
     Parameters
     ----------
@@ -277,7 +300,27 @@ def system_model(
         grad[p] = {m: (hi[m] - lo[m]) / (2 * step) for m in r0}
         curv[p] = {m: (hi[m] + lo[m] - 2 * r0[m]) / step**2 for m in r0}
         steps[p] = step
-    return SystemModel(reference, r0, grad, curv, steps, 1 + 2 * len(steps))
+    model = SystemModel(reference, r0, grad, curv, steps, 1 + 2 * len(steps))
+    if "com_offset_m" in tolerances.names and trade.ASYMMETRY in r0:  # the asymmetry row's m dz
+        t = tolerances["com_offset_m"]
+        step = 3.0 * (abs(t.mean) + t.std)
+        dz = ref.get("com_offset_m", 0.0)
+        a_hi, a_lo = (at({"com_offset_m": dz + sgn * step})[trade.ASYMMETRY] for sgn in (1.0, -1.0))
+        dq, mdz = gyro.rotor.mass_kg * step, reference["mdz"]
+        # the row is the prediction in gravity less the rest row (a/2) |mu| / H_c, mu = m dz g held:
+        # exactly proportional to |m dz| (taken per unit at the larger of m dz and m dz + dq); the
+        # first is smooth in m dz and expanded
+        at_dz = dz if abs(mdz) >= abs(mdz + dq) else dz + step
+        system = sepp.default_system(*tol.build(gyro, loop, {**ref, "com_offset_m": at_dz}))
+        rest = trade.asymmetry_at_rest(system, spectrum) if trade.holds_static_torque(system) else np.zeros(3)
+        model.rest_per_mdz = rest / max(abs(mdz), abs(mdz + dq))
+        g0, g_hi, g_lo = (
+            r + model.rest_per_mdz * abs(q) for r, q in ((r0[trade.ASYMMETRY], mdz), (a_hi, mdz + dq), (a_lo, mdz - dq))
+        )
+        model.held_grad = (g_hi - g_lo) / (2 * dq)
+        model.held_curv = (g_hi + g_lo - 2 * g0) / dq**2
+        model.evaluations += 2
+    return model
 
 
 def exact_system_drift(

@@ -205,16 +205,22 @@ def node_map(system: sepp.System, sup: Support) -> NodeMap:
     """
     g_hz = environment_grid_hz(sup.nodes_hz)
     gm = grid_map(system, 2 * math.pi * g_hz)
-    # interpolation P (grid x nodes): S_hz(g) = sum_n P[g, n] X_n; S_rad = S_hz / 2 pi
-    p = np.zeros((len(g_hz), len(sup.nodes_hz)))
+    from scipy import sparse
+
+    # interpolation P (grid x nodes): S_hz(g) = sum_n P[g, n] X_n; S_rad = S_hz / 2 pi. P has two
+    # entries a row (the grid point's two nodes): stored sparse, transposed (a dense P made the
+    # projection cost grid x nodes x 36 products, 6 s for an estimate's 400 nodes)
     x = sup.nodes_hz
-    i = np.clip(np.searchsorted(x, g_hz, side="right") - 1, 0, len(x) - 2)
+    n_g, n_n = len(g_hz), len(x)
+    i = np.clip(np.searchsorted(x, g_hz, side="right") - 1, 0, n_n - 2)
     t = (g_hz - x[i]) / (x[i + 1] - x[i])
-    p[np.arange(len(g_hz)), i] = 1 - t
-    p[np.arange(len(g_hz)), i + 1] += t
+    g_idx = np.arange(n_g)
+    pt = sparse.csr_matrix(
+        (np.concatenate([1 - t, t]), (np.concatenate([i, i + 1]), np.concatenate([g_idx, g_idx]))), shape=(n_n, n_g)
+    )
 
     def project(m: np.ndarray) -> np.ndarray:
-        return np.einsum("gn,gab->nab", p, m) / (2 * math.pi)
+        return (pt @ m.reshape(n_g, -1)).reshape(n_n, *m.shape[1:]) / (2 * math.pi)
 
     coef = {k: project(lin.m) for k, lin in gm.rows.items()}
     const = {k: lin.const for k, lin in gm.rows.items()}

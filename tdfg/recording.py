@@ -116,10 +116,9 @@ def write_recording(path: str | Path, rec: Recording) -> Path:
             f"rec: expected finite times (n,) and channels (n, 6), got {t.shape} and {x.shape} "
             "(read_recording could not read it back)"
         )
-    lines = [",".join(HEADER)]
-    for t, row in zip(rec.time_s, rec.channels):
-        lines.append(",".join([f"{t:.17g}"] + [f"{v:.17g}" for v in row]))
-    return files.write_text(path, "\n".join(lines) + "\n")
+    buf = io.StringIO()
+    np.savetxt(buf, np.column_stack([t, x]), fmt="%.17g", delimiter=",", header=",".join(HEADER), comments="")
+    return files.write_text(path, buf.getvalue())
 
 
 def read_recording(path: str | Path) -> Recording:
@@ -145,17 +144,9 @@ def read_recording(path: str | Path) -> Recording:
     """
     p = Path(path)
     text = tomlfile.read_text(p, "recording", EstimateError)  # checked first: a FIFO would block the read
-    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
-    if not rows or tuple(h.strip() for h in rows[0]) != HEADER:
-        raise EstimateError(f"recording: {p}: the header must be {','.join(HEADER)}")
-    short = [k for k, r in enumerate(rows[1:]) if len(r) != len(HEADER)]
-    if short:
-        k = short[0]
-        raise EstimateError(f"recording: {p}: data row {k + 1} has {len(rows[k + 1])} cells, not {len(HEADER)}")
-    try:
-        data = np.array([[float(c) for c in r] for r in rows[1:]])
-    except ValueError as exc:
-        raise EstimateError(f"recording: {p}: a cell is not a number ({exc})") from None
+    data = _fast_rows(text)
+    if data is None:  # not plain: the row-by-row reading below names what is wrong (or reads it)
+        data = _rows(text, p)
     if data.ndim != 2 or data.shape[1] != 7 or len(data) < 64:
         raise EstimateError(f"recording: {p}: need at least 64 rows of 7 numbers")
     if not np.all(np.isfinite(data)):
@@ -165,6 +156,34 @@ def read_recording(path: str | Path) -> Recording:
     if np.any(dt <= 0) or np.max(np.abs(dt - dt.mean())) > 1e-6 * dt.mean():
         raise EstimateError(f"recording: {p}: time_s must increase in uniform steps")
     return Recording(t, data[:, 1:], 1.0 / float(dt.mean()), str(p))
+
+
+def _fast_rows(text: str) -> np.ndarray | None:
+    """The data rows of a plain recording (the header, then rows of 7 plain numbers, comment lines
+    starting with ``#``) by numpy's parser, or None where anything else is in it (read by _rows)."""
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines or tuple(h.strip() for h in lines[0].split(",")) != HEADER or '"' in text:
+        return None
+    try:
+        data = np.loadtxt(lines[1:], delimiter=",", comments=None, ndmin=2, dtype=float)
+    except ValueError:
+        return None
+    return data if data.shape[1:] == (len(HEADER),) else None
+
+
+def _rows(text: str, p: Path) -> np.ndarray:
+    """The data rows, read row by row, each cell by float(): a refusal names the row or cell."""
+    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
+    if not rows or tuple(h.strip() for h in rows[0]) != HEADER:
+        raise EstimateError(f"recording: {p}: the header must be {','.join(HEADER)}")
+    short = [k for k, r in enumerate(rows[1:]) if len(r) != len(HEADER)]
+    if short:
+        k = short[0]
+        raise EstimateError(f"recording: {p}: data row {k + 1} has {len(rows[k + 1])} cells, not {len(HEADER)}")
+    try:
+        return np.array([[float(c) for c in r] for r in rows[1:]])
+    except ValueError as exc:
+        raise EstimateError(f"recording: {p}: a cell is not a number ({exc})") from None
 
 
 # --------------------------------------------------------------------------- Welch

@@ -144,6 +144,13 @@ def test_recording_csv_round_trip_and_refusals(tmp_path, synthetic):
     p = est_mod.write_recording(tmp_path / "rec.csv", short)
     back = est_mod.read_recording(p)
     assert np.array_equal(back.channels, short.channels) and back.sample_rate_hz == pytest.approx(5000.0)
+    # a file numpy's parser does not take (a quoted cell, a comment line) is read row by row, the same bits
+    lines = p.read_text().splitlines()
+    odd = tmp_path / "odd.csv"
+    odd.write_text(
+        "\n".join([lines[0], "# a comment", f'"{lines[1].split(",")[0]}",' + lines[1].split(",", 1)[1], *lines[2:]])
+    )
+    assert np.array_equal(est_mod.read_recording(odd).channels, short.channels)
     with pytest.raises(est_mod.EstimateError, match="segment"):
         est_mod.estimate(back, segment=10**6)
     bad = tmp_path / "bad.csv"

@@ -116,9 +116,12 @@ def write_recording(path: str | Path, rec: Recording) -> Path:
             f"rec: expected finite times (n,) and channels (n, 6), got {t.shape} and {x.shape} "
             "(read_recording could not read it back)"
         )
-    buf = io.StringIO()
-    np.savetxt(buf, np.column_stack([t, x]), fmt="%.17g", delimiter=",", header=",".join(HEADER), comments="")
-    return files.write_text(path, buf.getvalue())
+    data, row = np.column_stack([t, x]), ",".join(["%.17g"] * len(HEADER)) + "\n"
+    parts = [",".join(HEADER) + "\n"]
+    for k in range(0, len(data), 65536):  # one format per block of rows (a Python loop per row is 3 times slower)
+        block = data[k : k + 65536]
+        parts.append((row * len(block)) % tuple(block.ravel().tolist()))
+    return files.write_text(path, "".join(parts))
 
 
 def read_recording(path: str | Path) -> Recording:

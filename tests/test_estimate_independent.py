@@ -64,18 +64,22 @@ def generate(seed: int = 11) -> est_mod.Recording:
 
 
 @pytest.fixture(scope="module")
-def independent():
-    rec = generate()
-    return rec, est_mod.estimate(rec, segment=4096, max_frequency_hz=200.0)
+def recording():
+    return generate()
 
 
 @pytest.fixture(scope="module")
-def written(tmp_path_factory):
+def independent(recording):
+    return recording, est_mod.estimate(recording, segment=4096, max_frequency_hz=200.0)
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory, recording):
     """The recording as a CSV and `tdfg env estimate rec.csv -o est.toml` of it (the files' folder)."""
     from tdfg.cli import main
 
     d = tmp_path_factory.mktemp("independent")
-    p = est_mod.write_recording(d / "rec.csv", generate())
+    p = est_mod.write_recording(d / "rec.csv", recording)
     assert main(["env", "estimate", str(p), "-o", str(d / "est.toml"), "--segment", "4096", "--max-hz", "200"]) == 0
     return d
 
@@ -134,7 +138,7 @@ def _exact_environment(df_hz: float):
     return dataclasses.replace(floor, parts=parts)
 
 
-def test_env_estimate_toml_keeps_the_lines_for_sepp(written, independent):
+def test_env_estimate_toml_keeps_the_lines_for_sepp(written, independent, tmp_path):
     """`env estimate -o est.toml`: the sinusoids come back as [[peak]] lines, and sepp's asymmetry
     rows from it (lines=True, as `tdfg sepp` reads them) are within 1 % of the exact environment's;
     from the .csv (lines read as Gaussian) they are not. A suffix it cannot write, and a --max-hz
@@ -142,7 +146,7 @@ def test_env_estimate_toml_keeps_the_lines_for_sepp(written, independent):
     from tdfg import environment, sepp
     from tdfg import system as system_mod
 
-    p, out = written / "rec.csv", written / "est.toml"
+    out = written / "est.toml"
     assert (written / "est.floor.csv").is_file()
     env = environment.load_environment(str(out))
     assert [round(x, 2) for x in env.peaks_hz] == [17.3, 61.7]
@@ -154,24 +158,30 @@ def test_env_estimate_toml_keeps_the_lines_for_sepp(written, independent):
     # the same estimate as a CSD table (what -o est.csv writes: tests/test_estimate.py)
     gauss = sepp.predict_system_errors(sysd, independent[1].environment().spectrum(), lines=True)
     assert np.max(np.abs(gauss.sensor_drift_rad_s["torquer_asymmetry"] / want - 1)) > 0.02
-    # refused before computing, naming the option: a suffix, --max-hz, too many rows
+    # refused before computing, naming the option: a suffix, --max-hz, too many rows (on the
+    # recording's first 4096 samples: the options are refused whatever the data)
+    from tdfg import estimate_cli
+
+    part = est_mod.write_recording(tmp_path / "part.csv", est_mod.Recording(*_head(independent[0], 4096)))
     for bad, why in (
-        (["-o", str(written / "est.txt")], "suffix"),
+        (["-o", str(tmp_path / "est.txt")], "suffix"),
         (["-o", str(out), "--max-hz", "0"], "--max-hz"),
         (["-o", str(out), "--max-hz", "nan"], "--max-hz"),
         (["-o", str(out), "--max-hz", "-5"], "--max-hz"),
         (["-o", str(out), "--max-hz", "1e-3"], "max_frequency_hz"),
     ):
         with pytest.raises(Exception, match=why):
-            from tdfg import estimate_cli
+            estimate_cli.cmd_estimate(_args(part, bad))
 
-            estimate_cli.cmd_estimate(_args(p, bad))
+
+def _head(rec: est_mod.Recording, n: int) -> tuple:
+    return rec.time_s[:n], rec.channels[:n], rec.sample_rate_hz
 
 
 def _args(recording, extra):
     from tdfg.cli import build_parser
 
-    argv = ["env", "estimate", str(recording), "--segment", "4096", *extra]
+    argv = ["env", "estimate", str(recording), "--segment", "1024", *extra]
     return build_parser(argv).parse_args(argv)
 
 

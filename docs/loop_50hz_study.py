@@ -14,7 +14,8 @@ ch46c_table preset. Then, for the best members, both tables at once: whether any
 gives Table 5.2-2 with the 25 Hz loop and Table 5.2-3 with that member (a necessary condition
 that does not depend on which environment the 5.2-2 fit picked).
 
-Run: PYTHONPATH=. nice python docs/loop_50hz_study.py > out/loop_50hz.json  (about 2 minutes)
+Run: PYTHONPATH=. nice python docs/loop_50hz_study.py > out/loop_50hz.json  (about 5 minutes), then
+PYTHONPATH=. python docs/loop_50hz_study.py --tables out/loop_50hz.json: C-7's tables and figures.
 """
 
 from __future__ import annotations
@@ -40,6 +41,43 @@ HARMONICS = (1, 3, 6, 9, 12)  # the ch46c_table preset's support (docs/ch46c_tab
 #: a "~50 Hz" member: its closed-loop -3 dB bandwidth in this band (a lead network can push the
 #: -3 dB crossing of a peaking response to hundreds of Hz: such a member is no 50 Hz loop)
 BAND_3DB_HZ = (20.0, 80.0)
+
+
+def flipped_pseudo_coning_x(t3: cal.ErrorTable) -> cal.ErrorTable:
+    """Table 5.2-3 with its pseudo-coning x read with Table 5.2-2's sign, everything else kept:
+    the table's declaration that its asymmetry row is magnitudes (asymmetry_sign = "magnitude") too
+    (a table built afresh would be signed, and calibrate would leave out all three asymmetry entries
+    as of the opposite sign: the least misfit then drops to 0.444 over the entries left, a figure of
+    a different program)."""
+    return dataclasses.replace(
+        t3,
+        name="report_5_2_3_xflip",
+        entries=tuple(
+            dataclasses.replace(e, value=-e.value)
+            if e.label == "system.angular_acceleration_sensitivity.x" and e.value is not None
+            else e
+            for e in t3.entries
+        ),
+    )
+
+
+def joint(base, loop25, member_loop, t3) -> cal.Result:
+    """Table 5.2-2 with the 25 Hz loop and `t3` with the member, one environment and one k free in
+    [0.3, 4] on the rotor harmonics and the 0.2-100 Hz floor; refused if an entry was left out."""
+    sup = cal.support(tuple(ROTOR_HZ * k for k in HARMONICS), (0.2, 100.0, 30))
+    res = cal.calibrate(
+        [
+            cal.Problem(cal.load_table("report_5_2_2"), with_loop(base, loop25)),
+            cal.Problem(t3, with_loop(base, member_loop)),
+        ],
+        sup,
+        asymmetry_factor=(0.3, 4.0),
+    )
+    if res.opposite_sign:
+        raise RuntimeError(
+            f"joint fit left out {res.opposite_sign} (opposite sign): its misfit is not over every entry"
+        )
+    return res
 
 
 def with_loop(system: sepp.System, loop) -> sepp.System:
@@ -181,79 +219,135 @@ def main() -> dict:
             "refused": sum("refused" in m for m in members),
             "outside_band": len([m for m in members if "refused" not in m]) - len(ok),
             "members": len(members),
+            "members_in_band": ok,
+            # the cross coupling of the g_d = 1 members without lead-lag, by integral frequency
             "cross_coupling_by_integral": {
                 f"{m['integral_hz']:g}": [e["model"] for e in m["entries"] if "cross_coupling" in e["entry"]]
                 for m in ok
-                if m["damping_gain"] == ok[0]["damping_gain"] and m["lead"] is None
+                if m["damping_gain"] == 1.0 and m["lead"] is None
             },
         }
         # both tables at once: is there any environment for Table 5.2-2 with the 25 Hz loop and
         # Table 5.2-3 with this member (one torquer, one k)? A necessary condition, whatever the fit
-        joint = []
-        sup = cal.support(tuple(ROTOR_HZ * k for k in HARMONICS), (0.2, 100.0, 30))
-        for m in (ok[:3] + [p for p in ok if p["integral_hz"] == 0 and p["lead"] is None][:2])[:4]:
-            lp = loopfamily.compensated(
-                m["design_hz"],
-                g,
-                m["damping_gain"],
-                integral_hz=m["integral_hz"],
-                lead_zero_hz=None if m["lead"] is None else m["lead"][0],
-                lead_pole_hz=None if m["lead"] is None else m["lead"][1],
-            )
-            res = cal.calibrate(
-                [
-                    cal.Problem(cal.load_table("report_5_2_2"), with_loop(base, loop25)),
-                    cal.Problem(t3, with_loop(base, lp)),
-                ],
-                sup,
-                asymmetry_factor=(0.3, 4.0),
-            )
-            joint.append(
-                {"member": m["name"], "feasible": res.feasible, "misfit": res.misfit, "resisting": res.resisting[:5]}
-            )
-            print(reading, "joint", joint[-1], file=sys.stderr)
-        out[reading]["joint"] = joint
+        chosen = list({m["name"]: m for m in ok[:3] + plain[:1]}.values())
+        out[reading]["joint"] = [_joint_row(base, loop25, g, m, t3, reading, "joint") for m in chosen]
         # the same with Table 5.2-3's pseudo-coning x read with Table 5.2-2's sign
-        flip = cal.ErrorTable(
-            "report_5_2_3_xflip",
-            tuple(
-                cal.Entry(e.block, e.mechanism, e.axis, -e.value, e.tolerance)
-                if e.label == "system.angular_acceleration_sensitivity.x" and e.value is not None
-                else e
-                for e in t3.entries
-            ),
-        )
-        joint_flip = []
-        for m in ok[:2]:
-            lp = loopfamily.compensated(
-                m["design_hz"],
-                g,
-                m["damping_gain"],
-                integral_hz=m["integral_hz"],
-                lead_zero_hz=None if m["lead"] is None else m["lead"][0],
-                lead_pole_hz=None if m["lead"] is None else m["lead"][1],
-            )
-            res = cal.calibrate(
-                [
-                    cal.Problem(cal.load_table("report_5_2_2"), with_loop(base, loop25)),
-                    cal.Problem(flip, with_loop(base, lp)),
-                ],
-                sup,
-                asymmetry_factor=(0.3, 4.0),
-            )
-            joint_flip.append(
-                {
-                    "member": m["name"],
-                    "feasible": res.feasible,
-                    "hard_met": res.hard_met,
-                    "misfit": res.misfit,
-                    "resisting": res.resisting[:5],
-                }
-            )
-            print(reading, "joint flipped", joint_flip[-1], file=sys.stderr)
-        out[reading]["joint_flipped"] = joint_flip
+        flip = flipped_pseudo_coning_x(t3)
+        chosen = list({m["name"]: m for m in ok[:2] + plain[:1]}.values())
+        out[reading]["joint_flipped"] = [_joint_row(base, loop25, g, m, flip, reading, "joint flipped") for m in chosen]
     return out
 
 
+def member_loop(g, m: dict):
+    """The loop of a member row (design Hz, damping gain, integral Hz, lead zero / pole Hz)."""
+    ll = m["lead"]
+    return loopfamily.compensated(
+        m["design_hz"],
+        g,
+        m["damping_gain"],
+        integral_hz=m["integral_hz"],
+        lead_zero_hz=None if ll is None else ll[0],
+        lead_pole_hz=None if ll is None else ll[1],
+    )
+
+
+def _joint_row(base, loop25, g, m: dict, t3, reading: str, what: str) -> dict:
+    res = joint(base, loop25, member_loop(g, m), t3)
+    row = {
+        "member": m["name"],
+        "feasible": res.feasible,
+        "hard_met": res.hard_met,
+        "misfit": res.misfit,
+        "asymmetry_factor": res.asymmetry_factor,
+        "resisting": res.resisting[:5],
+    }
+    print(reading, what, row, file=sys.stderr)
+    return row
+
+
+READINGS = {"design": "design", "minus3db": "−3 dB"}
+#: the rows of C-7's per-entry table: Table 5.2-3's entries by mechanism, x / y / z
+ENTRY_ROWS = (
+    ("anisoinertia", "sensor.anisoinertia"),
+    ("cross coupling", "sensor.cross_coupling"),
+    ("asymmetry", "sensor.torquer_asymmetry"),
+    ("pseudo-coning", "system.angular_acceleration_sensitivity"),
+    ("undetected coning", "system.undetected_coning"),
+    ("pseudo-sculling (µg)", "accel.angular_acceleration_sensitivity"),
+    ("undetected sculling (µg)", "accel.undetected_sculling"),
+)
+
+
+def _cell(x: float) -> str:
+    return "—" if x is None else f"{x:.2g}".replace("-", "−")
+
+
+def _member_row(reading: str, m: dict, label: str) -> str:
+    ll = "—" if m["lead"] is None else "/".join(f"{v:g}" for v in m["lead"])
+    pi = "—" if not m["integral_hz"] else f"{m['integral_hz']:g}"
+    mf = m["misfit"]
+    return (
+        f"| {READINGS[reading]} | {label} | {m['design_hz']:.4g} | {m['damping_gain']:g} | {pi} | {ll} | "
+        f"{m['minus3db_hz']:.1f} | {m['least_damping']:.3g} | {mf['within']} of {mf['n']} | "
+        f"{mf['max']:.3g} | {mf['rms']:.3g} |"
+    )
+
+
+def tables(out: dict) -> str:
+    """C-7's two tables and the figures of its paragraphs, from main()'s output."""
+    lines = [
+        "| reading | member | design Hz | g_d | integral Hz | lead-lag Hz | −3 dB Hz | least damping "
+        "| entries within precision | max excess | rms excess |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    cols = []
+    for reading, r in out.items():
+        ok = r["members_in_band"]
+        preset = [m for m in ok if m["name"] == "bw50_g3"]
+        if preset:
+            lines.append(_member_row(reading, preset[0], "`50hz` preset (bw50_g3)"))
+        for i, m in enumerate(ok[:3]):
+            lines.append(_member_row(reading, m, m["name"] + (" (best)" if i == 0 else "")))
+        plain = r["best_uncompensated"][0]
+        if plain["name"] not in [m["name"] for m in ok[:3]]:
+            lines.append(_member_row(reading, plain, plain["name"] + " (best uncompensated)"))
+        cols += [(reading, ok[0])] + ([(reading, plain)] if plain is not ok[0] else []) + [(reading, m) for m in preset]
+    lines += [
+        "",
+        "| reading | members | refused by the pole check | outside 20–80 Hz | k (5.2-2 fit) |",
+        "|---|---|---|---|---|",
+    ]
+    for reading, r in out.items():
+        lines.append(
+            f"| {READINGS[reading]} | {r['members']} | {r['refused']} | {r['outside_band']} | "
+            f"{r['asymmetry_factor']:.4f} |"
+        )
+    head = " | ".join(f"{m['name']} ({READINGS[rd]})" for rd, m in cols)
+    lines += ["", f"| entry | report | {head} |", "|---" * (2 + len(cols)) + "|"]
+    for title, prefix in ENTRY_ROWS:
+
+        def by_axis(m, key, prefix=prefix):
+            return [next(e[key] for e in m["entries"] if e["entry"] == f"{prefix}.{ax}") for ax in "xyz"]
+
+        report = " / ".join(_cell(v) for v in by_axis(cols[0][1], "printed"))
+        vals = [" / ".join(_cell(v) for v in by_axis(m, "model")) for _, m in cols]
+        lines.append(f"| {title} x / y / z | {report} | " + " | ".join(vals) + " |")
+    lines.append("")
+    for reading, r in out.items():
+        for what in ("joint", "joint_flipped"):
+            for j in r[what]:
+                res = ", ".join(f"{lab} {w:.2f}" for lab, w in j["resisting"][:3])
+                lines.append(
+                    f"{READINGS[reading]} {what.replace('_', ' ')} {j['member']}: least misfit {j['misfit']:.3f}, "
+                    f"k {j['asymmetry_factor']:.3f}; resisting {res}"
+                )
+        cc = ", ".join(f"{pi}: {v[0]:.3f}" for pi, v in r["cross_coupling_by_integral"].items())
+        lines.append(f"{READINGS[reading]} cross coupling x (g_d = 1, no lead-lag) by integral Hz: {cc}")
+    return "\n".join(lines)
+
+
 if __name__ == "__main__":
-    print(json.dumps(main(), indent=1, default=str))
+    if sys.argv[1:2] == ["--tables"]:  # C-7's tables from a saved run
+        print(tables(json.loads(open(sys.argv[2]).read())))
+    else:
+        print(json.dumps(main(), indent=1, default=str))

@@ -159,12 +159,18 @@ def test_recording_csv_round_trip_and_refusals(tmp_path, synthetic):
         est_mod.read_recording(bad)
 
 
-def test_cli_env_estimate_writes_a_loadable_environment(tmp_path, synthetic):
-    from tdfg.cli import main
-
+@pytest.fixture(scope="module")
+def part_written(synthetic, tmp_path_factory):
+    """The synthetic recording's first 10 s as a recording CSV: (the recording, its path)."""
     _, rec, _ = synthetic
     part = est_mod.Recording(rec.time_s[:50000], rec.channels[:50000], rec.sample_rate_hz)
-    p = est_mod.write_recording(tmp_path / "rec.csv", part)
+    return part, est_mod.write_recording(tmp_path_factory.mktemp("part") / "rec.csv", part)
+
+
+def test_cli_env_estimate_writes_a_loadable_environment(tmp_path, part_written):
+    from tdfg.cli import main
+
+    part, p = part_written
     out = tmp_path / "env.csv"
     assert main(["env", "estimate", str(p), "-o", str(out), "--segment", "4096", "--max-hz", "100"]) == 0
     env = environment.load_environment(str(out))
@@ -172,7 +178,7 @@ def test_cli_env_estimate_writes_a_loadable_environment(tmp_path, synthetic):
     assert main(["env", "estimate", str(p)]) == 2
 
 
-def test_cli_env_estimate_confidence_writes_bounds_and_each_row_s_sd(tmp_path, synthetic, capsys):
+def test_cli_env_estimate_confidence_writes_bounds_and_each_row_s_sd(tmp_path, part_written, capsys):
     """--confidence 0.9: the bounds file holds the estimate's own bounds at 0.9 (chi-square of nu,
     recomputed here), and each SEPP row's value is sepp's from the environment written."""
     import json
@@ -181,9 +187,7 @@ def test_cli_env_estimate_confidence_writes_bounds_and_each_row_s_sd(tmp_path, s
 
     from tdfg.cli import main
 
-    _, rec, _ = synthetic
-    part = est_mod.Recording(rec.time_s[:50000], rec.channels[:50000], rec.sample_rate_hz)
-    p = est_mod.write_recording(tmp_path / "rec.csv", part)
+    _, p = part_written
     out = tmp_path / "env.csv"
     argv = ["env", "estimate", str(p), "-o", str(out), "--segment", "4096", "--max-hz", "100", "--confidence", "0.9"]
     assert main([*argv, "--json"]) == 0

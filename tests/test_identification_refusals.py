@@ -114,8 +114,8 @@ def test_calibrate_a_failed_solver_is_retried_with_scs_then_refused_naming_entri
     from tdfg.calibrate import program
 
     cal, sysd, sup = small
-    sup = cal.support((13.2,), None)  # one free node: SCS is slow on more
-    table = cal.table_from_dict({"name": "t", "sensor": {"cross_coupling": ["0.010", "-", "-"]}})
+    sup = cal.support((13.2,), None)  # one free node: SCS is slow on more (and on dashes: 2 s, here 0.1 s)
+    table = cal.table_from_dict({"name": "t", "sensor": {"cross_coupling": ["0.010", "0.010", "0.010"]}})
     res = cal.calibrate([cal.Problem(table, sysd)], sup, solver="NOT_A_SOLVER")
     assert res.solver == "SCS" and res.feasible
     monkeypatch.setattr(program, "FALLBACK_SOLVER", "ALSO_NOT_A_SOLVER")

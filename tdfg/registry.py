@@ -44,7 +44,7 @@ MAX_GIMBALS = 32
 #: How a yield population is drawn (tdfg.tolerance).
 SAMPLINGS = ("random", "sobol")
 #: Stage 2's plausibility objectives of tdfg calibrate (tdfg.calibrate.program).
-CALIBRATE_OBJECTIVES = ("power", "harmonics", "acceleration", "k_low", "k_high")
+CALIBRATE_OBJECTIVES = ("power", "harmonics", "acceleration", "k_low", "k_high", "misfit")
 
 
 def listed(names: tuple[str, ...] | list[str]) -> str:

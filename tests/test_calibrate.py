@@ -169,11 +169,14 @@ def test_the_ch46c_table_preset_reproduces_table_5_2_2_with_its_system():
 
 def test_table_5_2_2_in_the_project_s_mounting_is_infeasible_and_pseudo_coning_z_resists():
     """docs/system.md C-5: the printed table, the 25 Hz loop, sdg1's mounting, the project's
-    asymmetry convention, the 22 harmonics of 4.4 Hz with 30 floor nodes to 100 Hz: least misfit 1.210."""
+    asymmetry convention, the 22 harmonics of 4.4 Hz with 30 floor nodes to 100 Hz: least misfit 1.210
+    (stage 1 alone, objective `misfit`: C-5's figure is the same with the `power` objective, whose
+    stage 2 moves neither the misfit nor its certificate)."""
     pytest.importorskip("cvxpy")
     sysd = system_mod.load_system("sdg1", loop_override="25hz")
     sup = cal.support(tuple(4.4 * k for k in range(1, 23)), (0.2, 100.0, 30))
-    res = cal.calibrate([cal.Problem(cal.load_table("report_5_2_2"), sysd)], sup)
+    res = cal.calibrate([cal.Problem(cal.load_table("report_5_2_2"), sysd)], sup, objective="misfit")
+    assert res.objective_value == res.misfit
     assert not res.feasible
     assert res.misfit == pytest.approx(1.210, abs=0.002)
     assert res.resisting[0][0] == "system.angular_acceleration_sensitivity.z" and res.resisting[0][1] > 0.9

@@ -82,7 +82,8 @@ class Result:
     objective : str
         stage 2's plausibility objective (OBJECTIVES)
     objective_value : float
-        its value at the optimum, dimensionless (variances over the reference scales)
+        its value at the optimum, dimensionless (variances over the reference scales; t* for
+        ``misfit``)
     solver : str
         the cvxpy solver used (FALLBACK_SOLVER where the one asked for failed)
     support : str
@@ -206,7 +207,9 @@ def calibrate(
         and FORCE_SCALE_M_S2^2), ``harmonics`` the same with the power off the line nodes counted
         OFF_HARMONIC_PENALTY times, ``acceleration`` the rate block weighted by (f / 10 Hz)^2
         (angular acceleration) and the forces as in ``power``; ``k_low`` / ``k_high`` (with a range
-        of `asymmetry_factor`) the least / largest k at the least misfit
+        of `asymmetry_factor`) the least / largest k at the least misfit; ``misfit`` no stage 2
+        (the least misfit and its certificate alone, in half the time: the environment is stage 1's
+        point, not the most plausible one)
     asymmetry_factor : float or tuple of (float, float)
         k, the model's torquer-asymmetry drift over the project's (a/2) sqrt(2/pi) sigma_M / H_c
         (dimensionless, positive); a (lo, hi) pair, 0 < lo < hi, leaves k free in that range, the
@@ -267,10 +270,12 @@ def calibrate(
         return res
     t_star = float(prog.t.value)
     resisting = _resisting(tagged)  # stage 1's duals, before stage 2 solves the same constraints
-    # stage 2: the plausible environment at that misfit
-    slack = 1e-4 * t_star + 1e-7
-    stage2 = cp.Problem(cp.Minimize(_plausibility(prog, sup, objective)), cons + [prog.t <= t_star + slack])
-    status2, used2 = _solve(stage2, used, _suspects(problems))
+    status2, used2, value = status, used, t_star  # objective `misfit`: stage 1's point, no stage 2
+    if objective != "misfit":  # stage 2: the plausible environment at that misfit
+        slack = 1e-4 * t_star + 1e-7
+        stage2 = cp.Problem(cp.Minimize(_plausibility(prog, sup, objective)), cons + [prog.t <= t_star + slack])
+        status2, used2 = _solve(stage2, used, _suspects(problems))
+        value = float(stage2.value)
     x = _node_csds(prog, sup)
     k_val = float(asymmetry_factor) if prog.u is None else 1 / math.sqrt(max(float(prog.u.value), 1e-300))  # type: ignore[arg-type]
     return Result(
@@ -283,7 +288,7 @@ def calibrate(
         csd_hz=x,
         asymmetry_factor=k_val,
         objective=objective,
-        objective_value=float(stage2.value),
+        objective_value=value,
         solver=used if used == used2 else f"{used}, {used2}",
         support=sup.describe(),
         levels=levels(sup.nodes_hz, x, sup.harmonic),

@@ -61,9 +61,15 @@ def flipped_pseudo_coning_x(t3: cal.ErrorTable) -> cal.ErrorTable:
     )
 
 
+#: k in the joint fits: wide enough never to bind (with k capped at 4, as in the 5.2-2 fit, the
+#: least misfit of most members sat on the cap, and some above the vanishing environment's)
+JOINT_K_RANGE = (0.1, 1000.0)
+
+
 def joint(base, loop25, member_loop, t3) -> cal.Result:
     """Table 5.2-2 with the 25 Hz loop and `t3` with the member, one environment and one k free in
-    [0.3, 4] on the rotor harmonics and the 0.2-100 Hz floor; refused if an entry was left out."""
+    JOINT_K_RANGE on the rotor harmonics and the 0.2-100 Hz floor, stage 1 alone (the least misfit
+    and its certificate); refused if an entry was left out or k sits on the range's edge."""
     sup = cal.support(tuple(ROTOR_HZ * k for k in HARMONICS), (0.2, 100.0, 30))
     res = cal.calibrate(
         [
@@ -71,13 +77,27 @@ def joint(base, loop25, member_loop, t3) -> cal.Result:
             cal.Problem(t3, with_loop(base, member_loop)),
         ],
         sup,
-        asymmetry_factor=(0.3, 4.0),
+        asymmetry_factor=JOINT_K_RANGE,
+        objective="misfit",
     )
+    if not JOINT_K_RANGE[0] * 1.001 < res.asymmetry_factor < JOINT_K_RANGE[1] / 1.001:
+        raise RuntimeError(f"joint fit: k = {res.asymmetry_factor} on the edge of {JOINT_K_RANGE}")
     if res.opposite_sign:
         raise RuntimeError(
             f"joint fit left out {res.opposite_sign} (opposite sign): its misfit is not over every entry"
         )
     return res
+
+
+def vanishing_misfit(tables: list[cal.ErrorTable]) -> float:
+    """The misfit of an environment that makes every linear row vanish (k -> infinity keeps the
+    asymmetry rows): the largest (|printed| - tolerance) / |printed| over the printed linear entries."""
+    return max(
+        (abs(e.value) - e.tolerance) / abs(e.value)
+        for t in tables
+        for e in t.entries
+        if e.value is not None and e.mechanism != cal.ASYMMETRY and abs(e.value) > e.tolerance
+    )
 
 
 def with_loop(system: sepp.System, loop) -> sepp.System:
@@ -216,10 +236,11 @@ def main() -> dict:
             "table_5_2_2_check": summary(misfit(rows25, cal.load_table("report_5_2_2"))),
             "best": ok[:5],
             "best_uncompensated": plain[:3],
+            "preset_50hz": [m for m in ok if m["name"] == "bw50_g3"],
             "refused": sum("refused" in m for m in members),
             "outside_band": len([m for m in members if "refused" not in m]) - len(ok),
             "members": len(members),
-            "members_in_band": ok,
+            "members_in_band": [{k_: v for k_, v in m.items() if k_ != "entries"} for m in ok],
             # the cross coupling of the g_d = 1 members without lead-lag, by integral frequency
             "cross_coupling_by_integral": {
                 f"{m['integral_hz']:g}": [e["model"] for e in m["entries"] if "cross_coupling" in e["entry"]]
@@ -235,6 +256,11 @@ def main() -> dict:
         flip = flipped_pseudo_coning_x(t3)
         chosen = list({m["name"]: m for m in ok[:2] + plain[:1]}.values())
         out[reading]["joint_flipped"] = [_joint_row(base, loop25, g, m, flip, reading, "joint flipped") for m in chosen]
+    tables_ = [cal.load_table("report_5_2_2"), t3]
+    out["vanishing_misfit"] = {
+        "joint": vanishing_misfit(tables_),
+        "joint_flipped": vanishing_misfit(tables_[:1] + [flip]),
+    }
     return out
 
 
@@ -301,9 +327,10 @@ def tables(out: dict) -> str:
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     cols = []
-    for reading, r in out.items():
-        ok = r["members_in_band"]
-        preset = [m for m in ok if m["name"] == "bw50_g3"]
+    readings = {k: v for k, v in out.items() if k in READINGS}
+    for reading, r in readings.items():
+        ok = r["best"]
+        preset = r["preset_50hz"]
         if preset:
             lines.append(_member_row(reading, preset[0], "`50hz` preset (bw50_g3)"))
         for i, m in enumerate(ok[:3]):
@@ -311,13 +338,17 @@ def tables(out: dict) -> str:
         plain = r["best_uncompensated"][0]
         if plain["name"] not in [m["name"] for m in ok[:3]]:
             lines.append(_member_row(reading, plain, plain["name"] + " (best uncompensated)"))
-        cols += [(reading, ok[0])] + ([(reading, plain)] if plain is not ok[0] else []) + [(reading, m) for m in preset]
+        cols += (
+            [(reading, ok[0])]
+            + ([(reading, plain)] if plain["name"] != ok[0]["name"] else [])
+            + [(reading, m) for m in preset]
+        )
     lines += [
         "",
         "| reading | members | refused by the pole check | outside 20–80 Hz | k (5.2-2 fit) |",
         "|---|---|---|---|---|",
     ]
-    for reading, r in out.items():
+    for reading, r in readings.items():
         lines.append(
             f"| {READINGS[reading]} | {r['members']} | {r['refused']} | {r['outside_band']} | "
             f"{r['asymmetry_factor']:.4f} |"
@@ -333,7 +364,9 @@ def tables(out: dict) -> str:
         vals = [" / ".join(_cell(v) for v in by_axis(m, "model")) for _, m in cols]
         lines.append(f"| {title} x / y / z | {report} | " + " | ".join(vals) + " |")
     lines.append("")
-    for reading, r in out.items():
+    vanish = out["vanishing_misfit"]
+    lines.append(f"vanishing environment: {vanish['joint']:.4f} (joint), {vanish['joint_flipped']:.4f} (flipped)")
+    for reading, r in readings.items():
         for what in ("joint", "joint_flipped"):
             for j in r[what]:
                 res = ", ".join(f"{lab} {w:.2f}" for lab, w in j["resisting"][:3])
@@ -341,7 +374,8 @@ def tables(out: dict) -> str:
                     f"{READINGS[reading]} {what.replace('_', ' ')} {j['member']}: least misfit {j['misfit']:.3f}, "
                     f"k {j['asymmetry_factor']:.3f}; resisting {res}"
                 )
-        cc = ", ".join(f"{pi}: {v[0]:.3f}" for pi, v in r["cross_coupling_by_integral"].items())
+        by_pi = sorted(r["cross_coupling_by_integral"].items(), key=lambda kv: float(kv[0]))
+        cc = ", ".join(f"{pi}: {v[0]:.3f}" for pi, v in by_pi)
         lines.append(f"{READINGS[reading]} cross coupling x (g_d = 1, no lead-lag) by integral Hz: {cc}")
     return "\n".join(lines)
 
@@ -350,4 +384,4 @@ if __name__ == "__main__":
     if sys.argv[1:2] == ["--tables"]:  # C-7's tables from a saved run
         print(tables(json.loads(open(sys.argv[2]).read())))
     else:
-        print(json.dumps(main(), indent=1, default=str))
+        print(json.dumps(main(), indent=0, default=str))

@@ -653,7 +653,7 @@ def test_trade_md_loop_family_figures_are_current():
     m50_1 = lf.loop_family_member(50.0, g, 1.0)
     system_md = _text("docs/system.md")
     bw50_1 = loopfamily.closed_loop_bandwidth_hz(g, m50_1)
-    row = f"| design | bw50_g1 (best) | 50 | 1 | — | — | {bw50_1:.1f} | {m['m50_1']:.3f} |"
+    row = f"| design | bw50_g1 | 50 | 1 | — | — | {bw50_1:.1f} | {m['m50_1']:.3f} |"
     assert row in system_md, row
     row = f"| design | `50hz` preset (bw50_g3) | 50 | 3 | — | — | {bw50:.1f} | {_damping(50.0):.2f} |"
     assert row in system_md, row

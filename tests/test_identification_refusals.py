@@ -102,12 +102,15 @@ def test_calibrate_an_asymmetry_of_the_sign_the_system_cannot_give_is_not_feasib
     table = cal.table_from_dict(__import__("tomllib").loads(f"name = 'neg'\n[sensor]\ntorquer_asymmetry = {cells}\n"))
     res = cal.calibrate([cal.Problem(table, sysd)], sup)
     assert not res.feasible and res.opposite_sign == ["sensor.torquer_asymmetry.y"]
+    # the misfit counts the entry left out: its row at best 0, an excess of (5.000 - 0.0005) / 5.000
+    # (it read 0.0000 over the other two, the trap of a figure that looks like a fit)
+    assert res.misfit == pytest.approx(0.9999, abs=1e-12)
     fitted = {f["entry"]: f["model"] for f in res.fitted}
     for ax in "xz":
         assert fitted[f"sensor.torquer_asymmetry.{ax}"] == pytest.approx(
             -5.0, abs=6e-4
         )  # the printed sign, within its 0.0005
-    assert "opposite sign" in cal.format_result(res)
+    assert "opposite sign" in cal.format_result(res) and "least misfit at least 0.9999" in cal.format_result(res)
 
 
 def test_calibrate_a_failed_solver_is_retried_with_scs_then_refused_naming_entries(small, monkeypatch):

@@ -94,7 +94,7 @@ def format_result(res: Result) -> str:
         (
             "FEASIBLE: every entry within its printed precision"
             if res.feasible
-            else f"INFEASIBLE: least misfit "
+            else f"INFEASIBLE: least misfit {'at least ' if res.opposite_sign else ''}"
             f"{res.misfit:.4f} (largest excess over the tolerance, relative to the printed value)"
             + ("; entries of the opposite sign below" if res.opposite_sign else "")
         ),

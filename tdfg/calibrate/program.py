@@ -59,7 +59,10 @@ class Result:
         every entry within its tolerance (misfit 0, to 1e-6)
     misfit : float
         t*, the smallest achievable largest excess ``|model - printed| - tolerance``, relative
-        to ``|printed|`` (to the dash bound for a dash), dimensionless
+        to ``|printed|`` (to the dash bound for a dash), dimensionless; where asymmetry entries of
+        the opposite sign were left out (`opposite_sign`), the larger of t* over the others and
+        their own least excess ``(|printed| - tolerance) / |printed|`` (their row at best zero): a
+        lower bound of the table's least misfit
     resisting : list of (str, float)
         the entries whose bounds bind at that optimum with their shares of the dual weight,
         largest first, summing to 1: the certificate that no environment on the support does
@@ -280,7 +283,7 @@ def calibrate(
     k_val = float(asymmetry_factor) if prog.u is None else 1 / math.sqrt(max(float(prog.u.value), 1e-300))  # type: ignore[arg-type]
     return Result(
         feasible=t_star <= 1e-6 and not rows.opposite,
-        misfit=t_star,
+        misfit=max([t_star, *rows.opposite_excess]),  # with entries left out, a lower bound
         resisting=resisting if t_star > 1e-6 else [],
         fitted=_fitted(problems, maps, rows.entry_of, x, k_val),
         structural=rows.structural,
@@ -359,6 +362,7 @@ class _Rows:
     entry_of: list[tuple[int, Entry, float, float]] = field(default_factory=list)
     structural: list[str] = field(default_factory=list)
     opposite: list[str] = field(default_factory=list)  # asymmetry entries of the sign the model cannot give
+    opposite_excess: list[float] = field(default_factory=list)  # their least excess: the model row at best 0
 
 
 def _entry_rows(
@@ -399,6 +403,7 @@ def _add_entry(
         rows.entry_of.append((pi, e, s_r, target))
         if mag < -e.tolerance:  # the opposite sign, beyond its precision: no environment gives it
             rows.opposite.append(label)
+            rows.opposite_excess.append((abs(target) - e.tolerance) / s_r)
             return
         rows.asym.append((label, prog.row(nm.variance[e.axis], g * g), mag, e.tolerance, s_r, is_hard))
         return

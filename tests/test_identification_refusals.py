@@ -165,3 +165,29 @@ def test_calibrate_a_held_out_table_to_its_printed_digits_with_half_the_toleranc
         fits = [(printed[x["entry"]], x["model"]) for x in res.fitted if x["entry"] in printed]
         counts.append(sum(abs(round(v / (2 * e.tolerance)) * 2 * e.tolerance - e.value) < 1e-9 for e, v in fits))
     assert counts == [4, 19] and len(fits) == 19
+
+
+def test_calibrate_a_level_bound_of_the_user_s_names_the_entry_that_needs_more(tmp_path, capsys):
+    """Table 5.2-2 with undetected sculling x at -500 ug: feasible within the reader's limits (at
+    about 2 g rms, no vehicle's cabin), not within --max-force-rms 0.5 g, and the entry that needs
+    the force resists most. The options' units, against factors written here: deg/s -> rad/s
+    pi/180, g -> m/s^2 9.80665."""
+    pytest.importorskip("cvxpy")
+    from importlib import resources
+
+    from tdfg.calibrate import cli as cal_cli
+    from tdfg.cli import build_parser
+
+    text = resources.files("tdfg.presets").joinpath("table_report_5_2_2.toml").read_text()
+    (tmp_path / "t.toml").write_text(text.replace('undetected_sculling = ["-15.5"', 'undetected_sculling = ["-500.0"'))
+    argv = ["calibrate", str(tmp_path / "t.toml"), "--system", "sdg1_table", "--asymmetry-factor", "0.3:4"]
+    argv += ["--rotor-hz", "4.4", "--harmonics", "1,3", "--broadband", "2:60:4", "--objective", "misfit", "--json"]
+    assert main([*argv, "--max-force-rms", "0.5"]) == 0
+    res = __import__("json").loads(capsys.readouterr().out)
+    assert not res["feasible"] and res["resisting"][0]["entry"] == "accel.undetected_sculling.x"
+    assert res["resisting"][0]["weight"] > 0.8
+    args = build_parser(argv).parse_args([*argv, "--max-rate-rms", "2", "--max-force-rms", "0.5"])
+    assert cal_cli._max_rms(args) == pytest.approx((2 * 0.017453292519943295, 0.5 * 9.80665), rel=1e-15)
+    for bad in (["--max-force-rms", "0"], ["--max-rate-rms", "nan"]):
+        assert main([*argv, *bad]) == 2
+        assert bad[0] in capsys.readouterr().err

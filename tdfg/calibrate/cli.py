@@ -89,10 +89,42 @@ def add_parser(sub) -> None:
         help="every tolerance times F (0 < F <= 1; 0.5 fits inside the printed digits, so each entry rounds to them)",
     )
     c.add_argument(
+        "--max-rate-rms",
+        type=float,
+        default=None,
+        metavar="DEG_S",
+        help="hold every rate channel's rms at or below this, deg/s (a vehicle's levels; default the reader's limit)",
+    )
+    c.add_argument(
+        "--max-force-rms",
+        type=float,
+        default=None,
+        metavar="G",
+        help="hold every specific-force channel's rms at or below this, g (default the reader's limit)",
+    )
+    c.add_argument(
         "-o", "--output", default=None, help="write the environment: .toml (lines as [[peak]], floor beside) or .csv"
     )
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=cmd_calibrate)
+
+
+def _max_rms(args) -> tuple[float, float] | None:
+    """--max-rate-rms (deg/s) and --max-force-rms (g) in SI, the reader's limit for the one not given."""
+    from tdfg.calibrate.table import CalibrateError
+    from tdfg.environment import MAX_FORCE_RMS_M_S2, MAX_RATE_RMS_RAD_S
+    from tdfg.units import STANDARD_GRAVITY_M_S2
+
+    rate, force = args.max_rate_rms, args.max_force_rms
+    if rate is None and force is None:
+        return None
+    for key, v in (("--max-rate-rms", rate), ("--max-force-rms", force)):
+        if v is not None and not (math.isfinite(v) and v > 0):
+            raise CalibrateError(f"{key}: a positive rms level, got {v!r}")
+    return (
+        MAX_RATE_RMS_RAD_S if rate is None else math.radians(rate),
+        MAX_FORCE_RMS_M_S2 if force is None else force * STANDARD_GRAVITY_M_S2,
+    )
 
 
 def cmd_calibrate(args) -> int:
@@ -128,7 +160,12 @@ def cmd_calibrate(args) -> int:
     sup = support(harm, bb, args.line_width)
     k = _asymmetry_factor(args.asymmetry_factor)
     res = calibrate(
-        probs, sup, objective=args.objective, asymmetry_factor=k, hard=() if args.soft_asymmetry else (ASYMMETRY,)
+        probs,
+        sup,
+        objective=args.objective,
+        asymmetry_factor=k,
+        hard=() if args.soft_asymmetry else (ASYMMETRY,),
+        max_rms=_max_rms(args),
     )
     if args.output is not None:
         note = (

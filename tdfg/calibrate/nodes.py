@@ -271,3 +271,17 @@ def levels(nodes_hz: np.ndarray, x: np.ndarray, harmonic: np.ndarray | None = No
         tr = np.real(np.einsum("nii->n", x[:, :3, :3])) * w
         out["rate_variance_share_on_lines"] = float(np.sum(tr[harmonic]) / max(np.sum(tr), 1e-300))
     return out
+
+
+def _rms_bounds(max_rms: tuple[float, float] | None) -> tuple[float, float]:
+    """calibrate's rms bounds (rate rad/s, force m/s^2): the reader's limits, or the user's within them."""
+    limits = (env_mod.MAX_RATE_RMS_RAD_S, env_mod.MAX_FORCE_RMS_M_S2)
+    if max_rms is None:
+        return limits
+    ok = isinstance(max_rms, tuple) and len(max_rms) == 2
+    if not ok or not all(isinstance(v, (int, float)) and 0 < v <= lim for v, lim in zip(max_rms, limits)):
+        raise CalibrateError(
+            f"max_rms: (rate rad/s, specific force m/s^2), each positive and within the environment reader's "
+            f"limits {limits[0]:g} rad/s, {limits[1]:g} m/s^2, got {max_rms!r}"
+        )
+    return float(max_rms[0]), float(max_rms[1])

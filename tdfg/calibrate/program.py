@@ -19,7 +19,7 @@ import numpy as np
 
 from tdfg import environment as env_mod
 from tdfg import registry, sepp
-from tdfg.calibrate.nodes import NodeMap, Support, evaluate, levels, node_map
+from tdfg.calibrate.nodes import NodeMap, Support, _rms_bounds, evaluate, levels, node_map
 from tdfg.calibrate.table import ASYMMETRY, BLOCK_SCALE, CalibrateError, Entry, ErrorTable
 from tdfg.errors import TdfgError
 from tdfg.hermitian import psd_projection
@@ -190,6 +190,7 @@ def calibrate(
     hard: tuple[Any, ...] = (ASYMMETRY,),
     solver: str = "CLARABEL",
     name: str = "calibrated",
+    max_rms: tuple[float, float] | None = None,
 ) -> Result:
     """The environment on `sup` that reproduces every table of `problems`, as a semidefinite program.
 
@@ -229,6 +230,11 @@ def calibrate(
         the cvxpy conic solver (default CLARABEL)
     name : str
         the environment's name (kept for the refit with every entry soft)
+    max_rms : tuple of (float, float) or None
+        (rate rad/s, specific force m/s^2): every channel's rms held at or below these, a
+        plausibility bound of the user's (a vehicle's levels); an entry that needs more then
+        resists and is named. Default (None) the environment reader's own limits,
+        MAX_RATE_RMS_RAD_S and MAX_FORCE_RMS_M_S2, which a bound may not exceed
 
     Returns
     -------
@@ -241,6 +247,7 @@ def calibrate(
     ------
     CalibrateError
         an unknown objective, an asymmetry factor that is not positive or not an increasing range,
+        a max_rms that is not two positive numbers within the reader's limits,
         ``k_low`` / ``k_high`` without a range, a support with no free node, an entry with no row
         in the model
     TdfgError
@@ -249,11 +256,12 @@ def calibrate(
     """
     cp = _cvxpy()
     _check_options(objective, asymmetry_factor)
+    top = _rms_bounds(max_rms)
     prog = _variables(cp, sup, asymmetry_factor)
     maps = [node_map(p.system, sup) for p in problems]  # each rebuilds the error model on the grid: once
     rows = _entry_rows(problems, maps, prog, set(hard), include_structural)
     cons, tagged = _constraints(cp, prog, rows, asymmetry_factor)
-    cons += _plausible_levels(prog, sup)
+    cons += _plausible_levels(prog, sup, top)
     stage1 = cp.Problem(cp.Minimize(prog.t), cons)
     try:
         status, used = _solve(stage1, solver, _suspects(problems))
@@ -262,6 +270,7 @@ def calibrate(
             raise TdfgError("calibrate: the solver found no point at all (no entry is held hard)") from None
         # the entries held hard cannot be met together: the same program with every entry soft
         opts = dict(objective=objective, asymmetry_factor=asymmetry_factor, hard=(), solver=solver, name=name)
+        opts["max_rms"] = max_rms
         res = calibrate(problems, sup, include_structural=include_structural, **opts)  # type: ignore[arg-type]
         res.hard_met = False
         # the blame belongs to the held entries (the others were free to miss): their own least
@@ -463,11 +472,11 @@ def _asymmetry_constraints(
     return [c_lo, c_hi], [(c_lo, np.array([sc / k])), (c_hi, np.array([2 * hi * sc / (k * k)]))]
 
 
-def _plausible_levels(prog: _Program, sup: Support) -> list:
-    """Each channel's variance within the environment reader's own limits (MAX_RATE_RMS_RAD_S,
-    MAX_FORCE_RMS_M_S2, squared): sum_n width_n X_n,aa, so that what is fitted can be written and read."""
+def _plausible_levels(prog: _Program, sup: Support, top_rms: tuple[float, float]) -> list:
+    """Each channel's variance within `top_rms` squared (by default the environment reader's own
+    limits, so that what is fitted can be written and read): sum_n width_n X_n,aa."""
     widths = sup.widths_hz()
-    top = [env_mod.MAX_RATE_RMS_RAD_S**2] * 3 + [env_mod.MAX_FORCE_RMS_M_S2**2] * 3
+    top = [top_rms[0] ** 2] * 3 + [top_rms[1] ** 2] * 3
     out = []
     for a in range(6):
         c = np.zeros((len(widths), 6, 6), complex)

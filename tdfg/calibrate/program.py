@@ -269,15 +269,15 @@ def calibrate(
         if not hard:
             raise TdfgError("calibrate: the solver found no point at all (no entry is held hard)") from None
         # the entries held hard cannot be met together: the same program with every entry soft
-        opts = dict(objective=objective, asymmetry_factor=asymmetry_factor, hard=(), solver=solver, name=name)
-        opts["max_rms"] = max_rms
-        res = calibrate(problems, sup, include_structural=include_structural, **opts)  # type: ignore[arg-type]
+        opts: dict[str, Any] = dict(objective=objective, asymmetry_factor=asymmetry_factor, hard=(), solver=solver)
+        opts |= {"name": name, "max_rms": max_rms}
+        res = calibrate(problems, sup, include_structural=include_structural, **opts)
         res.hard_met = False
         # the blame belongs to the held entries (the others were free to miss): their own least
         # misfit, every other entry left out, names those that resist
         held = [_held_only(p, set(hard)) for p in problems]
         if any(p.table.entries for p in held) and not res.feasible:
-            sub = calibrate([p for p in held if p.table.entries], sup, include_structural=True, **opts)  # type: ignore[arg-type]
+            sub = calibrate([p for p in held if p.table.entries], sup, include_structural=True, **opts)
             res.resisting = sub.resisting or res.resisting
         return res
     t_star = float(prog.t.value)

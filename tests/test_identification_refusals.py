@@ -135,7 +135,7 @@ def test_calibrate_blames_the_held_entry_that_cannot_be_met(small):
     cal, sysd, sup = small
     t = tomllib.loads(resources.files("tdfg.presets").joinpath("table_report_5_2_2.toml").read_text())
     t["sensor"]["torquer_asymmetry"] = ["0.065", "500000.0", "0.035"]
-    res = cal.calibrate([cal.Problem(cal.table_from_dict(t), sysd)], sup)
+    res = cal.calibrate([cal.Problem(cal.table_from_dict(t), sysd)], sup, objective="misfit")  # the blame is stage 1's
     assert not res.feasible and not res.hard_met
     assert res.resisting[0][0] == "sensor.torquer_asymmetry.y" and res.resisting[0][1] > 0.99
     assert all("torquer_asymmetry" in lab for lab, _ in res.resisting)

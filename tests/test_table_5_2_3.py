@@ -52,6 +52,36 @@ def test_c7_tables_are_the_study_s_record(study, record):
         j["asymmetry_factor"] for r in ("design", "minus3db") for w in ("joint", "joint_flipped") for j in record[r][w]
     ]
     assert f"k = {min(ks):.1f}–{max(ks):.0f})" in flat
+    assert all(
+        record[r]["table_5_2_2_check"] == {"max": 0, "rms": 0, "within": 21, "n": 21} for r in ("design", "minus3db")
+    )
+    assert "both fits meet all 21 fitted entries of Table 5.2-2" in flat
+
+
+def test_c7_prose_reads_the_per_entry_table(record):
+    """The ranges C-7's paragraph quotes, over the per-entry table's five members."""
+    flat = " ".join(_doc().split())
+    cols = [record["design"]["best"][0], record["design"]["best_uncompensated"][0], record["design"]["preset_50hz"][0]]
+    cols += [record["minus3db"]["best"][0], record["minus3db"]["best_uncompensated"][0]]
+
+    def cell(m, label):
+        return next(e["model"] for e in m["entries"] if e["entry"] == label)
+
+    def span(values):
+        return f"{min(values):.2g}–{max(values):.2g}"
+
+    ax = span([abs(cell(m, "sensor.torquer_asymmetry.x")) for m in cols])
+    az = span([abs(cell(m, "sensor.torquer_asymmetry.z")) for m in cols])
+    pz = span([cell(m, "system.angular_acceleration_sensitivity.z") for m in cols])
+    cc = span([max(abs(cell(m, f"sensor.cross_coupling.{a}")) for a in "yz") for m in cols])
+    px = [cell(m, "system.angular_acceleration_sensitivity.x") for m in cols]
+    assert f"the asymmetry rises on x (0.065 → {ax})" in flat
+    assert f"stays at {cc} deg/hr in every column" in flat
+    assert f"z asymmetry stays at {az} where" in flat
+    assert f"pseudo-coning z rises ({pz})" in flat
+    assert f"keeps Table 5.2-2's sign (+{min(px):.2g} … +{max(px):.2g})" in flat
+    uc = cell(record["design"]["best_uncompensated"][0], "system.undetected_coning.z")
+    assert f"0.310 to {uc:.2g} (bw50_g1)" in flat
 
 
 def test_both_tables_at_once_even_with_pseudo_coning_x_reversed_are_incompatible(study, record):

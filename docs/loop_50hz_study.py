@@ -12,10 +12,12 @@ Table 5.2-3 with that environment, and its misfit per entry is reported (members
 bandwidth lies outside BAND_3DB_HZ are left out). The design reading's environment is the
 ch46c_table preset. Then, for the best members, both tables at once: whether any environment
 gives Table 5.2-2 with the 25 Hz loop and Table 5.2-3 with that member (a necessary condition
-that does not depend on which environment the 5.2-2 fit picked).
+that does not depend on which environment the 5.2-2 fit picked; k free in JOINT_K_RANGE, stage 1
+alone), as printed and with Table 5.2-3's pseudo-coning x reversed.
 
-Run: PYTHONPATH=. nice python docs/loop_50hz_study.py > out/loop_50hz.json  (about 5 minutes), then
-PYTHONPATH=. python docs/loop_50hz_study.py --tables out/loop_50hz.json: C-7's tables and figures.
+Run: PYTHONPATH=. nice python docs/loop_50hz_study.py > docs/loop_50hz_study.json (the record C-7
+quotes; minutes), then PYTHONPATH=. python docs/loop_50hz_study.py --tables docs/loop_50hz_study.json:
+C-7's tables and the joint fits' figures (tests/test_table_5_2_3.py checks C-7 against them).
 """
 
 from __future__ import annotations

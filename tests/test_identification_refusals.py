@@ -102,20 +102,23 @@ def test_calibrate_an_asymmetry_of_the_sign_the_system_cannot_give_is_not_feasib
     table = cal.table_from_dict(__import__("tomllib").loads(f"name = 'neg'\n[sensor]\ntorquer_asymmetry = {cells}\n"))
     res = cal.calibrate([cal.Problem(table, sysd)], sup)
     assert not res.feasible and res.opposite_sign == ["sensor.torquer_asymmetry.y"]
+    # the misfit counts the entry left out: its row at best 0, an excess of (5.000 - 0.0005) / 5.000
+    # (it read 0.0000 over the other two, the trap of a figure that looks like a fit)
+    assert res.misfit == pytest.approx(0.9999, abs=1e-12)
     fitted = {f["entry"]: f["model"] for f in res.fitted}
     for ax in "xz":
         assert fitted[f"sensor.torquer_asymmetry.{ax}"] == pytest.approx(
             -5.0, abs=6e-4
         )  # the printed sign, within its 0.0005
-    assert "opposite sign" in cal.format_result(res)
+    assert "opposite sign" in cal.format_result(res) and "least misfit at least 0.9999" in cal.format_result(res)
 
 
 def test_calibrate_a_failed_solver_is_retried_with_scs_then_refused_naming_entries(small, monkeypatch):
     from tdfg.calibrate import program
 
     cal, sysd, sup = small
-    sup = cal.support((13.2,), None)  # one free node: SCS is slow on more
-    table = cal.table_from_dict({"name": "t", "sensor": {"cross_coupling": ["0.010", "-", "-"]}})
+    sup = cal.support((13.2,), None)  # one free node: SCS is slow on more (and on dashes: 2 s, here 0.1 s)
+    table = cal.table_from_dict({"name": "t", "sensor": {"cross_coupling": ["0.010", "0.010", "0.010"]}})
     res = cal.calibrate([cal.Problem(table, sysd)], sup, solver="NOT_A_SOLVER")
     assert res.solver == "SCS" and res.feasible
     monkeypatch.setattr(program, "FALLBACK_SOLVER", "ALSO_NOT_A_SOLVER")
@@ -132,7 +135,7 @@ def test_calibrate_blames_the_held_entry_that_cannot_be_met(small):
     cal, sysd, sup = small
     t = tomllib.loads(resources.files("tdfg.presets").joinpath("table_report_5_2_2.toml").read_text())
     t["sensor"]["torquer_asymmetry"] = ["0.065", "500000.0", "0.035"]
-    res = cal.calibrate([cal.Problem(cal.table_from_dict(t), sysd)], sup)
+    res = cal.calibrate([cal.Problem(cal.table_from_dict(t), sysd)], sup, objective="misfit")  # the blame is stage 1's
     assert not res.feasible and not res.hard_met
     assert res.resisting[0][0] == "sensor.torquer_asymmetry.y" and res.resisting[0][1] > 0.99
     assert all("torquer_asymmetry" in lab for lab, _ in res.resisting)
@@ -162,3 +165,29 @@ def test_calibrate_a_held_out_table_to_its_printed_digits_with_half_the_toleranc
         fits = [(printed[x["entry"]], x["model"]) for x in res.fitted if x["entry"] in printed]
         counts.append(sum(abs(round(v / (2 * e.tolerance)) * 2 * e.tolerance - e.value) < 1e-9 for e, v in fits))
     assert counts == [4, 19] and len(fits) == 19
+
+
+def test_calibrate_a_level_bound_of_the_user_s_names_the_entry_that_needs_more(tmp_path, capsys):
+    """Table 5.2-2 with undetected sculling x at -500 ug: feasible within the reader's limits (at
+    about 2 g rms, no vehicle's cabin), not within --max-force-rms 0.5 g, and the entry that needs
+    the force resists most. The options' units, against factors written here: deg/s -> rad/s
+    pi/180, g -> m/s^2 9.80665."""
+    pytest.importorskip("cvxpy")
+    from importlib import resources
+
+    from tdfg.calibrate import cli as cal_cli
+    from tdfg.cli import build_parser
+
+    text = resources.files("tdfg.presets").joinpath("table_report_5_2_2.toml").read_text()
+    (tmp_path / "t.toml").write_text(text.replace('undetected_sculling = ["-15.5"', 'undetected_sculling = ["-500.0"'))
+    argv = ["calibrate", str(tmp_path / "t.toml"), "--system", "sdg1_table", "--asymmetry-factor", "0.3:4"]
+    argv += ["--rotor-hz", "4.4", "--harmonics", "1,3", "--broadband", "2:60:4", "--objective", "misfit", "--json"]
+    assert main([*argv, "--max-force-rms", "0.5"]) == 0
+    res = __import__("json").loads(capsys.readouterr().out)
+    assert not res["feasible"] and res["resisting"][0]["entry"] == "accel.undetected_sculling.x"
+    assert res["resisting"][0]["weight"] > 0.8
+    args = build_parser(argv).parse_args([*argv, "--max-rate-rms", "2", "--max-force-rms", "0.5"])
+    assert cal_cli._max_rms(args) == pytest.approx((2 * 0.017453292519943295, 0.5 * 9.80665), rel=1e-15)
+    for bad in (["--max-force-rms", "0"], ["--max-rate-rms", "nan"]):
+        assert main([*argv, *bad]) == 2
+        assert bad[0] in capsys.readouterr().err

@@ -205,16 +205,22 @@ def node_map(system: sepp.System, sup: Support) -> NodeMap:
     """
     g_hz = environment_grid_hz(sup.nodes_hz)
     gm = grid_map(system, 2 * math.pi * g_hz)
-    # interpolation P (grid x nodes): S_hz(g) = sum_n P[g, n] X_n; S_rad = S_hz / 2 pi
-    p = np.zeros((len(g_hz), len(sup.nodes_hz)))
+    from scipy import sparse
+
+    # interpolation P (grid x nodes): S_hz(g) = sum_n P[g, n] X_n; S_rad = S_hz / 2 pi. P has two
+    # entries a row (the grid point's two nodes): stored sparse, transposed (a dense P made the
+    # projection cost grid x nodes x 36 products, 6 s for an estimate's 400 nodes)
     x = sup.nodes_hz
-    i = np.clip(np.searchsorted(x, g_hz, side="right") - 1, 0, len(x) - 2)
+    n_g, n_n = len(g_hz), len(x)
+    i = np.clip(np.searchsorted(x, g_hz, side="right") - 1, 0, n_n - 2)
     t = (g_hz - x[i]) / (x[i + 1] - x[i])
-    p[np.arange(len(g_hz)), i] = 1 - t
-    p[np.arange(len(g_hz)), i + 1] += t
+    g_idx = np.arange(n_g)
+    pt = sparse.csr_matrix(
+        (np.concatenate([1 - t, t]), (np.concatenate([i, i + 1]), np.concatenate([g_idx, g_idx]))), shape=(n_n, n_g)
+    )
 
     def project(m: np.ndarray) -> np.ndarray:
-        return np.einsum("gn,gab->nab", p, m) / (2 * math.pi)
+        return (pt @ m.reshape(n_g, -1)).reshape(n_n, *m.shape[1:]) / (2 * math.pi)
 
     coef = {k: project(lin.m) for k, lin in gm.rows.items()}
     const = {k: lin.const for k, lin in gm.rows.items()}
@@ -265,3 +271,17 @@ def levels(nodes_hz: np.ndarray, x: np.ndarray, harmonic: np.ndarray | None = No
         tr = np.real(np.einsum("nii->n", x[:, :3, :3])) * w
         out["rate_variance_share_on_lines"] = float(np.sum(tr[harmonic]) / max(np.sum(tr), 1e-300))
     return out
+
+
+def _rms_bounds(max_rms: tuple[float, float] | None) -> tuple[float, float]:
+    """calibrate's rms bounds (rate rad/s, force m/s^2): the reader's limits, or the user's within them."""
+    limits = (env_mod.MAX_RATE_RMS_RAD_S, env_mod.MAX_FORCE_RMS_M_S2)
+    if max_rms is None:
+        return limits
+    ok = isinstance(max_rms, tuple) and len(max_rms) == 2
+    if not ok or not all(isinstance(v, (int, float)) and 0 < v <= lim for v, lim in zip(max_rms, limits)):
+        raise CalibrateError(
+            f"max_rms: (rate rad/s, specific force m/s^2), each positive and within the environment reader's "
+            f"limits {limits[0]:g} rad/s, {limits[1]:g} m/s^2, got {max_rms!r}"
+        )
+    return float(max_rms[0]), float(max_rms[1])

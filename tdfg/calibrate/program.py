@@ -19,7 +19,7 @@ import numpy as np
 
 from tdfg import environment as env_mod
 from tdfg import registry, sepp
-from tdfg.calibrate.nodes import NodeMap, Support, evaluate, levels, node_map
+from tdfg.calibrate.nodes import NodeMap, Support, _rms_bounds, evaluate, levels, node_map
 from tdfg.calibrate.table import ASYMMETRY, BLOCK_SCALE, CalibrateError, Entry, ErrorTable
 from tdfg.errors import TdfgError
 from tdfg.hermitian import psd_projection
@@ -59,7 +59,10 @@ class Result:
         every entry within its tolerance (misfit 0, to 1e-6)
     misfit : float
         t*, the smallest achievable largest excess ``|model - printed| - tolerance``, relative
-        to ``|printed|`` (to the dash bound for a dash), dimensionless
+        to ``|printed|`` (to the dash bound for a dash), dimensionless; where asymmetry entries of
+        the opposite sign were left out (`opposite_sign`), the larger of t* over the others and
+        their own least excess ``(|printed| - tolerance) / |printed|`` (their row at best zero): a
+        lower bound of the table's least misfit
     resisting : list of (str, float)
         the entries whose bounds bind at that optimum with their shares of the dual weight,
         largest first, summing to 1: the certificate that no environment on the support does
@@ -82,7 +85,8 @@ class Result:
     objective : str
         stage 2's plausibility objective (OBJECTIVES)
     objective_value : float
-        its value at the optimum, dimensionless (variances over the reference scales)
+        its value at the optimum, dimensionless (variances over the reference scales; t* for
+        ``misfit``)
     solver : str
         the cvxpy solver used (FALLBACK_SOLVER where the one asked for failed)
     support : str
@@ -186,6 +190,7 @@ def calibrate(
     hard: tuple[Any, ...] = (ASYMMETRY,),
     solver: str = "CLARABEL",
     name: str = "calibrated",
+    max_rms: tuple[float, float] | None = None,
 ) -> Result:
     """The environment on `sup` that reproduces every table of `problems`, as a semidefinite program.
 
@@ -206,7 +211,9 @@ def calibrate(
         and FORCE_SCALE_M_S2^2), ``harmonics`` the same with the power off the line nodes counted
         OFF_HARMONIC_PENALTY times, ``acceleration`` the rate block weighted by (f / 10 Hz)^2
         (angular acceleration) and the forces as in ``power``; ``k_low`` / ``k_high`` (with a range
-        of `asymmetry_factor`) the least / largest k at the least misfit
+        of `asymmetry_factor`) the least / largest k at the least misfit; ``misfit`` no stage 2
+        (the least misfit and its certificate alone, in half the time: the environment is stage 1's
+        point, not the most plausible one)
     asymmetry_factor : float or tuple of (float, float)
         k, the model's torquer-asymmetry drift over the project's (a/2) sqrt(2/pi) sigma_M / H_c
         (dimensionless, positive); a (lo, hi) pair, 0 < lo < hi, leaves k free in that range, the
@@ -223,6 +230,11 @@ def calibrate(
         the cvxpy conic solver (default CLARABEL)
     name : str
         the environment's name (kept for the refit with every entry soft)
+    max_rms : tuple of (float, float) or None
+        (rate rad/s, specific force m/s^2): every channel's rms held at or below these, a
+        plausibility bound of the user's (a vehicle's levels); an entry that needs more then
+        resists and is named. Default (None) the environment reader's own limits,
+        MAX_RATE_RMS_RAD_S and MAX_FORCE_RMS_M_S2, which a bound may not exceed
 
     Returns
     -------
@@ -235,6 +247,7 @@ def calibrate(
     ------
     CalibrateError
         an unknown objective, an asymmetry factor that is not positive or not an increasing range,
+        a max_rms that is not two positive numbers within the reader's limits,
         ``k_low`` / ``k_high`` without a range, a support with no free node, an entry with no row
         in the model
     TdfgError
@@ -243,11 +256,12 @@ def calibrate(
     """
     cp = _cvxpy()
     _check_options(objective, asymmetry_factor)
+    top = _rms_bounds(max_rms)
     prog = _variables(cp, sup, asymmetry_factor)
     maps = [node_map(p.system, sup) for p in problems]  # each rebuilds the error model on the grid: once
     rows = _entry_rows(problems, maps, prog, set(hard), include_structural)
     cons, tagged = _constraints(cp, prog, rows, asymmetry_factor)
-    cons += _plausible_levels(prog, sup)
+    cons += _plausible_levels(prog, sup, top)
     stage1 = cp.Problem(cp.Minimize(prog.t), cons)
     try:
         status, used = _solve(stage1, solver, _suspects(problems))
@@ -255,27 +269,30 @@ def calibrate(
         if not hard:
             raise TdfgError("calibrate: the solver found no point at all (no entry is held hard)") from None
         # the entries held hard cannot be met together: the same program with every entry soft
-        opts = dict(objective=objective, asymmetry_factor=asymmetry_factor, hard=(), solver=solver, name=name)
-        res = calibrate(problems, sup, include_structural=include_structural, **opts)  # type: ignore[arg-type]
+        opts: dict[str, Any] = dict(objective=objective, asymmetry_factor=asymmetry_factor, hard=(), solver=solver)
+        opts |= {"name": name, "max_rms": max_rms}
+        res = calibrate(problems, sup, include_structural=include_structural, **opts)
         res.hard_met = False
         # the blame belongs to the held entries (the others were free to miss): their own least
         # misfit, every other entry left out, names those that resist
         held = [_held_only(p, set(hard)) for p in problems]
         if any(p.table.entries for p in held) and not res.feasible:
-            sub = calibrate([p for p in held if p.table.entries], sup, include_structural=True, **opts)  # type: ignore[arg-type]
+            sub = calibrate([p for p in held if p.table.entries], sup, include_structural=True, **opts)
             res.resisting = sub.resisting or res.resisting
         return res
     t_star = float(prog.t.value)
     resisting = _resisting(tagged)  # stage 1's duals, before stage 2 solves the same constraints
-    # stage 2: the plausible environment at that misfit
-    slack = 1e-4 * t_star + 1e-7
-    stage2 = cp.Problem(cp.Minimize(_plausibility(prog, sup, objective)), cons + [prog.t <= t_star + slack])
-    status2, used2 = _solve(stage2, used, _suspects(problems))
+    status2, used2, value = status, used, t_star  # objective `misfit`: stage 1's point, no stage 2
+    if objective != "misfit":  # stage 2: the plausible environment at that misfit
+        slack = 1e-4 * t_star + 1e-7
+        stage2 = cp.Problem(cp.Minimize(_plausibility(prog, sup, objective)), cons + [prog.t <= t_star + slack])
+        status2, used2 = _solve(stage2, used, _suspects(problems))
+        value = float(stage2.value)
     x = _node_csds(prog, sup)
     k_val = float(asymmetry_factor) if prog.u is None else 1 / math.sqrt(max(float(prog.u.value), 1e-300))  # type: ignore[arg-type]
     return Result(
         feasible=t_star <= 1e-6 and not rows.opposite,
-        misfit=t_star,
+        misfit=max([t_star, *rows.opposite_excess]),  # with entries left out, a lower bound
         resisting=resisting if t_star > 1e-6 else [],
         fitted=_fitted(problems, maps, rows.entry_of, x, k_val),
         structural=rows.structural,
@@ -283,7 +300,7 @@ def calibrate(
         csd_hz=x,
         asymmetry_factor=k_val,
         objective=objective,
-        objective_value=float(stage2.value),
+        objective_value=value,
         solver=used if used == used2 else f"{used}, {used2}",
         support=sup.describe(),
         levels=levels(sup.nodes_hz, x, sup.harmonic),
@@ -354,6 +371,7 @@ class _Rows:
     entry_of: list[tuple[int, Entry, float, float]] = field(default_factory=list)
     structural: list[str] = field(default_factory=list)
     opposite: list[str] = field(default_factory=list)  # asymmetry entries of the sign the model cannot give
+    opposite_excess: list[float] = field(default_factory=list)  # their least excess: the model row at best 0
 
 
 def _entry_rows(
@@ -394,6 +412,7 @@ def _add_entry(
         rows.entry_of.append((pi, e, s_r, target))
         if mag < -e.tolerance:  # the opposite sign, beyond its precision: no environment gives it
             rows.opposite.append(label)
+            rows.opposite_excess.append((abs(target) - e.tolerance) / s_r)
             return
         rows.asym.append((label, prog.row(nm.variance[e.axis], g * g), mag, e.tolerance, s_r, is_hard))
         return
@@ -453,11 +472,11 @@ def _asymmetry_constraints(
     return [c_lo, c_hi], [(c_lo, np.array([sc / k])), (c_hi, np.array([2 * hi * sc / (k * k)]))]
 
 
-def _plausible_levels(prog: _Program, sup: Support) -> list:
-    """Each channel's variance within the environment reader's own limits (MAX_RATE_RMS_RAD_S,
-    MAX_FORCE_RMS_M_S2, squared): sum_n width_n X_n,aa, so that what is fitted can be written and read."""
+def _plausible_levels(prog: _Program, sup: Support, top_rms: tuple[float, float]) -> list:
+    """Each channel's variance within `top_rms` squared (by default the environment reader's own
+    limits, so that what is fitted can be written and read): sum_n width_n X_n,aa."""
     widths = sup.widths_hz()
-    top = [env_mod.MAX_RATE_RMS_RAD_S**2] * 3 + [env_mod.MAX_FORCE_RMS_M_S2**2] * 3
+    top = [top_rms[0] ** 2] * 3 + [top_rms[1] ** 2] * 3
     out = []
     for a in range(6):
         c = np.zeros((len(widths), 6, 6), complex)

@@ -199,7 +199,9 @@ def test_chain_recording_estimate_sepp_calibrate_to_the_printed_digits(written, 
     capsys.readouterr()
     args = ["calibrate", str(tab), "--harmonics", "17.3,61.7", "--broadband", "1:200:12", "--tolerance-scale", "0.5"]
     assert main([*args, "-o", str(fit), "--json"]) == 0
-    res = json.loads(capsys.readouterr().out)
+    out, err = capsys.readouterr()
+    res = json.loads(out)
+    assert "bounded only by the reader's plausibility limits" in err and "--max-force-rms" in err
     assert res["feasible"]
     for e in res["entries"]:
         if e["printed"] is not None:

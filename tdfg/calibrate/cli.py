@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 
 from tdfg import registry
 
@@ -173,6 +174,14 @@ def cmd_calibrate(args) -> int:
             f"support {res.support}; objective {res.objective}; asymmetry factor {res.asymmetry_factor:.4g}"
         )
         write_environment(args.output, res, note, sup)
+    if res.feasible and args.max_rate_rms is None and args.max_force_rms is None:
+        force_g = max(res.levels["force_rms_g"])
+        print(
+            f"note: the fitted levels are bounded only by the reader's plausibility limits (force rms up to "
+            f"{force_g:.3g} g here); --max-force-rms G and --max-rate-rms DEG_S hold them at a vehicle's, "
+            "and name the entries that then resist",
+            file=sys.stderr,
+        )
     if args.json:
         print(json.dumps(res.as_dict(), indent=1))
         return 0

@@ -121,9 +121,9 @@ def format_result(res: Result) -> str:
                 for f in res.fitted
             ],
             ["", "", ".4f", ".3f"],
-            widths=[46, 10, 12, 9],
+            widths=[46, 9, 11, 8],  # and one space before each: wide cells never run together
             align="<>>>",
-            sep="",
+            sep=" ",
         )
     )
     lv = res.levels

@@ -371,9 +371,11 @@ R2 = np.array([[0.0, 1.0], [-1.0, 0.0]])
 J2 = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
-def plant_state_space(gyro: Gyro, spin_rate_rad_s: float) -> tuple[np.ndarray, np.ndarray]:
-    """(A (4, 4), B (4, 2)) of _plant_matrices' model in the state x = (th, th'), input T_rotor."""
+def plant_state_space(gyro: Gyro, spin_rate_rad_s: float, inertia_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """(A (4, 4), B (4, 2)) of _plant_matrices' model in the state x = (th, th'), input T_rotor
+    (the transverse inertia I times inertia_scale)."""
     i, h, hc, k, d, lam = _plant_matrices(gyro, spin_rate_rad_s)
+    i *= inertia_scale
     ac = np.zeros((4, 4))
     ac[:2, 2:] = np.eye(2)
     ac[2:, :2] = -(k * np.eye(2) + lam * R2) / i
@@ -458,17 +460,23 @@ def closed_loop_response(
 
 
 def sampled_increment_response(
-    gyro: Gyro, loop: LoopDesign, frequency_hz: float, spin_rate_rad_s: float | None = None
+    gyro: Gyro,
+    loop: LoopDesign,
+    frequency_hz: float,
+    spin_rate_rad_s: float | None = None,
+    inertia_scale: float = 1.0,
 ) -> np.ndarray:
     """2x2 complex gain from the true case increments (x, y) over each loop sample to the indicated
     increments R M[k - d] T / H_c, exact for the sampled-data loop (docs/system.md Sy-3): the
     averaged rotor model driven continuously by the case rate and by the held torque, discretised
     exactly at the sample rate, the discrete controller and the delay at z = e^{sT}. Equals
     closed_loop_response / sinc^2(w T / 2) up to the plant's response to the held torque's images
-    (tests/test_sepp.py)."""
+    (tests/test_sepp.py). `inertia_scale` multiplies the transverse inertia I (the lab's measure of
+    a time step's effect, docs/lab.md "Frequency response")."""
     n = gyro.spin_rate(spin_rate_rad_s)
     i, h, hc, k, d, lam = _plant_matrices(gyro, n)
-    ac, bc = plant_state_space(gyro, n)
+    i *= inertia_scale
+    ac, bc = plant_state_space(gyro, n, inertia_scale)
     t = loop.sample_period_s
     ad, bd = zoh(ac, bc, t)  # held torque over one sample
     s = 2j * math.pi * frequency_hz

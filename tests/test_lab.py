@@ -238,17 +238,53 @@ def test_vibration_compliance_at_45_degrees(sdg1):
 
 
 def test_frequency_response_point(sdg1):
-    """One point of the response test: gain and phase at the -3 dB frequency against the sampled
-    closed loop (measured within 1e-4)."""
+    """One point of the response test: gain and phase at the -3 dB frequency against the exact
+    sampled closed loop, each within three standard errors of its phasor fit plus the time step's
+    measured effect (50 Hz loop, 28.2 Hz, 0.05 s, 2e-5 s: measured |G_xx| +4.95e-5 of an 8.4e-5
+    tolerance, arg G_xx -4.4e-6 of 3.1e-5 rad, |G_yx| +2.8e-5 of 4.6e-5; standard errors 3.5e-8
+    and 4.9e-8 rad). The tolerance catches a loop gain 1 % off (the closed form of Fc, Fd x 1.01
+    moves |G_xx| by 2.1e-3 and the phase by 2.5e-3 rad here: 25 and 80 tolerances) and a phase of
+    the wrong sign."""
+    import dataclasses
+
     from tdfg.lab import response
 
     loop = loop_mod.loop_preset("50hz", sdg1)
     f = loopfamily.closed_loop_bandwidth_hz(sdg1, loop)
     assert abs(loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]) == pytest.approx(1 / math.sqrt(2), rel=1e-9)
-    out = response.phasor_run(sdg1, loop, st.Station(), f, 0.05)
-    g_th = loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]
-    assert abs(out["gain_xx"]) == pytest.approx(abs(g_th), abs=response.GAIN_TOLERANCE)
-    assert abs(np.angle(out["gain_xx"]) - np.angle(g_th)) < response.PHASE_TOLERANCE_RAD
+    station = st.Station()
+    out = response.phasor_run(sdg1, loop, station, f, 0.05)
+    tol_g, tol_p, tol_y = response.response_tolerances(sdg1, loop, station, out)
+    assert 0 < out["gain_xx_std_error"] < 1e-6 and 0 < out["phase_xx_std_error_rad"] < 1e-6
+    g_th = response.exact_response(sdg1, loop, f)
+    assert abs(abs(out["gain_xx"]) - abs(g_th[0, 0])) < tol_g
+    assert abs(np.angle(out["gain_xx"]) - np.angle(g_th[0, 0])) < tol_p
+    assert abs(abs(out["gain_yx"]) - abs(g_th[1, 0])) < tol_y
+    bad = dataclasses.replace(loop, fc_num=tuple(1.01 * c for c in loop.fc_num), fd_num=tuple(1.01 * c for c in loop.fd_num))
+    g_bad = response.exact_response(sdg1, bad, f)
+    assert abs(abs(out["gain_xx"]) - abs(g_bad[0, 0])) > 10 * tol_g
+    assert abs(np.angle(out["gain_xx"]) - np.angle(g_bad[0, 0])) > 10 * tol_p
+    assert abs(np.angle(np.conj(out["gain_xx"])) - np.angle(g_th[0, 0])) > 10 * tol_p
+
+
+def test_phasor_fit_standard_error_against_monte_carlo():
+    """phasor_fit's standard errors of a line's modulus and argument against a Monte Carlo: a line
+    of amplitude 1 over 5 whole periods in white noise of sigma 0.01 (1000 samples): the textbook
+    sigma sqrt(2/n) = 4.47e-4 for the modulus (and / amplitude for the argument), and the spread
+    of 400 seeded realisations within 10 % of the mean reported standard error."""
+    from tdfg.lab import response
+
+    rng = np.random.default_rng(7)
+    t = np.arange(1000) / 1000.0
+    w = 2 * math.pi * 5.0
+    fits = [response.phasor_fit(t, np.cos(w * t + 0.3) + 0.2 + 0.01 * rng.standard_normal(t.size), w) for _ in range(400)]
+    c = np.array([x[0] for x in fits])
+    se_mod, se_arg = np.mean([x[1] for x in fits]), np.mean([x[2] for x in fits])
+    assert se_mod == pytest.approx(0.01 * math.sqrt(2 / 1000), rel=0.02)
+    assert se_arg == pytest.approx(0.01 * math.sqrt(2 / 1000), rel=0.02)
+    assert np.std(np.abs(c), ddof=1) == pytest.approx(se_mod, rel=0.1)
+    assert np.std(np.angle(c), ddof=1) == pytest.approx(se_arg, rel=0.1)
+    assert np.mean(np.angle(c)) == pytest.approx(0.3, abs=3 * se_arg)  # c = a - i b: e^{i 0.3}
 
 
 @pytest.fixture(scope="module")
@@ -524,22 +560,35 @@ def test_ieee_952_readings_by_hand():
 
 
 def test_response_analyse_reads_the_3db_point(sdg1):
-    """response_analyse on gains equal to the sampled closed loop's at the quick test frequencies:
-    every row agrees, and the interpolated f_3dB lies within 0.5 % of the closed loop's -3 dB
-    frequency by root search (20.533 Hz); read at -6 dB it would be 32.7 Hz."""
+    """response_analyse on gains equal to the exact sampled closed loop's at the quick test
+    frequencies: every row agrees, and the interpolated f_3dB lies within 0.5 % of the closed loop's
+    -3 dB frequency by root search (20.533 Hz); read at -6 dB it would be 32.7 Hz. Its tolerance is
+    the gains' carried through the interpolation (by hand: |d ln f / d ln g_i| tol_i / g_i), and a
+    gain off by that much at one bracketing point moves f_3dB by its share of it."""
     from tdfg.lab import response
 
     loop = loop_mod.loop_preset("25hz", sdg1)
     fs = response.frequencies_hz(sdg1, loop, True)
     results = []
     for f in fs:
-        g = loop_mod.closed_loop_response(sdg1, loop, f)
+        g = response.exact_response(sdg1, loop, f)
         results.append({"frequency_hz": f, "gain_xx": complex(g[0, 0]), "gain_yx": complex(g[1, 0]), "faults": []})
-    coefs, _ = response.response_analyse(sdg1, loop, st.Station(), results, True)
+    station = st.Station()
+    coefs, _ = response.response_analyse(sdg1, loop, station, results, True)
     assert all(c.agrees() for c in coefs)
-    bw = next(c for c in coefs if c.symbol == "f_3dB").value / (2 * math.pi)
+    row = next(c for c in coefs if c.symbol == "f_3dB")
+    bw = row.value / (2 * math.pi)
     assert bw == pytest.approx(loopfamily.closed_loop_bandwidth_hz(sdg1, loop), rel=5e-3)
     assert bw == pytest.approx(20.533, abs=0.1)
+    i = max(k for k, r in enumerate(results) if abs(r["gain_xx"]) >= 0.5**0.5)  # the bracket: 1 and 1.6 x
+    (f0, g0), (f1, g1) = [(f, abs(r["gain_xx"])) for f, r in zip(fs, results)][i : i + 2]
+    tol0, tol1 = (response.response_tolerances(sdg1, loop, station, r)[0] for r in results[i : i + 2])
+    y0, y1, x0, x1 = math.log(g0), math.log(g1), math.log(f0), math.log(f1)
+    u = (math.log(0.5**0.5) - y0) / (y1 - y0)
+    hand = bw * (abs((u - 1) * (x1 - x0) / (y1 - y0)) * tol0 / g0 + abs(u * (x1 - x0) / (y1 - y0)) * tol1 / g1)
+    assert row.tolerance / (2 * math.pi) == pytest.approx(hand, rel=1e-9)
+    moved, _ = response.interpolated_bandwidth(f0, f1, g0 + tol0, g1)
+    assert 0 < moved - bw < hand
 
 
 def test_plots_are_written_beside_the_sheet(sdg1, tmp_path):

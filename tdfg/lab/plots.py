@@ -67,11 +67,12 @@ def allan_plot(detail: dict, path: Path) -> Path:
 
 
 def bode_plot(gyro: Gyro, loop: LoopDesign, detail: dict, path: Path) -> Path:
-    """Measured |G_xx| and its phase over the sampled closed loop's (tdfg.loop.closed_loop_response)."""
+    """Measured |G_xx| and its phase over the sampled closed loop's (tdfg.loop.sampled_increment_response,
+    the response test's closed form)."""
     plt = _figure()
     f_m = np.asarray(detail["frequencies_hz"], float)
     f = np.geomspace(0.1 * f_m.min(), min(2.0 * f_m.max(), 0.45 * loop.sample_rate_hz), 200)
-    g = np.array([loop_mod.closed_loop_response(gyro, loop, x)[0, 0] for x in f])
+    g = np.array([loop_mod.sampled_increment_response(gyro, loop, x)[0, 0] for x in f])
     fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(6.4, 5.2))
     a1.semilogx(f, 20 * np.log10(np.abs(g)), label="sampled closed loop")
     a1.semilogx(f_m, 20 * np.log10(np.asarray(detail["gain_abs"])), "o", label="measured")

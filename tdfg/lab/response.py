@@ -4,8 +4,10 @@ rate against speed.
 Frequency response (docs/lab.md): the case on an angular vibrator, a rate sinusoid about case x at
 each test frequency, the gyro held spin axis up at the station. The gain and phase of the x output
 against the true case rate (the phasor of each at the vibration frequency, least squares over the
-measured window, as the bandwidth scenario reads them) against the sampled closed loop
-(tdfg.loop.closed_loop_response, the report's 3.2-8); the bandwidth is where the gain crosses
+measured window, as the bandwidth scenario reads them) against the sampled closed loop, exact for
+the sampled-data loop (tdfg.loop.sampled_increment_response: the report's 3.2-8 with the held
+torque's images), each within three standard errors of its phasors' fits plus the time step's
+measured effect; the bandwidth is where the gain crosses
 1/sqrt 2, interpolated in the measured gains and found by root search in the closed form.
 
 Tuned speed (tdfg.tuning): the free precession of the released rotor at five spin speeds about the
@@ -40,9 +42,49 @@ AMPLITUDE_RAD_S = 0.02
 OUTPUT_RATE_HZ = 5000.0
 
 
+def phasor_fit(t: np.ndarray, y: np.ndarray, w_rad_s: float) -> tuple[complex, float, float]:
+    """The phasor c of y(t) = Re(c exp(i w t)) + constant + residual (as tdfg.measure.phasor) with
+    the standard errors of its modulus and of its argument (rad) from the fit's residual: the
+    covariance s^2 (B^T B)^-1 of (a, b) (y = a cos wt + b sin wt + c0, c = a - i b, s^2 the residual's
+    variance over n - 3 degrees of freedom) carried along c's radial and tangential directions
+    (docs/lab.md, "Frequency response").
+
+    Parameters
+    ----------
+    t : (n,) ndarray of float
+        the sample times, s
+    y : (n,) ndarray of float
+        the signal
+    w_rad_s : float
+        the line's frequency, rad/s
+
+    Returns
+    -------
+    phasor : complex
+        the line's complex amplitude
+    modulus_std_error : float
+        the standard error of its modulus (y's unit)
+    argument_std_error_rad : float
+        the standard error of its argument, rad (infinite for a zero phasor)
+    """
+    basis = np.stack([np.cos(w_rad_s * t), np.sin(w_rad_s * t), np.ones_like(t)], axis=1)
+    coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    resid = y - basis @ coef
+    cov = float(resid @ resid) / max(len(t) - 3, 1) * np.linalg.inv(basis.T @ basis)[:2, :2]
+    a, b = float(coef[0]), float(coef[1])
+    r = math.hypot(a, b)
+    if r == 0.0:
+        return 0j, float(math.sqrt(max(cov[0, 0], cov[1, 1]))), math.inf
+    # in the (a, b) plane c = a - i b: its modulus moves along (a, b)/r, its argument along (b, -a)/r^2
+    radial, tangential = np.array([a, b]) / r, np.array([b, -a]) / r
+    return complex(a - 1j * b), float(math.sqrt(radial @ cov @ radial)), float(math.sqrt(tangential @ cov @ tangential) / r)
+
+
 def phasor_run(gyro: Gyro, loop: LoopDesign, station: st.Station, frequency_hz: float, window_s: float) -> dict:
     """One sinusoid about case x: the complex gain x output / true x rate, and y output / true x
-    rate (cross-axis), over the measured window (a runner task)."""
+    rate (cross-axis), over the measured window, with the standard errors of |G_xx|, arg G_xx and
+    |G_yx| from the fits' residuals (:func:`phasor_fit`; the true rate's fit, the driven case's,
+    is exact to 1e-9 of it and its error is left out) (a runner task)."""
     pos = st.position("z up", x="E", z="U")
     motion = st.held(station, pos) + AngularSine("x", AMPLITUDE_RAD_S, frequency_hz, math.pi / 2)
     cl = station.closed_loop(gyro, loop, OUTPUT_RATE_HZ)
@@ -53,10 +95,15 @@ def phasor_run(gyro: Gyro, loop: LoopDesign, station: st.Station, frequency_hz: 
     sel = t > res.settle_s
     w = 2 * math.pi * frequency_hz
     tru = measure.phasor(t[sel], a["true_rate_rad_s"][sel, 0], w)
+    px, se_mod_x, se_arg_x = phasor_fit(t[sel], a["indicated_rate_rad_s"][sel, 0], w)
+    py, se_mod_y, _ = phasor_fit(t[sel], a["indicated_rate_rad_s"][sel, 1], w)
     return {
         "frequency_hz": frequency_hz,
-        "gain_xx": measure.phasor(t[sel], a["indicated_rate_rad_s"][sel, 0], w) / tru,
-        "gain_yx": measure.phasor(t[sel], a["indicated_rate_rad_s"][sel, 1], w) / tru,
+        "gain_xx": px / tru,
+        "gain_yx": py / tru,
+        "gain_xx_std_error": se_mod_x / abs(tru),
+        "phase_xx_std_error_rad": se_arg_x,
+        "gain_yx_std_error": se_mod_y / abs(tru),
         "faults": res.faults(),
     }
 
@@ -81,10 +128,61 @@ def response_tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: boo
     ]
 
 
-#: Gain and phase agreement asked (measured within 3.5e-4 and 0.0022 deg from 5 to 50 Hz for the
-#: 25 Hz loop, README "Measured"; the lab's shorter windows: docs/lab.md).
-GAIN_TOLERANCE = 2e-3
-PHASE_TOLERANCE_RAD = math.radians(0.05)
+#: The time step's effect on the response against the exact sampled closed loop is that of a
+#: larger transverse inertia: one factor 1 + eps on I fits the differences of |G_xx|, arg G_xx and
+#: |G_yx| at all seven test frequencies (0.2 ... 2.4 x the -3 dB frequency, 25 Hz loop, 0.05 s
+#: windows) to a sixth of their size; eps = 8.79e-4, 9.32e-4, 9.78e-4 at a 2e-5 s time step on the
+#: preset, lab_c and lab_b (docs/lab_gyros), 2.55e-4, 2.79e-4, 2.77e-4 at 1e-5 s (faster than first
+#: order: a bound c x dt from 2e-5 s holds below it). TIMESTEP_INERTIA_PER_S is the mean of eps at
+#: 2e-5 s plus three standard deviations (n - 1) over the three gyros, per second of time step;
+#: TIMESTEP_REMAINDER_PER_S the same of what each gyro's own factor leaves (largest 8.8e-6 in
+#: |G_xx|, 1.45e-5 rad in arg G_xx, 6.6e-6 in |G_yx|, lab_b) (docs/lab.md, "Frequency response").
+TIMESTEP_INERTIA_PER_S = 53.9
+TIMESTEP_REMAINDER_PER_S = (0.532, 0.944, 0.364)
+
+
+def response_tolerances(gyro: Gyro, loop: LoopDesign, station: st.Station, run: dict) -> tuple[float, float, float]:
+    """The agreement asked of one test frequency's |G_xx|, arg G_xx (rad) and |G_yx|: three
+    standard errors of the phasors' fits (:func:`phasor_run`) plus the time step's measured effect:
+    the change of the exact sampled closed loop's gains when its transverse inertia grows by
+    TIMESTEP_INERTIA_PER_S x dt, and the remainder TIMESTEP_REMAINDER_PER_S x dt."""
+    dt, f = station.timestep_s, run["frequency_hz"]
+    g0 = exact_response(gyro, loop, f)
+    g1 = loop_mod.sampled_increment_response(gyro, loop, f, inertia_scale=1.0 + TIMESTEP_INERTIA_PER_S * dt)
+    shift = (
+        abs(abs(g1[0, 0]) - abs(g0[0, 0])),
+        abs(float(np.angle(g1[0, 0] / g0[0, 0]))),
+        abs(abs(g1[1, 0]) - abs(g0[1, 0])),
+    )
+    keys = ("gain_xx_std_error", "phase_xx_std_error_rad", "gain_yx_std_error")
+    g_t, p_t, y_t = (
+        3.0 * run.get(k, 0.0) + s + r * dt for k, s, r in zip(keys, shift, TIMESTEP_REMAINDER_PER_S)
+    )
+    return g_t, p_t, y_t
+
+
+def exact_response(gyro: Gyro, loop: LoopDesign, frequency_hz: float) -> np.ndarray:
+    """The closed form a test frequency is held to: the gain from the true case increments over
+    each loop sample to the indicated ones, exact for the sampled-data loop
+    (tdfg.loop.sampled_increment_response), which is what a phasor of the means over loop samples
+    reads; tdfg.loop.closed_loop_response (the report's 3.2-8 with the loop's effective transfer)
+    leaves out the held torque's images, up to 1.3e-4 in |G_xx| at 2.4 x the -3 dB frequency."""
+    return loop_mod.sampled_increment_response(gyro, loop, frequency_hz)
+
+
+def interpolated_bandwidth(
+    f0: float, f1: float, g0: float, g1: float, tol0: float = 0.0, tol1: float = 0.0
+) -> tuple[float, float]:
+    """(f, tolerance) Hz: where log gain crosses 1/sqrt 2, interpolated linearly in log frequency
+    between (f0, g0) and (f1, g1), and how far it moves when the gains move by tol0 and tol1: the
+    derivative of log f with respect to each log gain, |d ln f / d ln g_i| tol_i / g_i summed."""
+    x0, x1, y0, y1 = math.log(f0), math.log(f1), math.log(g0), math.log(g1)
+    level = math.log(1 / math.sqrt(2))
+    u = (level - y0) / (y1 - y0)
+    f = math.exp(x0 + u * (x1 - x0))
+    # ln f = x0 + u (x1 - x0): d u / d y0 = (u - 1) / (y1 - y0), d u / d y1 = -u / (y1 - y0)
+    d0, d1 = (u - 1) * (x1 - x0) / (y1 - y0), -u * (x1 - x0) / (y1 - y0)
+    return f, f * (abs(d0) * tol0 / g0 + abs(d1) * tol1 / g1)
 
 
 def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, quick: bool):
@@ -106,8 +204,9 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
     Returns
     -------
     coefficients : list of Coefficient
-        per frequency |G_xx|, arg G_xx (rad) and |G_yx| against tdfg.loop.closed_loop_response, and
-        the bandwidth interpolated between the two frequencies that bracket 1/sqrt 2 (where two do)
+        per frequency |G_xx|, arg G_xx (rad) and |G_yx| against :func:`exact_response`, and the
+        bandwidth interpolated between the two frequencies that bracket 1/sqrt 2 (where two do),
+        each with its tolerance (:func:`response_tolerances`, :func:`interpolated_bandwidth`)
     details : dict
         what the sheet's details keep of the runs (JSON-ready)
 
@@ -121,58 +220,48 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
     coefs = []
     freqs = [r["frequency_hz"] for r in results]
     gains = [abs(r["gain_xx"]) for r in results]
-    for r in results:
+    tols = [response_tolerances(gyro, loop, station, r) for r in results]
+    for r, (tol_g, tol_p, tol_y) in zip(results, tols):
         f, gm = r["frequency_hz"], r["gain_xx"]
-        gt = loop_mod.closed_loop_response(gyro, loop, f)
-        coefs.append(
-            Coefficient(
-                TEST_RESPONSE,
-                f"gain |G_xx| at {f:g} Hz",
-                f"|G|({f:g} Hz)",
-                "ratio",
-                abs(gm),
-                0.0,
-                float(abs(gt[0, 0])),
-                GAIN_TOLERANCE,
-            )
-        )
-        coefs.append(
-            Coefficient(
-                TEST_RESPONSE,
+        gt = exact_response(gyro, loop, f)
+        rows = (
+            (f"gain |G_xx| at {f:g} Hz", f"|G|({f:g} Hz)", "ratio", abs(gm), "gain_xx_std_error", abs(gt[0, 0]), tol_g),
+            (
                 f"phase of G_xx at {f:g} Hz",
                 f"arg G({f:g} Hz)",
                 "deg",
                 float(np.angle(gm)),
-                0.0,
+                "phase_xx_std_error_rad",
                 float(np.angle(gt[0, 0])),
-                PHASE_TOLERANCE_RAD,
-            )
-        )
-        coefs.append(
-            Coefficient(
-                TEST_RESPONSE,
+                tol_p,
+            ),
+            (
                 f"cross-axis gain |G_yx| at {f:g} Hz",
                 f"|G_yx|({f:g} Hz)",
                 "ratio",
                 abs(r["gain_yx"]),
-                0.0,
-                float(abs(gt[1, 0])),
-                GAIN_TOLERANCE,
-            )
+                "gain_yx_std_error",
+                abs(gt[1, 0]),
+                tol_y,
+            ),
         )
+        for quantity, symbol, kind, value, se_key, pred, tol in rows:
+            coefs.append(
+                Coefficient(TEST_RESPONSE, quantity, symbol, kind, float(value), r.get(se_key, 0.0), float(pred), tol)
+            )
     bw_th = loopfamily.closed_loop_bandwidth_hz(gyro, loop)
     order = np.argsort(freqs)
     fs, gs = np.array(freqs)[order], np.array(gains)[order]
+    tg = np.array([t[0] for t in tols])[order]
     below = np.flatnonzero(gs >= 1 / math.sqrt(2))
     if len(below) and below[-1] + 1 < len(fs):
         i = below[-1]
-        # interpolate log gain in log frequency between the two points that bracket 1/sqrt 2
-        x0, x1, y0, y1 = np.log(fs[i]), np.log(fs[i + 1]), np.log(gs[i]), np.log(gs[i + 1])
-        bw = float(np.exp(x0 + (np.log(1 / math.sqrt(2)) - y0) * (x1 - x0) / (y1 - y0)))
-        # the same interpolation in the closed form's gains: its error is the interpolation's
-        g_th = [abs(loop_mod.closed_loop_response(gyro, loop, f)[0, 0]) for f in (fs[i], fs[i + 1])]
-        yt0, yt1 = np.log(g_th[0]), np.log(g_th[1])
-        bw_interp = float(np.exp(x0 + (np.log(1 / math.sqrt(2)) - yt0) * (x1 - x0) / (yt1 - yt0)))
+        # log gain interpolated in log frequency between the two points that bracket 1/sqrt 2; the
+        # closed form's gains interpolated the same way (its error is the interpolation's), and the
+        # tolerance the gains' tolerances carried through the interpolation
+        bw, tol_bw = interpolated_bandwidth(fs[i], fs[i + 1], gs[i], gs[i + 1], tg[i], tg[i + 1])
+        g_th = [abs(exact_response(gyro, loop, f)[0, 0]) for f in (fs[i], fs[i + 1])]
+        bw_interp, _ = interpolated_bandwidth(fs[i], fs[i + 1], g_th[0], g_th[1])
         coefs.append(
             Coefficient(
                 TEST_RESPONSE,
@@ -182,7 +271,7 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
                 2 * math.pi * bw,
                 0.0,
                 2 * math.pi * bw_interp,
-                2 * math.pi * 5e-3 * bw,
+                2 * math.pi * tol_bw,
                 f"closed form by root search: {bw_th:.4f} Hz; interpolated as measured: {bw_interp:.4f} Hz",
             )
         )

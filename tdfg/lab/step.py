@@ -68,6 +68,13 @@ class RateStep(mo.Motion):
         out[:, self.axis] = np.where(inside, self.rate_rad_s * 0.5 * math.pi / self.rise_s * np.sin(math.pi * tau), 0.0)
         return out
 
+    def angle_rad(self, t):
+        """(k,) the rotation about `axis` since t = 0, rad: the rate's integral, exact."""
+        tau = self._tau(t)
+        return self.rate_rad_s * (self.rise_s * tau / 2 - self.rise_s / (2 * math.pi) * np.sin(math.pi * tau)) + (
+            self.rate_rad_s * np.clip(np.atleast_1d(np.asarray(t, float)) - self.start_s - self.rise_s, 0.0, None)
+        )
+
     def max_frequency_rad_s(self):
         return math.pi / self.rise_s
 
@@ -75,11 +82,15 @@ class RateStep(mo.Motion):
         return f"rate step {self.rate_rad_s:.6g} rad/s about case {'xyz'[self.axis]} at {self.start_s:g} s"
 
 
-def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: int) -> np.ndarray:
+def linear_response(
+    gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: int, correction: np.ndarray | None = None
+) -> np.ndarray:
     """(n_samples, 2) the indicated rate R M / H_c over each loop sample of the averaged rotor model
     in the sampled closed loop, from rest, under the case rate of `motion` (its x, y components):
     the plant's state (th, th') propagated exactly over SUBSTEPS sub-intervals per sample with the
-    forcing H_c J W - I W' at each sub-interval's middle held constant."""
+    forcing H_c J W - I W' at each sub-interval's middle held constant. `correction` (n_samples, 2),
+    rad/s, is added to the case rate: a mean over each loop sample, interpolated linearly between
+    the samples' middles (its slope the acceleration), zero before the first sample's middle."""
     n = gyro.spin_rate()
     i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
     r2, j2 = loop_mod.R2, loop_mod.J2
@@ -93,6 +104,8 @@ def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: 
     delay = [np.zeros(2) for _ in range(loop.delay_samples)]
     x = np.zeros(4)
     out = np.zeros((n_samples, 2))
+    t_all = (np.arange(n_samples)[:, None] * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub).ravel()
+    dw, dwd = _interpolated(correction, t_s, t_all)
     for kk in range(n_samples):
         xs[ns:] = x[:2]
         nxt = dl.step @ xs
@@ -103,13 +116,27 @@ def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: 
         else:
             m = nxt[ns:]
         tm = kk * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub
-        w = motion.angular_rate(tm)[:, :2]
-        wd = motion.angular_accel(tm)[:, :2]
+        w = motion.angular_rate(tm)[:, :2] + dw[kk * SUBSTEPS : (kk + 1) * SUBSTEPS]
+        wd = motion.angular_accel(tm)[:, :2] + dwd[kk * SUBSTEPS : (kk + 1) * SUBSTEPS]
         for j in range(SUBSTEPS):
             force = hc * (j2 @ w[j]) - i * wd[j] - m
             x = ad @ x + bd @ force
         out[kk] = r2 @ m / hc
     return out
+
+
+def _interpolated(means: np.ndarray | None, t_s: float, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rate, its slope) at times t of a (k, 2) series of means over loop samples of period t_s:
+    linear between the samples' middles, from zero one sample before the first middle (None: zeros)."""
+    if means is None:
+        return np.zeros((len(t), 2)), np.zeros((len(t), 2))
+    mid = (np.arange(len(means)) + 0.5) * t_s
+    k = np.clip(np.searchsorted(mid, t) - 1, -1, len(means) - 2)
+    padded = np.vstack([np.zeros((1, 2)), means])  # index k + 1: the mean at mid[k], 0 before mid[0]
+    lo_t = np.where(k >= 0, mid[np.maximum(k, 0)], mid[0] - t_s)
+    lo, hi = padded[k + 1], padded[k + 2]
+    slope = (hi - lo) / t_s
+    return lo + slope * (t - lo_t)[:, None], slope
 
 
 def metrics(t_s: np.ndarray, y: np.ndarray, start_s: float, step_rad_s: float) -> dict:
@@ -159,10 +186,19 @@ def run_step(
     a = res.arrays()
     t_end = a["time_s"]
     ind = a["indicated_rate_rad_s"][:, 0]
-    base = float(np.mean(ind[(t_end > 0.5 * settle_s) & (t_end <= settle_s + 1e-12)]))
-    sim_y = ind - base
+    before = (t_end > 0.5 * settle_s) & (t_end <= settle_s + 1e-12)  # the baseline: before the step
+    sim_y = ind - float(np.mean(ind[before]))
     t_start = t_end - loop.sample_period_s  # the sample's start: M[k] is computed at it
-    lin = linear_response(gyro, loop, RateStep(rate_rad_s, 0, settle_s), len(t_end))[:, 0]
+    # the closed form is driven by the case's measured rate (the driven case's, a mean over each
+    # loop sample: the Earth's rate from the start, and the table's, which lags the commanded
+    # raised cosine): the commanded step plus the difference; it is read as the simulation is,
+    # less its mean over the same span before the step (the loop's onset under the Earth's rate)
+    cmd = RateStep(rate_rad_s, 0, settle_s)
+    rest = a["true_rate_rad_s"][:, :2].copy()
+    rest[:, 0] -= (cmd.angle_rad(t_end) - cmd.angle_rad(t_start)) / loop.sample_period_s
+    lin = linear_response(gyro, loop, cmd, len(t_end), rest)[:, 0]
+    lin -= np.mean(lin[before])
+    lag = rest - np.mean(rest[before], axis=0)
     return {
         "time_s": t_start,
         "simulated": sim_y,
@@ -170,6 +206,8 @@ def run_step(
         "simulated_metrics": metrics(t_start, sim_y, settle_s, rate_rad_s),
         "closed_form_metrics": metrics(t_start, lin, settle_s, rate_rad_s),
         "step_rad_s": rate_rad_s,
+        "start_s": settle_s,
+        "table_lag_max": float(np.max(np.abs(lag[:, 0]))) / abs(rate_rad_s),
         "scale_factor_n_m_s": theory.scale_factor_n_m_s(gyro),
         "faults": res.faults(),
     }
@@ -198,7 +236,7 @@ def settling_tolerance_s(out: dict) -> float:
     if not math.isfinite(ts):
         return SETTLING_TOLERANCE_S
     # the step starts where the closed form's response leaves zero (within a loop sample)
-    k = int(np.clip(np.searchsorted(t, t[np.argmax(y != 0)] + ts), 1, len(t) - 1))
+    k = int(np.clip(np.searchsorted(t, out["start_s"] + ts), 1, len(t) - 1))
     slope = abs(y[k] - y[k - 1]) / (t[k] - t[k - 1])
     return SETTLING_TOLERANCE_S + (OVERSHOOT_TOLERANCE / slope if slope > 0 else 0.0)
 

@@ -298,26 +298,57 @@ def rate_step(sdg1):
     return w, step.run_step(sdg1, loop, st.Station(), w, st.settle_time_s(sdg1, loop), 0.1)
 
 
-def test_rate_step_against_the_sampled_closed_loop(rate_step):
+def test_rate_step_against_the_sampled_closed_loop(sdg1, rate_step):
     """Rise time, overshoot, 2 % settling and final value of the simulated step against the sampled
-    closed loop of the averaged rotor model (tdfg.lab.step.linear_response). Measured: rise 15.721
-    against 15.713 ms (+7.2 us), overshoot 0.5849 against 0.5939 %, settling +21 us, final -2.3e-5,
-    the largest difference 7.8e-4 of the step during the table's 2 ms ramp; each the same at time
-    steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale (docs/lab.md). Tolerances: 1e-3 of the
-    rise, 2e-4 in overshoot, 5e-5 s (a quarter of a loop sample) in settling, 1e-4 in the final
-    value, 2e-3 of the step in the largest difference. Breaks caught: H_c +1 % in the read-out or in
-    the gyroscopic input H_c J W (final value), one loop sample more delay, the -I W' term left out
-    (rise time); the transverse inertia +1 % is not (the response is set by H and the loop)."""
+    closed loop of the averaged rotor model driven by the measured case rate
+    (tdfg.lab.step.linear_response), each within its tolerance (step.tolerances: the time step's
+    measured effect). Measured at 2e-5 s: rise -0.593 us of 15.72 ms (tolerance 0.84 us),
+    overshoot -1.5e-6 (3.2e-6), settling -0.28 us, final -1e-7 of the step; the largest difference
+    of the two responses 2e-4 of the step. Driven by the commanded step instead the rise read
+    +7.2 us and the overshoot -9e-5, the same at 1e-5 s: the table lags its command by up to 3.2e-3
+    of the step. Breaks caught here: the closed form's loop gain x 1.01 (rise, overshoot), its
+    gyroscopic input H_c J W x 1.01 (final value), one loop sample more delay (rise time)."""
+    import dataclasses
+
+    from tdfg.lab import step
+
     w, out = rate_step
     sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
     assert not out["faults"]
+    assert 1e-3 < out["table_lag_max"] < 1e-2  # the reason the measured rate drives the closed form
+    tol = step.tolerances(out, 2e-5)
+    assert tol["rise_s"] == pytest.approx(0.0419 * 2e-5, rel=1e-12)
     assert lm["final"] == pytest.approx(w, rel=1e-4)  # scale factor one; the slowest pole's tail: -1.8e-5
-    assert sm["final"] == pytest.approx(lm["final"], rel=1e-4)
-    assert sm["rise_s"] == pytest.approx(lm["rise_s"], rel=1e-3)
-    assert 1e-3 < lm["overshoot"] < 0.05 and abs(sm["overshoot"] - lm["overshoot"]) < 2e-4
-    assert abs(sm["settling_s"] - lm["settling_s"]) < 5e-5
-    sel = out["time_s"] >= out["time_s"][0] + 0.097
-    assert np.max(np.abs(out["simulated"][sel] - out["closed_form"][sel])) < 2e-3 * w
+    for key in ("rise_s", "overshoot", "settling_s", "final"):
+        scale = w if key == "final" else 1.0
+        assert abs(sm[key] - lm[key]) / scale < tol[key], (key, sm[key], lm[key], tol[key])
+    assert 1e-3 < lm["overshoot"] < 0.05
+    assert np.max(np.abs(out["simulated"] - out["closed_form"])) < 1e-3 * w
+    # the breaks: the closed form recomputed on the same measured input with a wrong coefficient
+    loop = loop_mod.loop_preset("25hz", sdg1)
+    t = out["time_s"]
+    rest = out["closed_form_input_rad_s"]
+    bad_loops = {
+        "loop gain x 1.01": dataclasses.replace(
+            loop, fc_num=tuple(1.01 * c for c in loop.fc_num), fd_num=tuple(1.01 * c for c in loop.fd_num)
+        ),
+        "one sample more delay": dataclasses.replace(loop, delay_samples=loop.delay_samples + 1),
+    }
+    t_end = t + loop.sample_period_s
+    before = (t_end > 0.5 * out["start_s"]) & (t_end <= out["start_s"] + 1e-12)
+
+    def read(lp, gain=1.0):
+        y = step.linear_response(sdg1, lp, step.RateStep(gain * w, 0, out["start_s"]), len(t), gain * rest)[:, 0]
+        return step.metrics(t, y - np.mean(y[before]), out["start_s"], w)
+
+    assert read(loop)["rise_s"] == pytest.approx(lm["rise_s"], abs=1e-12)
+    for name, bad in bad_loops.items():
+        m = read(bad)
+        assert abs(sm["rise_s"] - m["rise_s"]) > 10 * tol["rise_s"], (name, m["rise_s"] - sm["rise_s"])
+    m = read(bad_loops["loop gain x 1.01"])
+    assert abs(sm["overshoot"] - m["overshoot"]) > 10 * tol["overshoot"], m["overshoot"] - sm["overshoot"]
+    m = read(loop, 1.01)  # H_c J W x 1.01: the input the loop answers 1 % larger
+    assert abs(sm["final"] - m["final"]) / w > 10 * tol["final"]
 
 
 def test_vibration_sweep_frequencies(sdg1):

@@ -7,12 +7,14 @@ constants (the table's own acceleration limit). The indicated x rate, read every
 normalised by its final value; rise time (10 to 90 %), overshoot (peak over final, less one) and
 the 2 % settling time are read from it by linear interpolation between samples.
 
-Closed form: the same input through the sampled closed loop of the averaged rotor model, the plant
+Closed form: the measured input (the driven case's rate, a mean over each loop sample: it lags
+the commanded raised cosine by up to 4e-3 of the step, and the Earth's rate is on from the start)
+through the sampled closed loop of the averaged rotor model, the plant
 I th'' + D th' + H R th' + K th + lam R th = -M + H_c J W - I W' (docs/relations.md B, as
 tdfg.loop._plant_matrices; the report's 3.2-8 in the time domain), integrated exactly between
 samples for a forcing held over sub-intervals of a loop sample, the discrete controller and its
-delay as the simulation applies them, and the indicated rate R M / H_c. Its step response's metrics
-are the closed form of the measured ones (a second-order estimate from the least damped closed-loop
+delay as the simulation applies them, and the indicated rate R M / H_c, read as the simulation's
+(less its mean before the step). Its step response's metrics are the closed form of the measured ones (a second-order estimate from the least damped closed-loop
 pole pair is no substitute: the loop's zeros make the 25 Hz loop's overshoot 0.6 %, where the pair
 alone gives 19 %).
 """
@@ -208,6 +210,7 @@ def run_step(
         "step_rad_s": rate_rad_s,
         "start_s": settle_s,
         "table_lag_max": float(np.max(np.abs(lag[:, 0]))) / abs(rate_rad_s),
+        "closed_form_input_rad_s": rest,
         "scale_factor_n_m_s": theory.scale_factor_n_m_s(gyro),
         "faults": res.faults(),
     }
@@ -216,29 +219,40 @@ def run_step(
 TEST = "rate step"
 #: Seconds read after the step: 12 time constants of the slowest closed-loop pole at least.
 AFTER_TIME_CONSTANTS = 12.0
-#: Agreement asked of the simulated step with the closed form (measured on the preset, 25 Hz loop:
-#: rise +7.2 us of 15.7 ms, overshoot -9e-5, settling +21 us, final -2.3e-5 of the step, the same at
-#: time steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale, docs/lab.md).
-RISE_RELATIVE_TOLERANCE = 1e-3
-OVERSHOOT_TOLERANCE = 2e-4
-SETTLING_TOLERANCE_S = 5e-5
-FINAL_RELATIVE_TOLERANCE = 1e-4
+#: The time step's effect on the step's metrics against the closed form driven by the measured
+#: case rate, per second of time step: at 2e-5 s the rise time read -0.593, -0.488, -0.658 us, the
+#: overshoot -1.47e-6, -1.17e-6, -2.20e-6 and the 2 % settling time -0.28, -0.22, -0.24 us on the
+#: preset, lab_c and lab_b (docs/lab_gyros; 25 Hz loop, a step of 0.05 of full scale), at 1e-5 s
+#: 4 to 6 times less (rise -0.122, -0.096, -0.125 us). Each is the mean of the differences at
+#: 2e-5 s over that step plus three standard deviations (n - 1) over the three gyros: a bound
+#: c x dt holds below 2e-5 s (docs/lab.md, "Rate-table step").
+RISE_TIMESTEP_S_PER_S = 0.0419
+OVERSHOOT_TIMESTEP_PER_S = 0.1596
+SETTLING_TIMESTEP_S_PER_S = 0.0169
 
 
-def settling_tolerance_s(out: dict) -> float:
-    """The settling time's agreement: SETTLING_TOLERANCE_S (a quarter of a loop sample) plus the time
-    the closed form's response takes to move by the overshoot's allowance OVERSHOOT_TOLERANCE (of
-    the step) where it leaves the 2 % band: the settling time is the last crossing of the band,
-    and a response that agrees within OVERSHOOT_TOLERANCE can cross it that much earlier or later
-    (t_s moves by dy / |dy/dt|)."""
+def tolerances(out: dict, timestep_s: float) -> dict:
+    """The agreement asked of a step's rise time (s), overshoot, settling time (s) and final value
+    (of the step): each the time step's measured effect (RISE_TIMESTEP_S_PER_S ... x dt); the
+    settling time also the time the closed form's response takes to move by the overshoot's
+    tolerance where it leaves the 2 % band (the settling time is the band's last crossing, and
+    moves by dy / |dy/dt|); the final value the closed form's own distance from the step, the
+    slowest pole's tail in the last tenth (the same pole in both), plus e^-AFTER_TIME_CONSTANTS,
+    that tail's bound for a unit residue (it is the same at 2e-5 and 1e-5 s: no time-step term)."""
     t, y = np.asarray(out["time_s"]), np.asarray(out["closed_form"]) / out["step_rad_s"]
-    ts = out["closed_form_metrics"]["settling_s"]
-    if not math.isfinite(ts):
-        return SETTLING_TOLERANCE_S
-    # the step starts where the closed form's response leaves zero (within a loop sample)
-    k = int(np.clip(np.searchsorted(t, out["start_s"] + ts), 1, len(t) - 1))
-    slope = abs(y[k] - y[k - 1]) / (t[k] - t[k - 1])
-    return SETTLING_TOLERANCE_S + (OVERSHOOT_TOLERANCE / slope if slope > 0 else 0.0)
+    lm = out["closed_form_metrics"]
+    overshoot = OVERSHOOT_TIMESTEP_PER_S * timestep_s
+    settling = SETTLING_TIMESTEP_S_PER_S * timestep_s
+    if math.isfinite(lm["settling_s"]):
+        k = int(np.clip(np.searchsorted(t, out["start_s"] + lm["settling_s"]), 1, len(t) - 1))
+        slope = abs(y[k] - y[k - 1]) / (t[k] - t[k - 1])
+        settling += overshoot / slope if slope > 0 else 0.0
+    return {
+        "rise_s": RISE_TIMESTEP_S_PER_S * timestep_s,
+        "overshoot": overshoot,
+        "settling_s": settling,
+        "final": abs(1.0 - lm["final"] / out["step_rad_s"]) + math.exp(-AFTER_TIME_CONSTANTS),
+    }
 
 
 def _signs(quick: bool) -> tuple[float, ...]:
@@ -303,17 +317,18 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
     for sign, out in zip(_signs(quick), results):
         sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
         tag = "+" if sign > 0 else "-"
+        tols = tolerances(out, station.timestep_s)
         rows = [
-            ("rise time 10-90 %", "t_r", "s", sm["rise_s"], lm["rise_s"], RISE_RELATIVE_TOLERANCE * lm["rise_s"]),
-            ("overshoot", "OS", "ratio", sm["overshoot"], lm["overshoot"], OVERSHOOT_TOLERANCE),
-            ("2 % settling time", "t_s", "s", sm["settling_s"], lm["settling_s"], settling_tolerance_s(out)),
+            ("rise time 10-90 %", "t_r", "s", sm["rise_s"], lm["rise_s"], tols["rise_s"]),
+            ("overshoot", "OS", "ratio", sm["overshoot"], lm["overshoot"], tols["overshoot"]),
+            ("2 % settling time", "t_s", "s", sm["settling_s"], lm["settling_s"], tols["settling_s"]),
             (
                 "final value / step",
                 "y_f",
                 "ratio",
                 sm["final"] / out["step_rad_s"],
                 lm["final"] / out["step_rad_s"],
-                FINAL_RELATIVE_TOLERANCE,
+                tols["final"],
             ),
         ]
         for quantity, symbol, kind, value, pred, tol in rows:
@@ -327,7 +342,8 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
                     0.0,
                     float(pred),
                     float(tol),
-                    "closed form: the sampled closed loop of the averaged rotor model (docs/lab.md)",
+                    "closed form: the sampled closed loop of the averaged rotor model driven by the measured "
+                    "case rate (docs/lab.md)",
                 )
             )
     return coefs, {"steps": [{k: v for k, v in r.items() if "metrics" in k or k == "step_rad_s"} for r in results]}

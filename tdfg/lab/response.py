@@ -335,24 +335,42 @@ def tuning_tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool)
 #: 2-gimbal gyro -2.92e-6 at 2e-5 s), first order in the step and 1.6e-7 extrapolated to zero
 #: (docs/lab.md, "Tuned speed"; --quick sweep, 0.05 s runs).
 TUNED_SPEED_TIMESTEP_PER_S = 0.16
-#: Spring-rate agreement, relative (measured within 4e-5 on the preset and on the gyros of
-#: docs/lab_gyros, the same at 2e-5 and 1e-5 s: the rate estimator's, not the time step's).
-SPRING_RATE_TOLERANCE = 2e-4
+#: The spring rate's remainder against the exact linear model, relative, per squared relative
+#: detuning (N / N_t - 1)^2: +3.08e-5 and +3.30e-5 of K at 0.9 N_t on the preset at 2e-5 and 1e-5 s,
+#: +3.16e-5 and -3.60e-5 at 0.9 and 1.1 N_t on lab_b (4 gimbals), -2.2e-5 on lab_c; a quarter of that
+#: or less at 0.95 and 1.05 N_t: the same at both time steps, so the rate estimator's or the
+#: model's, not the time step's; the largest, 3.6e-5 at (0.1)^2 (docs/lab.md, "Tuned speed";
+#: --quick sweep, 0.05 s runs). It replaces a round relative 2e-4.
+SPRING_RATE_DETUNING_REMAINDER = 3.6e-3
+
+
+def _sweep_line(spin_rates_rad_s, precession_rad_s):
+    """The least-squares line p N = c0 + c1 N^2 through the sweep: (c, its covariance, the residual's
+    standard deviation over n - 2 degrees of freedom)."""
+    n = np.asarray(spin_rates_rad_s, float)
+    x, y = n**2, np.asarray(precession_rad_s, float) * n
+    a = np.stack([np.ones_like(x), x], axis=1)
+    c, *_ = np.linalg.lstsq(a, y, rcond=None)
+    r = y - a @ c
+    var = float(r @ r) / max(len(x) - 2, 1)
+    return c, var * np.linalg.inv(a.T @ a), math.sqrt(var)
 
 
 def sweep_root_standard_error(spin_rates_rad_s, precession_rad_s) -> float:
     """Standard error of the sweep line's root (tdfg.tuning.tuned_speed_from_sweep), relative: the
     least-squares line p N = c0 + c1 N^2 through the five speeds, its covariance from the residuals
     (n - 2 degrees of freedom), carried to N_t = sqrt(-c0/c1) by its gradient."""
-    n = np.asarray(spin_rates_rad_s, float)
-    x, y = n**2, np.asarray(precession_rad_s, float) * n
-    a = np.stack([np.ones_like(x), x], axis=1)
-    c, *_ = np.linalg.lstsq(a, y, rcond=None)
-    r = y - a @ c
-    cov = float(r @ r) / max(len(x) - 2, 1) * np.linalg.inv(a.T @ a)
+    c, cov, _ = _sweep_line(spin_rates_rad_s, precession_rad_s)
     root = math.sqrt(-c[0] / c[1])
     grad = np.array([-0.5 / (root * c[1]), 0.5 * c[0] / (root * c[1] ** 2)])
     return float(math.sqrt(grad @ cov @ grad)) / root
+
+
+def spring_rate_std_error(gyro: Gyro, spin_rates_rad_s, precession_rad_s) -> list[float]:
+    """The standard error of K = -p H at each speed of the sweep, N m/rad: the sweep line's residual
+    standard deviation in p N (n - 2 degrees of freedom) over N, times H at that speed."""
+    _, _, s = _sweep_line(spin_rates_rad_s, precession_rad_s)
+    return [s / n * theory.angular_momentum_n_m_s(gyro, n) for n in spin_rates_rad_s]
 
 
 def tuned_speed_tolerance(station: st.Station, spin_rates_rad_s, precession_rad_s) -> float:
@@ -415,9 +433,12 @@ def tuning_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: l
     # near tune K -> 0: the floor is the spring change of a tuned speed off by its tolerance,
     # dK = 2 k dN/N (K = k - J N^2)
     k_floor = 2 * theory.mean_stiffness_n_m_per_rad(gyro) * tol_n
-    for n, p_sim, p_th in zip(rates, res.precession_simulated_rad_s, p_closed):
+    se_k = spring_rate_std_error(gyro, rates, res.precession_simulated_rad_s)
+    for n, p_sim, p_th, se in zip(rates, res.precession_simulated_rad_s, p_closed, se_k):
         h = theory.angular_momentum_n_m_s(gyro, n)
         k_sim, k_th = -p_sim * h, -p_th * h
+        # three standard errors of the sweep line, the estimator's remainder (N / N_t - 1)^2 of K, the floor
+        remainder = SPRING_RATE_DETUNING_REMAINDER * (n / n_th - 1.0) ** 2 * abs(k_th)
         coefs.append(
             Coefficient(
                 TEST_TUNING,
@@ -425,9 +446,9 @@ def tuning_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: l
                 f"K({n / n_th:.2f} N_t)",
                 "n_m_per_rad",
                 k_sim,
-                0.0,
+                se,
                 k_th,
-                SPRING_RATE_TOLERANCE * abs(k_th) + k_floor,
+                3.0 * se + remainder + k_floor,
             )
         )
     return coefs, res.to_dict()

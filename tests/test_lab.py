@@ -260,7 +260,9 @@ def test_frequency_response_point(sdg1):
     assert abs(abs(out["gain_xx"]) - abs(g_th[0, 0])) < tol_g
     assert abs(np.angle(out["gain_xx"]) - np.angle(g_th[0, 0])) < tol_p
     assert abs(abs(out["gain_yx"]) - abs(g_th[1, 0])) < tol_y
-    bad = dataclasses.replace(loop, fc_num=tuple(1.01 * c for c in loop.fc_num), fd_num=tuple(1.01 * c for c in loop.fd_num))
+    bad = dataclasses.replace(
+        loop, fc_num=tuple(1.01 * c for c in loop.fc_num), fd_num=tuple(1.01 * c for c in loop.fd_num)
+    )
     g_bad = response.exact_response(sdg1, bad, f)
     assert abs(abs(out["gain_xx"]) - abs(g_bad[0, 0])) > 10 * tol_g
     assert abs(np.angle(out["gain_xx"]) - np.angle(g_bad[0, 0])) > 10 * tol_p
@@ -277,7 +279,9 @@ def test_phasor_fit_standard_error_against_monte_carlo():
     rng = np.random.default_rng(7)
     t = np.arange(1000) / 1000.0
     w = 2 * math.pi * 5.0
-    fits = [response.phasor_fit(t, np.cos(w * t + 0.3) + 0.2 + 0.01 * rng.standard_normal(t.size), w) for _ in range(400)]
+    fits = [
+        response.phasor_fit(t, np.cos(w * t + 0.3) + 0.2 + 0.01 * rng.standard_normal(t.size), w) for _ in range(400)
+    ]
     c = np.array([x[0] for x in fits])
     se_mod, se_arg = np.mean([x[1] for x in fits]), np.mean([x[2] for x in fits])
     assert se_mod == pytest.approx(0.01 * math.sqrt(2 / 1000), rel=0.02)
@@ -680,3 +684,72 @@ def test_sweep_root_standard_error_by_hand():
     assert se == pytest.approx(hand, rel=1e-6)
     tol = response.tuned_speed_tolerance(st.Station(timestep_s=2e-5), n, p + eps * r / n)
     assert tol == pytest.approx(3 * hand + 0.16 * 2e-5, rel=1e-6)
+
+
+def test_arw_standard_error_against_monte_carlo(sdg1):
+    """noise.analyse on synthetic white rate noise of known angle random walk N (numpy only, seeded;
+    1 s at 1 kHz, 25 Hz loop: read at tau = 0.097 s): over 80 realisations of both axes the
+    estimates of N scatter by their reported standard error (the 95 % interval's half-width / 1.96;
+    measured spread 0.91 of it, held within 15 %: the spread's own resolution is 5.6 %), centre on N
+    (measured 0.991 of it), and the interval holds
+    the true N in 95 % of them (within three binomial standard deviations)."""
+    from tdfg.lab import noise
+
+    n_true = 2e-6  # rad/sqrt(s): white rate noise of sigma N sqrt(f_s) per 1 ms sample
+    hc = theory.scale_factor_n_m_s(sdg1)
+    g = sdg1.replace(noise={"torquer_psd_n2_m2_per_hz": 2 * (n_true * hc) ** 2})
+    loop = loop_mod.loop_preset("25hz", g)
+    assert noise.predicted_arw(g) == pytest.approx(n_true, rel=1e-12)
+    rng = np.random.default_rng(11)
+    sigma = n_true * math.sqrt(noise.OUTPUT_RATE_HZ)
+    est, se, inside = [], [], 0
+    for _ in range(80):
+        y = sigma * rng.standard_normal((int(noise.OUTPUT_RATE_HZ), 2))
+        coefs, _ = noise.analyse(g, loop, st.Station(), [y], True)
+        for c in (c for c in coefs if c.symbol in ("N_x", "N_y")):
+            est.append(c.value)
+            se.append(c.std_error)
+            inside += c.agrees()
+    est_a = np.array(est)
+    assert np.std(est_a, ddof=1) == pytest.approx(np.mean(se), rel=0.15)
+    assert abs(np.mean(est_a) - n_true) < 3 * np.std(est_a, ddof=1) / math.sqrt(len(est_a)) + 0.02 * n_true
+    assert 0.95 - 3 * math.sqrt(0.95 * 0.05 / len(est)) < inside / len(est) < 1.0
+
+
+def test_vibration_analyse_returns_a_known_drift_through_n_and_2n_lines(sdg1):
+    """Readings built by hand: a drift series per run with a known constant (the rectified drift),
+    a line at the vibration frequency and one at twice it (at N: the N and 2N lines, of 1e3 times
+    the drift), and white noise, over a window that is no whole number of periods; window_drift
+    fits the lines out and vibration.analyse returns each constant within three standard errors,
+    checks the linear rows at N and 2N of a gyro with a case-fixed linear torque (the preset:
+    predicted 0 here, the drifts built small) and marks the angular rows there measured only."""
+    from tdfg.lab import vibration
+
+    station = st.Station(window_s=0.05)
+    loop = loop_mod.loop_preset("25hz", sdg1)
+    freqs = vibration.frequencies_hz(sdg1, True)[1:]  # N and 2N
+    runs = vibration.runs(sdg1, station, True, freqs)
+    rng = np.random.default_rng(3)
+    t = (np.arange(53) + 0.5) / 1000.0  # 53 ms: no whole number of periods at N or 2N
+    readings, truth = [], []
+    for kind, _, _, f, m in runs:
+        w = 2 * math.pi * f
+        d = rng.uniform(-2e-11, 2e-11, 2)
+        lines = 3e-8 * np.cos(w * t + 0.4)[:, None] + 2e-8 * np.sin(2 * w * t + 1.1)[:, None] * [1, -1]
+        y = d + lines + 1e-12 * rng.standard_normal((len(t), 2))
+        fit, se = st.window_drift(t, y, m.max_frequency_rad_s())
+        assert m.max_frequency_rad_s() == pytest.approx(w, rel=1e-12)
+        assert np.all(np.abs(fit - d) < 3 * se + 1e-13), (kind, f, fit, d, se)
+        zero = np.zeros(2)
+        readings.append(st.Reading("hand", 0.0, t[-1], zero, se, np.zeros(3), np.zeros(3), (), fit))
+        truth.append(d)
+    assert abs(np.mean(y, axis=0) - d).max() > 1e3 * abs(fit - d).max()  # a plain mean keeps the lines
+    coefs, details = vibration.analyse(sdg1, loop, station, readings, True, freqs)
+    assert len(coefs) == 2 * len(runs) and len(details["readings"]) == len(runs)
+    for (kind, *_), d, pair in zip(runs, truth, zip(coefs[::2], coefs[1::2])):
+        for k, c in enumerate(pair):
+            assert c.value == pytest.approx(d[k], abs=3 * c.std_error + 1e-13)
+            if kind == "linear":
+                assert c.tolerance is not None and c.agrees(), (c.symbol, c.value, c.predicted, c.tolerance)
+            else:
+                assert c.tolerance is None and c.agrees() is None and "measured only" in c.note, c.symbol

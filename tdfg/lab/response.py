@@ -77,7 +77,11 @@ def phasor_fit(t: np.ndarray, y: np.ndarray, w_rad_s: float) -> tuple[complex, f
         return 0j, float(math.sqrt(max(cov[0, 0], cov[1, 1]))), math.inf
     # in the (a, b) plane c = a - i b: its modulus moves along (a, b)/r, its argument along (b, -a)/r^2
     radial, tangential = np.array([a, b]) / r, np.array([b, -a]) / r
-    return complex(a - 1j * b), float(math.sqrt(radial @ cov @ radial)), float(math.sqrt(tangential @ cov @ tangential) / r)
+    return (
+        complex(a - 1j * b),
+        float(math.sqrt(radial @ cov @ radial)),
+        float(math.sqrt(tangential @ cov @ tangential) / r),
+    )
 
 
 def phasor_run(gyro: Gyro, loop: LoopDesign, station: st.Station, frequency_hz: float, window_s: float) -> dict:
@@ -155,9 +159,7 @@ def response_tolerances(gyro: Gyro, loop: LoopDesign, station: st.Station, run: 
         abs(abs(g1[1, 0]) - abs(g0[1, 0])),
     )
     keys = ("gain_xx_std_error", "phase_xx_std_error_rad", "gain_yx_std_error")
-    g_t, p_t, y_t = (
-        3.0 * run.get(k, 0.0) + s + r * dt for k, s, r in zip(keys, shift, TIMESTEP_REMAINDER_PER_S)
-    )
+    g_t, p_t, y_t = (3.0 * run.get(k, 0.0) + s + r * dt for k, s, r in zip(keys, shift, TIMESTEP_REMAINDER_PER_S))
     return g_t, p_t, y_t
 
 

@@ -420,23 +420,7 @@ def read(
     # the standard error of the window's mean indicated rate is that of its drift (indicated - true
     # per output interval): the input itself is deterministic and known
     t_end, inc = drift_series(res, output_rate_hz)  # (k,), (k, 2)
-    w_line = motion.max_frequency_rad_s()
-    if w_line > 0:
-        # the tracking error of a vibration is deterministic: its lines (and their second harmonics)
-        # are fitted out before the batches, which would otherwise hold parts of periods
-        tt = t_end - 0.5 * dt
-        basis = [np.ones_like(tt)]
-        for w in (w_line, 2 * w_line):
-            basis += [np.cos(w * tt), np.sin(w * tt)]
-        b = np.column_stack(basis)
-        coef, *_ = np.linalg.lstsq(b, inc, rcond=None)
-        inc = inc - b[:, 1:] @ coef[1:]
-        drift_fit = coef[0]
-    else:
-        drift_fit = inc.mean(axis=0)
-    k = (len(inc) // BATCHES) * BATCHES
-    batches = inc[:k].reshape(BATCHES, -1, 2).mean(axis=1)
-    se = batches.std(axis=0, ddof=1) / math.sqrt(BATCHES)
+    drift_fit, se = window_drift(t_end - 0.5 * dt, inc, motion.max_frequency_rad_s())
     s = res.stats
     return Reading(
         motion.describe(),
@@ -449,6 +433,31 @@ def read(
         tuple(res.faults()),
         np.asarray(drift_fit, float),
     )
+
+
+def window_drift(t_s: np.ndarray, drift_rad_s: np.ndarray, line_rad_s: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """A window's mean drift and its standard error from a (k, 2) drift series at times t_s (the
+    output intervals' middles): under a motion with a line (line_rad_s > 0) the constant of a
+    least-squares fit with the line and its second harmonic (a window that is no whole number of
+    periods, such as the spin frequency's on the loop's sample grid, leaves part of the linear
+    response in a plain mean), else the plain mean; the standard error from BATCHES batch means of
+    what the fit leaves (the output is correlated over the loop's time constants)."""
+    inc = np.asarray(drift_rad_s, float)
+    if line_rad_s > 0:
+        # the tracking error of a vibration is deterministic: its lines (and their second harmonics)
+        # are fitted out before the batches, which would otherwise hold parts of periods
+        basis = [np.ones_like(t_s)]
+        for w in (line_rad_s, 2 * line_rad_s):
+            basis += [np.cos(w * t_s), np.sin(w * t_s)]
+        b = np.column_stack(basis)
+        coef, *_ = np.linalg.lstsq(b, inc, rcond=None)
+        inc = inc - b[:, 1:] @ coef[1:]
+        drift_fit = coef[0]
+    else:
+        drift_fit = inc.mean(axis=0)
+    k = (len(inc) // BATCHES) * BATCHES
+    batches = inc[:k].reshape(BATCHES, -1, 2).mean(axis=1)
+    return np.asarray(drift_fit, float), batches.std(axis=0, ddof=1) / math.sqrt(BATCHES)
 
 
 def drift_series(res, output_rate_hz: float) -> tuple[np.ndarray, np.ndarray]:

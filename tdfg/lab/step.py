@@ -14,9 +14,9 @@ I th'' + D th' + H R th' + K th + lam R th = -M + H_c J W - I W' (docs/relations
 tdfg.loop._plant_matrices; the report's 3.2-8 in the time domain), integrated exactly between
 samples for a forcing held over sub-intervals of a loop sample, the discrete controller and its
 delay as the simulation applies them, and the indicated rate R M / H_c, read as the simulation's
-(less its mean before the step). Its step response's metrics are the closed form of the measured ones (a second-order estimate from the least damped closed-loop
-pole pair is no substitute: the loop's zeros make the 25 Hz loop's overshoot 0.6 %, where the pair
-alone gives 19 %).
+(less its mean before the step). Its step response's metrics are the closed form of the measured
+ones (a second-order estimate from the least damped closed-loop pole pair is no substitute: the
+loop's zeros make the 25 Hz loop's overshoot 0.6 %, where the pair alone gives 19 %).
 """
 
 from __future__ import annotations

@@ -152,7 +152,7 @@ def response_tolerances(gyro: Gyro, loop: LoopDesign, station: st.Station, run: 
     TIMESTEP_INERTIA_PER_S x dt, and the remainder TIMESTEP_REMAINDER_PER_S x dt."""
     dt, f = station.timestep_s, run["frequency_hz"]
     g0 = exact_response(gyro, loop, f)
-    g1 = loop_mod.sampled_increment_response(gyro, loop, f, inertia_scale=1.0 + TIMESTEP_INERTIA_PER_S * dt)
+    g1 = exact_response(gyro, loop, f, 1.0 + TIMESTEP_INERTIA_PER_S * dt)
     shift = (
         abs(abs(g1[0, 0]) - abs(g0[0, 0])),
         abs(float(np.angle(g1[0, 0] / g0[0, 0]))),
@@ -163,13 +163,14 @@ def response_tolerances(gyro: Gyro, loop: LoopDesign, station: st.Station, run: 
     return g_t, p_t, y_t
 
 
-def exact_response(gyro: Gyro, loop: LoopDesign, frequency_hz: float) -> np.ndarray:
+def exact_response(gyro: Gyro, loop: LoopDesign, frequency_hz: float, inertia_scale: float = 1.0) -> np.ndarray:
     """The closed form a test frequency is held to: the gain from the true case increments over
     each loop sample to the indicated ones, exact for the sampled-data loop
     (tdfg.loop.sampled_increment_response), which is what a phasor of the means over loop samples
     reads; tdfg.loop.closed_loop_response (the report's 3.2-8 with the loop's effective transfer)
-    leaves out the held torque's images, up to 1.3e-4 in |G_xx| at 2.4 x the -3 dB frequency."""
-    return loop_mod.sampled_increment_response(gyro, loop, frequency_hz)
+    leaves out the held torque's images, up to 1.3e-4 in |G_xx| at 2.4 x the -3 dB frequency.
+    `inertia_scale` multiplies the transverse inertia (the time step's effect, TIMESTEP_INERTIA_PER_S)."""
+    return loop_mod.sampled_increment_response(gyro, loop, frequency_hz, inertia_scale=inertia_scale)
 
 
 def interpolated_bandwidth(

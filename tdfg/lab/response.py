@@ -339,12 +339,12 @@ def tuning_tasks(gyro: Gyro, loop: LoopDesign, station: st.Station, quick: bool)
 #: (docs/lab.md, "Tuned speed"; --quick sweep, 0.05 s runs).
 TUNED_SPEED_TIMESTEP_PER_S = 0.16
 #: The spring rate's remainder against the exact linear model, relative, per squared relative
-#: detuning (N / N_t - 1)^2: +3.08e-5 and +3.30e-5 of K at 0.9 N_t on the preset at 2e-5 and 1e-5 s,
-#: +3.16e-5 and -3.60e-5 at 0.9 and 1.1 N_t on lab_b (4 gimbals), -2.2e-5 on lab_c; a quarter of that
-#: or less at 0.95 and 1.05 N_t: the same at both time steps, so the rate estimator's or the
-#: model's, not the time step's; the largest, 3.6e-5 at (0.1)^2 (docs/lab.md, "Tuned speed";
-#: --quick sweep, 0.05 s runs). It replaces a round relative 2e-4.
-SPRING_RATE_DETUNING_REMAINDER = 3.6e-3
+#: detuning (N / N_t - 1)^2: +3.08e-5 and -3.77e-5 of K at 0.9 and 1.1 N_t on the preset at 2e-5 s
+#: (+3.30e-5 at 0.9 N_t at 1e-5 s), +3.16e-5 and -3.60e-5 on lab_b (4 gimbals), -2.2e-5 on lab_c;
+#: a quarter of that or less at 0.95 and 1.05 N_t: the same at both time steps, so the rate
+#: estimator's or the model's, not the time step's; the largest, 3.77e-5 at (0.1)^2 (docs/lab.md,
+#: "Tuned speed"; --quick sweep, 0.05 s runs). It replaces a round relative 2e-4.
+SPRING_RATE_DETUNING_REMAINDER = 3.8e-3
 
 
 def _sweep_line(spin_rates_rad_s, precession_rad_s):

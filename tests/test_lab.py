@@ -594,7 +594,7 @@ def test_ieee_952_readings_by_hand():
     assert full["K_rad_s_per_sqrt_s"] == pytest.approx(2e-6 * math.sqrt(3 / 0.5), rel=1e-12)
 
 
-def test_response_analyse_reads_the_3db_point(sdg1):
+def test_response_analyse_reads_the_3db_point(sdg1, tmp_path):
     """response_analyse on gains equal to the exact sampled closed loop's at the quick test
     frequencies: every row agrees, and the interpolated f_3dB lies within 0.5 % of the closed loop's
     -3 dB frequency by root search (20.533 Hz); read at -6 dB it would be 32.7 Hz. Its tolerance is
@@ -610,7 +610,9 @@ def test_response_analyse_reads_the_3db_point(sdg1):
         results.append({"frequency_hz": f, "gain_xx": complex(g[0, 0]), "gain_yx": complex(g[1, 0]), "faults": []})
     station = st.Station()
     coefs, _ = response.response_analyse(sdg1, loop, station, results, True)
-    assert all(c.agrees() for c in coefs)
+    assert all(c.agrees() is True for c in coefs)  # plain bools and floats: the sheet writes JSON
+    assert all(type(c.tolerance) is float for c in coefs)
+    sheet.write(tmp_path, "r", "response", {}, coefs, 9.80665)
     row = next(c for c in coefs if c.symbol == "f_3dB")
     bw = row.value / (2 * math.pi)
     assert bw == pytest.approx(loopfamily.closed_loop_bandwidth_hz(sdg1, loop), rel=5e-3)

@@ -159,7 +159,9 @@ def response_tolerances(gyro: Gyro, loop: LoopDesign, station: st.Station, run: 
         abs(abs(g1[1, 0]) - abs(g0[1, 0])),
     )
     keys = ("gain_xx_std_error", "phase_xx_std_error_rad", "gain_yx_std_error")
-    g_t, p_t, y_t = (3.0 * run.get(k, 0.0) + s + r * dt for k, s, r in zip(keys, shift, TIMESTEP_REMAINDER_PER_S))
+    g_t, p_t, y_t = (
+        float(3.0 * run.get(k, 0.0) + s + r * dt) for k, s, r in zip(keys, shift, TIMESTEP_REMAINDER_PER_S)
+    )
     return g_t, p_t, y_t
 
 
@@ -250,7 +252,9 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
         )
         for quantity, symbol, kind, value, se_key, pred, tol in rows:
             coefs.append(
-                Coefficient(TEST_RESPONSE, quantity, symbol, kind, float(value), r.get(se_key, 0.0), float(pred), tol)
+                Coefficient(
+                    TEST_RESPONSE, quantity, symbol, kind, float(value), float(r.get(se_key, 0.0)), float(pred), tol
+                )
             )
     bw_th = loopfamily.closed_loop_bandwidth_hz(gyro, loop)
     order = np.argsort(freqs)
@@ -274,7 +278,7 @@ def response_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results:
                 2 * math.pi * bw,
                 0.0,
                 2 * math.pi * bw_interp,
-                2 * math.pi * tol_bw,
+                float(2 * math.pi * tol_bw),
                 f"closed form by root search: {bw_th:.4f} Hz; interpolated as measured: {bw_interp:.4f} Hz",
             )
         )
@@ -451,7 +455,7 @@ def tuning_analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: l
                 k_sim,
                 se,
                 k_th,
-                3.0 * se + remainder + k_floor,
+                float(3.0 * se + remainder + k_floor),
             )
         )
     return coefs, res.to_dict()

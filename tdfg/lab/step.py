@@ -100,6 +100,13 @@ def linear_response(
     t_s = loop.sample_period_s
     hsub = t_s / SUBSTEPS
     ad, bd = loop_mod.zoh(ac, bc, hsub)  # exact over one sub-interval
+    # over a loop sample: x -> A^S x + sum_j A^(S-1-j) B f_j, with f_j = u_j - M (M held over the sample)
+    powers = [np.eye(4)]
+    for _ in range(SUBSTEPS):
+        powers.append(ad @ powers[-1])
+    a_sample = powers[SUBSTEPS]
+    p_sub = np.stack([powers[SUBSTEPS - 1 - j] @ bd for j in range(SUBSTEPS)])  # (S, 4, 2)
+    q_held = p_sub.sum(axis=0)
     dl = loop_mod.discretise(loop)
     ns = dl.nstate
     xs = np.zeros(ns + 2)
@@ -108,6 +115,10 @@ def linear_response(
     out = np.zeros((n_samples, 2))
     t_all = (np.arange(n_samples)[:, None] * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub).ravel()
     dw, dwd = _interpolated(correction, t_s, t_all)
+    w = motion.angular_rate(t_all)[:, :2] + dw
+    wd = motion.angular_accel(t_all)[:, :2] + dwd
+    u = (hc * w @ j2.T - i * wd).reshape(n_samples, SUBSTEPS, 2)
+    driven = np.einsum("jab,kjb->ka", p_sub, u)  # (n_samples, 4): the case rate's part of each sample
     for kk in range(n_samples):
         xs[ns:] = x[:2]
         nxt = dl.step @ xs
@@ -117,12 +128,7 @@ def linear_response(
             m = delay.pop(0)
         else:
             m = nxt[ns:]
-        tm = kk * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub
-        w = motion.angular_rate(tm)[:, :2] + dw[kk * SUBSTEPS : (kk + 1) * SUBSTEPS]
-        wd = motion.angular_accel(tm)[:, :2] + dwd[kk * SUBSTEPS : (kk + 1) * SUBSTEPS]
-        for j in range(SUBSTEPS):
-            force = hc * (j2 @ w[j]) - i * wd[j] - m
-            x = ad @ x + bd @ force
+        x = a_sample @ x + driven[kk] - q_held @ m
         out[kk] = r2 @ m / hc
     return out
 

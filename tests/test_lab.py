@@ -238,17 +238,57 @@ def test_vibration_compliance_at_45_degrees(sdg1):
 
 
 def test_frequency_response_point(sdg1):
-    """One point of the response test: gain and phase at the -3 dB frequency against the sampled
-    closed loop (measured within 1e-4)."""
+    """One point of the response test: gain and phase at the -3 dB frequency against the exact
+    sampled closed loop, each within three standard errors of its phasor fit plus the time step's
+    measured effect (50 Hz loop, 28.2 Hz, 0.05 s, 2e-5 s: measured |G_xx| +4.95e-5 of an 8.4e-5
+    tolerance, arg G_xx -4.4e-6 of 3.1e-5 rad, |G_yx| +2.8e-5 of 4.6e-5; standard errors 3.5e-8
+    and 4.9e-8 rad). The tolerance catches a loop gain 1 % off (the closed form of Fc, Fd x 1.01
+    moves |G_xx| by 2.1e-3 and the phase by 2.5e-3 rad here: 25 and 80 tolerances) and a phase of
+    the wrong sign."""
+    import dataclasses
+
     from tdfg.lab import response
 
     loop = loop_mod.loop_preset("50hz", sdg1)
     f = loopfamily.closed_loop_bandwidth_hz(sdg1, loop)
     assert abs(loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]) == pytest.approx(1 / math.sqrt(2), rel=1e-9)
-    out = response.phasor_run(sdg1, loop, st.Station(), f, 0.05)
-    g_th = loop_mod.closed_loop_response(sdg1, loop, f)[0, 0]
-    assert abs(out["gain_xx"]) == pytest.approx(abs(g_th), abs=response.GAIN_TOLERANCE)
-    assert abs(np.angle(out["gain_xx"]) - np.angle(g_th)) < response.PHASE_TOLERANCE_RAD
+    station = st.Station()
+    out = response.phasor_run(sdg1, loop, station, f, 0.05)
+    tol_g, tol_p, tol_y = response.response_tolerances(sdg1, loop, station, out)
+    assert 0 < out["gain_xx_std_error"] < 1e-6 and 0 < out["phase_xx_std_error_rad"] < 1e-6
+    g_th = response.exact_response(sdg1, loop, f)
+    assert abs(abs(out["gain_xx"]) - abs(g_th[0, 0])) < tol_g
+    assert abs(np.angle(out["gain_xx"]) - np.angle(g_th[0, 0])) < tol_p
+    assert abs(abs(out["gain_yx"]) - abs(g_th[1, 0])) < tol_y
+    bad = dataclasses.replace(
+        loop, fc_num=tuple(1.01 * c for c in loop.fc_num), fd_num=tuple(1.01 * c for c in loop.fd_num)
+    )
+    g_bad = response.exact_response(sdg1, bad, f)
+    assert abs(abs(out["gain_xx"]) - abs(g_bad[0, 0])) > 10 * tol_g
+    assert abs(np.angle(out["gain_xx"]) - np.angle(g_bad[0, 0])) > 10 * tol_p
+    assert abs(np.angle(np.conj(out["gain_xx"])) - np.angle(g_th[0, 0])) > 10 * tol_p
+
+
+def test_phasor_fit_standard_error_against_monte_carlo():
+    """phasor_fit's standard errors of a line's modulus and argument against a Monte Carlo: a line
+    of amplitude 1 over 5 whole periods in white noise of sigma 0.01 (1000 samples): the textbook
+    sigma sqrt(2/n) = 4.47e-4 for the modulus (and / amplitude for the argument), and the spread
+    of 400 seeded realisations within 10 % of the mean reported standard error."""
+    from tdfg.lab import response
+
+    rng = np.random.default_rng(7)
+    t = np.arange(1000) / 1000.0
+    w = 2 * math.pi * 5.0
+    fits = [
+        response.phasor_fit(t, np.cos(w * t + 0.3) + 0.2 + 0.01 * rng.standard_normal(t.size), w) for _ in range(400)
+    ]
+    c = np.array([x[0] for x in fits])
+    se_mod, se_arg = np.mean([x[1] for x in fits]), np.mean([x[2] for x in fits])
+    assert se_mod == pytest.approx(0.01 * math.sqrt(2 / 1000), rel=0.02)
+    assert se_arg == pytest.approx(0.01 * math.sqrt(2 / 1000), rel=0.02)
+    assert np.std(np.abs(c), ddof=1) == pytest.approx(se_mod, rel=0.1)
+    assert np.std(np.angle(c), ddof=1) == pytest.approx(se_arg, rel=0.1)
+    assert np.mean(np.angle(c)) == pytest.approx(0.3, abs=3 * se_arg)  # c = a - i b: e^{i 0.3}
 
 
 @pytest.fixture(scope="module")
@@ -262,26 +302,57 @@ def rate_step(sdg1):
     return w, step.run_step(sdg1, loop, st.Station(), w, st.settle_time_s(sdg1, loop), 0.1)
 
 
-def test_rate_step_against_the_sampled_closed_loop(rate_step):
+def test_rate_step_against_the_sampled_closed_loop(sdg1, rate_step):
     """Rise time, overshoot, 2 % settling and final value of the simulated step against the sampled
-    closed loop of the averaged rotor model (tdfg.lab.step.linear_response). Measured: rise 15.721
-    against 15.713 ms (+7.2 us), overshoot 0.5849 against 0.5939 %, settling +21 us, final -2.3e-5,
-    the largest difference 7.8e-4 of the step during the table's 2 ms ramp; each the same at time
-    steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale (docs/lab.md). Tolerances: 1e-3 of the
-    rise, 2e-4 in overshoot, 5e-5 s (a quarter of a loop sample) in settling, 1e-4 in the final
-    value, 2e-3 of the step in the largest difference. Breaks caught: H_c +1 % in the read-out or in
-    the gyroscopic input H_c J W (final value), one loop sample more delay, the -I W' term left out
-    (rise time); the transverse inertia +1 % is not (the response is set by H and the loop)."""
+    closed loop of the averaged rotor model driven by the measured case rate
+    (tdfg.lab.step.linear_response), each within its tolerance (step.tolerances: the time step's
+    measured effect). Measured at 2e-5 s: rise -0.593 us of 15.72 ms (tolerance 0.84 us),
+    overshoot -1.5e-6 (3.2e-6), settling -0.28 us, final -1e-7 of the step; the largest difference
+    of the two responses 2e-4 of the step. Driven by the commanded step instead the rise read
+    +7.2 us and the overshoot -9e-5, the same at 1e-5 s: the table lags its command by up to 3.2e-3
+    of the step. Breaks caught here: the closed form's loop gain x 1.01 (rise, overshoot), its
+    gyroscopic input H_c J W x 1.01 (final value), one loop sample more delay (rise time)."""
+    import dataclasses
+
+    from tdfg.lab import step
+
     w, out = rate_step
     sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
     assert not out["faults"]
+    assert 1e-3 < out["table_lag_max"] < 1e-2  # the reason the measured rate drives the closed form
+    tol = step.tolerances(out, 2e-5)
+    assert tol["rise_s"] == pytest.approx(0.0419 * 2e-5, rel=1e-12)
     assert lm["final"] == pytest.approx(w, rel=1e-4)  # scale factor one; the slowest pole's tail: -1.8e-5
-    assert sm["final"] == pytest.approx(lm["final"], rel=1e-4)
-    assert sm["rise_s"] == pytest.approx(lm["rise_s"], rel=1e-3)
-    assert 1e-3 < lm["overshoot"] < 0.05 and abs(sm["overshoot"] - lm["overshoot"]) < 2e-4
-    assert abs(sm["settling_s"] - lm["settling_s"]) < 5e-5
-    sel = out["time_s"] >= out["time_s"][0] + 0.097
-    assert np.max(np.abs(out["simulated"][sel] - out["closed_form"][sel])) < 2e-3 * w
+    for key in ("rise_s", "overshoot", "settling_s", "final"):
+        scale = w if key == "final" else 1.0
+        assert abs(sm[key] - lm[key]) / scale < tol[key], (key, sm[key], lm[key], tol[key])
+    assert 1e-3 < lm["overshoot"] < 0.05
+    assert np.max(np.abs(out["simulated"] - out["closed_form"])) < 1e-3 * w
+    # the breaks: the closed form recomputed on the same measured input with a wrong coefficient
+    loop = loop_mod.loop_preset("25hz", sdg1)
+    t = out["time_s"]
+    rest = out["closed_form_input_rad_s"]
+    bad_loops = {
+        "loop gain x 1.01": dataclasses.replace(
+            loop, fc_num=tuple(1.01 * c for c in loop.fc_num), fd_num=tuple(1.01 * c for c in loop.fd_num)
+        ),
+        "one sample more delay": dataclasses.replace(loop, delay_samples=loop.delay_samples + 1),
+    }
+    t_end = t + loop.sample_period_s
+    before = (t_end > 0.5 * out["start_s"]) & (t_end <= out["start_s"] + 1e-12)
+
+    def read(lp, gain=1.0):
+        y = step.linear_response(sdg1, lp, step.RateStep(gain * w, 0, out["start_s"]), len(t), gain * rest)[:, 0]
+        return step.metrics(t, y - np.mean(y[before]), out["start_s"], w)
+
+    assert read(loop)["rise_s"] == pytest.approx(lm["rise_s"], abs=1e-12)
+    for name, bad in bad_loops.items():
+        m = read(bad)
+        assert abs(sm["rise_s"] - m["rise_s"]) > 10 * tol["rise_s"], (name, m["rise_s"] - sm["rise_s"])
+    m = read(bad_loops["loop gain x 1.01"])
+    assert abs(sm["overshoot"] - m["overshoot"]) > 10 * tol["overshoot"], m["overshoot"] - sm["overshoot"]
+    m = read(loop, 1.01)  # H_c J W x 1.01: the input the loop answers 1 % larger
+    assert abs(sm["final"] - m["final"]) / w > 10 * tol["final"]
 
 
 def test_vibration_sweep_frequencies(sdg1):
@@ -523,23 +594,38 @@ def test_ieee_952_readings_by_hand():
     assert full["K_rad_s_per_sqrt_s"] == pytest.approx(2e-6 * math.sqrt(3 / 0.5), rel=1e-12)
 
 
-def test_response_analyse_reads_the_3db_point(sdg1):
-    """response_analyse on gains equal to the sampled closed loop's at the quick test frequencies:
-    every row agrees, and the interpolated f_3dB lies within 0.5 % of the closed loop's -3 dB
-    frequency by root search (20.533 Hz); read at -6 dB it would be 32.7 Hz."""
+def test_response_analyse_reads_the_3db_point(sdg1, tmp_path):
+    """response_analyse on gains equal to the exact sampled closed loop's at the quick test
+    frequencies: every row agrees, and the interpolated f_3dB lies within 0.5 % of the closed loop's
+    -3 dB frequency by root search (20.533 Hz); read at -6 dB it would be 32.7 Hz. Its tolerance is
+    the gains' carried through the interpolation (by hand: |d ln f / d ln g_i| tol_i / g_i), and a
+    gain off by that much at one bracketing point moves f_3dB by its share of it."""
     from tdfg.lab import response
 
     loop = loop_mod.loop_preset("25hz", sdg1)
     fs = response.frequencies_hz(sdg1, loop, True)
     results = []
     for f in fs:
-        g = loop_mod.closed_loop_response(sdg1, loop, f)
+        g = response.exact_response(sdg1, loop, f)
         results.append({"frequency_hz": f, "gain_xx": complex(g[0, 0]), "gain_yx": complex(g[1, 0]), "faults": []})
-    coefs, _ = response.response_analyse(sdg1, loop, st.Station(), results, True)
-    assert all(c.agrees() for c in coefs)
-    bw = next(c for c in coefs if c.symbol == "f_3dB").value / (2 * math.pi)
+    station = st.Station()
+    coefs, _ = response.response_analyse(sdg1, loop, station, results, True)
+    assert all(c.agrees() is True for c in coefs)  # plain bools and floats: the sheet writes JSON
+    assert all(type(c.tolerance) is float for c in coefs)
+    sheet.write(tmp_path, "r", "response", {}, coefs, 9.80665)
+    row = next(c for c in coefs if c.symbol == "f_3dB")
+    bw = row.value / (2 * math.pi)
     assert bw == pytest.approx(loopfamily.closed_loop_bandwidth_hz(sdg1, loop), rel=5e-3)
     assert bw == pytest.approx(20.533, abs=0.1)
+    i = max(k for k, r in enumerate(results) if abs(r["gain_xx"]) >= 0.5**0.5)  # the bracket: 1 and 1.6 x
+    (f0, g0), (f1, g1) = [(f, abs(r["gain_xx"])) for f, r in zip(fs, results)][i : i + 2]
+    tol0, tol1 = (response.response_tolerances(sdg1, loop, station, r)[0] for r in results[i : i + 2])
+    y0, y1, x0, x1 = math.log(g0), math.log(g1), math.log(f0), math.log(f1)
+    u = (math.log(0.5**0.5) - y0) / (y1 - y0)
+    hand = bw * (abs((u - 1) * (x1 - x0) / (y1 - y0)) * tol0 / g0 + abs(u * (x1 - x0) / (y1 - y0)) * tol1 / g1)
+    assert row.tolerance / (2 * math.pi) == pytest.approx(hand, rel=1e-9)
+    moved, _ = response.interpolated_bandwidth(f0, f1, g0 + tol0, g1)
+    assert 0 < moved - bw < hand
 
 
 def test_plots_are_written_beside_the_sheet(sdg1, tmp_path):
@@ -600,3 +686,72 @@ def test_sweep_root_standard_error_by_hand():
     assert se == pytest.approx(hand, rel=1e-6)
     tol = response.tuned_speed_tolerance(st.Station(timestep_s=2e-5), n, p + eps * r / n)
     assert tol == pytest.approx(3 * hand + 0.16 * 2e-5, rel=1e-6)
+
+
+def test_arw_standard_error_against_monte_carlo(sdg1):
+    """noise.analyse on synthetic white rate noise of known angle random walk N (numpy only, seeded;
+    1 s at 1 kHz, 25 Hz loop: read at tau = 0.097 s): over 80 realisations of both axes the
+    estimates of N scatter by their reported standard error (the 95 % interval's half-width / 1.96;
+    measured spread 0.91 of it, held within 15 %: the spread's own resolution is 5.6 %), centre on N
+    (measured 0.991 of it), and the interval holds
+    the true N in 95 % of them (within three binomial standard deviations)."""
+    from tdfg.lab import noise
+
+    n_true = 2e-6  # rad/sqrt(s): white rate noise of sigma N sqrt(f_s) per 1 ms sample
+    hc = theory.scale_factor_n_m_s(sdg1)
+    g = sdg1.replace(noise={"torquer_psd_n2_m2_per_hz": 2 * (n_true * hc) ** 2})
+    loop = loop_mod.loop_preset("25hz", g)
+    assert noise.predicted_arw(g) == pytest.approx(n_true, rel=1e-12)
+    rng = np.random.default_rng(11)
+    sigma = n_true * math.sqrt(noise.OUTPUT_RATE_HZ)
+    est, se, inside = [], [], 0
+    for _ in range(80):
+        y = sigma * rng.standard_normal((int(noise.OUTPUT_RATE_HZ), 2))
+        coefs, _ = noise.analyse(g, loop, st.Station(), [y], True)
+        for c in (c for c in coefs if c.symbol in ("N_x", "N_y")):
+            est.append(c.value)
+            se.append(c.std_error)
+            inside += c.agrees()
+    est_a = np.array(est)
+    assert np.std(est_a, ddof=1) == pytest.approx(np.mean(se), rel=0.15)
+    assert abs(np.mean(est_a) - n_true) < 3 * np.std(est_a, ddof=1) / math.sqrt(len(est_a)) + 0.02 * n_true
+    assert 0.95 - 3 * math.sqrt(0.95 * 0.05 / len(est)) < inside / len(est) < 1.0
+
+
+def test_vibration_analyse_returns_a_known_drift_through_n_and_2n_lines(sdg1):
+    """Readings built by hand: a drift series per run with a known constant (the rectified drift),
+    a line at the vibration frequency and one at twice it (at N: the N and 2N lines, of 1e3 times
+    the drift), and white noise, over a window that is no whole number of periods; window_drift
+    fits the lines out and vibration.analyse returns each constant within three standard errors,
+    checks the linear rows at N and 2N of a gyro with a case-fixed linear torque (the preset:
+    predicted 0 here, the drifts built small) and marks the angular rows there measured only."""
+    from tdfg.lab import vibration
+
+    station = st.Station(window_s=0.05)
+    loop = loop_mod.loop_preset("25hz", sdg1)
+    freqs = vibration.frequencies_hz(sdg1, True)[1:]  # N and 2N
+    runs = vibration.runs(sdg1, station, True, freqs)
+    rng = np.random.default_rng(3)
+    t = (np.arange(53) + 0.5) / 1000.0  # 53 ms: no whole number of periods at N or 2N
+    readings, truth = [], []
+    for kind, _, _, f, m in runs:
+        w = 2 * math.pi * f
+        d = rng.uniform(-2e-11, 2e-11, 2)
+        lines = 3e-8 * np.cos(w * t + 0.4)[:, None] + 2e-8 * np.sin(2 * w * t + 1.1)[:, None] * [1, -1]
+        y = d + lines + 1e-12 * rng.standard_normal((len(t), 2))
+        fit, se = st.window_drift(t, y, m.max_frequency_rad_s())
+        assert m.max_frequency_rad_s() == pytest.approx(w, rel=1e-12)
+        assert np.all(np.abs(fit - d) < 3 * se + 1e-13), (kind, f, fit, d, se)
+        zero = np.zeros(2)
+        readings.append(st.Reading("hand", 0.0, t[-1], zero, se, np.zeros(3), np.zeros(3), (), fit))
+        truth.append(d)
+    assert abs(np.mean(y, axis=0) - d).max() > 1e3 * abs(fit - d).max()  # a plain mean keeps the lines
+    coefs, details = vibration.analyse(sdg1, loop, station, readings, True, freqs)
+    assert len(coefs) == 2 * len(runs) and len(details["readings"]) == len(runs)
+    for (kind, *_), d, pair in zip(runs, truth, zip(coefs[::2], coefs[1::2])):
+        for k, c in enumerate(pair):
+            assert c.value == pytest.approx(d[k], abs=3 * c.std_error + 1e-13)
+            if kind == "linear":
+                assert c.tolerance is not None and c.agrees(), (c.symbol, c.value, c.predicted, c.tolerance)
+            else:
+                assert c.tolerance is None and c.agrees() is None and "measured only" in c.note, c.symbol

@@ -7,14 +7,16 @@ constants (the table's own acceleration limit). The indicated x rate, read every
 normalised by its final value; rise time (10 to 90 %), overshoot (peak over final, less one) and
 the 2 % settling time are read from it by linear interpolation between samples.
 
-Closed form: the same input through the sampled closed loop of the averaged rotor model, the plant
+Closed form: the measured input (the driven case's rate, a mean over each loop sample: it lags
+the commanded raised cosine by up to 4e-3 of the step, and the Earth's rate is on from the start)
+through the sampled closed loop of the averaged rotor model, the plant
 I th'' + D th' + H R th' + K th + lam R th = -M + H_c J W - I W' (docs/relations.md B, as
 tdfg.loop._plant_matrices; the report's 3.2-8 in the time domain), integrated exactly between
 samples for a forcing held over sub-intervals of a loop sample, the discrete controller and its
-delay as the simulation applies them, and the indicated rate R M / H_c. Its step response's metrics
-are the closed form of the measured ones (a second-order estimate from the least damped closed-loop
-pole pair is no substitute: the loop's zeros make the 25 Hz loop's overshoot 0.6 %, where the pair
-alone gives 19 %).
+delay as the simulation applies them, and the indicated rate R M / H_c, read as the simulation's
+(less its mean before the step). Its step response's metrics are the closed form of the measured
+ones (a second-order estimate from the least damped closed-loop pole pair is no substitute: the
+loop's zeros make the 25 Hz loop's overshoot 0.6 %, where the pair alone gives 19 %).
 """
 
 from __future__ import annotations
@@ -68,6 +70,13 @@ class RateStep(mo.Motion):
         out[:, self.axis] = np.where(inside, self.rate_rad_s * 0.5 * math.pi / self.rise_s * np.sin(math.pi * tau), 0.0)
         return out
 
+    def angle_rad(self, t):
+        """(k,) the rotation about `axis` since t = 0, rad: the rate's integral, exact."""
+        tau = self._tau(t)
+        return self.rate_rad_s * (self.rise_s * tau / 2 - self.rise_s / (2 * math.pi) * np.sin(math.pi * tau)) + (
+            self.rate_rad_s * np.clip(np.atleast_1d(np.asarray(t, float)) - self.start_s - self.rise_s, 0.0, None)
+        )
+
     def max_frequency_rad_s(self):
         return math.pi / self.rise_s
 
@@ -75,11 +84,15 @@ class RateStep(mo.Motion):
         return f"rate step {self.rate_rad_s:.6g} rad/s about case {'xyz'[self.axis]} at {self.start_s:g} s"
 
 
-def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: int) -> np.ndarray:
+def linear_response(
+    gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: int, correction: np.ndarray | None = None
+) -> np.ndarray:
     """(n_samples, 2) the indicated rate R M / H_c over each loop sample of the averaged rotor model
     in the sampled closed loop, from rest, under the case rate of `motion` (its x, y components):
     the plant's state (th, th') propagated exactly over SUBSTEPS sub-intervals per sample with the
-    forcing H_c J W - I W' at each sub-interval's middle held constant."""
+    forcing H_c J W - I W' at each sub-interval's middle held constant. `correction` (n_samples, 2),
+    rad/s, is added to the case rate: a mean over each loop sample, interpolated linearly between
+    the samples' middles (its slope the acceleration), zero before the first sample's middle."""
     n = gyro.spin_rate()
     i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
     r2, j2 = loop_mod.R2, loop_mod.J2
@@ -87,12 +100,25 @@ def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: 
     t_s = loop.sample_period_s
     hsub = t_s / SUBSTEPS
     ad, bd = loop_mod.zoh(ac, bc, hsub)  # exact over one sub-interval
+    # over a loop sample: x -> A^S x + sum_j A^(S-1-j) B f_j, with f_j = u_j - M (M held over the sample)
+    powers = [np.eye(4)]
+    for _ in range(SUBSTEPS):
+        powers.append(ad @ powers[-1])
+    a_sample = powers[SUBSTEPS]
+    p_sub = np.stack([powers[SUBSTEPS - 1 - j] @ bd for j in range(SUBSTEPS)])  # (S, 4, 2)
+    q_held = p_sub.sum(axis=0)
     dl = loop_mod.discretise(loop)
     ns = dl.nstate
     xs = np.zeros(ns + 2)
     delay = [np.zeros(2) for _ in range(loop.delay_samples)]
     x = np.zeros(4)
     out = np.zeros((n_samples, 2))
+    t_all = (np.arange(n_samples)[:, None] * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub).ravel()
+    dw, dwd = _interpolated(correction, t_s, t_all)
+    w = motion.angular_rate(t_all)[:, :2] + dw
+    wd = motion.angular_accel(t_all)[:, :2] + dwd
+    u = (hc * w @ j2.T - i * wd).reshape(n_samples, SUBSTEPS, 2)
+    driven = np.einsum("jab,kjb->ka", p_sub, u)  # (n_samples, 4): the case rate's part of each sample
     for kk in range(n_samples):
         xs[ns:] = x[:2]
         nxt = dl.step @ xs
@@ -102,14 +128,23 @@ def linear_response(gyro: Gyro, loop: LoopDesign, motion: mo.Motion, n_samples: 
             m = delay.pop(0)
         else:
             m = nxt[ns:]
-        tm = kk * t_s + (np.arange(SUBSTEPS) + 0.5) * hsub
-        w = motion.angular_rate(tm)[:, :2]
-        wd = motion.angular_accel(tm)[:, :2]
-        for j in range(SUBSTEPS):
-            force = hc * (j2 @ w[j]) - i * wd[j] - m
-            x = ad @ x + bd @ force
+        x = a_sample @ x + driven[kk] - q_held @ m
         out[kk] = r2 @ m / hc
     return out
+
+
+def _interpolated(means: np.ndarray | None, t_s: float, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rate, its slope) at times t of a (k, 2) series of means over loop samples of period t_s:
+    linear between the samples' middles, from zero one sample before the first middle (None: zeros)."""
+    if means is None:
+        return np.zeros((len(t), 2)), np.zeros((len(t), 2))
+    mid = (np.arange(len(means)) + 0.5) * t_s
+    k = np.clip(np.searchsorted(mid, t) - 1, -1, len(means) - 2)
+    padded = np.vstack([np.zeros((1, 2)), means])  # index k + 1: the mean at mid[k], 0 before mid[0]
+    lo_t = np.where(k >= 0, mid[np.maximum(k, 0)], mid[0] - t_s)
+    lo, hi = padded[k + 1], padded[k + 2]
+    slope = (hi - lo) / t_s
+    return lo + slope * (t - lo_t)[:, None], slope
 
 
 def metrics(t_s: np.ndarray, y: np.ndarray, start_s: float, step_rad_s: float) -> dict:
@@ -159,10 +194,19 @@ def run_step(
     a = res.arrays()
     t_end = a["time_s"]
     ind = a["indicated_rate_rad_s"][:, 0]
-    base = float(np.mean(ind[(t_end > 0.5 * settle_s) & (t_end <= settle_s + 1e-12)]))
-    sim_y = ind - base
+    before = (t_end > 0.5 * settle_s) & (t_end <= settle_s + 1e-12)  # the baseline: before the step
+    sim_y = ind - float(np.mean(ind[before]))
     t_start = t_end - loop.sample_period_s  # the sample's start: M[k] is computed at it
-    lin = linear_response(gyro, loop, RateStep(rate_rad_s, 0, settle_s), len(t_end))[:, 0]
+    # the closed form is driven by the case's measured rate (the driven case's, a mean over each
+    # loop sample: the Earth's rate from the start, and the table's, which lags the commanded
+    # raised cosine): the commanded step plus the difference; it is read as the simulation is,
+    # less its mean over the same span before the step (the loop's onset under the Earth's rate)
+    cmd = RateStep(rate_rad_s, 0, settle_s)
+    rest = a["true_rate_rad_s"][:, :2].copy()
+    rest[:, 0] -= (cmd.angle_rad(t_end) - cmd.angle_rad(t_start)) / loop.sample_period_s
+    lin = linear_response(gyro, loop, cmd, len(t_end), rest)[:, 0]
+    lin -= np.mean(lin[before])
+    lag = rest - np.mean(rest[before], axis=0)
     return {
         "time_s": t_start,
         "simulated": sim_y,
@@ -170,6 +214,9 @@ def run_step(
         "simulated_metrics": metrics(t_start, sim_y, settle_s, rate_rad_s),
         "closed_form_metrics": metrics(t_start, lin, settle_s, rate_rad_s),
         "step_rad_s": rate_rad_s,
+        "start_s": settle_s,
+        "table_lag_max": float(np.max(np.abs(lag[:, 0]))) / abs(rate_rad_s),
+        "closed_form_input_rad_s": rest,
         "scale_factor_n_m_s": theory.scale_factor_n_m_s(gyro),
         "faults": res.faults(),
     }
@@ -178,29 +225,40 @@ def run_step(
 TEST = "rate step"
 #: Seconds read after the step: 12 time constants of the slowest closed-loop pole at least.
 AFTER_TIME_CONSTANTS = 12.0
-#: Agreement asked of the simulated step with the closed form (measured on the preset, 25 Hz loop:
-#: rise +7.2 us of 15.7 ms, overshoot -9e-5, settling +21 us, final -2.3e-5 of the step, the same at
-#: time steps 2e-5 and 1e-5 s and at 0.0125 ... 0.2 of full scale, docs/lab.md).
-RISE_RELATIVE_TOLERANCE = 1e-3
-OVERSHOOT_TOLERANCE = 2e-4
-SETTLING_TOLERANCE_S = 5e-5
-FINAL_RELATIVE_TOLERANCE = 1e-4
+#: The time step's effect on the step's metrics against the closed form driven by the measured
+#: case rate, per second of time step: at 2e-5 s the rise time read -0.593, -0.488, -0.658 us, the
+#: overshoot -1.47e-6, -1.17e-6, -2.20e-6 and the 2 % settling time -0.28, -0.22, -0.24 us on the
+#: preset, lab_c and lab_b (docs/lab_gyros; 25 Hz loop, a step of 0.05 of full scale), at 1e-5 s
+#: 4 to 6 times less (rise -0.122, -0.096, -0.125 us). Each is the mean of the differences at
+#: 2e-5 s over that step plus three standard deviations (n - 1) over the three gyros: a bound
+#: c x dt holds below 2e-5 s (docs/lab.md, "Rate-table step").
+RISE_TIMESTEP_S_PER_S = 0.0419
+OVERSHOOT_TIMESTEP_PER_S = 0.1596
+SETTLING_TIMESTEP_S_PER_S = 0.0169
 
 
-def settling_tolerance_s(out: dict) -> float:
-    """The settling time's agreement: SETTLING_TOLERANCE_S (a quarter of a loop sample) plus the time
-    the closed form's response takes to move by the overshoot's allowance OVERSHOOT_TOLERANCE (of
-    the step) where it leaves the 2 % band: the settling time is the last crossing of the band,
-    and a response that agrees within OVERSHOOT_TOLERANCE can cross it that much earlier or later
-    (t_s moves by dy / |dy/dt|)."""
+def tolerances(out: dict, timestep_s: float) -> dict:
+    """The agreement asked of a step's rise time (s), overshoot, settling time (s) and final value
+    (of the step): each the time step's measured effect (RISE_TIMESTEP_S_PER_S ... x dt); the
+    settling time also the time the closed form's response takes to move by the overshoot's
+    tolerance where it leaves the 2 % band (the settling time is the band's last crossing, and
+    moves by dy / |dy/dt|); the final value the closed form's own distance from the step, the
+    slowest pole's tail in the last tenth (the same pole in both), plus e^-AFTER_TIME_CONSTANTS,
+    that tail's bound for a unit residue (it is the same at 2e-5 and 1e-5 s: no time-step term)."""
     t, y = np.asarray(out["time_s"]), np.asarray(out["closed_form"]) / out["step_rad_s"]
-    ts = out["closed_form_metrics"]["settling_s"]
-    if not math.isfinite(ts):
-        return SETTLING_TOLERANCE_S
-    # the step starts where the closed form's response leaves zero (within a loop sample)
-    k = int(np.clip(np.searchsorted(t, t[np.argmax(y != 0)] + ts), 1, len(t) - 1))
-    slope = abs(y[k] - y[k - 1]) / (t[k] - t[k - 1])
-    return SETTLING_TOLERANCE_S + (OVERSHOOT_TOLERANCE / slope if slope > 0 else 0.0)
+    lm = out["closed_form_metrics"]
+    overshoot = OVERSHOOT_TIMESTEP_PER_S * timestep_s
+    settling = SETTLING_TIMESTEP_S_PER_S * timestep_s
+    if math.isfinite(lm["settling_s"]):
+        k = int(np.clip(np.searchsorted(t, out["start_s"] + lm["settling_s"]), 1, len(t) - 1))
+        slope = abs(y[k] - y[k - 1]) / (t[k] - t[k - 1])
+        settling += overshoot / slope if slope > 0 else 0.0
+    return {
+        "rise_s": RISE_TIMESTEP_S_PER_S * timestep_s,
+        "overshoot": overshoot,
+        "settling_s": settling,
+        "final": abs(1.0 - lm["final"] / out["step_rad_s"]) + math.exp(-AFTER_TIME_CONSTANTS),
+    }
 
 
 def _signs(quick: bool) -> tuple[float, ...]:
@@ -265,17 +323,18 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
     for sign, out in zip(_signs(quick), results):
         sm, lm = out["simulated_metrics"], out["closed_form_metrics"]
         tag = "+" if sign > 0 else "-"
+        tols = tolerances(out, station.timestep_s)
         rows = [
-            ("rise time 10-90 %", "t_r", "s", sm["rise_s"], lm["rise_s"], RISE_RELATIVE_TOLERANCE * lm["rise_s"]),
-            ("overshoot", "OS", "ratio", sm["overshoot"], lm["overshoot"], OVERSHOOT_TOLERANCE),
-            ("2 % settling time", "t_s", "s", sm["settling_s"], lm["settling_s"], settling_tolerance_s(out)),
+            ("rise time 10-90 %", "t_r", "s", sm["rise_s"], lm["rise_s"], tols["rise_s"]),
+            ("overshoot", "OS", "ratio", sm["overshoot"], lm["overshoot"], tols["overshoot"]),
+            ("2 % settling time", "t_s", "s", sm["settling_s"], lm["settling_s"], tols["settling_s"]),
             (
                 "final value / step",
                 "y_f",
                 "ratio",
                 sm["final"] / out["step_rad_s"],
                 lm["final"] / out["step_rad_s"],
-                FINAL_RELATIVE_TOLERANCE,
+                tols["final"],
             ),
         ]
         for quantity, symbol, kind, value, pred, tol in rows:
@@ -289,7 +348,8 @@ def analyse(gyro: Gyro, loop: LoopDesign, station: st.Station, results: list, qu
                     0.0,
                     float(pred),
                     float(tol),
-                    "closed form: the sampled closed loop of the averaged rotor model (docs/lab.md)",
+                    "closed form: the sampled closed loop of the averaged rotor model driven by the measured "
+                    "case rate (docs/lab.md)",
                 )
             )
     return coefs, {"steps": [{k: v for k, v in r.items() if "metrics" in k or k == "step_rad_s"} for r in results]}

@@ -1052,6 +1052,7 @@ LAB_CASES = [
     (["lab", "vibration", "--timestep", "1e-12"], "--timestep"),
     (["lab", "vibration", "--timestep", "nan"], "--timestep"),
     (["lab", "vibration", "--timestep", "-2e-5"], "--timestep"),
+    (["lab", "vibration", "--timestep", "5e-5"], "--timestep"),  # coarser than the tolerances were measured at
     (["lab", "multiposition", "--gyro", "missing.toml"], "missing.toml"),
     (["lab", "multiposition", "--loop", "missing.toml"], "missing.toml"),
     (["lab", "multiposition", "--compliance-model", "soft"], "--compliance-model"),

@@ -755,3 +755,15 @@ def test_vibration_analyse_returns_a_known_drift_through_n_and_2n_lines(sdg1):
                 assert c.tolerance is not None and c.agrees(), (c.symbol, c.value, c.predicted, c.tolerance)
             else:
                 assert c.tolerance is None and c.agrees() is None and "measured only" in c.note, c.symbol
+
+
+def test_a_station_coarser_than_its_measured_time_step_is_refused():
+    """The sheet's time-step tolerances are bounds measured at 2e-5 s and below: a coarser station
+    is refused with the reason (its verdicts would fail good gyros), the command line's range ends
+    at the same step."""
+    from tdfg.lab import cli as lab_cli
+
+    assert st.MAX_TIMESTEP_S == 2e-5 == lab_cli.TIMESTEP_RANGE_S[1]
+    st.Station(timestep_s=2e-5)
+    with pytest.raises(st.LabError, match=r"timestep_s: 5e-05 s is coarser than 2e-05 s.*fail good gyros"):
+        st.Station(timestep_s=5e-5)

@@ -62,7 +62,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 #: Bounds of the station's options on the command line (the library's Station checks its own).
 WINDOW_RANGE_S = (0.01, 10.0)  # a reading's five batches need ten output intervals at least
-TIMESTEP_RANGE_S = (1e-7, 1e-3)  # below, a lab run is millions of steps; above, no loop sample fits
+TIMESTEP_RANGE_S = (1e-7, 2e-5)  # below, a lab run is millions of steps; above, station.MAX_TIMESTEP_S
 GRAVITY_RANGE_M_S2 = (0.0, 100.0)  # open below: without gravity the g-terms have no design matrix
 
 

@@ -43,6 +43,12 @@ class LabError(TdfgValueError):
     """A station, position or test setting that cannot give a correct measurement."""
 
 
+#: The coarsest physics time step a station takes, s: the response's, step's and tuned speed's
+#: time-step terms (tdfg.lab.response, tdfg.lab.step) are bounds measured at 2e-5 s, and the
+#: response's grows faster than the step there (docs/lab.md, "Frequency response").
+MAX_TIMESTEP_S = 2e-5
+
+
 @dataclass(frozen=True)
 class Station:
     """Where the tests run. Settle times come from the loop's slowest closed-loop pole
@@ -70,7 +76,8 @@ class Station:
     Raises
     ------
     LabError
-        a latitude, gravity, Earth rate or window out of range
+        a latitude, gravity, Earth rate or window out of range, or a time step coarser than
+        MAX_TIMESTEP_S
     ModelError
         a time step or compliance model the model builder refuses
     """
@@ -93,6 +100,11 @@ class Station:
         if not (math.isfinite(self.window_s) and self.window_s > 0):
             raise LabError(f"window_s: must be a positive number of seconds, got {self.window_s!r}")
         ModelOptions(timestep_s=self.timestep_s, compliance_model=self.compliance_model)  # validates both
+        if self.timestep_s > MAX_TIMESTEP_S:
+            raise LabError(
+                f"timestep_s: {self.timestep_s!r} s is coarser than {MAX_TIMESTEP_S} s, the largest step at which "
+                "the sheet's time-step tolerances were measured (docs/lab.md): its verdicts would fail good gyros"
+            )
 
     def earth_rate_local(self) -> np.ndarray:
         """The Earth's rate in the local-level frame.

@@ -62,7 +62,7 @@ def main() -> None:
         inertia = tuple(tuple(x * v for v in row) for row in m.inertia_kg_m2)
         m = mount.Mount(isos, x * m.mass_kg, inertia, m.centre_of_mass_m, None, f"{m.name} x{x:g} mass")
     me = mount.mounted(env, m)
-    structure = sy.realise(env, a.period, 1, system, allow_band_loss=True)
+    structure = sy.realise(env.accepting_band_loss(), a.period, 1, system)
     if a.level != 1.0:  # the same lines and phases, scaled: how a difference grows with the level
         k = np.rint(structure.frequency_hz * structure.period_s).astype(int)
         n, rate = len(structure.time_s), structure.sample_rate_hz

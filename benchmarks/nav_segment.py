@@ -27,7 +27,7 @@ def main() -> None:
     a = p.parse_args()
     env = environment.load_environment("ch46c")
     sysd = system_mod.load_system("sdg1", loop_override="25hz")
-    real = system_mod.realise(env, a.period, 0, sysd, allow_band_loss=True)
+    real = system_mod.realise(env.accepting_band_loss(), a.period, 0, sysd)
     run = system_mod.simulate_system(sysd, real, progress=False)
     s = navsegment.segment_errors(sysd, run, navigation.Flight(math.radians(40), math.radians(45)))
     print(f"# {a.period:g} s of ch46c, seed 0, {run.wall_s:.0f} s wall; faults: {list(run.faults)}")

@@ -75,7 +75,7 @@ def predict(system, env: env_mod.Environment, grid_hz: np.ndarray | None = None)
     g = env.grid_hz() if grid_hz is None else grid_hz
     w = 2 * math.pi * g
     return flat(
-        sepp.predict_system_errors(system, env_mod.Spectrum(w, env.csd_hz(g) / (2 * math.pi)), allow_band_loss=True)
+        sepp.predict_system_errors(system, env_mod.Spectrum(w, env.csd_hz(g) / (2 * math.pi), accept_band_loss=True))
     )
 
 

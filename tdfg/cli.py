@@ -40,7 +40,8 @@ def _outputs(*paths) -> None:
 
 def _band_check(fraction, what: str, allow: bool) -> None:
     """Refuse (or, with --allow-band-loss, warn on one line) when `what` loses a material part of a
-    channel's variance (tdfg.environment.refuse_loss)."""
+    channel's variance (tdfg.environment.refuse_loss): before any work, naming the option. `allow` is
+    the environment's accept_band_loss, which the flag sets once and the API then reads."""
     from tdfg import environment
 
     loss = environment.refuse_loss(fraction, what, allow, OptionError, "--allow-band-loss")
@@ -110,7 +111,7 @@ def _environment_motion(args: argparse.Namespace):
     from tdfg import environment, sim
     from tdfg import loop as loop_mod
 
-    env = environment.load_environment(args.env)
+    env = environment.load_environment(args.env).accepting_band_loss(args.allow_band_loss)
     option = "--duration" if args.period is None else "--period"
     period = args.duration if args.period is None else args.period
     g = _load_gyro(args.gyro, args.gimbals)
@@ -119,8 +120,8 @@ def _environment_motion(args: argparse.Namespace):
         settle = args.settle if args.settle is not None and math.isfinite(args.settle) else 0.0
         sim.check_run_length(g, args.timestep, args.duration + max(settle, 0.0), args.max_steps)
     plan = environment.followable(env, period, [sample_rate], key=option)
-    _band_check(plan.fraction, plan.describe(env.name), args.allow_band_loss)
-    real = environment.realise_followable(env, period, args.seed, [sample_rate], allow_band_loss=True, key=option)
+    _band_check(plan.fraction, plan.describe(env.name), env.accept_band_loss)
+    real = environment.realise_followable(env, period, args.seed, [sample_rate], key=option)
     return real.motion(), environment.realised_fraction(env, real)
 
 
@@ -312,6 +313,7 @@ def cmd_trade(args: argparse.Namespace) -> int:
                 "--mount: the trade's multibody points take an unmounted environment (use sepp --simulate)"
             )
         env = mount.mounted(env, mount.load_mount(args.mount))
+    env = env.accepting_band_loss(args.allow_band_loss)
     points = math.prod(len(v) for v in axes.values())
     if points > args.max_points:
         per_point = 4e-5 * len(env.grid_hz())  # measured: about 0.06 s on ch46c's 1400-point grid
@@ -320,20 +322,18 @@ def cmd_trade(args: argparse.Namespace) -> int:
             f"{args.max_points:g} points (--max-points to raise it)"
         )
     spectrum = env.spectrum()
-    _band_check(spectrum.grid_fraction, "the spectral prediction's grid", args.allow_band_loss)
-    res = trade.trade_sweep(
-        env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate, allow_band_loss=True, spectrum=spectrum
-    )
+    _band_check(spectrum.grid_fraction, "the spectral prediction's grid", env.accept_band_loss)
+    res = trade.trade_sweep(env, g, axes, fixed, manoeuvre_rate_rad_s=args.manoeuvre_rate, spectrum=spectrum)
     if args.multibody:
         from tdfg import runner
 
         for i in tradesim.default_multibody_points(res):  # refuses a sweep with no feasible point
             values = {**res.fixed, **res.points[i]["values"]}
             fraction = tradesim.multibody_fraction(env, g, values, args.period)
-            _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", args.allow_band_loss)
+            _band_check(fraction, f"the multibody realisation at {trade._describe(values)}", env.accept_band_loss)
 
         with runner.from_arguments(args, "out/trade/.cache", None if not args.json else False) as r:
-            tradesim.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r, allow_band_loss=True)
+            tradesim.verify(res, g, args.env, seed=args.seed, period_s=args.period, runner=r)
             print(runner.report_line(r, "trade multibody"), file=sys.stderr)
     ranking = _rank_position(args, res, g, spectrum) if args.rank_position is not None else None
     if args.plot is not None:
@@ -441,17 +441,17 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         system_mod.check_period(args.period, "--period")
     _table_out(args)
     t0 = time.monotonic()
-    env = _case_environment(args.env, args.mount)
+    env = _case_environment(args.env, args.mount).accepting_band_loss(args.allow_band_loss)
     sysd = system_mod.load_system(args.system, loop_override=args.loop, asymmetry=args.asymmetry)
     spectrum = env.spectrum()
     for what, fraction in sepp.band_fractions(sysd, spectrum):
-        _band_check(fraction, what, args.allow_band_loss)
+        _band_check(fraction, what, env.accept_band_loss)
     if args.simulate:  # the simulation's work, estimated before any of it (or the prediction) starts
         period = 1.2 if args.period is None else args.period
         plan = system_mod.plan_simulation(sysd, env, period, max_steps=args.max_steps, key="--period")
-        _band_check(plan.fraction, f"the {plan.period_s:g} s realisation of {env.name}", args.allow_band_loss)
+        _band_check(plan.fraction, f"the {plan.period_s:g} s realisation of {env.name}", env.accept_band_loss)
         system_mod.check_simulable(sysd, period, "--period")  # whole updates, before the prediction
-    pred = sepp.predict_system_errors(sysd, spectrum, title=system_mod.describe(sysd), lines=True, allow_band_loss=True)
+    pred = sepp.predict_system_errors(sysd, spectrum, title=system_mod.describe(sysd), lines=True)
     spectral_s = time.monotonic() - t0
     faults = trade.linear_range_faults(sysd, spectrum)
     u = pred.in_units()
@@ -473,7 +473,7 @@ def cmd_sepp(args: argparse.Namespace) -> int:
         text.append("linear range: " + "; ".join(faults) + ": the prediction above assumes the linear regime")
     status = 0
     if args.simulate:
-        real = system_mod.realise(env, period, args.seed, sysd, allow_band_loss=True)
+        real = system_mod.realise(env, period, args.seed, sysd)
         fraction = environment.realised_fraction(env, real)
         lines = system_mod.predict_lines(sysd, real.motion())
         run = system_mod.simulate_system(
@@ -522,11 +522,11 @@ def cmd_nav(args: argparse.Namespace) -> int:
     if args.plot is not None:
         files.check_image(args.plot, "--plot")
     flight = navigation.Flight(math.radians(args.latitude), math.radians(args.heading), args.speed)
-    env = environment.load_environment(args.env)
+    env = environment.load_environment(args.env).accepting_band_loss(args.allow_band_loss)
     sysd = system_mod.load_system(args.system, loop_override=args.loop, asymmetry=args.asymmetry)
     spectrum = env.spectrum()
     for what, fraction in sepp.band_fractions(sysd, spectrum):
-        _band_check(fraction, what, args.allow_band_loss)
+        _band_check(fraction, what, env.accept_band_loss)
     title = (
         f"{env.name}, {system_mod.describe(sysd)}: latitude {args.latitude:g} deg, heading {args.heading:g} deg, "
         f"{args.speed:g} m/s"

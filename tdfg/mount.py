@@ -410,6 +410,7 @@ def mounted(env: Environment, mount: Mount) -> MountedEnvironment:
         description=desc,
         source=env.source,
         rotor_frequency_hz=env.rotor_frequency_hz,
+        accept_band_loss=env.accept_band_loss,
         structure=env,
         mount=mount,
     )

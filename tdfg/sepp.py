@@ -515,9 +515,7 @@ def band_fractions(system: System, spectrum: Spectrum) -> list[tuple[str, np.nda
     ]
 
 
-def predict_system_errors(
-    system: System, spectrum: Spectrum, title: str = "", *, lines: bool = True, allow_band_loss: bool = False
-) -> Prediction:
+def predict_system_errors(system: System, spectrum: Spectrum, title: str = "", *, lines: bool = True) -> Prediction:
     """The SEPP table (the report's Table 5.2-2) for a vibration spectrum: the numbers ``tdfg sepp``
     prints (an environment's spectrum, Environment.spectrum, carries its peaks as line parts, and they
     are read as lines by default, as the command reads them).
@@ -534,9 +532,6 @@ def predict_system_errors(
         read the spectrum's line parts (an environment's peaks) as lines in the sensor level, the
         default and ``tdfg sepp``'s reading (only the mean of abs(M) in the torquer asymmetry tells
         them apart); False: all of it Gaussian. A spectrum without line parts reads alike either way.
-    allow_band_loss : bool, optional
-        accept a spectrum whose grid, or the computer's band, keeps less than 1 - MATERIAL_LOSS
-        of a channel's variance (band_fractions).
 
     Returns
     -------
@@ -546,8 +541,9 @@ def predict_system_errors(
     ------
     SeppError
         for a `spectrum` that is not a Spectrum, values or line parts that are not Hermitian
-        positive semidefinite (or lines above the values), a material loss of variance
-        unless allow_band_loss, or a `system` that is not a System.
+        positive semidefinite (or lines above the values), a grid or computer band that keeps less
+        than 1 - MATERIAL_LOSS of a channel's variance (band_fractions) unless the spectrum accepts
+        it (Spectrum.accepting_band_loss), or a `system` that is not a System.
 
     Examples
     --------
@@ -561,15 +557,13 @@ def predict_system_errors(
         raise SeppError(f"system: expected a tdfg.sepp.System, got {type(system).__name__} {system!r:.60}")
     checked_spectrum(spectrum, "spectrum", SeppError)  # Hermitian and positive semidefinite, checked unit-free
     for what, fraction in band_fractions(system, spectrum):
-        refuse_loss(fraction, what, allow_band_loss, SeppError)
+        refuse_loss(fraction, what, spectrum.accept_band_loss, SeppError)
     sensor = sensor_level(system, spectrum if lines else spectrum.without_lines())
     att, acc = system_level(system, spectrum)
     return Prediction(sensor, att, acc, title)
 
 
-def predict_environment(
-    system: System, env: Environment, title: str = "", *, lines: bool = True, allow_band_loss: bool = False
-) -> Prediction:
+def predict_environment(system: System, env: Environment, title: str = "", *, lines: bool = True) -> Prediction:
     """predict_system_errors(system, env.spectrum()) for an environment on its own grid: the same
     numbers, the same defaults.
 
@@ -583,8 +577,6 @@ def predict_environment(
         the table's title.
     lines : bool, optional
         the peaks as lines (constant amplitude); False: the whole spectrum Gaussian.
-    allow_band_loss : bool, optional
-        as for predict_system_errors.
 
     Returns
     -------
@@ -608,4 +600,4 @@ def predict_environment(
         raise SeppError(
             f"env: expected a tdfg.Environment (a Spectrum goes to predict_system_errors), got {type(env).__name__}"
         )
-    return predict_system_errors(system, env.spectrum(), title, lines=lines, allow_band_loss=allow_band_loss)
+    return predict_system_errors(system, env.spectrum(), title, lines=lines)

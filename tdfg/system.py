@@ -474,9 +474,7 @@ def check_simulable(system: sepp.System, period_s: float, name: str = "period_s 
     return check_whole_updates(period_s, system, name)
 
 
-def realise(
-    env: env_mod.Environment, period_s: float, seed: int, system: sepp.System, *, allow_band_loss: bool = False
-) -> env_mod.Realisation:
+def realise(env: env_mod.Environment, period_s: float, seed: int, system: sepp.System) -> env_mod.Realisation:
     """One period of env sampled at the computer's rate, band-limited below what every loop's
     sampling resolves (tdfg.environment.realise_followable; ClosedLoop refuses faster motion).
 
@@ -490,8 +488,6 @@ def realise(
         the random phases' seed, >= 0.
     system : System
         the system whose loops must follow it.
-    allow_band_loss : bool, optional
-        accept a realisation that carries less than 1 - MATERIAL_LOSS of a channel's variance.
 
     Returns
     -------
@@ -502,14 +498,13 @@ def realise(
     SystemDescriptionError
         for a period that is not a whole number of updates.
     EnvError
-        for a realisation that loses a material part of the variance, unless allow_band_loss.
+        for a realisation that loses a material part of the variance, unless `env` accepts it
+        (Environment.accepting_band_loss).
     """
     rate = 1.0 / system.computer.sub_interval_s
     n = check_whole_updates(period_s, system)
     rates = [mg.loop.sample_rate_hz for mg in system.gyros]
-    return env_mod.realise_followable(
-        env, n / rate, seed, rates, sample_rate_hz=rate, allow_band_loss=allow_band_loss, key="period_s (--period)"
-    )
+    return env_mod.realise_followable(env, n / rate, seed, rates, sample_rate_hz=rate, key="period_s (--period)")
 
 
 def check_period(period_s: float, key: str = "period_s") -> float:

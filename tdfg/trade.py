@@ -199,6 +199,9 @@ class TradeResult:
         the multibody verifications.
     wall_time_s, spectral_time_s : float, optional
         seconds of the whole sweep and of its spectral part.
+    accept_band_loss : bool, optional
+        the spectrum's acceptance of a loss of variance (Spectrum.accept_band_loss), which the
+        multibody points' realisations inherit (tdfg.tradesim).
     """
 
     environment: str
@@ -210,6 +213,7 @@ class TradeResult:
     multibody: list[dict[str, Any]] = field(default_factory=list)
     wall_time_s: float = 0.0
     spectral_time_s: float = 0.0
+    accept_band_loss: bool = False
 
     def to_dict(self) -> dict[str, Any]:
         """The result as plain data (``tdfg trade --json``).
@@ -262,7 +266,6 @@ def trade_sweep(
     manoeuvre_rate_rad_s: float = MANOEUVRE_RATE_RAD_S,
     *,
     lines: bool = True,
-    allow_band_loss: bool = False,
     spectrum: env_mod.Spectrum | None = None,
 ) -> TradeResult:
     """The spectral prediction at every point of the grid of `axes`, summed into the total (T-2).
@@ -283,8 +286,6 @@ def trade_sweep(
     lines : bool, optional
         the environment's peaks as lines in the sensor level (tdfg.sepp.predict_system_errors; the default, as
         ``tdfg sepp``); False: all of the spectrum Gaussian.
-    allow_band_loss : bool, optional
-        accept a spectrum whose grid keeps less than 1 - MATERIAL_LOSS of a channel's variance.
     spectrum : Spectrum or None, optional
         environment.spectrum(), where the caller has made it already.
 
@@ -296,7 +297,8 @@ def trade_sweep(
     ------
     TradeError
         naming the parameter: unknown, swept and fixed, no values, out of range, a manoeuvre rate
-        that is not finite and >= 0, a material loss of variance on the grid, or a `spectrum`
+        that is not finite and >= 0, a material loss of variance on the grid (unless the spectrum
+        accepts it: Spectrum.accepting_band_loss), or a `spectrum`
         that is not a valid Spectrum (Spectrum.check) or is named for another environment.
     LoopFamilyError
         for a point that is not a stable, nutation-damped design.
@@ -310,7 +312,7 @@ def trade_sweep(
         raise TradeError(f"spectrum: it is of {spectrum.name!r}, not of the environment {environment.name!r}")
     env_mod.checked_spectrum(spectrum, "spectrum", TradeError)  # once: the points' analyses then need not
     spectrum = spectrum if lines else spectrum.without_lines()
-    env_mod.refuse_loss(spectrum.grid_fraction, "the spectral prediction's grid", allow_band_loss, TradeError)
+    env_mod.refuse_loss(spectrum.grid_fraction, "the spectral prediction's grid", spectrum.accept_band_loss, TradeError)
     points = []
     keys = tuple(axes)
     for combo in itertools.product(*(axes[k] for k in keys)):
@@ -332,7 +334,15 @@ def trade_sweep(
         )
     dt = time.monotonic() - t0
     return TradeResult(
-        environment.name, gyro.name, keys, fixed, points, optimum(points, keys), wall_time_s=dt, spectral_time_s=dt
+        environment.name,
+        gyro.name,
+        keys,
+        fixed,
+        points,
+        optimum(points, keys),
+        wall_time_s=dt,
+        spectral_time_s=dt,
+        accept_band_loss=spectrum.accept_band_loss,
     )
 
 

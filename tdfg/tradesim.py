@@ -28,7 +28,9 @@ from tdfg.units import DEG_HR_PER_RAD_S
 @dataclass(frozen=True)
 class MultibodyTask:
     """One multibody point: gyro 1 of the system at `values`, in one periodic realisation of the
-    environment (seed, about period_s long, cut to whole rotor periods and loop samples)."""
+    environment (seed, about period_s long, cut to whole rotor periods and loop samples), loaded by
+    name where it runs and told to accept a loss of variance where the sweep's spectrum did
+    (TradeResult.accept_band_loss)."""
 
     gyro: Gyro
     values: tuple[tuple[str, float], ...]
@@ -36,7 +38,7 @@ class MultibodyTask:
     seed: int = 1
     period_s: float = 1.0
     timestep_s: float = ModelOptions.timestep_s
-    allow_band_loss: bool = False
+    accept_band_loss: bool = False
 
     def __post_init__(self) -> None:
         check_period(self.period_s)
@@ -76,11 +78,9 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     t0 = time.monotonic()
     values = dict(task.values)
     g, loop = build(task.gyro, values)
-    environment = env_mod.load_environment(task.environment)
+    environment = env_mod.load_environment(task.environment).accepting_band_loss(task.accept_band_loss)
     period = realisation_period_s(environment, task.period_s, loop.sample_rate_hz / 2)
-    real = env_mod.realise_followable(
-        environment, period, task.seed, [loop.sample_rate_hz], allow_band_loss=task.allow_band_loss
-    )
+    real = env_mod.realise_followable(environment, period, task.seed, [loop.sample_rate_hz])
     motion = real.motion()
     options = ModelOptions(platform="driven", timestep_s=task.timestep_s)
     cl = ClosedLoop(g, loop, options, output_rate_hz=loop.sample_rate_hz)
@@ -124,7 +124,6 @@ def multibody_tasks(
     which: Sequence[int],
     seed: int = 1,
     period_s: float = 1.0,
-    allow_band_loss: bool = False,
 ) -> list[MultibodyTask]:
     """Tasks for the points of `result` at indices `which` (fixed values included)."""
     out = []
@@ -132,7 +131,12 @@ def multibody_tasks(
         values = {**result.fixed, **result.points[i]["values"]}
         out.append(
             MultibodyTask(
-                gyro, tuple(sorted(values.items())), environment, seed, period_s, allow_band_loss=allow_band_loss
+                gyro,
+                tuple(sorted(values.items())),
+                environment,
+                seed,
+                period_s,
+                accept_band_loss=result.accept_band_loss,
             )
         )
     return out
@@ -160,7 +164,6 @@ def verify(
     seed: int = 1,
     period_s: float = 1.0,
     runner=None,
-    allow_band_loss: bool = False,
 ) -> list[dict[str, Any]]:
     """Run the multibody points (default: default_multibody_points) as tasks of `runner`
     (tdfg.runner.Runner; None: serially here), and attach them to `result`, each with the point's
@@ -170,7 +173,7 @@ def verify(
     idx = default_multibody_points(result) if which is None else list(which)
     tasks = [
         runner_mod.task(run_multibody, cost=t.period_s, task=t)
-        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s, allow_band_loss)
+        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s)
     ]
     t0 = time.monotonic()
     outs = runner_mod.run(tasks, runner, "trade multibody", progress=False)

@@ -559,6 +559,8 @@ def test_prediction_refuses_content_outside_its_grid(here, capsys):
         rc, _, err = call([*cmd, "--env", here / "e.toml"], capsys)
         assert_refused(rc, err, "grid")
         assert "f_z" in err and "--allow-band-loss" in err
+        rc, out, err = call([*cmd, "--env", here / "e.toml", "--allow-band-loss"], capsys)
+        assert rc == 0 and out and err.startswith("tdfg: warning:") and "f_z" in err, err  # the flag, once
 
 
 def test_sepp_simulate_refuses_a_realisation_that_loses_content(here, capsys, no_synthesis, monkeypatch):

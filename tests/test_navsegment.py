@@ -19,7 +19,7 @@ def run():
 
     env = environment.load_environment("ch46c")
     sysd = system_mod.load_system("sdg1", loop_override="25hz")
-    real = system_mod.realise(env, 0.15, 0, sysd, allow_band_loss=True)  # 0.15 s: about 3 s of CPU
+    real = system_mod.realise(env.accepting_band_loss(), 0.15, 0, sysd)  # 0.15 s: about 3 s of CPU
     return sysd, system_mod.simulate_system(sysd, real, progress=False)
 
 

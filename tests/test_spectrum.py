@@ -99,9 +99,33 @@ def test_content_outside_the_grid_or_band_is_refused(sdg1):
     system = sepp.default_system(sdg1, loop_mod.loop_preset("25hz", sdg1))
     with pytest.raises(sepp.SeppError, match="spectral prediction's grid carries only"):
         sepp.predict_system_errors(system, cut)
-    sepp.predict_system_errors(system, cut, allow_band_loss=True)
+    accepted = cut.accepting_band_loss()
+    for s in (accepted, accepted.without_lines(), accepted.positive(), accepted.transformed(np.eye(6))):
+        assert s.accept_band_loss and not cut.accept_band_loss  # the mark survives what is made of it
+    a = sepp.predict_system_errors(system, accepted).sensor_drift_rad_s
+    b = sepp.predict_system_errors(system, Spectrum(cut.grid_rad_s, cut.values, accept_band_loss=True))
+    assert all(np.array_equal(a[k], b.sensor_drift_rad_s[k]) for k in a)  # the mark changes no number
+    with pytest.raises(sepp.SeppError, match="grid carries only"):
+        sepp.predict_system_errors(system, accepted.accepting_band_loss(False))
     with pytest.raises(trade.TradeError, match="grid carries only"):
         trade.trade_sweep(env, sdg1, {"bandwidth_hz": [25.0]}, spectrum=cut)
+    res = trade.trade_sweep(env, sdg1, {"bandwidth_hz": [25.0]}, spectrum=accepted)
+    assert res.accept_band_loss and tradesim.multibody_tasks(res, sdg1, "ch46c", [0])[0].accept_band_loss
+
+
+def test_an_environment_accepts_band_loss_in_one_place():
+    """env.accepting_band_loss() is the one switch: its spectrum, its realisations (0.05 s of ch46c
+    loses the 4.4 Hz 1P line) and a mounted copy's inherit it; the original still refuses."""
+    env = environment.load_environment("ch46c")
+    accepted = env.accepting_band_loss()
+    assert accepted == env and accepted.spectrum().accept_band_loss and not env.spectrum().accept_band_loss
+    with pytest.raises(EnvError, match="accepting_band_loss"):
+        environment.realise_followable(env, 0.05, 1, [5000.0])
+    real = environment.realise_followable(accepted, 0.05, 1, [5000.0])
+    assert np.min(environment.realised_fraction(env, real)) < 0.99
+    from tdfg import mount
+
+    assert mount.mounted(accepted, mount.load_mount("docs/mount_offset.toml")).accept_band_loss
 
 
 def test_the_realisation_a_loop_can_follow():

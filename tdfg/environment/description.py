@@ -3,6 +3,7 @@ CSD, covariances and Spectrum they give (docs/environment.md, E-1 ... E-4)."""
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -48,6 +49,10 @@ class Environment:
         a line describing the vehicle.
     source : str, optional
         where it was read from (a preset, a file), for messages.
+    accept_band_loss : bool, optional
+        accept a material loss of variance (refuse_loss) in what is made of it: its spectrum's
+        analyses (Spectrum.accept_band_loss) and its realisations (realise_followable). The one
+        place the choice is made (accepting_band_loss; ``--allow-band-loss``).
 
     Raises
     ------
@@ -64,6 +69,7 @@ class Environment:
     rotor_frequency_hz: float | None = None
     description: str = ""
     source: str = field(default="", compare=False)
+    accept_band_loss: bool = field(default=False, compare=False)
 
     def __post_init__(self) -> None:
         with np.errstate(all="ignore"):
@@ -231,7 +237,38 @@ class Environment:
         grid = self.grid_rad_s()
         values = self.csd_rad_s(grid)
         lines = tuple(x / (2 * math.pi) for x in self.line_csd_hz(grid / (2 * math.pi)))
-        return Spectrum(grid, values, lines, band_variance=self._band_variance_rad_s, name=self.name)
+        return Spectrum(
+            grid,
+            values,
+            lines,
+            band_variance=self._band_variance_rad_s,
+            name=self.name,
+            accept_band_loss=self.accept_band_loss,
+        )
+
+    def accepting_band_loss(self, accept: bool = True) -> Environment:
+        """This environment, with a material loss of variance accepted (or, False, refused) in its
+        spectrum's analyses and its realisations (accept_band_loss).
+
+        Parameters
+        ----------
+        accept : bool, optional
+            accept the loss (default) or refuse it.
+
+        Returns
+        -------
+        Environment
+            of the same class, every other field shared.
+
+        Examples
+        --------
+        >>> import tdfg
+        >>> tdfg.load_environment("ch46c").accepting_band_loss().spectrum().accept_band_loss
+        True
+        """
+        out = copy.copy(self)
+        object.__setattr__(out, "accept_band_loss", bool(accept))
+        return out
 
     def _band_variance_rad_s(self, lo_rad_s: float, hi_rad_s: float) -> np.ndarray:
         return np.diag(self.covariance(lo_rad_s / (2 * math.pi), hi_rad_s / (2 * math.pi)))

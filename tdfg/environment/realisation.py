@@ -39,6 +39,9 @@ class Environment(Protocol):
     @property
     def lever_arm_m(self) -> tuple[float, float, float]: ...
 
+    @property
+    def accept_band_loss(self) -> bool: ...
+
     def variance_fraction(self, lo_hz: float, hi_hz: float) -> np.ndarray: ...
 
     def realise(
@@ -496,7 +499,6 @@ def realise_followable(
     loop_sample_rates_hz: Sequence[float],
     *,
     sample_rate_hz: float | None = None,
-    allow_band_loss: bool = False,
     key: str = "period_s",
 ) -> Realisation:
     """One period of `env` that every loop sampled at `loop_sample_rates_hz` can follow (followable):
@@ -514,8 +516,6 @@ def realise_followable(
         the sample rate (Hz) of every loop that must follow it.
     sample_rate_hz : float or None, optional
         the realisation's samples per second (default half the slowest loop's rate).
-    allow_band_loss : bool, optional
-        accept a realisation whose lines carry less than 1 - MATERIAL_LOSS of a channel's variance.
     key : str, optional
         the name of the period in messages.
 
@@ -526,8 +526,9 @@ def realise_followable(
     Raises
     ------
     EnvError
-        for a period out of range (followable) or, unless allow_band_loss, a material loss of variance.
+        for a period out of range (followable) or a material loss of variance, unless the
+        environment accepts it (Environment.accepting_band_loss).
     """
     plan = followable(env, period_s, loop_sample_rates_hz, sample_rate_hz=sample_rate_hz, key=key)
-    refuse_loss(plan.fraction, plan.describe(env.name), allow_band_loss)
+    refuse_loss(plan.fraction, plan.describe(env.name), env.accept_band_loss)
     return env.realise(plan.period_s, plan.sample_rate_hz, seed, max_frequency_hz=plan.max_frequency_hz)

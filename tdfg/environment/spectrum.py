@@ -11,6 +11,7 @@ Conjugation: ``scipy.signal.csd(x_a, x_b)`` estimates E[conj(X_a) X_b], the conj
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -157,7 +158,7 @@ def refuse_loss(
     what: str,
     allow: bool,
     error: type[TdfgValueError] = EnvError,
-    option: str = "allow_band_loss",
+    option: str = "accepting_band_loss()",
 ) -> str | None:
     """Refuse (`error`) a material loss of variance (band_loss) unless `allow` (the message names
     `option`, what accepts it); returns the loss sentence (None: nothing material lost) for the
@@ -215,6 +216,10 @@ class Spectrum:
         the grid's own sum (nothing lies outside it).
     name : str, optional
         what the spectrum is of, for messages.
+    accept_band_loss : bool, optional
+        the one place a loss of variance is accepted: an analysis of this spectrum (sepp, trade)
+        refuses a grid or band that keeps less than 1 - MATERIAL_LOSS of a channel's variance
+        unless it is True (accepting_band_loss; Environment.spectrum carries the environment's).
 
     Attributes
     ----------
@@ -234,6 +239,7 @@ class Spectrum:
     weights: np.ndarray = None  # type: ignore[assignment]  # None: the trapezoid rule, set here
     band_variance: Callable[[float, float], np.ndarray] | None = field(default=None, repr=False)
     name: str = ""
+    accept_band_loss: bool = False
 
     def __post_init__(self) -> None:
         g = _numbers("grid_rad_s", self.grid_rad_s, float)
@@ -357,8 +363,25 @@ class Spectrum:
     def _with(self, values: np.ndarray, lines: tuple[np.ndarray, ...], band_variance) -> Spectrum:
         """The same grid and rule (trapezoid stays trapezoid) with other values."""
         weights = None if self.__dict__["_rule_trapezoid"] else self.weights
-        out = Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name)  # type: ignore[arg-type]
+        out = Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name, self.accept_band_loss)  # type: ignore[arg-type]
         return out._checked_if(self)
+
+    def accepting_band_loss(self, accept: bool = True) -> Spectrum:
+        """This spectrum, its analyses told to accept (or, False, to refuse) a material loss of
+        variance (refuse_loss): the arrays, the checks already made and their caches are shared.
+
+        Parameters
+        ----------
+        accept : bool, optional
+            accept the loss (default) or refuse it.
+
+        Returns
+        -------
+        Spectrum
+        """
+        out = copy.copy(self)
+        object.__setattr__(out, "accept_band_loss", bool(accept))
+        return out
 
     def _checked_if(self, source: Spectrum) -> Spectrum:
         """Mark this spectrum checked where `source` was: T S T^H, a subset of the points or the
@@ -429,6 +452,7 @@ class Spectrum:
             self.weights[keep],
             self.band_variance,
             self.name,
+            self.accept_band_loss,
         )._checked_if(self)
 
     # ------------------------------------------------------------------ integrals and bookkeeping

@@ -77,7 +77,9 @@ def run(
         if quick and loop != "25hz":
             continue
         period = 0.06 if quick else 1.2
-        real = sy.realise(env, period, 0, system, allow_band_loss=quick)  # quick: a short smoke run, its loss reported
+        real = sy.realise(
+            env.accepting_band_loss(quick), period, 0, system
+        )  # quick: a short smoke run, its loss reported
         lines = sy.totals(sy.predict_lines(system, real.motion()))
         res = sy.simulate_system(system, real, settle_s=0.05 if quick else None, progress=progress)
         sim = res.as_dict()

@@ -438,23 +438,8 @@ def run_check(check: Check, gyro: Gyro | None = None, quick: bool = False, runs:
 
 
 def checks(only: str | None = None) -> list[Check]:
-    """The checks of mechanism `only` (every check when None).
-
-    Parameters
-    ----------
-    only : str, optional
-        A mechanism name, one of those of CHECKS; None: every check.
-
-    Returns
-    -------
-    list of Check
-        The checks, in CHECKS's order.
-
-    Raises
-    ------
-    CrossCheckError
-        When `only` is no mechanism of CHECKS; the message lists those that are.
-    """
+    """The checks of mechanism `only` (every check when None), in CHECKS's order; a CrossCheckError
+    listing the mechanisms for any other name."""
     known = list(dict.fromkeys(c.mechanism for c in CHECKS))
     if only is not None and only not in known:
         raise CrossCheckError(f"only: unknown mechanism {only!r}; known: {', '.join(known)}")

@@ -191,35 +191,14 @@ class Estimate:
         return np.array(xs), np.array([nodes[v] for v in xs]), np.array([is_line[v] for v in xs])
 
     def environment(self, name: str = "estimated") -> env_mod.Environment:
-        """The estimate as an environment: the CSD table of `nodes` (default line half-width).
-
-        Parameters
-        ----------
-        name : str
-            the environment's name
-
-        Returns
-        -------
-        tdfg.environment.Environment
-            the CSD (m, 6, 6) per Hz tabulated on the nodes (m,), Hz, no lever arm
-
-        Raises
-        ------
-        EnvError
-            the CSD is beyond the environment's limits (from_csd validates it)
-        """
+        """The estimate as an environment: the CSD table (m, 6, 6) per Hz on `nodes` (default line
+        half-width), no lever arm. Raises EnvError where from_csd refuses it."""
         x, s, _ = self.nodes()
         return env_mod.from_csd(x, s, name=name)
 
     def line_parts(self) -> list[tuple[float, np.ndarray, float]]:
-        """The lines as an environment's [[peak]] parts: frequency, Hz, band CSD (6, 6), width, Hz.
-
-        Returns
-        -------
-        list of (float, (6, 6) ndarray of complex, float)
-            per line: its frequency, Hz, its band CSD (integrated, not per Hz) and its width, a
-            quarter bin (tdfg.environment.writing.line_width_hz), Hz
-        """
+        """The lines as [[peak]] parts: (frequency, Hz; band CSD (6, 6), integrated, not per Hz; width, a
+        quarter bin (writing.line_width_hz), Hz)."""
         return [(f0, band, env_writing.line_width_hz(f0, self.df_hz)) for f0, band in self.lines]
 
     def environment_with_lines(self, name: str = "estimated") -> env_mod.Environment:
@@ -249,33 +228,11 @@ class Estimate:
         return dataclasses.replace(floor, parts=parts)
 
     def write(self, path, name: str = "estimated", comment: str = "") -> list:
-        """Write the estimate in the form the suffix names, checked by the environment reader first.
-
-        ``.toml``: the floor on the bins as NAME.floor.csv beside a TOML with one [[peak]] per line
-        (lines kept as lines); ``.csv``: the CSD table of `nodes` (the lines as narrow triangles,
-        read as Gaussian) (tdfg.environment.writing).
-
-        Parameters
-        ----------
-        path : str or pathlib.Path
-            the output, ``.toml`` or ``.csv``
-        name : str
-            the environment's name (TOML)
-        comment : str
-            written as comments at the top of each file
-
-        Returns
-        -------
-        list of pathlib.Path
-            the files written
-
-        Raises
-        ------
-        EnvError
-            another suffix, or an environment the reader refuses (nothing is then written)
-        OutputError
-            a file cannot be written (tdfg.files)
-        """
+        """Write the estimate as the suffix of `path` names, checked by the environment reader first
+        (nothing is written if it refuses): ``.toml``, the floor as NAME.floor.csv beside a TOML with one
+        [[peak]] per line (lines kept as lines); ``.csv``, the CSD table of `nodes` (lines as narrow
+        triangles, read as Gaussian). `comment` heads each file. Returns the paths written; raises
+        EnvError (another suffix, a refused environment) or OutputError (tdfg.files)."""
         x, s, _ = self.nodes()
         return env_writing.write_environment_file(
             path, self.frequency_hz, self.floor_hz, self.line_parts(), name=name, comment=comment, table_csd_hz=(x, s)
@@ -385,22 +342,8 @@ def estimate(
 
 
 def bins_kept(segment: int, sample_rate_hz: float, max_frequency_hz: float | None = None) -> int:
-    """The bins an estimate keeps: k fs / segment for k >= 1, below Nyquist, at most max_frequency_hz.
-
-    Parameters
-    ----------
-    segment : int
-        samples per Welch segment
-    sample_rate_hz : float
-        the recording's sampling rate, Hz
-    max_frequency_hz : float or None
-        the highest frequency kept, Hz (None: every bin below Nyquist)
-
-    Returns
-    -------
-    int
-        the count of bins (the rows of the floor table written)
-    """
+    """The count of bins an estimate keeps (the floor table's rows): k fs / segment for k >= 1, below
+    Nyquist, at most max_frequency_hz (None: every bin below Nyquist)."""
     top = (segment - 1) // 2  # below Nyquist (the Nyquist bin of an even segment is left out)
     if max_frequency_hz is not None:
         top = min(top, int(math.floor(max_frequency_hz * segment / sample_rate_hz * (1 + 1e-12))))
@@ -408,23 +351,9 @@ def bins_kept(segment: int, sample_rate_hz: float, max_frequency_hz: float | Non
 
 
 def estimate_bytes(n: int, segment: int, overlap: float = 0.5) -> float:
-    """The memory an estimate takes, bytes: scipy's broadcast CSD of 6 x 6 channel pairs holds two
-    complex (36, K, segment / 2 + 1) spectra and the (36, n) broadcast inputs; K = n / hop.
-
-    Parameters
-    ----------
-    n : int
-        the recording's samples
-    segment : int
-        samples per Welch segment
-    overlap : float
-        the segments' overlap, a fraction of `segment`
-
-    Returns
-    -------
-    float
-        bytes, an upper estimate
-    """
+    """Bytes an estimate of `n` samples takes, an upper estimate: scipy's broadcast CSD of the 6 x 6
+    channel pairs holds two complex (36, K, segment / 2 + 1) spectra and the (36, n) broadcast
+    inputs, K = n / hop (hop = segment (1 - overlap))."""
     hop = max(segment - int(round(overlap * segment)), 1)
     k = max((n - segment) // hop + 1, 1)
     return 36.0 * (2 * 16 * k * (segment // 2 + 1) + 2 * 8 * n) + 56.0 * n

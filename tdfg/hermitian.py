@@ -19,20 +19,8 @@ import numpy as np
 
 
 def channel_scale(x: np.ndarray, floor: float = 1e-300) -> np.ndarray:
-    """Each channel's scale, the square root of the magnitude of its diagonal entry.
-
-    Parameters
-    ----------
-    x : (..., n, n) ndarray of complex
-        square matrices (a stack of them along the leading axes), in the channels' units squared
-    floor : float
-        the smallest scale returned (a channel with a zero diagonal entry), in the channels' units
-
-    Returns
-    -------
-    (..., n) ndarray of float
-        sqrt(|Re x_aa|), at least `floor`, in the channels' units
-    """
+    """Each channel's scale (..., n), sqrt(|Re x_aa|) of the stack of square matrices x (..., n, n),
+    at least `floor`, in the channels' units."""
     d = np.abs(np.real(np.einsum("...ii->...i", x)))
     return np.maximum(np.sqrt(d), floor)
 

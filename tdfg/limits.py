@@ -52,31 +52,13 @@ def max_memory_bytes() -> float:
 
 
 def check_settings() -> None:
-    """Refuse malformed limits before any work (every command calls it first).
-
-    Raises
-    ------
-    LimitError
-        for a TDFG_MAX_MEMORY_GB that is not a positive finite number.
-    """
+    """Refuse (LimitError) a TDFG_MAX_MEMORY_GB that is not a positive finite number, before any work."""
     max_memory_bytes()
 
 
 def check_memory(nbytes: float, what: str) -> None:
-    """Refuse work estimated at `nbytes` above the memory limit; `what` names the option that sets it.
-
-    Parameters
-    ----------
-    nbytes : float
-        the estimate, bytes.
-    what : str
-        what needs it (an option and its value), for the message.
-
-    Raises
-    ------
-    LimitError
-        above the limit (or for an estimate that is not a number), with the estimate.
-    """
+    """Refuse (LimitError, with the estimate) work estimated at `nbytes` above the memory limit, or an
+    estimate that is not a number; `what` names the option and value that need it."""
     check_work(what, memory_bytes=nbytes)
 
 

@@ -328,30 +328,10 @@ LINEAR_TILT_RAD = 0.01
 
 
 def steady_deflection(gyro: Gyro, loop: LoopDesign, spin_rate_rad_s: float | None = None) -> np.ndarray:
-    """The rotor's steady deflection per unit constant case rate.
-
-    theta = (K 1 + F(0))^-1 H_c J W: the averaged model of _plant_matrices at s = 0
-    (docs/trade.md T-3), with F(0) the discrete loop's DC gain D(z = 1).
-
-    Parameters
-    ----------
-    gyro : Gyro
-        The instrument.
-    loop : LoopDesign
-        The rebalance loop.
-    spin_rate_rad_s : float or None
-        Running spin rate, rad/s (None: the nominal).
-
-    Returns
-    -------
-    (2, 2) ndarray of float
-        rad per rad/s: column j is (theta_x, theta_y) per unit rate about case axis j.
-
-    Raises
-    ------
-    numpy.linalg.LinAlgError
-        For a loop whose DC gain cancels the restraint (a singular K 1 + F(0)).
-    """
+    """The rotor's steady deflection per unit constant case rate, (2, 2) rad per rad/s (column j:
+    theta_x, theta_y per unit rate about case axis j): theta = (K 1 + F(0))^-1 H_c J W, the averaged
+    model of _plant_matrices at s = 0 (docs/trade.md T-3), F(0) the discrete loop's DC gain D(z = 1);
+    spin_rate_rad_s None is the nominal. numpy.linalg.LinAlgError for a singular K 1 + F(0)."""
     k = theory.spring_rate_n_m_per_rad(gyro, gyro.spin_rate(spin_rate_rad_s))
     f0 = np.real(discretise(loop).transfer(1.0 + 0j))
     return np.linalg.solve(k * np.eye(2) + f0, theory.scale_factor_n_m_s(gyro, spin_rate_rad_s) * J2)

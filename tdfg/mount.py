@@ -135,17 +135,7 @@ class Mount:
 
     def modes(self) -> tuple[np.ndarray, np.ndarray]:
         """The undamped modes (Mo-4): frequencies (6,) Hz, increasing, and shapes (6, 6), columns
-        (theta, x), M-normalised.
-
-        Returns
-        -------
-        (6,) ndarray, (6, 6) ndarray
-
-        Raises
-        ------
-        MountError
-            never for a valid mount.
-        """
+        (theta, x), M-normalised."""
         k = self.stiffness_matrices()[0]
         lam, vec = scipy.linalg.eigh(k, self.mass_matrix())
         return np.sqrt(np.maximum(lam, 0.0)) / (2 * math.pi), vec
@@ -303,31 +293,9 @@ class MountedEnvironment(Environment):
         max_frequency_hz: float | None = None,
         gaussian: bool = False,
     ) -> env_mod.Realisation:
-        """The structure's realisation (same seed, same phases) with each line's phasor through T (Mo-5).
-
-        Parameters
-        ----------
-        duration_s : float
-            the period, s.
-        sample_rate_hz : float
-            samples per second.
-        seed : int
-            the random phases' seed.
-        max_frequency_hz : float or None, optional
-            the highest line kept, Hz.
-        gaussian : bool, optional
-            complex normal amplitudes.
-
-        Returns
-        -------
-        Realisation
-            at the case point (its own lever arm zero: the mount's lever is inside T).
-
-        Raises
-        ------
-        EnvError
-            as Environment.realise.
-        """
+        """The structure's realisation (same seed, same phases) with each line's phasor through T (Mo-5),
+        at the case point (its lever arm zero: the mount's lever is inside T); arguments and refusals as
+        Environment.realise."""
         env, mount = self._parts()
         real = env.realise(duration_s, sample_rate_hz, seed, max_frequency_hz=max_frequency_hz, gaussian=gaussian)
         return mounted_realisation(real, mount, self.name)
@@ -352,26 +320,7 @@ def _flush(s: np.ndarray) -> np.ndarray:
 
 def mounted_realisation(real: env_mod.Realisation, mount: Mount, name: str = "") -> env_mod.Realisation:
     """A structure realisation's steady state at the mounted case: each line's phasor Z_k through
-    T(f_k) (Mo-5); the quadratic lever-arm term of the structure is not carried (second order).
-
-    Parameters
-    ----------
-    real : Realisation
-        the structure's realisation at O.
-    mount : Mount
-        the mount.
-    name : str, optional
-        the realisation's name.
-
-    Returns
-    -------
-    Realisation
-
-    Raises
-    ------
-    MountError
-        never for a valid mount.
-    """
+    T(f_k) (Mo-5); the structure's quadratic lever-arm term is not carried (second order)."""
     n = len(real.time_s)
     k = np.rint(real.frequency_hz * real.period_s).astype(int)
     z = np.einsum("kij,kj->ki", mount.transmissibility(real.frequency_hz), real.phasors) if len(k) else real.phasors
@@ -489,22 +438,8 @@ def mount_from_dict(data: dict[str, Any], source: str = "") -> Mount:
 
 
 def load_mount(path: str | Path) -> Mount:
-    """A Mount from its TOML file (mount_from_dict).
-
-    Parameters
-    ----------
-    path : str or Path
-        the file.
-
-    Returns
-    -------
-    Mount
-
-    Raises
-    ------
-    MountError
-        for a file that cannot be read or a description that is invalid, naming the key.
-    """
+    """A Mount from its TOML file (mount_from_dict); MountError naming the key for a file that cannot
+    be read or a description that is invalid."""
     data, source = tomlfile.read(path, (), "mount", MountError)
     return mount_from_dict(data, source)
 

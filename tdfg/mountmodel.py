@@ -104,19 +104,8 @@ def joint_constants(mount: Mount) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def check_translating(real: env_mod.Realisation) -> None:
-    """Refuse a structure realisation with angular rate: the multibody mount is driven by the
-    structure's translation (the standards' vibration; a rotating structure is the spectral path's).
-
-    Parameters
-    ----------
-    real : Realisation
-        the structure's realisation.
-
-    Raises
-    ------
-    MountError
-        for a realisation with angular rate.
-    """
+    """Refuse (MountError) a structure realisation with angular rate: the multibody mount is driven by
+    the structure's translation (a rotating structure is the spectral path's)."""
     if np.any(np.abs(real.phasors[:, :3]) > 0):
         raise MountError("realisation: the multibody mount takes a translating structure (no angular rate)")
 

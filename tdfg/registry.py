@@ -48,16 +48,6 @@ CALIBRATE_OBJECTIVES = ("power", "harmonics", "acceleration", "k_low", "k_high")
 
 
 def listed(names: tuple[str, ...] | list[str]) -> str:
-    """Names as a help text lists them: "a, b or c".
-
-    Parameters
-    ----------
-    names : sequence of str
-        the names.
-
-    Returns
-    -------
-    str
-    """
+    """Names as a help text lists them: "a, b or c"."""
     names = list(names)
     return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]

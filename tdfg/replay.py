@@ -240,23 +240,8 @@ def blueprint(exaggeration: float, gimbals: int) -> rrb.Blueprint:
 
 
 def check_exaggeration(exaggeration: float) -> float:
-    """Refuse a deflection factor that would draw a wrong picture (zero, negative, nan, inf).
-
-    Parameters
-    ----------
-    exaggeration : float
-        Factor on every flexure-hinge angle in the replay, dimensionless.
-
-    Returns
-    -------
-    float
-        `exaggeration`, checked.
-
-    Raises
-    ------
-    ReplayError
-        When `exaggeration` is not a positive finite number.
-    """
+    """`exaggeration` (the factor on every hinge angle in the replay), refused with a ReplayError
+    unless it is a positive finite number."""
     if not (math.isfinite(exaggeration) and exaggeration > 0):
         raise ReplayError(f"exaggeration: must be a positive finite factor, got {exaggeration!r}")
     return float(exaggeration)

@@ -475,32 +475,10 @@ def check_simulable(system: sepp.System, period_s: float, name: str = "period_s 
 
 
 def realise(env: env_mod.Environment, period_s: float, seed: int, system: sepp.System) -> env_mod.Realisation:
-    """One period of env sampled at the computer's rate, band-limited below what every loop's
-    sampling resolves (tdfg.environment.realise_followable; ClosedLoop refuses faster motion).
-
-    Parameters
-    ----------
-    env : Environment
-        the environment, vehicle axes.
-    period_s : float
-        the period, s: a whole number of computer updates (check_whole_updates).
-    seed : int
-        the random phases' seed, >= 0.
-    system : System
-        the system whose loops must follow it.
-
-    Returns
-    -------
-    Realisation
-
-    Raises
-    ------
-    SystemDescriptionError
-        for a period that is not a whole number of updates.
-    EnvError
-        for a realisation that loses a material part of the variance, unless `env` accepts it
-        (Environment.accepting_band_loss).
-    """
+    """One period of `env` (vehicle axes) at the computer's rate, band-limited below what every loop of
+    `system` resolves (environment.realise_followable; ClosedLoop refuses faster motion). period_s
+    must be a whole number of computer updates (SystemDescriptionError); a material loss of
+    variance is refused (EnvError) unless `env` accepts it (Environment.accepting_band_loss)."""
     rate = 1.0 / system.computer.sub_interval_s
     n = check_whole_updates(period_s, system)
     rates = [mg.loop.sample_rate_hz for mg in system.gyros]
@@ -508,25 +486,8 @@ def realise(env: env_mod.Environment, period_s: float, seed: int, system: sepp.S
 
 
 def check_period(period_s: float, key: str = "period_s") -> float:
-    """Refuse a realisation period that is not a positive finite number of seconds.
-
-    Parameters
-    ----------
-    period_s : float
-        the period, s.
-    key : str, optional
-        its name in the message (an option).
-
-    Returns
-    -------
-    float
-        the period, s.
-
-    Raises
-    ------
-    SystemDescriptionError
-        for a period that is not a positive finite number (or not a number).
-    """
+    """`period_s`, s, refused (SystemDescriptionError naming `key`) unless it is a positive finite
+    number."""
     p = period_s
     if isinstance(p, bool) or not isinstance(p, numbers.Real) or not (math.isfinite(p) and p > 0):
         raise SystemDescriptionError(f"{key}: must be a positive finite number of seconds, got {p!r}")

@@ -254,28 +254,9 @@ class Population:
 
 
 def sample(tolerances: ToleranceSet, n: int, seed: int = 0, sampling: str = "random") -> Population:
-    """`n` builds drawn from `tolerances` (unit_samples through each inverse CDF).
-
-    Parameters
-    ----------
-    tolerances : ToleranceSet
-        The distributions.
-    n : int
-        Number of samples.
-    seed : int, optional
-        The seed (same seed, same population).
-    sampling : str, optional
-        "random" or "sobol" (SAMPLINGS).
-
-    Returns
-    -------
-    Population
-
-    Raises
-    ------
-    ToleranceError
-        For a count, seed or sampling outside what unit_samples takes.
-    """
+    """`n` builds drawn from `tolerances` (unit_samples through each inverse CDF); `sampling` is one of
+    SAMPLINGS; the same seed gives the same population. Raises ToleranceError for a count, seed or
+    sampling that unit_samples refuses."""
     u = unit_samples(n, len(tolerances.tolerances), seed, sampling)
     return from_unit(tolerances, u, seed, sampling)
 

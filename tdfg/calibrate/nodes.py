@@ -45,13 +45,7 @@ class Support:
     harmonic: np.ndarray
 
     def widths_hz(self) -> np.ndarray:
-        """The integral of each node's hat function: the trapezoid rule's weights.
-
-        Returns
-        -------
-        (n,) ndarray of float
-            the widths, Hz
-        """
+        """The integral of each node's hat function (n,), Hz: the trapezoid rule's weights."""
         return env_mod.trapezoid_weights(self.nodes_hz)
 
     def describe(self) -> str:

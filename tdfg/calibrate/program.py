@@ -119,23 +119,8 @@ class Result:
     opposite_sign: list[str] = field(default_factory=list)  # asymmetry entries of the sign the model cannot give
 
     def environment(self, name: str = "calibrated") -> env_mod.Environment:
-        """The fitted environment, tabulated on the support's nodes.
-
-        Parameters
-        ----------
-        name : str
-            the environment's name
-
-        Returns
-        -------
-        tdfg.environment.Environment
-            the CSD table csd_hz (n, 6, 6) per Hz on nodes_hz (n,), Hz, no lever arm
-
-        Raises
-        ------
-        EnvError
-            the CSD is beyond the environment's limits (from_csd validates it)
-        """
+        """The fitted environment: the CSD table (n, 6, 6) per Hz on the support's nodes, no lever arm.
+        Raises EnvError where from_csd refuses it (beyond the environment's limits)."""
         return env_mod.from_csd(self.nodes_hz, self.csd_hz, name=name)
 
     def as_dict(self) -> dict:

@@ -97,22 +97,8 @@ class ErrorTable:
     asymmetry_signed: bool = True
 
     def get(self, block: str, mechanism: str, axis: int) -> Entry | None:
-        """The entry of `block`, `mechanism` and vehicle `axis`, None where the table has none.
-
-        Parameters
-        ----------
-        block : str
-            ``sensor``, ``system`` or ``accel``
-        mechanism : str
-            the row's mechanism, such as ``cross_coupling``
-        axis : int
-            the vehicle axis, 0, 1 or 2 (x, y, z)
-
-        Returns
-        -------
-        Entry or None
-            the entry, its value and tolerance in the block's printed unit (deg/hr or ug)
-        """
+        """The Entry of `block` (``sensor``, ``system`` or ``accel``), `mechanism` and vehicle `axis`
+        (0, 1, 2), in the block's printed unit (deg/hr or µg); None where the table has none."""
         for e in self.entries:
             if e.key == (block, mechanism, axis):
                 return e
@@ -121,24 +107,8 @@ class ErrorTable:
     def flipped(
         self, blocks: tuple[str, ...] = BLOCKS, axes: tuple[int, ...] = (0, 1, 2), name: str = ""
     ) -> ErrorTable:
-        """The table with the signs of the entries in `blocks` on `axes` reversed (a sign convention).
-
-        The asymmetry entries, magnitudes, and every dash and tolerance are kept.
-
-        Parameters
-        ----------
-        blocks : tuple of str
-            the blocks whose signs are reversed (default all: ``sensor``, ``system``, ``accel``)
-        axes : tuple of int
-            the vehicle axes (0, 1, 2 for x, y, z) whose signs are reversed (default all)
-        name : str
-            the new table's name (default: this table's)
-
-        Returns
-        -------
-        ErrorTable
-            the same entries, source and tolerances, the chosen values negated
-        """
+        """The table with the signs of the entries in `blocks` on vehicle `axes` (0, 1, 2) reversed (a sign
+        convention), renamed `name` if given; asymmetry entries, dashes and tolerances are kept."""
         out = []
         for e in self.entries:
             flip = e.block in blocks and e.axis in axes and e.mechanism != ASYMMETRY and e.value is not None
@@ -146,18 +116,7 @@ class ErrorTable:
         return ErrorTable(name or self.name, tuple(out), self.source, self.asymmetry_signed)
 
     def tightened(self, factor: float) -> ErrorTable:
-        """The table with every tolerance times `factor`, the values kept.
-
-        Parameters
-        ----------
-        factor : float
-            the tolerances' factor, dimensionless (a fit that rounds to the printed digits: 0.5)
-
-        Returns
-        -------
-        ErrorTable
-            the same name, source and values, tolerances in the blocks' printed units times `factor`
-        """
+        """The table with every tolerance times `factor` (0.5: a fit that rounds to the printed digits)."""
         es = (Entry(e.block, e.mechanism, e.axis, e.value, e.tolerance * factor) for e in self.entries)
         return ErrorTable(self.name, tuple(es), self.source, self.asymmetry_signed)
 

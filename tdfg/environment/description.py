@@ -222,11 +222,6 @@ class Environment:
         -------
         Spectrum
 
-        Raises
-        ------
-        EnvError
-            never for a validated environment (load_environment, from_dict, from_csd): its CSD is finite on its grid.
-
         Examples
         --------
         >>> import tdfg
@@ -287,11 +282,6 @@ class Environment:
         -------
         (k,) ndarray of float
             increasing, positive, Hz.
-
-        Raises
-        ------
-        EnvError
-            never: the grid of a validated environment is positive and increasing.
         """
         pts = [p.shape.grid_hz() for p in self.parts]
         if self.table is not None:
@@ -306,11 +296,6 @@ class Environment:
         -------
         (k,) ndarray of float
             increasing, positive, rad/s.
-
-        Raises
-        ------
-        EnvError
-            never: the grid of a validated environment is positive and increasing.
         """
         return 2 * math.pi * self.grid_hz()
 
@@ -401,11 +386,6 @@ class Environment:
         -------
         dict of str to float
             CHANNELS to rms, rad/s or m/s^2.
-
-        Raises
-        ------
-        EnvError
-            never: a validated environment has finite levels.
 
         Examples
         --------

@@ -271,22 +271,8 @@ def profile_toml_text(profile: Profile, units: str = "g") -> str:
 
 
 def read_profile(path: str | Path) -> Profile:
-    """A breakpoint profile from its TOML file (profile_from_dict).
-
-    Parameters
-    ----------
-    path : str or Path
-        the file.
-
-    Returns
-    -------
-    Profile
-
-    Raises
-    ------
-    EnvError
-        for a file that cannot be read or a profile that is invalid, naming the key.
-    """
+    """A breakpoint profile from its TOML file (profile_from_dict); EnvError naming the key for a
+    file that cannot be read or a profile that is invalid."""
     data, source = tomlfile.read(path, (), "profile", EnvError)
     return profile_from_dict(data, source)
 
@@ -360,25 +346,10 @@ def read_psd_table(path: str | Path, name: str | None = None) -> Environment:
 
 
 def psd_table_text(env: Environment, frequency_hz: np.ndarray | None = None) -> str:
-    """The ``freq,x,y,z`` table of an environment's specific-force auto-spectra, (m/s^2)^2/Hz.
-
-    Parameters
-    ----------
-    env : Environment
-        the environment (its rates and cross-spectra are not written: the format has none).
-    frequency_hz : (k,) array_like of float or None, optional
-        the rows (default the environment's own grid, which resolves its peaks).
-
-    Returns
-    -------
-    str
-        a header and one row per frequency, 17 significant digits.
-
-    Raises
-    ------
-    EnvError
-        for rows that are not increasing and positive.
-    """
+    """The ``freq,x,y,z`` table (17 significant digits) of an environment's specific-force
+    auto-spectra, (m/s^2)^2/Hz, at frequency_hz (default the environment's own grid, which resolves
+    its peaks); rates and cross-spectra are not written (the format has none). EnvError for rows
+    that are not increasing and positive."""
     f = env.grid_hz() if frequency_hz is None else np.asarray(frequency_hz, float)
     if f.ndim != 1 or len(f) < 2 or np.any(np.diff(f) <= 0) or f[0] < 0:
         raise EnvError("frequency_hz: expected increasing, non-negative rows")
@@ -388,23 +359,7 @@ def psd_table_text(env: Environment, frequency_hz: np.ndarray | None = None) -> 
 
 
 def grms_of(profile: Breakpoints) -> float:
-    """sqrt of a breakpoint profile's area: its grms when its values are g^2/Hz (P-2).
-
-    Parameters
-    ----------
-    profile : Breakpoints
-        the profile.
-
-    Returns
-    -------
-    float
-        in the square root of the profile's unit times Hz.
-
-    Raises
-    ------
-    ValueError
-        never for a valid profile.
-    """
+    """sqrt of a breakpoint profile's area: its grms when its values are g^2/Hz (P-2)."""
     return math.sqrt(profile.area)
 
 
@@ -421,11 +376,6 @@ def format_profile(profile: Profile) -> str:
     -------
     str
         lines of text (tdfg.report.table).
-
-    Raises
-    ------
-    EnvError
-        never for a valid profile.
     """
     from tdfg import report
 
@@ -464,11 +414,6 @@ def profile_summary(profile: Profile) -> dict:
     Returns
     -------
     dict
-
-    Raises
-    ------
-    EnvError
-        never for a valid profile.
     """
     g, g2 = STANDARD_GRAVITY_M_S2, STANDARD_GRAVITY_M_S2**2
     return {

@@ -501,34 +501,11 @@ def realise_followable(
     sample_rate_hz: float | None = None,
     key: str = "period_s",
 ) -> Realisation:
-    """One period of `env` that every loop sampled at `loop_sample_rates_hz` can follow (followable):
-    used by ``tdfg run --env``, tdfg.system.realise and the trade's multibody points.
-
-    Parameters
-    ----------
-    env : Environment
-        the environment.
-    period_s : float
-        the period wanted, s (rounded to whole samples).
-    seed : int
-        the random phases' seed, >= 0.
-    loop_sample_rates_hz : sequence of float
-        the sample rate (Hz) of every loop that must follow it.
-    sample_rate_hz : float or None, optional
-        the realisation's samples per second (default half the slowest loop's rate).
-    key : str, optional
-        the name of the period in messages.
-
-    Returns
-    -------
-    Realisation
-
-    Raises
-    ------
-    EnvError
-        for a period out of range (followable) or a material loss of variance, unless the
-        environment accepts it (Environment.accepting_band_loss).
-    """
+    """One period of `env` that every loop sampled at `loop_sample_rates_hz` (Hz) can follow
+    (followable): period_s rounded to whole samples at sample_rate_hz (default half the slowest
+    loop's rate); `key` names the period in messages. Used by ``tdfg run --env``, system.realise and
+    the trade's multibody points. Raises EnvError for a period out of range or a material loss of
+    variance, unless the environment accepts it (Environment.accepting_band_loss)."""
     plan = followable(env, period_s, loop_sample_rates_hz, sample_rate_hz=sample_rate_hz, key=key)
     refuse_loss(plan.fraction, plan.describe(env.name), env.accept_band_loss)
     return env.realise(plan.period_s, plan.sample_rate_hz, seed, max_frequency_hz=plan.max_frequency_hz)

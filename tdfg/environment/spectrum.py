@@ -352,11 +352,6 @@ class Spectrum:
         -------
         (k, 6, 6) ndarray of complex
             per Hz, at frequency_hz.
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         return self.values * (2 * math.pi)
 
@@ -422,11 +417,6 @@ class Spectrum:
         Returns
         -------
         Spectrum
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         return self._with(self.values, (), self.band_variance) if self.lines else self
 
@@ -436,11 +426,6 @@ class Spectrum:
         Returns
         -------
         Spectrum
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         keep = self.grid_rad_s > 0
         if np.all(keep):
@@ -488,11 +473,6 @@ class Spectrum:
         -------
         (6, 6) ndarray of float
             SI^2.
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         return np.real(self.integrate(self.values))
 
@@ -597,29 +577,9 @@ class Spectrum:
 
 
 def checked_spectrum(spectrum: Spectrum, key: str = "spectrum", error: type[TdfgValueError] = EnvError) -> Spectrum:
-    """The spectrum an analysis was given, refused unless it is a Spectrum whose values and line
-    parts are Hermitian positive semidefinite (Spectrum.check).
-
-    Parameters
-    ----------
-    spectrum : Spectrum
-        what the analysis was given.
-    key : str, optional
-        its name in messages.
-    error : type, optional
-        the TdfgValueError subclass to raise.
-
-    Returns
-    -------
-    Spectrum
-        `spectrum` itself.
-
-    Raises
-    ------
-    EnvError
-        (or `error`) for anything that is not a Spectrum (an Environment: give env.spectrum()), or
-        values that Spectrum.check refuses.
-    """
+    """`spectrum` itself, refused (`error`, naming `key`) unless it is a Spectrum whose values and
+    line parts are Hermitian positive semidefinite (Spectrum.check); an Environment is refused with
+    a pointer to env.spectrum()."""
     if not isinstance(spectrum, Spectrum):
         hint = " (give env.spectrum())" if hasattr(spectrum, "spectrum") else ""
         raise error(f"{key}: expected a tdfg.Spectrum{hint}, got {type(spectrum).__name__}")

@@ -63,18 +63,7 @@ def check_output(path: str | Path, option: str = "-o") -> str:
 
 
 def floor_path(path: str | Path) -> Path:
-    """The floor table written beside a TOML output: NAME.floor.csv for NAME.toml.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        the TOML file
-
-    Returns
-    -------
-    pathlib.Path
-        the CSV file in the same folder
-    """
+    """The floor table written beside a TOML output: NAME.floor.csv for NAME.toml."""
     p = Path(path)
     return p.with_name(p.stem + ".floor.csv")
 
@@ -117,26 +106,10 @@ def environment_toml_text(
     lines: list[tuple[float, np.ndarray, float]],
     comment: str = "",
 ) -> str:
-    """The TOML description of a tabulated floor with lines beside it.
-
-    Parameters
-    ----------
-    name : str
-        the environment's name
-    floor_file : str
-        the floor table's file name, relative to the TOML file
-    lines : list of (float, (6, 6) ndarray of complex, float)
-        per line: its frequency, Hz, its band CSD (integrated over the line: rad^2/s^2, m^2/s^4,
-        not per Hz; Hermitian positive semidefinite) and its width (a Gaussian's standard
-        deviation), Hz
-    comment : str
-        lines written as TOML comments at the top (none when empty)
-
-    Returns
-    -------
-    str
-        the TOML text (load_environment reads it, with the floor table beside it)
-    """
+    """The TOML text of a tabulated floor (`floor_file`, relative to the TOML) with `lines` beside it,
+    which load_environment reads: per line its frequency, Hz, its band CSD (6, 6) (integrated over
+    the line, not per Hz; Hermitian positive semidefinite) and its width (a Gaussian's standard
+    deviation), Hz. `comment` is written as TOML comments at the top."""
     head = [f"# {c}" for c in comment.splitlines() if c] if comment else []
     head += [f"name = {_toml_string(name)}", f"table = {_toml_string(floor_file)}", ""]
     body = [_peak_text(f0, band, w, f"line {f0:.6g} Hz") for f0, band, w in lines]
@@ -213,20 +186,6 @@ def write_environment_file(
 
 
 def line_width_hz(f0_hz: float, df_hz: float, bins: float = 0.25) -> float:
-    """A written line's width: `bins` of the bin width, within the reader's [1e-6, 1/4] of f0.
-
-    Parameters
-    ----------
-    f0_hz : float
-        the line's frequency, Hz
-    df_hz : float
-        the bin width (the resolution the line was found at), Hz
-    bins : float
-        the width in bins
-
-    Returns
-    -------
-    float
-        the Gaussian's standard deviation, Hz
-    """
+    """A written line's width (a Gaussian's standard deviation), Hz: `bins` of the bin width df_hz,
+    within the reader's [1e-6, 1/4] of the line's frequency f0_hz."""
     return float(min(max(bins * df_hz, 2e-6 * f0_hz), f0_hz / 4.0)) if math.isfinite(f0_hz) else bins * df_hz

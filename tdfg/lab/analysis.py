@@ -19,25 +19,8 @@ MECHANISMS = tuple(n for n in errormodel.MECHANISMS if n != "loop_lag")
 def predicted_drift(
     gyro: Gyro, loop: LoopDesign, motion: mo.Motion, gravity_case_m_s2: tuple[float, float, float]
 ) -> np.ndarray:
-    """The error model's total drift under `motion` (tdfg.errormodel.error_terms, every mechanism of
-    MECHANISMS summed).
-
-    Parameters
-    ----------
-    gyro : Gyro
-        the gyro
-    loop : LoopDesign
-        its rebalance loop
-    motion : tdfg.motion.Motion
-        the case motion (case axes)
-    gravity_case_m_s2 : tuple of 3 float
-        gravity in case axes, m/s^2
-
-    Returns
-    -------
-    (2,) ndarray of float
-        the drift about case x and y, rad/s
-    """
+    """The error model's total drift (2,) about case x and y, rad/s, under `motion` (case axes) with
+    gravity_case_m_s2 (case axes): errormodel.error_terms, every mechanism of MECHANISMS summed."""
     terms = errormodel.error_terms(gyro, loop, motion, gravity_m_s2=gravity_case_m_s2, only=MECHANISMS)
     return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
 

@@ -262,33 +262,10 @@ def run(
     runner: runner_mod.Runner | None = None,
     progress: bool | None = None,
 ) -> MultiPositionResult:
-    """The multi-position test: the runs of :func:`tasks` on a runner, then :func:`analyse`.
-
-    Parameters
-    ----------
-    gyro : Gyro
-        the gyro tested
-    loop : LoopDesign
-        its rebalance loop
-    station : Station, optional
-        the station (default Station(): 45 degrees latitude, standard gravity)
-    kind : str
-        the positions: ``full`` (28) or ``short`` (12), see :func:`positions`
-    runner : tdfg.runner.Runner, optional
-        where the runs go (default: local processes, one per core)
-    progress : bool, optional
-        show a progress bar (default: on a terminal)
-
-    Returns
-    -------
-    MultiPositionResult
-        the coefficients against the closed form (:func:`analyse`)
-
-    Raises
-    ------
-    LabError
-        an unknown `kind`, or positions that cannot identify the unknowns
-    """
+    """The multi-position test: the runs of :func:`tasks` (``kind`` ``full``, 28 positions, or
+    ``short``, 12: :func:`positions`) on `runner` (default local processes), then :func:`analyse`.
+    `station` defaults to Station(); `progress` to a bar on a terminal. Raises LabError for an
+    unknown `kind` or positions that cannot identify the unknowns."""
     station = station or st.Station()
     pos = positions(kind)
     readings = runner_mod.run(tasks(gyro, loop, station, pos), runner, "multi-position", progress)

@@ -354,34 +354,10 @@ def run(
     runner: runner_mod.Runner | None = None,
     progress: bool | None = None,
 ) -> RateTableResult:
-    """The rate-table test (three mounts, the rates of :func:`rates` each): the runs of :func:`tasks`
-    on a runner, then :func:`analyse`.
-
-    Parameters
-    ----------
-    gyro : Gyro
-        the gyro tested
-    loop : LoopDesign
-        its rebalance loop
-    station : Station, optional
-        the station (default Station(): 45 degrees latitude, standard gravity)
-    fractions : tuple of float
-        the rates as fractions of the full scale (:func:`full_scale_rad_s`), each turned both ways
-    runner : tdfg.runner.Runner, optional
-        where the runs go (default: local processes, one per core)
-    progress : bool, optional
-        show a progress bar (default: on a terminal)
-
-    Returns
-    -------
-    RateTableResult
-        the coefficients against the closed form (:func:`analyse`)
-
-    Raises
-    ------
-    LabError
-        the readings are not one per run (a runner that lost some)
-    """
+    """The rate-table test: the runs of :func:`tasks` (three mounts, the rates of :func:`rates`:
+    `fractions` of :func:`full_scale_rad_s`, each turned both ways) on `runner` (default local
+    processes), then :func:`analyse`. `station` defaults to Station(); `progress` to a bar on a
+    terminal. Raises LabError when the readings are not one per run."""
     station = station or st.Station()
     readings = runner_mod.run(tasks(gyro, loop, station, fractions), runner, "rate table", progress)
     return analyse(gyro, loop, station, readings, fractions)

@@ -95,24 +95,12 @@ class Station:
         ModelOptions(timestep_s=self.timestep_s, compliance_model=self.compliance_model)  # validates both
 
     def earth_rate_local(self) -> np.ndarray:
-        """The Earth's rate in the local-level frame.
-
-        Returns
-        -------
-        (3,) ndarray of float
-            East, North, Up components, rad/s.
-        """
+        """The Earth's rate (3,) in the local-level frame (East, North, Up), rad/s."""
         lat = self.latitude_rad
         return self.earth_rate_rad_s * np.array([0.0, math.cos(lat), math.sin(lat)])
 
     def gravity_local(self) -> np.ndarray:
-        """Gravity in the local-level frame (down).
-
-        Returns
-        -------
-        (3,) ndarray of float
-            East, North, Up components, m/s^2.
-        """
+        """Gravity (3,) in the local-level frame (East, North, Up), m/s^2."""
         return np.array([0.0, 0.0, -self.gravity_m_s2])
 
     def options(self) -> ModelOptions:
@@ -130,23 +118,8 @@ class Station:
         )
 
     def closed_loop(self, gyro, loop, output_rate_hz: float = 1000.0):
-        """The gyro under its loop at this station.
-
-        Parameters
-        ----------
-        gyro : tdfg.gyro.Gyro
-            the gyro under test.
-        loop : tdfg.loop.LoopDesign
-            its rebalance loop.
-        output_rate_hz : float, optional
-            the rate of the recorded output, Hz.
-
-        Returns
-        -------
-        ClosedLoop
-            tdfg.lab.frame.StationLoop (gravity turning with the local-level frame), or a plain
-            tdfg.closedloop.ClosedLoop where gravity_turns is False.
-        """
+        """The gyro under its loop at this station, output at output_rate_hz: a lab.frame.StationLoop
+        (gravity turning with the local-level frame), or a plain ClosedLoop where gravity_turns is False."""
         from tdfg.closedloop import ClosedLoop
         from tdfg.lab.frame import StationLoop
 

@@ -144,12 +144,7 @@ class LabResult:
     conditions: dict[str, Any]
 
     def disagreements(self) -> list[Coefficient]:
-        """The rows whose measurement and closed form disagree beyond their tolerance.
-
-        Returns
-        -------
-        list of Coefficient
-        """
+        """The rows whose measurement and closed form disagree beyond their tolerance."""
         return [c for c in self.coefficients if c.agrees() is False]
 
 

@@ -19,8 +19,11 @@ root_doc = "index"
 # numpydoc renders the Parameters / Returns / Raises sections; the class pages list their own
 # methods through autodoc's :members:, so numpydoc's member tables are off (they would repeat them).
 numpydoc_show_class_members = False
-# the same checks as tests/test_api_docs.py, so that a build with -W fails on an undocumented one
-numpydoc_validation_checks = {"GL08", "SS01", "PR01", "PR02", "PR07", "RT01"}
+# numpydoc loads sphinx.ext.autosummary, which by default scans every page and imports every
+# documented object to look for autosummary directives; the site has none (a fifteenth of the build).
+autosummary_generate = False
+# numpydoc's validation (GL08, SS01, PR01, PR02, PR07, RT01) is tests/test_api_docs.py's, name by
+# name; run in the build too it would cost a tenth of the build's time for the same verdict.
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the numpydoc sections carry the types, with their units and shapes
 html_theme = "furo"

@@ -22,8 +22,8 @@ print(f"tuned speed (exact linear): {tuned:.3f} rad/s; the motor runs at {gyro.m
 gyro = gyro.replace(motor={"spin_rate_rad_s": round(tuned, 1)})  # run it near tune
 
 # %%
-# The tuning experiment, short runs (``tdfg tune --duration 0.2`` is the command's default):
-res = tdfg.tune_sweep(gyro, duration_s=0.03)
+# The tuning experiment, the shortest runs it takes (``tdfg tune`` runs 0.2 s per speed):
+res = tdfg.tune_sweep(gyro, duration_s=0.02)
 print(f"simulated {res.tuned_speed_simulated_rad_s:.3f} rad/s, analytic {res.tuned_speed_analytic_rad_s:.3f} rad/s")
 fig, ax = plt.subplots(figsize=(6, 3))
 ax.plot(res.spin_rates_rad_s, res.precession_simulated_rad_s, "o", label="simulated")

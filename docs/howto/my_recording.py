@@ -19,10 +19,10 @@ import tdfg
 from tdfg import estimate, recording
 
 truth = tdfg.load_environment("broadband")
-real = truth.realise(20.0, 1000.0, seed=3)  # 20 s at 1 kHz, one period of a periodic realisation
+real = truth.realise(20.0, 500.0, seed=3)  # 20 s at 500 Hz, one period of a periodic realisation
 path = recording.write_recording(Path(tempfile.mkdtemp()) / "recording.csv", recording.recording_from_realisation(real))
 rec = recording.read_recording(path)  # what `tdfg env estimate` reads
-est = estimate.estimate(rec, segment=2048)
+est = estimate.estimate(rec, segment=1024)  # 2 s segments: df 0.49 Hz
 print(f"{est.dof:.0f} degrees of freedom, df = {est.df_hz:.3f} Hz")
 
 # %%

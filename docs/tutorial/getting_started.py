@@ -28,10 +28,10 @@ print(f"nutation: {tdfg.theory.nutation_rate_rad_s(gyro) / (2 * math.pi):.1f} Hz
 # A closed-loop run
 # -----------------
 # The rebalance loop holds the rotor at null on a case turning at 0.1 rad/s about x; the
-# indicated rate is the torque it takes. A tenth of a second of simulated time is enough to read
-# the scale factor to 1e-4.
+# indicated rate is the torque it takes. A twentieth of a second of simulated time (after the
+# loop's settling) reads the scale factor to 1e-4.
 loop = tdfg.load_loop("25hz", gyro)
-run = tdfg.ClosedLoop(gyro, loop).run(tdfg.ConstantRate((0.1, 0.0, 0.0)), duration_s=0.1)
+run = tdfg.ClosedLoop(gyro, loop).run(tdfg.ConstantRate((0.1, 0.0, 0.0)), duration_s=0.05)
 print(f"scale-factor error x: {run.stats.scale_factor_error[0]:.2e}")
 
 # %%

@@ -20,10 +20,10 @@ root_doc = "index"
 # methods through autodoc's :members:, so numpydoc's member tables are off (they would repeat them).
 numpydoc_show_class_members = False
 # numpydoc loads sphinx.ext.autosummary, which by default scans every page and imports every
-# documented object to look for autosummary directives; the site has none (a fifteenth of the build).
+# documented object to look for autosummary directives; the site has none.
 autosummary_generate = False
 # numpydoc's validation (GL08, SS01, PR01, PR02, PR07, RT01) is tests/test_api_docs.py's, name by
-# name; run in the build too it would cost a tenth of the build's time for the same verdict.
+# name, and is not run again in the build.
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the numpydoc sections carry the types, with their units and shapes
 html_theme = "furo"

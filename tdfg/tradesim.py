@@ -28,7 +28,9 @@ from tdfg.units import DEG_HR_PER_RAD_S
 @dataclass(frozen=True)
 class MultibodyTask:
     """One multibody point: gyro 1 of the system at `values`, in one periodic realisation of the
-    environment (seed, about period_s long, cut to whole rotor periods and loop samples)."""
+    environment (seed, about period_s long, cut to whole rotor periods and loop samples), loaded by
+    name where it runs and told to accept a loss of variance where the sweep's spectrum did
+    (TradeResult.accept_band_loss)."""
 
     gyro: Gyro
     values: tuple[tuple[str, float], ...]
@@ -36,7 +38,7 @@ class MultibodyTask:
     seed: int = 1
     period_s: float = 1.0
     timestep_s: float = ModelOptions.timestep_s
-    allow_band_loss: bool = False
+    accept_band_loss: bool = False
     mount: str | None = None  # an isolator mount's file: `environment` is the structure's (docs/mount.md)
 
 
@@ -105,11 +107,9 @@ def run_multibody(task: MultibodyTask) -> dict[str, Any]:
     t0 = time.monotonic()
     values = dict(task.values)
     g, loop = build(task.gyro, values)
-    environment = task_environment(task.environment, task.mount)
+    environment = task_environment(task.environment, task.mount).accepting_band_loss(task.accept_band_loss)
     period = realisation_period_s(environment, task.period_s, loop.sample_rate_hz / 2)
-    real = env_mod.realise_followable(
-        environment, period, task.seed, [loop.sample_rate_hz], allow_band_loss=task.allow_band_loss
-    )
+    real = env_mod.realise_followable(environment, period, task.seed, [loop.sample_rate_hz])
     motion = real.motion()
     options = ModelOptions(platform="driven", timestep_s=task.timestep_s)
     cl = ClosedLoop(g, loop, options, output_rate_hz=loop.sample_rate_hz)
@@ -153,7 +153,6 @@ def multibody_tasks(
     which: Sequence[int],
     seed: int = 1,
     period_s: float = 1.0,
-    allow_band_loss: bool = False,
     mount: str | None = None,
 ) -> list[MultibodyTask]:
     """Tasks for the points of `result` at indices `which` (fixed values included), on `mount` (a
@@ -168,7 +167,7 @@ def multibody_tasks(
                 environment,
                 seed,
                 period_s,
-                allow_band_loss=allow_band_loss,
+                accept_band_loss=result.accept_band_loss,
                 mount=mount,
             )
         )
@@ -197,7 +196,6 @@ def verify(
     seed: int = 1,
     period_s: float = 1.0,
     runner=None,
-    allow_band_loss: bool = False,
     mount: str | None = None,
 ) -> list[dict[str, Any]]:
     """Run the multibody points (default: default_multibody_points) as tasks of `runner`
@@ -209,7 +207,7 @@ def verify(
     idx = default_multibody_points(result) if which is None else list(which)
     tasks = [
         runner_mod.task(run_multibody, cost=t.period_s, task=t)
-        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s, allow_band_loss, mount)
+        for t in multibody_tasks(result, gyro, environment, idx, seed, period_s, mount)
     ]
     t0 = time.monotonic()
     outs = runner_mod.run(tasks, runner, "trade multibody", progress=False)

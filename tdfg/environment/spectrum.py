@@ -11,6 +11,7 @@ Conjugation: ``scipy.signal.csd(x_a, x_b)`` estimates E[conj(X_a) X_b], the conj
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -157,7 +158,7 @@ def refuse_loss(
     what: str,
     allow: bool,
     error: type[TdfgValueError] = EnvError,
-    option: str = "allow_band_loss",
+    option: str = "accepting_band_loss()",
 ) -> str | None:
     """Refuse (`error`) a material loss of variance (band_loss) unless `allow` (the message names
     `option`, what accepts it); returns the loss sentence (None: nothing material lost) for the
@@ -215,6 +216,10 @@ class Spectrum:
         the grid's own sum (nothing lies outside it).
     name : str, optional
         what the spectrum is of, for messages.
+    accept_band_loss : bool, optional
+        the one place a loss of variance is accepted: an analysis of this spectrum (sepp, trade)
+        refuses a grid or band that keeps less than 1 - MATERIAL_LOSS of a channel's variance
+        unless it is True (accepting_band_loss; Environment.spectrum carries the environment's).
 
     Attributes
     ----------
@@ -234,6 +239,7 @@ class Spectrum:
     weights: np.ndarray = None  # type: ignore[assignment]  # None: the trapezoid rule, set here
     band_variance: Callable[[float, float], np.ndarray] | None = field(default=None, repr=False)
     name: str = ""
+    accept_band_loss: bool = False
 
     def __post_init__(self) -> None:
         g = _numbers("grid_rad_s", self.grid_rad_s, float)
@@ -346,19 +352,31 @@ class Spectrum:
         -------
         (k, 6, 6) ndarray of complex
             per Hz, at frequency_hz.
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         return self.values * (2 * math.pi)
 
     def _with(self, values: np.ndarray, lines: tuple[np.ndarray, ...], band_variance) -> Spectrum:
         """The same grid and rule (trapezoid stays trapezoid) with other values."""
         weights = None if self.__dict__["_rule_trapezoid"] else self.weights
-        out = Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name)  # type: ignore[arg-type]
+        out = Spectrum(self.grid_rad_s, values, lines, weights, band_variance, self.name, self.accept_band_loss)  # type: ignore[arg-type]
         return out._checked_if(self)
+
+    def accepting_band_loss(self, accept: bool = True) -> Spectrum:
+        """This spectrum, its analyses told to accept (or, False, to refuse) a material loss of
+        variance (refuse_loss): the arrays, the checks already made and their caches are shared.
+
+        Parameters
+        ----------
+        accept : bool, optional
+            accept the loss (default) or refuse it.
+
+        Returns
+        -------
+        Spectrum
+        """
+        out = copy.copy(self)
+        object.__setattr__(out, "accept_band_loss", bool(accept))
+        return out
 
     def _checked_if(self, source: Spectrum) -> Spectrum:
         """Mark this spectrum checked where `source` was: T S T^H, a subset of the points or the
@@ -399,11 +417,6 @@ class Spectrum:
         Returns
         -------
         Spectrum
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         return self._with(self.values, (), self.band_variance) if self.lines else self
 
@@ -413,11 +426,6 @@ class Spectrum:
         Returns
         -------
         Spectrum
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         keep = self.grid_rad_s > 0
         if np.all(keep):
@@ -429,6 +437,7 @@ class Spectrum:
             self.weights[keep],
             self.band_variance,
             self.name,
+            self.accept_band_loss,
         )._checked_if(self)
 
     # ------------------------------------------------------------------ integrals and bookkeeping
@@ -464,11 +473,6 @@ class Spectrum:
         -------
         (6, 6) ndarray of float
             SI^2.
-
-        Raises
-        ------
-        EnvError
-            never: the values were checked when the spectrum was made.
         """
         return np.real(self.integrate(self.values))
 
@@ -573,29 +577,9 @@ class Spectrum:
 
 
 def checked_spectrum(spectrum: Spectrum, key: str = "spectrum", error: type[TdfgValueError] = EnvError) -> Spectrum:
-    """The spectrum an analysis was given, refused unless it is a Spectrum whose values and line
-    parts are Hermitian positive semidefinite (Spectrum.check).
-
-    Parameters
-    ----------
-    spectrum : Spectrum
-        what the analysis was given.
-    key : str, optional
-        its name in messages.
-    error : type, optional
-        the TdfgValueError subclass to raise.
-
-    Returns
-    -------
-    Spectrum
-        `spectrum` itself.
-
-    Raises
-    ------
-    EnvError
-        (or `error`) for anything that is not a Spectrum (an Environment: give env.spectrum()), or
-        values that Spectrum.check refuses.
-    """
+    """`spectrum` itself, refused (`error`, naming `key`) unless it is a Spectrum whose values and
+    line parts are Hermitian positive semidefinite (Spectrum.check); an Environment is refused with
+    a pointer to env.spectrum()."""
     if not isinstance(spectrum, Spectrum):
         hint = " (give env.spectrum())" if hasattr(spectrum, "spectrum") else ""
         raise error(f"{key}: expected a tdfg.Spectrum{hint}, got {type(spectrum).__name__}")

@@ -41,6 +41,9 @@ class MultibodyTask:
     accept_band_loss: bool = False
     mount: str | None = None  # an isolator mount's file: `environment` is the structure's (docs/mount.md)
 
+    def __post_init__(self) -> None:
+        check_period(self.period_s)
+
 
 def task_environment(environment: str, mount: str | None = None) -> env_mod.Environment:
     """The environment at the case: by name, through the mount's rigid-block T where a mount file is
@@ -68,9 +71,6 @@ def task_environment(environment: str, mount: str | None = None) -> env_mod.Envi
     from tdfg import mount as mount_mod
 
     return mount_mod.mounted(env, mount_mod.load_mount(mount))
-
-    def __post_init__(self) -> None:
-        check_period(self.period_s)
 
 
 def check_period(period_s: float) -> None:

@@ -120,11 +120,65 @@ def test_dark_system_runs_clean(dark_runs, dark_system):
         assert np.max(np.abs(sim["A"].as_dict()[block])) > 50 * np.max(_tolerance(sim, block))
 
 
+def _case_lines(run, real):
+    """(w, U): the case motion's lines as the run realised them, vehicle axes: the DFT of the true
+    increments at the realisation's harmonics over the increment gain (1 - exp(-i w T)) / (i w),
+    phases referred to the first sub-interval's end (a common phase leaves every mean unchanged)."""
+    tau = real.period_s / len(run.increments["true_rad"])
+    k = np.rint(real.frequency_hz * real.period_s).astype(int)
+    w = 2 * math.pi * real.frequency_hz
+    gain = (1 - np.exp(-1j * w * tau)) / (1j * w)
+    f = np.fft.fft(run.increments["true_rad"], axis=0)[k]
+    return w, 2 * f / (len(run.increments["true_rad"]) * gain[:, None])
+
+
+def _truth_channel_error(system, w, u):
+    """The truth channel's attitude drift through the N-sample computer, rad/s (docs/system.md,
+    "The truth channel"): [r_N(w) + 1 - sinc(w T)] times the true coning of the lines u (3 rows)."""
+    cp = system.computer
+    ratio = strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples) + 1 - np.sinc(w * cp.sub_interval_s / math.pi)
+    q = np.zeros((len(w), 3, 6), complex)
+    q[:, :, :3] = np.eye(3)
+    spec = environment.Spectrum.of_lines(w, np.concatenate([u, np.zeros_like(u)], axis=1))
+    return sepp.coning_rate(q, spec.values, w, spec.weights, ratio)
+
+
+@pytest.mark.parametrize("level", ["A", "N1"])
+def test_the_truth_channel_through_the_computer(dark_system, dark_runs, level):
+    """simulate_system takes its truth through the same computer: the case's exact rotation vector
+    per sub-interval, in place of the rate integral the coning terms assume, carries the
+    sub-interval coning (1 - sinc(w T)) of the true coning on top of the algorithm's r_N. Against
+    the exact chain of the same rotation vectors: that closed form, within the third-order
+    remainder, sum |theta| of the lines (rad) times the term. For N = 1 the two cancel exactly."""
+    real, sim, _ = dark_runs
+    system = dark_system if level == "A" else _one_sample(dark_system)
+    run, cp = sim[level], system.computer
+    inc = run.increments["true_rad"]
+    truth = strapdown.compute_strapdown(inc, None, cp.sub_interval_s, cp.samples)
+    exact = strapdown.compose(strapdown.quat_from_rotation_vector(inc))
+    got = strapdown.attitude_error_rad(exact[-1], truth.quaternions[-1]) / run.duration_s
+    w, u = _case_lines(run, real)
+    want = _truth_channel_error(system, w, u)
+    if level == "N1":  # chaining the exact rotation vectors is exact: to the quaternions' rounding
+        assert np.max(np.abs(got)) <= 1e-15 and np.max(np.abs(want)) <= 1e-12 * np.max(np.abs(run.system_drift_rad_s))
+        return
+    theta = np.max(np.sum(np.abs(u / (1j * w[:, None])), axis=0))  # 4.9e-4 rad: measured 3.0e-4 of the term
+    tol = theta * np.max(np.abs(want))
+    assert np.all(np.abs(got - want) <= tol), (got, want, tol)
+    # resolved (far above the N = 1 chain's rounding, 1e-15), and 5.5e-5 / 9.1e-6 / 9.4e-5 of the
+    # system drift block here (docs/system.md)
+    assert np.max(np.abs(want)) > 1e4 * 1e-15
+    frac = want / np.max(np.abs(run.system_drift_rad_s))
+    np.testing.assert_allclose(frac, [-5.5e-5, 9.1e-6, 9.4e-5], rtol=0.02)
+
+
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])
-def test_dark_system_level_entry_by_entry(dark_runs, block):
-    _, sim, pred = dark_runs
+def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
+    real, sim, pred = dark_runs
     got = sim["A"].as_dict()[block]
     want = sy.totals(pred["A"])[block]
+    if block == "system_drift":  # the truth channel's own drift through the computer, taken out
+        want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
     tol = _tolerance(sim, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 

@@ -18,6 +18,14 @@ Tolerances, per entry, from the runs themselves:
   (gravity on the centre-of-mass offset and the compliance): the products of mechanisms the model
   leaves out. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z), the
   static ones to 0.09 % of their rows.
+
+The system-level comparison takes out the truth channel's own drift through the computer (its
+sub-interval coning, a closed form: test_the_truth_channel_through_the_computer). What is left is
+not yet a closed form: the static mechanisms under gravity (mass unbalance, compliance) also
+respond to the case's attitude, a rate error linear in the motion at the lines' own frequencies
+that sepp.vehicle_transfers does not carry (measured with the truth channel and the mean sensor
+drift set aside: the z entry's difference 6.1e-4 of the block with this gravity, 2.2e-5 with
+none), so the system-level tolerance is still built from the runs.
 """
 
 from __future__ import annotations
@@ -136,7 +144,9 @@ def _truth_channel_error(system, w, u):
     """The truth channel's attitude drift through the N-sample computer, rad/s (docs/system.md,
     "The truth channel"): [r_N(w) + 1 - sinc(w T)] times the true coning of the lines u (3 rows)."""
     cp = system.computer
-    ratio = strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples) + 1 - np.sinc(w * cp.sub_interval_s / math.pi)
+    ratio = (
+        strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples) + 1 - np.sinc(w * cp.sub_interval_s / math.pi)
+    )
     q = np.zeros((len(w), 3, 6), complex)
     q[:, :, :3] = np.eye(3)
     spec = environment.Spectrum.of_lines(w, np.concatenate([u, np.zeros_like(u)], axis=1))

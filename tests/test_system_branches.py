@@ -20,12 +20,11 @@ Tolerances, per entry, from the runs themselves:
   static ones to 0.09 % of their rows.
 
 The system-level comparison takes out the truth channel's own drift through the computer (its
-sub-interval coning, a closed form: test_the_truth_channel_through_the_computer). What is left is
-not yet a closed form: the static mechanisms under gravity (mass unbalance, compliance) also
-respond to the case's attitude, a rate error linear in the motion at the lines' own frequencies
-that sepp.vehicle_transfers does not carry (measured with the truth channel and the mean sensor
-drift set aside: the z entry's difference 6.1e-4 of the block with this gravity, 2.2e-5 with
-none), so the system-level tolerance is still built from the runs.
+sub-interval coning: test_the_truth_channel_through_the_computer) and adds what the compliance
+under gravity contributes (a rate error linear in the motion that sepp.vehicle_transfers does not
+carry: test_compliance_under_gravity_against_a_vibrated_gyro); both are closed forms. What is
+left (measured: up to 2.1e-4 of the system drift block in x and 1.7e-4 of the specific force's)
+is not yet a closed form, so the system-level tolerance is still built from the runs.
 """
 
 from __future__ import annotations
@@ -182,6 +181,80 @@ def test_the_truth_channel_through_the_computer(dark_system, dark_runs, level):
     np.testing.assert_allclose(frac, [-5.5e-5, 9.1e-6, 9.4e-5], rtol=0.02)
 
 
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _compliance_gravity_transfer(gyro, loop, w, gravity_case):
+    """(n, 2, 6): indicated case rate per unit case motion [W, f] from the compliance under gravity,
+    its part linear in the motion (docs/system.md, "The compliance under gravity"): the torque
+    m^2 f x (K f) about f = f0 + df, f0 = -g, df = a + f0 x theta (theta = W / (i w), gravity turned
+    into the oscillating case), taken through the loop as the mass unbalance's torque m dz J f is."""
+    out = np.zeros((len(w), 2, 6), complex)
+    if gyro.rotor.compliance_matrix() is None:
+        return out
+    probe = gyro.replace(rotor={"com_offset_m": 1e-9})  # the loop's response to a torque: P0 / H_c
+    per_torque = sepp.case_transfers(probe, loop, w)["mass_unbalance"][:, :, 3:5] @ np.linalg.inv(
+        probe.rotor.mass_kg * 1e-9 * loop_mod.J2
+    )
+    f0 = -np.asarray(gravity_case, float)
+    k = errormodel.spin_averaged(gyro.rotor.compliance_matrix())
+    m = gyro.rotor.mass_kg**2 * (_skew(f0) @ k - _skew(k @ f0))  # d(f x K f) = M df
+    out[:, :, 3:] = per_torque @ m[:2]
+    out[:, :, :3] = per_torque @ (m[:2] @ _skew(f0)) / (1j * w)[:, None, None]
+    return out
+
+
+def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
+    """A balanced, compliant gyro vibrated along x at 20 Hz (10 m/s^2) under gravity along its spin
+    axis: the indicated rate's line against _compliance_gravity_transfer. The closed form is
+    quasi-static: the rotor's suspension mode w_n = (m K_xx)^-1/2 (712 Hz) lifts the vibration's
+    part by (w / w_n)^2 = 7.9e-4 (measured 8.1e-4 in x); tolerance twice that plus the loop
+    transfer's 1e-4; without gravity the line vanishes."""
+    from tdfg.motion import LinearSine
+
+    g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    lp = loop_mod.loop_preset("25hz", g)
+    t_s = lp.sample_period_s
+    w = 2 * math.pi * 20.0
+    amp = 10.0 / w**2
+    n = 2 * round(1 / (20.0 * t_s))  # two periods
+    want = _compliance_gravity_transfer(g, lp, np.array([w]), (0.0, 0.0, -9.81))[0][:, 3] * (1j * amp * w * w)
+    for grav in ((0.0, 0.0, -9.81), (0.0, 0.0, 0.0)):
+        cl = ClosedLoop(g, lp, ModelOptions(platform="driven", gravity_m_s2=grav), output_rate_hz=1 / t_s)
+        a = cl.run(LinearSine("x", amp, 20.0), n * t_s, settle_s=0.1, record=True, progress=False).arrays()
+        t = a["time_s"][-n:] - t_s
+        basis = np.column_stack([np.ones_like(t), np.cos(w * t), -np.sin(w * t)])
+        c, *_ = np.linalg.lstsq(basis, a["indicated_increment_rad"][-n:], rcond=None)
+        got = (c[1] + 1j * c[2]) / ((np.exp(1j * w * t_s) - 1) / (1j * w))  # the rate's phasor
+        if grav[2] == 0.0:
+            assert np.max(np.abs(got)) < 1e-6 * np.max(np.abs(want))
+            continue
+        w_n = 1 / math.sqrt(g.rotor.mass_kg * 2e-7)
+        tol = (2 * (w / w_n) ** 2 + 1e-4) * np.max(np.abs(want))
+        assert np.all(np.abs(got - want) <= tol), (got, want, tol)
+
+
+def _gravity_rows(system, w, u):
+    """What the compliance under gravity adds to the system rows of the lines (w, u): the coning and
+    sculling of the indicated rate with its part against without."""
+    q = sum(sepp.vehicle_transfers(system, w).values())
+    extra = np.zeros_like(q)
+    g_v = np.asarray(system.gravity_m_s2, float)
+    for mg in system.gyros:
+        r = mg.matrix()
+        e = _compliance_gravity_transfer(mg.gyro, mg.loop, w, r.T @ g_v)
+        for a in mg.supplies:
+            c, sign = mg.case_axis(a)
+            extra[:, a, :] = sign * e[:, c, :] @ sepp.motion_rotation(r)
+    spec = environment.Spectrum.of_lines(w, u)
+    args = (spec.values, w, spec.weights)
+    return {
+        "system_drift": sepp.coning_rate(q + extra, *args) - sepp.coning_rate(q, *args),
+        "system_accel": sepp.sculling_rate(q + extra, *args) - sepp.sculling_rate(q, *args),
+    }
+
+
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])
 def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     real, sim, pred = dark_runs
@@ -189,6 +262,9 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     want = sy.totals(pred["A"])[block]
     if block == "system_drift":  # the truth channel's own drift through the computer, taken out
         want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    want = want + _gravity_rows(dark_system, w, u)[block]  # the compliance under gravity
     tol = _tolerance(sim, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 

@@ -4,15 +4,16 @@ reversed and off identity, gyro 1 with a centre-of-mass offset, a suspension com
 gravity with three nonzero components. It runs through system.simulate, system.predict_lines and
 sepp.predict_system_errors, compared entry by entry.
 
-Tolerances, per entry, from the runs themselves:
+Tolerances, per entry, from their sources:
 
 * system level (the strapdown computation's rectification, exact to second order in the motion):
   four times the measured non-quadratic part |d(A) - 4 d(A/2)| of the simulated entry (a cubic
   remainder is twice that), plus twice the time-step change |d(dt) - d(dt/2)| (a first-order
-  integrator's error at dt), plus a floor of 1e-3 of the block's largest entry (the estimates'
-  own scatter where an entry's remainder happens to vanish). Measured: every entry within 0.6 of
-  its tolerance;
-* sensor level (the first-order closed-form error model against the multibody gyro): the same
+  integrator's error at dt), plus the increment transfer's accuracy (TRANSFER_ACCURACY, 5.6e-4
+  of each line) carried through the entry's mean products (_system_tolerance). Measured: every
+  entry within 0.46 of its tolerance; the prediction with a loop gain 0.2 % off fails;
+* sensor level (the first-order closed-form error model against the multibody gyro): the first
+  two terms and a floor of 1e-3 of the block's largest entry (_tolerance)
   (the torquer asymmetry, first order in the level, taken out of the non-quadratic part), plus 5 %
   of the sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones
   (gravity on the centre-of-mass offset and the compliance): the products of mechanisms the model
@@ -23,8 +24,11 @@ The system-level comparison takes out the truth channel's own drift through the 
 sub-interval coning: test_the_truth_channel_through_the_computer) and adds what the compliance
 under gravity contributes (a rate error linear in the motion that sepp.vehicle_transfers does not
 carry: test_compliance_under_gravity_against_a_vibrated_gyro); both are closed forms. What is
-left (measured: up to 2.1e-4 of the system drift block in x and 1.7e-4 of the specific force's)
-is not yet a closed form, so the system-level tolerance is still built from the runs.
+left (measured: 2.2e-4 of the system drift block in x, 1.7e-4 of the specific force's) scales
+with the level as a cubic remainder plus a part quadratic in the level of about 1e-4 of the block
+that the time step does not move: the size of the transfer's own accuracy, which the tolerance
+carries. Dropping either added term would stay inside the entry tolerance (the compliance's is
+5.8e-4 of the drift block in z): their own tests hold them.
 """
 
 from __future__ import annotations
@@ -111,6 +115,31 @@ def _tolerance(sim, block, linear=0.0):
     return 4 * nonquad + 2 * np.abs(a - f) + 1e-3 * np.max(np.abs(a))
 
 
+# the increment transfer's accuracy, 1 to 100 Hz at 2e-5 s, as a fraction of the transfer: 1.3e-4
+# in gain and 0.019 deg (3.3e-4 rad) in phase (benchmarks/loop_transfer.py), 1e-4 across the axes
+# (test_closed_loop's bound)
+TRANSFER_ACCURACY = 1.3e-4 + 3.3e-4 + 1e-4
+
+
+def _system_tolerance(sim, system, real, block):
+    """The system rows' tolerance, per entry, from its sources: the cubic remainder and the time
+    step as in _tolerance (4 |non-quadratic part| + 2 |time-step change|), and the transfer's own
+    accuracy e: a relative error e of each indicated line moves a mean product (1/2) X_i X_j^* by
+    at most (e/2) (|X_i| |X_j| + |X_j| |X_i|), so a coning entry by e sum |X_i| |X_j| / w and a
+    sculling entry by (e/2) sum (|X_i| |f_j| + |X_j| |f_i|) / w (sums over the lines)."""
+    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
+    remainder = 4 * np.abs((a - z) - 4 * (h - z)) + 2 * np.abs(a - f)
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    x = np.abs(np.einsum("lij,lj->li", sum(sepp.vehicle_transfers(system, w).values()), u))
+    other = x if block == "system_drift" else np.abs(u[:, 3:])
+    scale = 1.0 if block == "system_drift" else 0.5
+    pairs = [scale * np.sum((x[:, i] * other[:, j] + x[:, j] * other[:, i]) / w) for i, j, _ in sepp.CYCLIC]
+    if block == "system_drift":
+        pairs = [0.5 * p for p in pairs]  # x_i x_j counted twice above
+    return remainder + TRANSFER_ACCURACY * np.array(pairs)
+
+
 def test_dark_system_runs_clean(dark_runs, dark_system):
     real, sim, _ = dark_runs
     assert all(not r.faults for r in sim.values())
@@ -124,7 +153,8 @@ def test_dark_system_runs_clean(dark_runs, dark_system):
     assert sim["A"].steps == 2 * int(round((max(settles) + real.period_s) / dt)), (sim["A"].steps, settles)
     # the system level resolves its rows: each block far above its tolerance
     for block in ("system_drift", "system_accel"):
-        assert np.max(np.abs(sim["A"].as_dict()[block])) > 50 * np.max(_tolerance(sim, block))
+        tol = _system_tolerance(sim, dark_system, real, block)
+        assert np.max(np.abs(sim["A"].as_dict()[block])) > 300 * np.max(tol), (block, tol)
 
 
 def _case_lines(run, real):
@@ -265,19 +295,22 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     lines = [(w, u) for w, u in real.motion().lines() if w > 0]
     w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
     want = want + _gravity_rows(dark_system, w, u)[block]  # the compliance under gravity
-    tol = _tolerance(sim, block)
+    tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])
-def test_dark_system_with_a_one_sample_computer(dark_runs, block):
+def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
     """The same gyro runs through an uncompensated (N = 1) computer, within the tolerance of the
-    2-sample runs (the gyros' part is the same). Its algorithm rows (r_1 = -7e-4 at 53 Hz) stay
-    below that tolerance here; test_algorithm_rows_against_the_computer_run resolves them."""
-    _, sim, pred = dark_runs
+    2-sample runs (the gyros' part is the same; the truth channel carries nothing for N = 1). Its
+    algorithm rows (r_1 = -7e-4 at 53 Hz) stay below that tolerance here;
+    test_algorithm_rows_against_the_computer_run resolves them."""
+    real, sim, pred = dark_runs
     got = sim["N1"].as_dict()[block]
-    want = sy.totals(pred["N1"])[block]
-    tol = _tolerance(sim, block)
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    want = sy.totals(pred["N1"])[block] + _gravity_rows(dark_system, w, u)[block]
+    tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 

@@ -210,6 +210,10 @@ def test_random_drift_angle_random_walk(sdg1):
         for c in checked:
             assert c.agrees(), (key, c.symbol, c.value, c.predicted, c.note)
             assert c.predicted == pytest.approx(math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(g), rel=1e-12)
+            # the standard error is the 95 % interval's half-width over 1.96 (the note prints the
+            # interval to 4 digits)
+            lo, hi = (float(v) for v in c.note.split("[", 1)[1].split("]", 1)[0].split(","))
+            assert c.std_error == pytest.approx((hi - lo) / (2 * 1.96), rel=2e-3), (c.std_error, lo, hi)
     np.testing.assert_array_equal(noise.series(g, loop, station, 0.05), noise.series(g, loop, station, 0.05))
 
 

@@ -77,14 +77,27 @@ def _one_sample(system):
     return dataclasses.replace(system, computer=sepp.Computer(system.computer.sub_interval_s, 1))
 
 
+def _through_computer(run, computer):
+    """The run's increments through another computer, as simulate_system processes them: the gyros'
+    runs do not depend on the computer's samples per update (the same sub-interval), so this is
+    the run simulate_system gives for that computer without running the gyros again."""
+    inc, t_sub = run.increments, computer.sub_interval_s
+    comp = strapdown.compute_strapdown(inc["indicated_rad"], inc["dv_m_s"], t_sub, computer.samples)
+    truth = strapdown.compute_strapdown(inc["true_rad"], inc["dv_m_s"], t_sub, computer.samples)
+    total = strapdown.attitude_error_rad(truth.quaternions[-1], comp.quaternions[-1]) / run.duration_s
+    accel = (comp.velocity_increments_m_s - truth.velocity_increments_m_s).sum(axis=0) / run.duration_s
+    return dataclasses.replace(run, system_drift_rad_s=total - run.sensor_drift_rad_s, system_accel_m_s2=accel)
+
+
 def _scaled(real, k):
     return dataclasses.replace(real, phasors=k * real.phasors)
 
 
 @pytest.fixture(scope="module")
 def dark_runs(dark_system):
-    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest, half the time step and
-    (full level) with a 1-sample computer; predicted (lines) at full level, at rest and with N = 1."""
+    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest and half the time step,
+    the full level's increments also through a 1-sample computer; predicted (lines) at full level,
+    at rest and with N = 1."""
     env = environment.load_environment("ch46c")
     real = sy.realise(env, 0.12, 1, dark_system)
     dt = ModelOptions.timestep_s
@@ -93,8 +106,8 @@ def dark_runs(dark_system):
         "half": sy.simulate_system(dark_system, _scaled(real, 0.5), progress=False),
         "rest": sy.simulate_system(dark_system, _scaled(real, 0.0), progress=False),
         "fine": sy.simulate_system(dark_system, real, timestep_s=dt / 2, progress=False),
-        "N1": sy.simulate_system(_one_sample(dark_system), real, progress=False),
     }
+    sim["N1"] = _through_computer(sim["A"], _one_sample(dark_system).computer)
     pred = {
         "A": sy.predict_lines(dark_system, real.motion()),
         "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion()),

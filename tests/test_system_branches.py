@@ -4,20 +4,31 @@ reversed and off identity, gyro 1 with a centre-of-mass offset, a suspension com
 gravity with three nonzero components. It runs through system.simulate, system.predict_lines and
 sepp.predict_system_errors, compared entry by entry.
 
-Tolerances, per entry, from the runs themselves:
+Tolerances, per entry, from their sources:
 
 * system level (the strapdown computation's rectification, exact to second order in the motion):
   four times the measured non-quadratic part |d(A) - 4 d(A/2)| of the simulated entry (a cubic
   remainder is twice that), plus twice the time-step change |d(dt) - d(dt/2)| (a first-order
-  integrator's error at dt), plus a floor of 1e-3 of the block's largest entry (the estimates'
-  own scatter where an entry's remainder happens to vanish). Measured: every entry within 0.6 of
-  its tolerance;
-* sensor level (the first-order closed-form error model against the multibody gyro): the same
+  integrator's error at dt), plus the increment transfer's accuracy (TRANSFER_ACCURACY, 5.6e-4
+  of each line) carried through the entry's mean products (_system_tolerance). Measured: every
+  entry within 0.46 of its tolerance; the prediction with a loop gain 0.2 % off fails;
+* sensor level (the first-order closed-form error model against the multibody gyro): the first
+  two terms and a floor of 1e-3 of the block's largest entry (_tolerance)
   (the torquer asymmetry, first order in the level, taken out of the non-quadratic part), plus 5 %
   of the sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones
   (gravity on the centre-of-mass offset and the compliance): the products of mechanisms the model
   leaves out. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z), the
   static ones to 0.09 % of their rows.
+
+The system-level comparison takes out the truth channel's own drift through the computer (its
+sub-interval coning: test_the_truth_channel_through_the_computer) and adds what the compliance
+under gravity contributes (a rate error linear in the motion that sepp.vehicle_transfers does not
+carry: test_compliance_under_gravity_against_a_vibrated_gyro); both are closed forms. What is
+left (measured: 2.2e-4 of the system drift block in x, 1.7e-4 of the specific force's) scales
+with the level as a cubic remainder plus a part quadratic in the level of about 1e-4 of the block
+that the time step does not move: the size of the transfer's own accuracy, which the tolerance
+carries. Dropping either added term would stay inside the entry tolerance (the compliance's is
+5.8e-4 of the drift block in z): their own tests hold them.
 """
 
 from __future__ import annotations
@@ -66,14 +77,27 @@ def _one_sample(system):
     return dataclasses.replace(system, computer=sepp.Computer(system.computer.sub_interval_s, 1))
 
 
+def _through_computer(run, computer):
+    """The run's increments through another computer, as simulate_system processes them: the gyros'
+    runs do not depend on the computer's samples per update (the same sub-interval), so this is
+    the run simulate_system gives for that computer without running the gyros again."""
+    inc, t_sub = run.increments, computer.sub_interval_s
+    comp = strapdown.compute_strapdown(inc["indicated_rad"], inc["dv_m_s"], t_sub, computer.samples)
+    truth = strapdown.compute_strapdown(inc["true_rad"], inc["dv_m_s"], t_sub, computer.samples)
+    total = strapdown.attitude_error_rad(truth.quaternions[-1], comp.quaternions[-1]) / run.duration_s
+    accel = (comp.velocity_increments_m_s - truth.velocity_increments_m_s).sum(axis=0) / run.duration_s
+    return dataclasses.replace(run, system_drift_rad_s=total - run.sensor_drift_rad_s, system_accel_m_s2=accel)
+
+
 def _scaled(real, k):
     return dataclasses.replace(real, phasors=k * real.phasors)
 
 
 @pytest.fixture(scope="module")
 def dark_runs(dark_system):
-    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest, half the time step and
-    (full level) with a 1-sample computer; predicted (lines) at full level, at rest and with N = 1."""
+    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest and half the time step,
+    the full level's increments also through a 1-sample computer; predicted (lines) at full level,
+    at rest and with N = 1."""
     env = environment.load_environment("ch46c")
     real = sy.realise(env, 0.12, 1, dark_system)
     dt = ModelOptions.timestep_s
@@ -82,8 +106,8 @@ def dark_runs(dark_system):
         "half": sy.simulate_system(dark_system, _scaled(real, 0.5), progress=False),
         "rest": sy.simulate_system(dark_system, _scaled(real, 0.0), progress=False),
         "fine": sy.simulate_system(dark_system, real, timestep_s=dt / 2, progress=False),
-        "N1": sy.simulate_system(_one_sample(dark_system), real, progress=False),
     }
+    sim["N1"] = _through_computer(sim["A"], _one_sample(dark_system).computer)
     pred = {
         "A": sy.predict_lines(dark_system, real.motion()),
         "rest": sy.predict_lines(dark_system, _scaled(real, 0.0).motion()),
@@ -104,6 +128,31 @@ def _tolerance(sim, block, linear=0.0):
     return 4 * nonquad + 2 * np.abs(a - f) + 1e-3 * np.max(np.abs(a))
 
 
+# the increment transfer's accuracy, 1 to 100 Hz at 2e-5 s, as a fraction of the transfer: 1.3e-4
+# in gain and 0.019 deg (3.3e-4 rad) in phase (benchmarks/loop_transfer.py), 1e-4 across the axes
+# (test_closed_loop's bound)
+TRANSFER_ACCURACY = 1.3e-4 + 3.3e-4 + 1e-4
+
+
+def _system_tolerance(sim, system, real, block):
+    """The system rows' tolerance, per entry, from its sources: the cubic remainder and the time
+    step as in _tolerance (4 |non-quadratic part| + 2 |time-step change|), and the transfer's own
+    accuracy e: a relative error e of each indicated line moves a mean product (1/2) X_i X_j^* by
+    at most (e/2) (|X_i| |X_j| + |X_j| |X_i|), so a coning entry by e sum |X_i| |X_j| / w and a
+    sculling entry by (e/2) sum (|X_i| |f_j| + |X_j| |f_i|) / w (sums over the lines)."""
+    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
+    remainder = 4 * np.abs((a - z) - 4 * (h - z)) + 2 * np.abs(a - f)
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    x = np.abs(np.einsum("lij,lj->li", sum(sepp.vehicle_transfers(system, w).values()), u))
+    other = x if block == "system_drift" else np.abs(u[:, 3:])
+    scale = 1.0 if block == "system_drift" else 0.5
+    pairs = [scale * np.sum((x[:, i] * other[:, j] + x[:, j] * other[:, i]) / w) for i, j, _ in sepp.CYCLIC]
+    if block == "system_drift":
+        pairs = [0.5 * p for p in pairs]  # x_i x_j counted twice above
+    return remainder + TRANSFER_ACCURACY * np.array(pairs)
+
+
 def test_dark_system_runs_clean(dark_runs, dark_system):
     real, sim, _ = dark_runs
     assert all(not r.faults for r in sim.values())
@@ -117,27 +166,160 @@ def test_dark_system_runs_clean(dark_runs, dark_system):
     assert sim["A"].steps == 2 * int(round((max(settles) + real.period_s) / dt)), (sim["A"].steps, settles)
     # the system level resolves its rows: each block far above its tolerance
     for block in ("system_drift", "system_accel"):
-        assert np.max(np.abs(sim["A"].as_dict()[block])) > 50 * np.max(_tolerance(sim, block))
+        tol = _system_tolerance(sim, dark_system, real, block)
+        assert np.max(np.abs(sim["A"].as_dict()[block])) > 300 * np.max(tol), (block, tol)
+
+
+def _case_lines(run, real):
+    """(w, U): the case motion's lines as the run realised them, vehicle axes: the DFT of the true
+    increments at the realisation's harmonics over the increment gain (1 - exp(-i w T)) / (i w),
+    phases referred to the first sub-interval's end (a common phase leaves every mean unchanged)."""
+    tau = real.period_s / len(run.increments["true_rad"])
+    k = np.rint(real.frequency_hz * real.period_s).astype(int)
+    w = 2 * math.pi * real.frequency_hz
+    gain = (1 - np.exp(-1j * w * tau)) / (1j * w)
+    f = np.fft.fft(run.increments["true_rad"], axis=0)[k]
+    return w, 2 * f / (len(run.increments["true_rad"]) * gain[:, None])
+
+
+def _truth_channel_error(system, w, u):
+    """The truth channel's attitude drift through the N-sample computer, rad/s (docs/system.md,
+    "The truth channel"): [r_N(w) + 1 - sinc(w T)] times the true coning of the lines u (3 rows)."""
+    cp = system.computer
+    ratio = (
+        strapdown.coning_error_ratio(w, cp.sub_interval_s, cp.samples) + 1 - np.sinc(w * cp.sub_interval_s / math.pi)
+    )
+    q = np.zeros((len(w), 3, 6), complex)
+    q[:, :, :3] = np.eye(3)
+    spec = environment.Spectrum.of_lines(w, np.concatenate([u, np.zeros_like(u)], axis=1))
+    return sepp.coning_rate(q, spec.values, w, spec.weights, ratio)
+
+
+@pytest.mark.parametrize("level", ["A", "N1"])
+def test_the_truth_channel_through_the_computer(dark_system, dark_runs, level):
+    """simulate_system takes its truth through the same computer: the case's exact rotation vector
+    per sub-interval, in place of the rate integral the coning terms assume, carries the
+    sub-interval coning (1 - sinc(w T)) of the true coning on top of the algorithm's r_N. Against
+    the exact chain of the same rotation vectors: that closed form, within the third-order
+    remainder, sum |theta| of the lines (rad) times the term. For N = 1 the two cancel exactly."""
+    real, sim, _ = dark_runs
+    system = dark_system if level == "A" else _one_sample(dark_system)
+    run, cp = sim[level], system.computer
+    inc = run.increments["true_rad"]
+    truth = strapdown.compute_strapdown(inc, None, cp.sub_interval_s, cp.samples)
+    exact = strapdown.compose(strapdown.quat_from_rotation_vector(inc))
+    got = strapdown.attitude_error_rad(exact[-1], truth.quaternions[-1]) / run.duration_s
+    w, u = _case_lines(run, real)
+    want = _truth_channel_error(system, w, u)
+    if level == "N1":  # chaining the exact rotation vectors is exact: to the quaternions' rounding
+        assert np.max(np.abs(got)) <= 1e-15 and np.max(np.abs(want)) <= 1e-12 * np.max(np.abs(run.system_drift_rad_s))
+        return
+    theta = np.max(np.sum(np.abs(u / (1j * w[:, None])), axis=0))  # 4.9e-4 rad: measured 3.0e-4 of the term
+    tol = theta * np.max(np.abs(want))
+    assert np.all(np.abs(got - want) <= tol), (got, want, tol)
+    # resolved (far above the N = 1 chain's rounding, 1e-15), and 5.5e-5 / 9.1e-6 / 9.4e-5 of the
+    # system drift block here (docs/system.md)
+    assert np.max(np.abs(want)) > 1e4 * 1e-15
+    frac = want / np.max(np.abs(run.system_drift_rad_s))
+    np.testing.assert_allclose(frac, [-5.5e-5, 9.1e-6, 9.4e-5], rtol=0.02)
+
+
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _compliance_gravity_transfer(gyro, loop, w, gravity_case):
+    """(n, 2, 6): indicated case rate per unit case motion [W, f] from the compliance under gravity,
+    its part linear in the motion (docs/system.md, "The compliance under gravity"): the torque
+    m^2 f x (K f) about f = f0 + df, f0 = -g, df = a + f0 x theta (theta = W / (i w), gravity turned
+    into the oscillating case), taken through the loop as the mass unbalance's torque m dz J f is."""
+    out = np.zeros((len(w), 2, 6), complex)
+    if gyro.rotor.compliance_matrix() is None:
+        return out
+    probe = gyro.replace(rotor={"com_offset_m": 1e-9})  # the loop's response to a torque: P0 / H_c
+    per_torque = sepp.case_transfers(probe, loop, w)["mass_unbalance"][:, :, 3:5] @ np.linalg.inv(
+        probe.rotor.mass_kg * 1e-9 * loop_mod.J2
+    )
+    f0 = -np.asarray(gravity_case, float)
+    k = errormodel.spin_averaged(gyro.rotor.compliance_matrix())
+    m = gyro.rotor.mass_kg**2 * (_skew(f0) @ k - _skew(k @ f0))  # d(f x K f) = M df
+    out[:, :, 3:] = per_torque @ m[:2]
+    out[:, :, :3] = per_torque @ (m[:2] @ _skew(f0)) / (1j * w)[:, None, None]
+    return out
+
+
+def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
+    """A balanced, compliant gyro vibrated along x at 20 Hz (10 m/s^2) under gravity along its spin
+    axis: the indicated rate's line against _compliance_gravity_transfer. The closed form is
+    quasi-static: the rotor's suspension mode w_n = (m K_xx)^-1/2 (712 Hz) lifts the vibration's
+    part by (w / w_n)^2 = 7.9e-4 (measured 8.1e-4 in x); tolerance twice that plus the loop
+    transfer's 1e-4. (Without gravity the line vanishes: measured below 1e-6 of it.)"""
+    from tdfg.motion import LinearSine
+
+    g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    lp = loop_mod.loop_preset("25hz", g)
+    t_s = lp.sample_period_s
+    w = 2 * math.pi * 20.0
+    amp = 10.0 / w**2
+    n = 2 * round(1 / (20.0 * t_s))  # two periods
+    want = _compliance_gravity_transfer(g, lp, np.array([w]), (0.0, 0.0, -9.81))[0][:, 3] * (1j * amp * w * w)
+    cl = ClosedLoop(g, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, -9.81)), output_rate_hz=1 / t_s)
+    a = cl.run(LinearSine("x", amp, 20.0), n * t_s, settle_s=0.1, record=True, progress=False).arrays()
+    t = a["time_s"][-n:] - t_s
+    basis = np.column_stack([np.ones_like(t), np.cos(w * t), -np.sin(w * t)])
+    c, *_ = np.linalg.lstsq(basis, a["indicated_increment_rad"][-n:], rcond=None)
+    got = (c[1] + 1j * c[2]) / ((np.exp(1j * w * t_s) - 1) / (1j * w))  # the rate's phasor
+    w_n = 1 / math.sqrt(g.rotor.mass_kg * 2e-7)
+    tol = (2 * (w / w_n) ** 2 + 1e-4) * np.max(np.abs(want))
+    assert np.all(np.abs(got - want) <= tol), (got, want, tol)
+
+
+def _gravity_rows(system, w, u):
+    """What the compliance under gravity adds to the system rows of the lines (w, u): the coning and
+    sculling of the indicated rate with its part against without."""
+    q = sum(sepp.vehicle_transfers(system, w).values())
+    extra = np.zeros_like(q)
+    g_v = np.asarray(system.gravity_m_s2, float)
+    for mg in system.gyros:
+        r = mg.matrix()
+        e = _compliance_gravity_transfer(mg.gyro, mg.loop, w, r.T @ g_v)
+        for a in mg.supplies:
+            c, sign = mg.case_axis(a)
+            extra[:, a, :] = sign * e[:, c, :] @ sepp.motion_rotation(r)
+    spec = environment.Spectrum.of_lines(w, u)
+    args = (spec.values, w, spec.weights)
+    return {
+        "system_drift": sepp.coning_rate(q + extra, *args) - sepp.coning_rate(q, *args),
+        "system_accel": sepp.sculling_rate(q + extra, *args) - sepp.sculling_rate(q, *args),
+    }
 
 
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])
-def test_dark_system_level_entry_by_entry(dark_runs, block):
-    _, sim, pred = dark_runs
+def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
+    real, sim, pred = dark_runs
     got = sim["A"].as_dict()[block]
     want = sy.totals(pred["A"])[block]
-    tol = _tolerance(sim, block)
+    if block == "system_drift":  # the truth channel's own drift through the computer, taken out
+        want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    want = want + _gravity_rows(dark_system, w, u)[block]  # the compliance under gravity
+    tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])
-def test_dark_system_with_a_one_sample_computer(dark_runs, block):
+def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
     """The same gyro runs through an uncompensated (N = 1) computer, within the tolerance of the
-    2-sample runs (the gyros' part is the same). Its algorithm rows (r_1 = -7e-4 at 53 Hz) stay
-    below that tolerance here; test_algorithm_rows_against_the_computer_run resolves them."""
-    _, sim, pred = dark_runs
+    2-sample runs (the gyros' part is the same; the truth channel carries nothing for N = 1). Its
+    algorithm rows (r_1 = -7e-4 at 53 Hz) stay below that tolerance here;
+    test_algorithm_rows_against_the_computer_run resolves them."""
+    real, sim, pred = dark_runs
     got = sim["N1"].as_dict()[block]
-    want = sy.totals(pred["N1"])[block]
-    tol = _tolerance(sim, block)
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    want = sy.totals(pred["N1"])[block] + _gravity_rows(dark_system, w, u)[block]
+    tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 

@@ -166,7 +166,7 @@ def test_ramp_drift_is_read_at_the_ramp_zero_crossing():
 def test_mean_abs_of_lines_is_exact_over_a_period():
     """<|d + A cos(w t)|> = (2/pi) (sqrt(A^2 - d^2) + d arcsin(d/A)) for |d| < A (the one-period FFT
     path, a zero line left out), and lines on a common fundamental against a fine direct sum."""
-    from tdfg.errormodel import mean_abs_lines
+    from tdfg.means import mean_abs_lines
 
     d, amp, w = 0.3, 1.2, 2 * math.pi * 0.8
     closed = 2 / math.pi * (math.sqrt(amp * amp - d * d) + d * math.asin(d / amp))
@@ -182,7 +182,7 @@ def test_mean_abs_of_a_mixture_of_lines_and_a_gaussian():
     """E|dc + sum A_i cos(phi_i) + g| from the characteristic function: the folded Gaussian alone,
     (2/pi) A for one line, the closed form of a line with an offset, and a line with a Gaussian
     against the phase average of the folded Gaussian's mean, (1/2 pi) integral f(A cos phi) dphi."""
-    from tdfg.errormodel import mean_abs_mixture
+    from tdfg.means import mean_abs_mixture
 
     assert mean_abs_mixture(0.0, [], 0.7) == pytest.approx(0.7 * math.sqrt(2 / math.pi), rel=1e-12)
     assert mean_abs_mixture(0.0, [1.3], 0.0) == pytest.approx(2 / math.pi * 1.3, rel=1e-12)

@@ -12,7 +12,8 @@ Rows of the result (docs/system.md):
   computation, 1/2 <phi x w> over the gyros' indicated rates (Sy-2): `undetected_coning` (the
   bandwidth-limited rate response against the true rate), one pseudo-coning row per mechanism whose
   rate error is linear in the motion (angular acceleration sensitivity, mass unbalance, detuning),
-  and `algorithm` (the computer's N-sample coning residual, S-3);
+  and `algorithm` (the computer's N-sample coning residual, S-3); a compliant rotor's rate error under
+  gravity (tdfg.compliancerate) is folded into its indicated rate, so undetected_coning carries it;
 * system level, specific force: the processed specific force's rectified error <dphi x f> (Sy-4):
   `undetected_sculling`, pseudo-sculling per linear mechanism, `algorithm`.
 
@@ -30,7 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tdfg import errormodel, report, strapdown
+from tdfg import compliancerate, errormodel, report, strapdown
 from tdfg import loop as loop_mod
 from tdfg.environment import Environment, Spectrum, checked_spectrum, refuse_loss
 from tdfg.environment import line_spectra as line_spectra  # (1/2) U U^H of lines, for Spectrum.of_lines
@@ -211,11 +212,12 @@ def increment_gain(loop: LoopDesign, w_rad_s: np.ndarray) -> np.ndarray:
     return 1.0 / np.sinc(x / np.pi) ** 2
 
 
-def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray) -> dict[str, np.ndarray]:
+def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray, gravity_case_m_s2=None) -> dict[str, np.ndarray]:
     """Indicated case rate (x, y) per unit motion in case axes, as the strapdown computation sees it
     (its increments per sample), (n, 2, 6) per part (Sy-3): rate = P0 H_c J, angular_acceleration_
     sensitivity = -P0 I s, mass_unbalance = -P0 m dz J (on f), detuning = (P - P0)(H_c J - I s);
-    P0 with the spring K = k - J N^2 set to zero (tuned); each times increment_gain."""
+    P0 with the spring K = k - J N^2 set to zero (tuned); each times increment_gain. With gravity in
+    case axes (m/s^2), rate also carries the compliance under gravity (tdfg.compliancerate, -P0 per torque)."""
     w = np.asarray(w_rad_s, float)
     n = gyro.motor.spin_rate_rad_s
     i, h, hc, k, d, lam = loop_mod._plant_matrices(gyro, n)
@@ -236,6 +238,8 @@ def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray) -> dict[st
     out["angular_acceleration_sensitivity"][:, :, :2] = -p0 * (i * s)[:, None, None]
     r = gyro.rotor
     out["mass_unbalance"][:, :, 3:5] = -p0 @ (r.mass_kg * r.com_offset_m * loop_mod.J2)
+    if gravity_case_m_s2 is not None:  # E (zero for a rigid rotor)
+        out["rate"] += compliancerate.compliance_gravity_transfer(gyro, -p0, w, gravity_case_m_s2)
     if k != 0.0:
         pk = p_of(k)
         out["detuning"][:, :, :2] = (pk - p0) @ (hc * loop_mod.J2 - (i * s)[:, None, None] * eye)
@@ -255,12 +259,13 @@ def vehicle_transfers(system: System, w_rad_s: np.ndarray, blocks=None) -> dict[
     (`blocks`: as system_level's)."""
     w = np.asarray(w_rad_s, float)
     out = {key: np.zeros((len(w), 3, 6), complex) for key in ("rate",) + LINEAR_MECHANISMS}
-    done: list[tuple[MountedGyro, dict[str, np.ndarray]]] = []  # the report's two gyros share one design
-    for mg in system.gyros:
-        tr = next((t for m, t in done if m.gyro is mg.gyro and m.loop is mg.loop), None)
+    done: list[tuple[MountedGyro, object, dict[str, np.ndarray]]] = []  # the report's two gyros share one design
+    for mg in system.gyros:  # gravity in case axes for a compliant rotor (its rate carries the compliance's E)
+        g = None if mg.gyro.rotor.compliance_matrix() is None else tuple(mg.matrix().T @ system.gravity_m_s2)
+        tr = next((t for m, gm, t in done if m.gyro is mg.gyro and m.loop is mg.loop and gm == g), None)
         if tr is None:
-            tr = case_transfers(mg.gyro, mg.loop, w)
-            done.append((mg, tr))
+            tr = case_transfers(mg.gyro, mg.loop, w, g)
+            done.append((mg, g, tr))
         t6 = motion_rotation(mg.matrix())
         if blocks is not None:
             t6 = t6 @ blocks[system.gyros.index(mg)](w)

@@ -21,14 +21,16 @@ Tolerances, per entry, from their sources:
   static ones to 0.09 % of their rows.
 
 The system-level comparison takes out the truth channel's own drift through the computer (its
-sub-interval coning: test_the_truth_channel_through_the_computer) and adds what the compliance
-under gravity contributes (a rate error linear in the motion that sepp.vehicle_transfers does not
-carry: test_compliance_under_gravity_against_a_vibrated_gyro); both are closed forms. What is
-left (measured: 2.2e-4 of the system drift block in x, 1.7e-4 of the specific force's) scales
-with the level as a cubic remainder plus a part quadratic in the level of about 1e-4 of the block
-that the time step does not move: the size of the transfer's own accuracy, which the tolerance
-carries. Dropping either added term would stay inside the entry tolerance (the compliance's is
-5.8e-4 of the drift block in z): their own tests hold them.
+sub-interval coning: test_the_truth_channel_through_the_computer), a closed form. The prediction
+carries the compliance under gravity (a rate error linear in the motion, E, that sepp folds into
+the compliant gyro's indicated rate: test_compliance_under_gravity_against_a_vibrated_gyro holds
+the product's E against a vibrated gyro, test_the_system_rows_carry_the_compliance_under_gravity
+its coning and sculling in the system rows). What is left (measured: 2.1e-4 of the system drift
+block in x, 1.7e-4 of the specific force's) scales with the level as a cubic remainder plus a
+part quadratic in the level of about 1e-4 of the block that the time step does not move: the size
+of the transfer's own accuracy, which the tolerance carries. Leaving out either term would stay
+inside the entry tolerance (E's is 5.8e-4 of the drift block in z: without it the z residual is
+5.9e-4 of the block, with it 6e-6): their own tests hold them.
 """
 
 from __future__ import annotations
@@ -224,33 +226,17 @@ def test_the_truth_channel_through_the_computer(dark_system, dark_runs, level):
     np.testing.assert_allclose(frac, [-5.5e-5, 9.1e-6, 9.4e-5], rtol=0.02)
 
 
-def _skew(v):
-    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
 def _compliance_gravity_transfer(gyro, loop, w, gravity_case):
-    """(n, 2, 6): indicated case rate per unit case motion [W, f] from the compliance under gravity,
-    its part linear in the motion (docs/system.md, "The compliance under gravity"): the torque
-    m^2 f x (K f) about f = f0 + df, f0 = -g, df = a + f0 x theta (theta = W / (i w), gravity turned
-    into the oscillating case), taken through the loop as the mass unbalance's torque m dz J f is."""
-    out = np.zeros((len(w), 2, 6), complex)
-    if gyro.rotor.compliance_matrix() is None:
-        return out
-    probe = gyro.replace(rotor={"com_offset_m": 1e-9})  # the loop's response to a torque: P0 / H_c
-    per_torque = sepp.case_transfers(probe, loop, w)["mass_unbalance"][:, :, 3:5] @ np.linalg.inv(
-        probe.rotor.mass_kg * 1e-9 * loop_mod.J2
-    )
-    f0 = -np.asarray(gravity_case, float)
-    k = errormodel.spin_averaged(gyro.rotor.compliance_matrix())
-    m = gyro.rotor.mass_kg**2 * (_skew(f0) @ k - _skew(k @ f0))  # d(f x K f) = M df
-    out[:, :, 3:] = per_torque @ m[:2]
-    out[:, :, :3] = per_torque @ (m[:2] @ _skew(f0)) / (1j * w)[:, None, None]
-    return out
+    """(n, 2, 6): the product's E, the part of the indicated case rate per unit case motion [W, f]
+    that the compliance under gravity adds (sepp.case_transfers with gravity in case axes, less
+    the same without)."""
+    with_g = sepp.case_transfers(gyro, loop, w, tuple(gravity_case))["rate"]
+    return with_g - sepp.case_transfers(gyro, loop, w)["rate"]
 
 
 def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
     """A balanced, compliant gyro vibrated along x at 20 Hz (10 m/s^2) under gravity along its spin
-    axis: the indicated rate's line against _compliance_gravity_transfer. The closed form is
+    axis: the indicated rate's line against the product's E (_compliance_gravity_transfer). E is
     quasi-static: the rotor's suspension mode w_n = (m K_xx)^-1/2 (712 Hz) lifts the vibration's
     part by (w / w_n)^2 = 7.9e-4 (measured 8.1e-4 in x); tolerance twice that plus the loop
     transfer's 1e-4. (Without gravity the line vanishes: measured below 1e-6 of it.)"""
@@ -275,9 +261,11 @@ def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
 
 
 def _gravity_rows(system, w, u):
-    """What the compliance under gravity adds to the system rows of the lines (w, u): the coning and
-    sculling of the indicated rate with its part against without."""
-    q = sum(sepp.vehicle_transfers(system, w).values())
+    """What the compliance under gravity adds to the system rows of the lines (w, u), from the case
+    axes' E (held against the vibrated gyro above) turned into vehicle axes here: the coning and
+    sculling of the indicated rate with E against without."""
+    free = dataclasses.replace(system, gravity_m_s2=(0.0, 0.0, 0.0))  # E vanishes without gravity
+    q = sum(sepp.vehicle_transfers(free, w).values())
     extra = np.zeros_like(q)
     g_v = np.asarray(system.gravity_m_s2, float)
     for mg in system.gyros:
@@ -294,6 +282,25 @@ def _gravity_rows(system, w, u):
     }
 
 
+def test_the_system_rows_carry_the_compliance_under_gravity(dark_system):
+    """sepp folds E into each compliant gyro's indicated-rate transfer (gravity turned into its
+    case axes, the motion into them): the system rows' totals with gravity less those without are
+    the coning and sculling of E with the whole indicated rate (_gravity_rows), to the algorithm
+    row's share of E (r_N, below 1e-6 here) and rounding; resolved far above that."""
+    real = sy.realise(environment.load_environment("ch46c"), 0.12, 1, dark_system)
+    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    spec = environment.Spectrum.of_lines(w, u)
+    free = dataclasses.replace(dark_system, gravity_m_s2=(0.0, 0.0, 0.0))
+    want = _gravity_rows(dark_system, w, u)
+    for k, (with_g, without) in enumerate(zip(sepp.system_level(dark_system, spec), sepp.system_level(free, spec))):
+        block = ("system_drift", "system_accel")[k]
+        got = sum(with_g.values()) - sum(without.values())
+        tol = 1e-6 * np.max(np.abs(want[block]))
+        assert np.all(np.abs(got - want[block]) <= tol), (block, got, want[block], tol)
+        assert np.min(np.abs(want[block])) > 1e3 * tol  # resolved on every axis
+
+
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])
 def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     real, sim, pred = dark_runs
@@ -301,9 +308,6 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     want = sy.totals(pred["A"])[block]
     if block == "system_drift":  # the truth channel's own drift through the computer, taken out
         want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
-    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
-    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
-    want = want + _gravity_rows(dark_system, w, u)[block]  # the compliance under gravity
     tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
@@ -316,9 +320,7 @@ def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
     test_algorithm_rows_against_the_computer_run resolves them."""
     real, sim, pred = dark_runs
     got = sim["N1"].as_dict()[block]
-    lines = [(w, u) for w, u in real.motion().lines() if w > 0]
-    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
-    want = sy.totals(pred["N1"])[block] + _gravity_rows(dark_system, w, u)[block]
+    want = sy.totals(pred["N1"])[block]
     tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 

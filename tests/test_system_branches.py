@@ -310,6 +310,10 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
         want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
     tol = _system_tolerance(sim, dark_system, real, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
+    if block == "system_drift":  # E resolved in z: the residual 6e-6 of the block, E's entry 5.8e-4
+        lines = [(w, u) for w, u in real.motion().lines() if w > 0]
+        e = _gravity_rows(dark_system, np.array([w for w, _ in lines]), np.array([u for _, u in lines]))[block]
+        assert abs(got[2] - want[2]) <= 0.05 * abs(e[2]), (got, want, e)
 
 
 @pytest.mark.parametrize("block", ["system_drift", "system_accel"])

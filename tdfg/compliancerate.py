@@ -8,9 +8,12 @@ loop turns it into indicated rate as it does the mass unbalance's torque m dz J 
 oscillating specific force in case axes is df = a + f0 x theta, theta = W / (i w): the linear
 acceleration and gravity turned into the oscillating case. Per unit case motion [W, a]:
 
-    E = T(w) [ M f0x / (i w) , M ]     (f0x the cross-product matrix of f0),
+    E = T(w) [ M f0x Phi(w) / (i w) , M ]     (f0x the cross-product matrix of f0),
 
-T(w) the indicated case rate (x, y) per unit torque about the case axes x, y. tdfg.sepp folds E
+T(w) the indicated case rate (x, y) per unit torque about the case axes x, y. Gravity turns in the
+rotor's axes, not the case's: the rotor, precessed by the rebalance torque, follows the case's
+rotation about x, y with the loop's rate transfer G(w) (its lag at 20 Hz on the 25 Hz loop is
+some 40 deg), about the spin axis with the shaft; Phi = blockdiag(G, 1). tdfg.sepp folds E
 into each compliant gyro's indicated-rate transfer, so that its system rows (coning and sculling
 with the motion) carry it.
 """
@@ -66,7 +69,7 @@ def gravity_torque_matrix(gyro: Gyro, gravity_case_m_s2) -> np.ndarray | None:
 
 
 def compliance_gravity_transfer(
-    gyro: Gyro, per_torque: np.ndarray, w_rad_s: np.ndarray, gravity_case_m_s2
+    gyro: Gyro, per_torque: np.ndarray, w_rad_s: np.ndarray, gravity_case_m_s2, follow=None
 ) -> np.ndarray:
     """E: the indicated case rate per unit case motion from the compliance under gravity.
 
@@ -81,6 +84,10 @@ def compliance_gravity_transfer(
         the frequencies, rad/s, all positive.
     gravity_case_m_s2 : (3,) sequence of float
         gravity in the gyro's case axes, m/s^2.
+    follow : (n, 2, 2) ndarray of complex or None, optional
+        the rotor's rate about case x, y per unit case rate (the loop's: the rotor, precessed by the
+        rebalance torque, follows the case with the loop's lag); None: the rotor turns with the
+        case. Gravity turns in the rotor's axes, theta = follow W / (i w) about x, y.
 
     Returns
     -------
@@ -94,5 +101,8 @@ def compliance_gravity_transfer(
         return out
     f0x = cross_matrix(-np.asarray(gravity_case_m_s2, float))
     out[:, :, 3:] = per_torque @ m[:2]
-    out[:, :, :3] = (per_torque @ (m[:2] @ f0x)) / (1j * w)[:, None, None]
+    turn = np.broadcast_to(np.eye(3, dtype=complex), (len(w), 3, 3)).copy()
+    if follow is not None:
+        turn[:, :2, :2] = follow
+    out[:, :, :3] = (per_torque @ (m[:2] @ f0x) @ turn) / (1j * w)[:, None, None]
     return out

@@ -239,7 +239,9 @@ def case_transfers(gyro: Gyro, loop: LoopDesign, w_rad_s: np.ndarray, gravity_ca
     r = gyro.rotor
     out["mass_unbalance"][:, :, 3:5] = -p0 @ (r.mass_kg * r.com_offset_m * loop_mod.J2)
     if gravity_case_m_s2 is not None:  # E (zero for a rigid rotor)
-        out["rate"] += compliancerate.compliance_gravity_transfer(gyro, -p0, w, gravity_case_m_s2)
+        out["rate"] += compliancerate.compliance_gravity_transfer(
+            gyro, -p0, w, gravity_case_m_s2, p0 @ (hc * loop_mod.J2)
+        )
     if k != 0.0:
         pk = p_of(k)
         out["detuning"][:, :, :2] = (pk - p0) @ (hc * loop_mod.J2 - (i * s)[:, None, None] * eye)

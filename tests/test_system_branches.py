@@ -260,6 +260,35 @@ def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
     assert np.all(np.abs(got - want) <= tol), (got, want, tol)
 
 
+def test_compliance_under_gravity_turned_by_an_angular_vibration(sdg1):
+    """E's angular part: the same compliant gyro under gravity along its spin axis, rate 0.1 rad/s
+    at 20 Hz about case y; the indicated rate's line with gravity less the same without (a rigid
+    rotor's lines are equal to the last bit) against E's W column. Gravity turns in the rotor's
+    axes, which follow the case with the loop's lag (40 deg here): with the case's angle instead
+    the line is off by 0.59 of itself. Quasi-static: tolerance twice (w / w_n)^2 of the axial mode
+    (m K_zz)^-1/2 (3.9e-3) plus 1e-4; measured 3.1e-3."""
+    from tdfg.motion import AngularSine
+
+    g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
+    lp = loop_mod.loop_preset("25hz", g)
+    t_s, w, amp = lp.sample_period_s, 2 * math.pi * 20.0, 0.1
+    n = 2 * round(1 / (20.0 * t_s))
+
+    def line(gravity):
+        cl = ClosedLoop(g, lp, ModelOptions(platform="driven", gravity_m_s2=gravity), output_rate_hz=1 / t_s)
+        a = cl.run(AngularSine("y", amp, 20.0), n * t_s, settle_s=0.1, record=True, progress=False).arrays()
+        t = a["time_s"][-n:] - t_s
+        basis = np.column_stack([np.ones_like(t), np.cos(w * t), -np.sin(w * t)])
+        c, *_ = np.linalg.lstsq(basis, a["indicated_increment_rad"][-n:], rcond=None)
+        return (c[1] + 1j * c[2]) / ((np.exp(1j * w * t_s) - 1) / (1j * w))
+
+    got = line((0.0, 0.0, -9.81)) - line((0.0, 0.0, 0.0))
+    want = _compliance_gravity_transfer(g, lp, np.array([w]), (0.0, 0.0, -9.81))[0][:, 1] * (-1j * amp)
+    w_n = 1 / math.sqrt(g.rotor.mass_kg * 1e-6)
+    tol = (2 * (w / w_n) ** 2 + 1e-4) * np.max(np.abs(want))
+    assert np.all(np.abs(got - want) <= tol), (got, want, tol)
+
+
 def _gravity_rows(system, w, u):
     """What the compliance under gravity adds to the system rows of the lines (w, u), from the case
     axes' E (held against the vibrated gyro above) turned into vehicle axes here: the coning and

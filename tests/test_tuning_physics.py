@@ -35,12 +35,14 @@ def _tuned_speed_std_error(res) -> float:
 
 @pytest.fixture(scope="module")
 def sweeps(sdg1):
-    """Sweeps shared by the tuned-speed and spring-rate tests: n = 2, 3, 4, and A_g != B_g."""
+    """Sweeps shared by the tuned-speed and spring-rate tests: n = 2, 3, 4, and A_g != B_g; 0.05 s
+    per speed (the refined tuned speeds then differ from 0.1 s by 1e-8 at most, the sweep's standard
+    error is 1.0e-6 ... 1.7e-6 against 0.8e-6 ... 1.6e-6, the off-tune spring rates 1e-4 off)."""
     unequal = sdg1.replace(gimbal={"inner_axis_inertia_kg_m2": 3.0e-7, "outer_axis_inertia_kg_m2": 2.6e-7})
     cases = {f"n{n}": sdg1.with_gimbal_count(n) for n in (2, 3, 4)}
     cases["n2_unequal"] = unequal.with_gimbal_count(2)
     cases["n3_unequal"] = unequal
-    return {k: (g, tune_sweep(g, duration_s=0.1, tilt_rad=TILT, progress=False)) for k, g in cases.items()}
+    return {k: (g, tune_sweep(g, duration_s=0.05, tilt_rad=TILT, progress=False)) for k, g in cases.items()}
 
 
 @pytest.mark.parametrize("case", ["n2", "n3", "n4", "n2_unequal", "n3_unequal"])
@@ -51,7 +53,9 @@ def test_simulated_tuned_speed_matches_analytic(sweeps, case):
     assert se < 5e-6  # the +-10 % sweep brackets the root this finely; the refining pair then gives it
     # The refined tuned speed within 1e-6: three times its time-step error at 2e-5 s (-3.6e-7; -1.1e-7
     # at 1e-5 s, benchmarks/README.md), while the pair's own measurement error is about 1e-8 (1e-5 of
-    # the 6e-4 rad/s precession 0.1 % off tune, times H/(2 J N^2)).
+    # the 6e-4 rad/s precession 0.1 % off tune, times H/(2 J N^2)); halving the time per speed to the
+    # 0.05 s here moves the refined figure by 1e-8 at most (measured: -4.54e-7, -3.64e-7, -3.37e-7 for
+    # 2, 3, 4 gimbals against -4.44e-7, -3.57e-7, -3.30e-7 at 0.1 s).
     assert abs(res.tuned_speed_error) < 1e-6, (se, res.to_dict())
 
 

@@ -46,14 +46,15 @@ def test_second_order_scale_factor(sdg1, loop_name):
     -|W|^2/(w_b w_s) (errormodel.spin_load): -2.5e-5 at 0.5 rad/s in the 25 Hz loop, half that in
     the 50 Hz loop. The runs settle for twice the default: at the default the tail of the slowest
     pole (e^-12 of it) still leaves -1.9e-7 of scale factor over 0.1 s in the 50 Hz loop, -1.5e-9
-    after twice that. Each rate within 10 % of the term plus 3e-8 (measured at every rate: +1.8 % in
-    the 25 Hz loop, +0.3 ... +0.4 % in the 50 Hz loop), and the W^2 coefficient within 10 %."""
+    after twice that (-3e-9 over the 0.05 s measured here). Each rate within 10 % of the term plus
+    3e-8 (measured at every rate: +1.9 ... +2.0 % in the 25 Hz loop, +0.35 ... +0.49 % in the 50 Hz
+    loop, within 3e-12 of the figures over 0.1 s), and the W^2 coefficient within 10 %."""
     lp = loop_mod.loop_preset(loop_name, sdg1)
     cl = ClosedLoop(sdg1, lp, output_rate_hz=1000.0)
     sim, model = {}, {}
     for w_ in (0.1, 0.3, 0.5):
         motion = ConstantRate((w_, 0.0, 0.0))
-        sim[w_] = cl.run(motion, duration_s=0.1, settle_s=2 * cl.default_settle_s).stats.scale_factor_error[0]
+        sim[w_] = cl.run(motion, duration_s=0.05, settle_s=2 * cl.default_settle_s).stats.scale_factor_error[0]
         model[w_] = errormodel.error_terms(sdg1, lp, motion, only=("spin_load",))["spin_load"].drift_rad_s[0] / w_
         assert abs(sim[w_] - model[w_]) <= 0.1 * abs(model[w_]) + 3e-8, (w_, sim[w_], model[w_])
     b_sim = (sim[0.5] - sim[0.3]) / (0.5**2 - 0.3**2)
@@ -72,9 +73,12 @@ def test_spin_axis_rate_gives_no_output(driven):
 
 @pytest.mark.parametrize("freq", [5.0, 10.0, 20.0, 35.0, 50.0])
 def test_frequency_response(sdg1, loop25, driven, freq):
-    """Gain within 1 % and phase within 1 deg of the analytic sampled closed loop
-    (the report's 3.2-8 / 3.3-7 in matrix form, tdfg.loop.closed_loop_response), up to twice the bandwidth."""
-    res = driven.run(AngularSine("x", 0.05, freq), duration_s=max(0.1, 2 / freq), record=True)
+    """Gain within 2e-3 and phase within 0.04 deg of the analytic sampled closed loop (the report's
+    3.2-8 / 3.3-7 in matrix form, tdfg.loop.closed_loop_response), up to twice the bandwidth, the
+    cross axis within 2e-3 of the direct gain: five times the remainders at 50 Hz (measured from 5
+    to 50 Hz, growing with frequency: gain 4e-6 ... 3.9e-4, phase 1e-5 ... 7.4e-3 deg, cross axis
+    1.5e-5 ... 5.1e-4), over at least 0.1 s and one period (the 5 Hz figures over two: the same)."""
+    res = driven.run(AngularSine("x", 0.05, freq), duration_s=max(0.1, 1 / freq), record=True)
     a = res.arrays()
     t = a["time_s"] - 0.5 / 5000.0  # interval mid-points; both series are interval means
     keep = t > res.settle_s
@@ -84,10 +88,10 @@ def test_frequency_response(sdg1, loop25, driven, freq):
         g_sim = measure.phasor(t[keep], a["indicated_rate_rad_s"][keep, k], w) / true_x
         g_th = loop_mod.closed_loop_response(sdg1, loop25, freq)[k, 0]
         if k == 0:  # the direct axis: the gain and phase a user quotes
-            assert abs(g_sim) == pytest.approx(abs(g_th), rel=1e-2)
-            assert abs(math.degrees(np.angle(g_sim / g_th))) < 1.0
+            assert abs(g_sim) == pytest.approx(abs(g_th), rel=2e-3)
+            assert abs(math.degrees(np.angle(g_sim / g_th))) < 0.04
         else:  # cross axis, relative to the direct gain
-            assert abs(g_sim - g_th) < 1e-2 * abs(loop_mod.closed_loop_response(sdg1, loop25, freq)[0, 0])
+            assert abs(g_sim - g_th) < 2e-3 * abs(loop_mod.closed_loop_response(sdg1, loop25, freq)[0, 0])
 
 
 def test_angular_acceleration_sensitivity(sdg1):
@@ -132,15 +136,17 @@ def test_torquer_reactions_are_internal(sdg1, loop25):
 def test_torquer_asymmetry_rectifies(sdg1):
     """Torque M (1 +- a/2) for M >< 0 under Omega_x = W sin(w t). The loop holds the mean actual
     torque at zero, so the mean command is -(a/2) <|M|> and the x output drifts by
-    -(a/2)(2/pi) |G_xx(jw)| W (G: the closed loop). Differential: a = 50e-6 minus a = 0."""
+    -(a/2)(2/pi) |G_xx(jw)| W (G: the closed loop). Differential: a = 50e-6 minus a = 0, over one
+    period. Measured -2.7e-5 relative over one period and over two alike (not the window's): terms
+    of relative order a are left out of the prediction, held to 2 a = 1e-4."""
     a, w_amp, freq = 50e-6, 0.5, 4.0
     drift = {}
     for asym in (0.0, a):
         cl = ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=asym))
-        drift[asym] = cl.run(AngularSine("x", w_amp, freq), duration_s=0.5).stats.mean_drift_rad_s
+        drift[asym] = cl.run(AngularSine("x", w_amp, freq), duration_s=1 / freq).stats.mean_drift_rad_s
     g = loop_mod.closed_loop_response(sdg1, loop_mod.loop_preset("25hz", sdg1), freq)
     predicted = -(a / math.pi) * abs(g[0, 0]) * w_amp
-    assert drift[a][0] - drift[0.0][0] == pytest.approx(predicted, rel=0.05)
+    assert drift[a][0] - drift[0.0][0] == pytest.approx(predicted, rel=2 * a)
 
 
 def test_unstable_and_underdamped_loops_are_refused(sdg1, loop25):
@@ -184,11 +190,13 @@ def _amp(t, y, w):
     return abs(measure.phasor(t, y, w))
 
 
-@pytest.mark.parametrize("freq", [1.0, 50.0])
+@pytest.mark.parametrize("freq", [2.0, 50.0])
 def test_spin_motor_follows_slow_and_decouples_from_fast_case_motion(sdg1, loop25, freq):
     """Speed loop of bandwidth w_b on the spin hinge (first order, the report's 4.1.1): under a case rate
     W sin(w t) about z the rotor's speed relative to the case deviates by |s/(s + w_b)| W:
-    ~0 well below w_b (the rotor follows the case), ~W well above (it keeps its inertial speed)."""
+    small well below w_b (0.2 W at 2 Hz: the rotor follows the case), ~W well above (it keeps its
+    inertial speed). One period, at least 0.06 s. Measured: 1.0e-7 relative at 2 Hz (2.7e-8 at 1 Hz
+    over its period), 7.4e-5 at 50 Hz (the same over 0.04 s: not the window's); held to 5e-4."""
     w_amp = 0.2
     cl = ClosedLoop(sdg1, loop25)
     res = cl.run(AngularSine("z", w_amp, freq), duration_s=max(0.06, 1.0 / freq), settle_s=0.1, record=True)
@@ -198,7 +206,7 @@ def test_spin_motor_follows_slow_and_decouples_from_fast_case_motion(sdg1, loop2
     dev = _amp(a["time_s"][keep], a["spin_rate_rad_s"][keep], w)
     wb = 2 * math.pi * sdg1.motor.speed_loop_bandwidth_hz
     expected = abs(1j * w / (1j * w + wb)) * w_amp
-    assert dev == pytest.approx(expected, rel=0.02, abs=2e-3 * w_amp)
+    assert dev == pytest.approx(expected, rel=5e-4)
 
 
 def test_truth_specific_force_from_the_case_accelerometer(sdg1, loop25):
@@ -220,14 +228,15 @@ def test_truth_specific_force_from_the_case_accelerometer(sdg1, loop25):
 
 
 def test_torquer_saturation_clips_the_applied_torque(sdg1):
-    """With the torquer limited to H_c x 0.05 rad/s, a 0.1 rad/s case rate cannot be rebalanced: the
-    applied torque stays at the limit and the rotor runs away, past the 0.05 rad divergence guard;
-    that is the saturation's doing, so the run ends flagged (saturated, beyond the linear range),
-    not as a divergence."""
+    """With the torquer limited to H_c x 0.05 rad/s, a 0.3 rad/s case rate cannot be rebalanced: the
+    applied torque stays at the limit and the rotor runs away at 0.25 rad/s, past the 0.05 rad
+    divergence guard after 0.2 s; that is the saturation's doing, so the run ends flagged
+    (saturated, beyond the linear range), not as a divergence. Saturated for all of the 0.3 s run
+    but its first 0.4 ms (measured; 0.1 rad/s over 1.3 s: all but 4.6 ms), held to 10 ms."""
     hc = theory.scale_factor_n_m_s(sdg1)
     cl = ClosedLoop(sdg1, loop_mod.loop_preset("25hz", sdg1, saturation_n_m=0.05 * hc))
-    res = cl.run(ConstantRate((0.1, 0.0, 0.0)), duration_s=1.3, settle_s=0.0)
-    assert res.max_tilt_rad > 0.05 and res.saturated_s > 1.0, (res.max_tilt_rad, res.saturated_s)
+    res = cl.run(ConstantRate((0.3, 0.0, 0.0)), duration_s=0.3, settle_s=0.0)
+    assert res.max_tilt_rad > 0.05 and res.saturated_s > 0.3 - 0.01, (res.max_tilt_rad, res.saturated_s)
     assert any("saturated" in f for f in res.faults()) and any("linear range" in f for f in res.faults())
     applied = cl.sim.data.ctrl[cl.sim.h.torquer_actuators]
     assert np.max(np.abs(applied)) <= 0.05 * hc * (1 + 1e-12)

@@ -130,15 +130,17 @@ def test_twice_spin_wobble(split_rotor):
 
 @pytest.mark.parametrize("n", [1, 3])
 def test_free_system_conserves_energy_and_momentum(sdg1, n):
-    """Undamped, motor off, platform free, no gravity: 1 s of RK4 keeps energy and angular momentum
-    to 1e-8; semi-implicit Euler, a one-step method, does at least 100x worse."""
+    """Undamped, motor off, platform free, no gravity: 0.25 s of RK4 keeps energy and angular
+    momentum to 1e-8; semi-implicit Euler, a one-step method, does at least 100x worse. Measured at
+    2e-5 s (n = 1, 3): RK4 1e-14 ... 2.2e-13 in energy, 2.2e-10 in momentum, over 0.25 s and 1 s
+    alike; Euler 2.5e-6 and 1.9e-6, growing with time (9.4e-6 and 7.4e-6 over 1 s)."""
     errors = {}
     for integrator in ("RK4", "Euler"):
         opts = ModelOptions(platform="free", gravity_m_s2=(0.0, 0.0, 0.0), integrator=integrator)
         sim = Simulation(sdg1.with_gimbal_count(n), opts)
         sim.reset(628.0, 1e-3 + 5e-4j, 0.05, motor=False)
         e0, l0 = sim.energy_j(), sim.angular_momentum_n_m_s()
-        mujoco.mj_step(sim.model, sim.data, nstep=int(round(1.0 / opts.timestep_s)))
+        mujoco.mj_step(sim.model, sim.data, nstep=int(round(0.25 / opts.timestep_s)))
         de = abs(sim.energy_j() / e0 - 1)
         dl = np.linalg.norm(sim.angular_momentum_n_m_s() - l0) / np.linalg.norm(l0)
         errors[integrator] = (de, dl)

@@ -289,12 +289,14 @@ def test_driven_case_follows_the_commanded_motion(sdg1, loop25):
 
 def _increment_transfer(gyro, loop, f_hz, timestep_s):
     """(a, b, f) of G = [[a, b], [-b, a]] from the multibody increments per loop sample: a sine of
-    0.02 rad/s about x, whole periods after the default settle, both indicated axes solved against
-    both true axes (phasors by least squares)."""
+    0.02 rad/s about x, whole periods (at least 0.05 s) after the default settle, both indicated
+    axes solved against both true axes (phasors by least squares). The remainders are the time
+    step's, not the window's: over 0.2 s (20 periods at 100 Hz, two at 5 Hz) they are the same to
+    1.3e-7 in gain and 3e-6 deg."""
     t_sub = loop.sample_period_s
     n_per = round(1 / (f_hz * t_sub))
     f = 1 / (n_per * t_sub)
-    periods = max(2, math.ceil(0.2 * f))
+    periods = max(1, math.ceil(0.05 * f))
     cl = ClosedLoop(gyro, loop, ModelOptions(platform="driven", timestep_s=timestep_s), output_rate_hz=1 / t_sub)
     res = cl.run(AngularSine(0, 0.02, f), periods / f, record=True, progress=False)
     a = res.arrays()

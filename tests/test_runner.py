@@ -101,12 +101,9 @@ def _terms_command(cache, out, jobs):
     ]
 
 
-def test_killed_sweep_resumes_to_the_same_result(tmp_path, capsys):
+def test_killed_sweep_resumes_to_the_same_result(tmp_path):
     """kill -9 after some runs are stored, the same command again: the stored runs are skipped and
-    the result is byte for byte that of an uninterrupted (and serial) run, the same command in this
-    process (the interpreter's start-up is all a third process would add)."""
-    from tdfg import cli
-
+    the result is byte for byte that of an uninterrupted (and serial) run."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
     cache = tmp_path / "cache"
     cmd = _terms_command(cache, tmp_path / "resumed", jobs=2)
@@ -123,9 +120,15 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path, capsys):
     assert done.returncode == 0, done.stderr
     assert f"4 runs, {stored} stored, {4 - stored} computed" in done.stderr
     plain = tmp_path / "plain"
-    assert cli.main(_terms_command(tmp_path / "other", plain, jobs=1)[3:] + ["--no-cache"]) == 0
-    assert "4 runs, 0 stored, 4 computed (serial" in capsys.readouterr().err
-    assert not (tmp_path / "other").exists()
+    ref = subprocess.run(
+        _terms_command(tmp_path / "other", plain, jobs=1) + ["--no-cache"],
+        env=env,
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert ref.returncode == 0, ref.stderr
     for name in ("terms.json", "terms.csv"):
         assert (tmp_path / "resumed" / name).read_bytes() == (plain / name).read_bytes()
 

@@ -20,9 +20,16 @@ from tdfg import loop as loop_mod
 from tdfg.motion import AngularSine, ConstantRate, LinearSine
 
 
+@pytest.fixture(scope="module")
+def shared_runs():
+    """One session of runs for the module's checks: checks of one excitation (the anisoinertia and
+    the cross coupling under one constant rate) read the same four simulations, run once."""
+    return terms_mod.Runs()
+
+
 @pytest.mark.parametrize("check", terms_mod.CHECKS, ids=lambda c: f"{c.mechanism}-{c.excitation[:18]}")
-def test_mechanism_cross_check(check):
-    r = terms_mod.run_check(check, quick=True)
+def test_mechanism_cross_check(check, sdg1, shared_runs):
+    r = terms_mod.run_check(check, sdg1, quick=True, runs=shared_runs)
     for sim, th, term in zip(r.simulated_rad_s, r.analytic_rad_s, r.mechanism_rad_s):
         assert sim * th > 0, "sign"  # the sign first
         assert abs(term) >= 0.5 * abs(th), ("share", check.mechanism, term, th)

@@ -1,6 +1,7 @@
 """The closed-form error model against the multibody simulation, mechanism by mechanism.
 
-Each check (tdfg.crosscheck) runs at half duration. Tolerance per check (Check.rel_tol, 1 % unless
+Each check (tdfg.crosscheck) runs at half duration (four of them at a coarser step, its measured
+effect added to the tolerance: COARSE_ALLOWANCE). Tolerance per check (Check.rel_tol, 1 % unless
 a measured remainder is documented beside the check) of the analytic value plus three standard
 errors of the simulated drift, the standard error from the spread of the residual of a
 least-squares fit (constant, ramp, motion harmonics) over five equal segments (rel_tol alone for a
@@ -9,6 +10,7 @@ The measured scaling exponent over a decade must match to 0.05, and the checked 
 at least half of the analytic total on its axis, so that a wrong coefficient cannot hide.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -20,16 +22,44 @@ from tdfg import loop as loop_mod
 from tdfg.motion import AngularSine, ConstantRate, LinearSine
 
 
+def _check_id(c) -> str:
+    return f"{c.mechanism}-{c.excitation[:18]}"
+
+
+# Checks run here at a coarser physics step than ModelOptions' 2e-5 s (5 steps per loop period, 83
+# per fastest period of the unsprung gyro; the compliance checks' sprung rotor refuses it), and the
+# allowance added to the check's rel_tol for it: twice the largest change of the simulated drift
+# from 2e-5 to 4e-5 s at half duration, relative to the analytic total, measured at both levels
+# (cross coupling at 10 Hz +1.5e-5, mass unbalance +3.9e-7, detuning +4.9e-5, torquer asymmetry
+# +1.0e-6). The others move by more (anisoinertia -0.2 %, the random cross coupling +2.1e-4 against
+# its 3e-4; benchmarks/README.md, "The coarsest converged time step") and keep 2e-5 s.
+COARSE_STEP_S = 4e-5
+COARSE_ALLOWANCE = {
+    "cross_coupling-W_y, +-W_z: W rad/": 3e-5,
+    "mass_unbalance-specific force 9.8": 1e-6,
+    "detuning-W_x = 0.1 rad/s, s": 1e-4,
+    "torquer_asymmetry-W_x = 0.5 rad/s si": 2e-6,
+}
+
+
 @pytest.fixture(scope="module")
 def shared_runs():
-    """One session of runs for the module's checks: checks of one excitation (the anisoinertia and
-    the cross coupling under one constant rate) read the same four simulations, run once."""
-    return terms_mod.Runs()
+    """The module's sessions of runs, by physics step (None: ModelOptions' default): checks of one
+    excitation (the anisoinertia and the cross coupling under one constant rate) read the same four
+    simulations, run once."""
+    return {None: terms_mod.Runs(), COARSE_STEP_S: terms_mod.Runs(COARSE_STEP_S)}
 
 
-@pytest.mark.parametrize("check", terms_mod.CHECKS, ids=lambda c: f"{c.mechanism}-{c.excitation[:18]}")
+def test_coarse_step_allowances_name_checks():
+    assert set(COARSE_ALLOWANCE) <= {_check_id(c) for c in terms_mod.CHECKS}
+
+
+@pytest.mark.parametrize("check", terms_mod.CHECKS, ids=_check_id)
 def test_mechanism_cross_check(check, sdg1, shared_runs):
-    r = terms_mod.run_check(check, sdg1, quick=True, runs=shared_runs)
+    allowance = COARSE_ALLOWANCE.get(_check_id(check))
+    if allowance is not None:  # the coarser step, its measured effect in the tolerance
+        check = dataclasses.replace(check, rel_tol=check.rel_tol + allowance)
+    r = terms_mod.run_check(check, sdg1, quick=True, runs=shared_runs[None if allowance is None else COARSE_STEP_S])
     for sim, th, term in zip(r.simulated_rad_s, r.analytic_rad_s, r.mechanism_rad_s):
         assert sim * th > 0, "sign"  # the sign first
         assert abs(term) >= 0.5 * abs(th), ("share", check.mechanism, term, th)

@@ -293,7 +293,8 @@ def test_asymmetry_of_peaks_as_lines(sdg1):
 def test_asymmetry_of_a_line_multibody(sdg1):
     """A line (0.3 s period, one realisation line) through the multibody gyro: the half difference of
     the runs with asymmetry +a and -a within 0.5 % of the spectral prediction with the peak as a
-    line (benchmarks/asymmetry_lines.py: 0.3 % on x at 1.2 s); the Gaussian form is 11 % low."""
+    line (benchmarks/asymmetry_lines.py: 0.3 % on x at 1.2 s); the Gaussian form is 11 % low. At
+    COARSE_STEP_S (measured on x: -3.3e-5 at 4e-5 s, -2.1e-6 at 2e-5 s, the step's effect 3.1e-5)."""
     from tdfg.closedloop import ClosedLoop
     from tdfg.model import ModelOptions
 
@@ -303,7 +304,8 @@ def test_asymmetry_of_a_line_multibody(sdg1):
     drifts = []
     for a in (2e-4, -2e-4):
         lp = loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=a)
-        cl = ClosedLoop(sdg1, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0)), output_rate_hz=5000.0)
+        opts = ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0), timestep_s=COARSE_STEP_S)
+        cl = ClosedLoop(sdg1, lp, opts, output_rate_hz=5000.0)
         arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
         n = int(round(period * 5000.0))
         drifts.append((arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period)
@@ -346,8 +348,9 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
     multibody drift from dz = 0 is the mass-unbalance row, which now takes the mean specific force
     in the case's axes (gravity tilted by the case's mean attitude, -<phi x a>) and the rotor's
     tilt, -m dz <f_z theta>: within 3 % of the row's larger entry at 3 and 6 um on both axes, so
-    linear in dz (measured here 0.9 %; benchmarks/unbalance_vibration.py, 0.6 s: 1.2 % and 0.0 % of
-    each entry); the former row, m dz <f> of the motion's own mean, was zero here."""
+    linear in dz (benchmarks/unbalance_vibration.py, 0.6 s: 1.2 % and 0.0 % of each entry); the former
+    row, m dz <f> of the motion's own mean, was zero here. At COARSE_STEP_S: measured 0.43 % and
+    0.25 % (x, y) at both offsets, and at 2e-5 s the same to 1.7e-5 of the row."""
     from tdfg import environment as env_mod
     from tdfg.closedloop import ClosedLoop
     from tdfg.model import ModelOptions
@@ -358,7 +361,8 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
     n = int(round(period * 5000.0))
 
     def sim(g):
-        cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), ModelOptions(platform="driven", gravity_m_s2=grav), 5000.0)
+        opts = ModelOptions(platform="driven", gravity_m_s2=grav, timestep_s=COARSE_STEP_S)
+        cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), opts, 5000.0)
         arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
         return (arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period
 

@@ -153,7 +153,8 @@ def _bilinear_ramp_drift(g, loop_name: str, accel_rad_s2: float, wx: float = 0.1
 
     ts = np.linspace(settle, settle + dur, 2001)
     y0 = [0.0] * 6 + [-accel_rad_s2 * centre - accel_rad_s2 / wb]
-    sol = solve_ivp(rhs, (0, ts[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14, t_eval=ts, max_step=2e-4)
+    # the step from rtol alone: a max_step of 2e-4 s cost 3x the evaluations and moved the drift by 8e-11
+    sol = solve_ivp(rhs, (0, ts[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14, t_eval=ts)
     tx, ty, _, _, px, py, _ = sol.y
     out_x = (c * wf * (ty - py) - kd * px) / hc - wx
     basis = np.stack([np.ones_like(ts), ts - ts.mean()], axis=1)

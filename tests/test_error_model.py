@@ -1,6 +1,7 @@
 """The closed-form error model against the multibody simulation, mechanism by mechanism.
 
-Each check (tdfg.crosscheck) runs at half duration. Tolerance per check (Check.rel_tol, 1 % unless
+Each check (tdfg.crosscheck) runs at half duration (four of them at a coarser step, its measured
+effect added to the tolerance: COARSE_ALLOWANCE). Tolerance per check (Check.rel_tol, 1 % unless
 a measured remainder is documented beside the check) of the analytic value plus three standard
 errors of the simulated drift, the standard error from the spread of the residual of a
 least-squares fit (constant, ramp, motion harmonics) over five equal segments (rel_tol alone for a
@@ -9,6 +10,7 @@ The measured scaling exponent over a decade must match to 0.05, and the checked 
 at least half of the analytic total on its axis, so that a wrong coefficient cannot hide.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -20,9 +22,44 @@ from tdfg import loop as loop_mod
 from tdfg.motion import AngularSine, ConstantRate, LinearSine
 
 
-@pytest.mark.parametrize("check", terms_mod.CHECKS, ids=lambda c: f"{c.mechanism}-{c.excitation[:18]}")
-def test_mechanism_cross_check(check):
-    r = terms_mod.run_check(check, quick=True)
+def _check_id(c) -> str:
+    return f"{c.mechanism}-{c.excitation[:18]}"
+
+
+# Checks run here at a coarser physics step than ModelOptions' 2e-5 s (5 steps per loop period, 83
+# per fastest period of the unsprung gyro; the compliance checks' sprung rotor refuses it), and the
+# allowance added to the check's rel_tol for it: twice the largest change of the simulated drift
+# from 2e-5 to 4e-5 s at half duration, relative to the analytic total, measured at both levels
+# (cross coupling at 10 Hz +1.5e-5, mass unbalance +3.9e-7, detuning +4.9e-5, torquer asymmetry
+# +1.0e-6). The others move by more (anisoinertia -0.2 %, the random cross coupling +2.1e-4 against
+# its 3e-4; benchmarks/README.md, "The coarsest converged time step") and keep 2e-5 s.
+COARSE_STEP_S = 4e-5
+COARSE_ALLOWANCE = {
+    "cross_coupling-W_y, +-W_z: W rad/": 3e-5,
+    "mass_unbalance-specific force 9.8": 1e-6,
+    "detuning-W_x = 0.1 rad/s, s": 1e-4,
+    "torquer_asymmetry-W_x = 0.5 rad/s si": 2e-6,
+}
+
+
+@pytest.fixture(scope="module")
+def shared_runs():
+    """The module's sessions of runs, by physics step (None: ModelOptions' default): checks of one
+    excitation (the anisoinertia and the cross coupling under one constant rate) read the same four
+    simulations, run once."""
+    return {None: terms_mod.Runs(), COARSE_STEP_S: terms_mod.Runs(COARSE_STEP_S)}
+
+
+def test_coarse_step_allowances_name_checks():
+    assert set(COARSE_ALLOWANCE) <= {_check_id(c) for c in terms_mod.CHECKS}
+
+
+@pytest.mark.parametrize("check", terms_mod.CHECKS, ids=_check_id)
+def test_mechanism_cross_check(check, sdg1, shared_runs):
+    allowance = COARSE_ALLOWANCE.get(_check_id(check))
+    if allowance is not None:  # the coarser step, its measured effect in the tolerance
+        check = dataclasses.replace(check, rel_tol=check.rel_tol + allowance)
+    r = terms_mod.run_check(check, sdg1, quick=True, runs=shared_runs[None if allowance is None else COARSE_STEP_S])
     for sim, th, term in zip(r.simulated_rad_s, r.analytic_rad_s, r.mechanism_rad_s):
         assert sim * th > 0, "sign"  # the sign first
         assert abs(term) >= 0.5 * abs(th), ("share", check.mechanism, term, th)
@@ -116,7 +153,8 @@ def _bilinear_ramp_drift(g, loop_name: str, accel_rad_s2: float, wx: float = 0.1
 
     ts = np.linspace(settle, settle + dur, 2001)
     y0 = [0.0] * 6 + [-accel_rad_s2 * centre - accel_rad_s2 / wb]
-    sol = solve_ivp(rhs, (0, ts[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14, t_eval=ts, max_step=2e-4)
+    # the step from rtol alone: a max_step of 2e-4 s cost 3x the evaluations and moved the drift by 8e-11
+    sol = solve_ivp(rhs, (0, ts[-1]), y0, method="DOP853", rtol=1e-10, atol=1e-14, t_eval=ts)
     tx, ty, _, _, px, py, _ = sol.y
     out_x = (c * wf * (ty - py) - kd * px) / hc - wx
     basis = np.stack([np.ones_like(ts), ts - ts.mean()], axis=1)
@@ -256,7 +294,8 @@ def test_asymmetry_of_peaks_as_lines(sdg1):
 def test_asymmetry_of_a_line_multibody(sdg1):
     """A line (0.3 s period, one realisation line) through the multibody gyro: the half difference of
     the runs with asymmetry +a and -a within 0.5 % of the spectral prediction with the peak as a
-    line (benchmarks/asymmetry_lines.py: 0.3 % on x at 1.2 s); the Gaussian form is 11 % low."""
+    line (benchmarks/asymmetry_lines.py: 0.3 % on x at 1.2 s); the Gaussian form is 11 % low. At
+    COARSE_STEP_S (measured on x: -3.3e-5 at 4e-5 s, -2.1e-6 at 2e-5 s, the step's effect 3.1e-5)."""
     from tdfg.closedloop import ClosedLoop
     from tdfg.model import ModelOptions
 
@@ -266,7 +305,8 @@ def test_asymmetry_of_a_line_multibody(sdg1):
     drifts = []
     for a in (2e-4, -2e-4):
         lp = loop_mod.loop_preset("25hz", sdg1, scale_factor_asymmetry=a)
-        cl = ClosedLoop(sdg1, lp, ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0)), output_rate_hz=5000.0)
+        opts = ModelOptions(platform="driven", gravity_m_s2=(0.0, 0.0, 0.0), timestep_s=COARSE_STEP_S)
+        cl = ClosedLoop(sdg1, lp, opts, output_rate_hz=5000.0)
         arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
         n = int(round(period * 5000.0))
         drifts.append((arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period)
@@ -309,8 +349,9 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
     multibody drift from dz = 0 is the mass-unbalance row, which now takes the mean specific force
     in the case's axes (gravity tilted by the case's mean attitude, -<phi x a>) and the rotor's
     tilt, -m dz <f_z theta>: within 3 % of the row's larger entry at 3 and 6 um on both axes, so
-    linear in dz (measured here 0.9 %; benchmarks/unbalance_vibration.py, 0.6 s: 1.2 % and 0.0 % of
-    each entry); the former row, m dz <f> of the motion's own mean, was zero here."""
+    linear in dz (benchmarks/unbalance_vibration.py, 0.6 s: 1.2 % and 0.0 % of each entry); the former
+    row, m dz <f> of the motion's own mean, was zero here. At COARSE_STEP_S: measured 0.43 % and
+    0.25 % (x, y) at both offsets, and at 2e-5 s the same to 1.7e-5 of the row."""
     from tdfg import environment as env_mod
     from tdfg.closedloop import ClosedLoop
     from tdfg.model import ModelOptions
@@ -321,7 +362,8 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
     n = int(round(period * 5000.0))
 
     def sim(g):
-        cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), ModelOptions(platform="driven", gravity_m_s2=grav), 5000.0)
+        opts = ModelOptions(platform="driven", gravity_m_s2=grav, timestep_s=COARSE_STEP_S)
+        cl = ClosedLoop(g, loop_mod.loop_preset("25hz", g), opts, 5000.0)
         arr = cl.run(real.motion(), period, record=True, progress=False).arrays()
         return (arr["indicated_increment_rad"][-n:] - arr["true_increment_rad"][-n:, :2]).sum(axis=0) / period
 

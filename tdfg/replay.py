@@ -307,13 +307,28 @@ def write_rrd(
 
 
 def rerun_command(*args: str) -> list[str]:
-    """The rerun command-line tool of the installed rerun-sdk, with arguments."""
-    return [sys.executable, "-m", "rerun", *args]
+    """The rerun command-line tool of the installed rerun-sdk, with arguments: the binary its
+    ``rerun_cli`` package bundles (what ``python -m rerun`` runs, without starting Python and
+    importing the SDK: 0.06 s a call against 1.1 s), else ``python -m rerun_cli``; the tool's own
+    RERUN_CLI_PATH overrides both."""
+    import importlib.util
+    import os
+
+    if os.environ.get("RERUN_CLI_PATH"):
+        return [os.environ["RERUN_CLI_PATH"], *args]
+    spec = importlib.util.find_spec("rerun_cli")
+    if spec is not None and spec.origin is not None:
+        binary = Path(spec.origin).parent / ("rerun.exe" if sys.platform.startswith("win") else "rerun")
+        if binary.is_file() and os.access(binary, os.X_OK):
+            return [str(binary), *args]
+    return [sys.executable, "-m", "rerun_cli", *args]
 
 
-def verify(path: str | Path) -> tuple[bool, str]:
-    """``rerun rrd verify PATH``: (passed, its output)."""
-    done = subprocess.run(rerun_command("rrd", "verify", str(path)), capture_output=True, text=True, timeout=600)
+def verify(path: str | Path, *more: str | Path) -> tuple[bool, str]:
+    """``rerun rrd verify PATH...``: (passed, its output); several files in one call pass only
+    if every one does."""
+    paths = [str(p) for p in (path, *more)]
+    done = subprocess.run(rerun_command("rrd", "verify", *paths), capture_output=True, text=True, timeout=600)
     return done.returncode == 0, (done.stdout + done.stderr).strip()
 
 

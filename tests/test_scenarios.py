@@ -36,11 +36,13 @@ EXPECTED_ENTITIES = {
 VARIANT_REPLAYS = {"gimbal_count": 6, "bandwidth": 2}  # scenarios that record every variant, a file each
 
 
-def check_replay(rrd) -> list[tuple[str, str]]:
-    """What every replay must be: loadable by the real tool, and in every recording the expected
-    entities and, for every gimbal, its bodies and hinge axes in both 3D views."""
-    ok, said = replay.verify(rrd)
-    assert ok, said
+def check_replay(rrd, verified: bool = False) -> list[tuple[str, str]]:
+    """What every replay must be: loadable by the real tool (unless `verified` already, several
+    files in one call of it), and in every recording the expected entities and, for every gimbal,
+    its bodies and hinge axes in both 3D views."""
+    if not verified:
+        ok, said = replay.verify(rrd)
+        assert ok, said
     recs = replay.recordings(rrd)
     assert recs and all(name.startswith("tdfg ") for _, name in recs), recs
     assert len({rid for rid, _ in recs}) == len(recs)
@@ -80,9 +82,11 @@ def test_scenario_smoke(name, tmp_path):
     files = [Path(p) for p in result["replay_files"]]
     assert files[0] == rrd and len(files) == VARIANT_REPLAYS.get(name, 1)
     assert sorted(tmp_path.glob("*.rrd")) == sorted(files)
+    ok, said = replay.verify(*files)  # the real tool, every file in one call
+    assert ok and f"{len(files)} file" in said, said
     ids, counts = set(), []
     for f in files:
-        ((rid, title),) = check_replay(f)  # one recording per file
+        ((rid, title),) = check_replay(f, verified=True)  # one recording per file
         assert title.startswith(f"tdfg scenario {name} sdg1") and "quick" in title
         ids.add(rid)
         counts.append(sum(bool(re.fullmatch(r"/case_frame/gimbal\d+", e)) for e in replay.contents(f)[0]))
@@ -112,6 +116,19 @@ def _coning_headline(rows):
 
 
 HEADLINES = {"gimbal_count": _gimbal_count_headline, "coning": _coning_headline}
+
+
+def test_verify_of_several_files_fails_on_any_bad_one(tmp_path):
+    """replay.verify with several files (the smoke's one call) fails when one of them is no .rrd,
+    and names it; one good file alone passes."""
+    good = tmp_path / "good.rrd"
+    assert cli.main(["run", "--rate", "0.1", "0", "0", "--duration", "0.002", "--settle", "0", "--rrd", str(good)]) == 0
+    bad = tmp_path / "bad.rrd"
+    bad.write_bytes(b"not a recording" * 10)
+    ok, said = replay.verify(good)
+    assert ok and "1 file" in said, said
+    ok, said = replay.verify(good, bad, good)
+    assert not ok and "bad.rrd" in said, said
 
 
 def test_mujoco_warning_stops_a_run(sdg1):

@@ -15,6 +15,8 @@ from tdfg import gyro as gyro_mod
 from tdfg.scenarios import _common
 
 ENVIRONMENT = "ch46c"
+#: Seconds of each point's replay run (quick: the first 0.05 s of the same realisation).
+REPLAY_S, QUICK_REPLAY_S = 0.2, 0.05
 
 
 def run(
@@ -34,9 +36,11 @@ def run(
         arrays, sim = [], None
         for i in which:
             gg, loop = trade.build(g, res.points[i]["values"])
-            real = env.realise(0.2, loop.sample_rate_hz / 2, 1, max_frequency_hz=300.0)
+            real = env.realise(REPLAY_S, loop.sample_rate_hz / 2, 1, max_frequency_hz=300.0)
             cl = ClosedLoop(gg, loop, output_rate_hz=1000.0)
-            r = cl.run(real.motion(), 0.2, settle_s=0.0, record=True, progress=progress)
+            r = cl.run(
+                real.motion(), REPLAY_S if not quick else QUICK_REPLAY_S, settle_s=0.0, record=True, progress=progress
+            )
             arrays.append(r.arrays())
             sim = sim or cl.sim
         t_end = arrays[0]["time_s"][-1]
@@ -50,7 +54,11 @@ def run(
         + [float(np.linalg.norm(p["system_drift_deg_hr"][k])) for k in (*trade.SENSOR_ROWS, *trade.SYSTEM_ROWS)]
         for p in res.points
     ]
-    result = {"scenario": "bandwidth_trade", **res.to_dict(), "replay": "optimum, then the worst point (0.2 s each)"}
+    result = {
+        "scenario": "bandwidth_trade",
+        **res.to_dict(),
+        "replay": f"optimum, then the worst point ({QUICK_REPLAY_S if quick else REPLAY_S:g} s each)",
+    }
     _common.write_outputs(out, "bandwidth_trade", result, header, rows, rrd, replay_source, quick=quick)
     result["table"] = trade.table(res)
     return result

@@ -48,7 +48,8 @@ def run(
     )
     replays = None
     if rrd is not None:
-        step = math.radians(10.0) if quick else math.pi / 4
+        # quick: one 2 degree turn (0.14 s at the peak rate, the replay's machinery only)
+        step = math.radians(2.0) if quick else math.pi / 4
         head = st.DividingHead(
             start=tuple(st.position("spin axis up", x="E", z="U").quat()),
             axis=1,

@@ -82,10 +82,10 @@ def test_quasi_static_compliance_matches_sprung(sdg1):
 def unbalanced(sdg1):
     """The SDG-1 with its rotor's centre of mass 1 um above the support and the report's major
     compliance along the spin axis, through the short multi-position test (12 positions,
-    0.05 s windows, 50 Hz loop)."""
+    0.02 s windows after the loop's 0.108 s settling, 50 Hz loop)."""
     g = sdg1.replace(rotor={"com_offset_m": 1e-6, "compliance_m_per_n": (1e-15, 1e-15, ANCHOR_COMPLIANCE_M_PER_N)})
     loop = loop_mod.loop_preset("50hz", g)
-    station = st.Station(window_s=0.05)
+    station = st.Station(window_s=0.02)
     return g, station, mp.run(g, loop, station, kind="short")
 
 
@@ -103,8 +103,9 @@ def test_anchor_arithmetic():
 
 
 def test_multiposition_mass_unbalance(unbalanced):
-    """D_x(x) = D_y(y) = -m dz g / H_c (the report's 4.2-3, 4.2-4): measured 1 + 8e-9; the cross
-    terms D_x(y), D_y(x) and the spin-axis terms stay at the floor."""
+    """D_x(x) = D_y(y) = -m dz g / H_c (the report's 4.2-3, 4.2-4): measured 1 + 9.2e-7 and
+    1 + 9.0e-7 (-2.5e-11 rad/s, standard errors 1.5e-11 and 1.0e-11; 1 + 8e-9 over 0.05 s windows);
+    the cross terms D_x(y), D_y(x) and the spin-axis terms stay at the floor."""
     g, station, res = unbalanced
     expect = -g.rotor.mass_kg * 1e-6 * station.gravity_m_s2 / theory.scale_factor_n_m_s(g)
     assert expect < 0  # centre of mass above the support: f along +x gives a negative x drift
@@ -119,7 +120,7 @@ def test_multiposition_mass_unbalance(unbalanced):
 
 def test_multiposition_anisoelastic_anchor(unbalanced):
     """D_x(xz) = D_y(yz) = m^2 (K_a - K_r) g^2 / H_c = 0.0198 deg/hr/g^2 (H_c with the gimbals,
-    0.8 % above the rotor's H); measured within its fit's standard error (about 1e-3 of it)."""
+    0.8 % above the rotor's H); measured within its fit's standard error (3.7e-4 of it)."""
     g, station, res = unbalanced
     expect = mp.explicit(g, station)["anisoelastic_rad_s_per_g2"]
     assert expect * DEG_HR_PER_RAD_S == pytest.approx(0.0198, abs=1e-4)
@@ -140,10 +141,11 @@ def test_positions_refuse_an_unidentifiable_set():
 
 @pytest.fixture(scope="module")
 def table(sdg1):
-    """1 % above tune, torquer asymmetry 1e-4, 50 Hz loop: two rates each way per mount."""
+    """1 % above tune, torquer asymmetry 1e-4, 50 Hz loop: two rates each way per mount, 0.02 s
+    windows after the speed loop's 0.127 s settling."""
     g = sdg1.replace(motor={"spin_rate_rad_s": 1.01 * sdg1.motor.spin_rate_rad_s})
     loop = loop_mod.loop_preset("50hz", g, scale_factor_asymmetry=1e-4)
-    station = st.Station(window_s=0.04)
+    station = st.Station(window_s=0.02)
     return g, loop, rt.run(g, loop, station, fractions=(0.3, 1.0))
 
 
@@ -157,11 +159,11 @@ def test_rate_table_asymmetry_and_misalignment(table):
     assert a.value == pytest.approx(-1e-4, rel=1e-3)
     assert _coef(res, "A_y").value == pytest.approx(1e-4, rel=1e-3)
     mx, my = _coef(res, "M_yx"), _coef(res, "M_xy")
-    for c in (mx, my):  # measured 1.0007, 1.0008 here (standard error 5.6 %)
+    for c in (mx, my):  # measured 1.0017, 1.0018 here (standard error 7.5 %; 1.0007 over 0.04 s)
         assert c.ratio() == pytest.approx(1.0, abs=0.02) and c.agrees(), (c.symbol, c.value, c.predicted)
     assert mx.value * my.value < 0
     assert abs(_coef(res, "M_xz").value) < 1e-3 * abs(mx.value)
-    for sym in ("L_x", "L_y"):  # the spin load's cubic, 10 Hz speed loop: 1.0049, 1.0040 (se 0.6 %)
+    for sym in ("L_x", "L_y"):  # the spin load's cubic, 10 Hz speed loop: 1.0049, 1.0038 (se 1.5 %)
         c = _coef(res, sym)
         assert c.tolerance is not None and c.agrees(), (sym, c.value, c.predicted)
     bad = [c.symbol for c in res.coefficients if c.agrees() is False]

@@ -196,9 +196,11 @@ def test_noise_off_by_default_and_refused_when_bad(sdg1):
 def test_random_drift_angle_random_walk(sdg1):
     """A white torquer torque of density S reads as white rate noise S / H_c^2 below the loop's
     bandwidth: the angle random walk sqrt(S/2)/H_c must lie in the 95 % interval of the Allan
-    deviation at 0.049 s (50 Hz loop, 2 s record: about 60 degrees of freedom, the interval about
-    0.85 ... 1.2 of the estimate; a factor sqrt 2 in the density falls outside it). The rotor
-    torque noise alone gives the same. Same seed, same series, bit for bit."""
+    deviation at 0.108 s (12 time constants of the 50 Hz loop's slowest pole; 2 s record: 26
+    degrees of freedom, the interval 0.79 ... 1.37 of the estimate; measured 1.055 and 0.835 of the
+    closed form, so that a factor sqrt 2 in the density, 1.19 in N, falls outside y's interval).
+    The rotor torque noise alone gives the same (1 s record: 0.864, 0.937). Same seed, same series,
+    bit for bit (0.01 s after the settling)."""
     from tdfg.lab import noise
 
     for key in ("torquer_psd_n2_m2_per_hz", "rotor_torque_psd_n2_m2_per_hz"):
@@ -216,7 +218,7 @@ def test_random_drift_angle_random_walk(sdg1):
             # interval to 4 digits)
             lo, hi = (float(v) for v in c.note.split("[", 1)[1].split("]", 1)[0].split(","))
             assert c.std_error == pytest.approx((hi - lo) / (2 * 1.96), rel=2e-3), (c.std_error, lo, hi)
-    np.testing.assert_array_equal(noise.series(g, loop, station, 0.05), noise.series(g, loop, station, 0.05))
+    np.testing.assert_array_equal(noise.series(g, loop, station, 0.01), noise.series(g, loop, station, 0.01))
 
 
 def test_vibration_compliance_at_45_degrees(sdg1):

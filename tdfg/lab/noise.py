@@ -34,7 +34,8 @@ OUTPUT_RATE_HZ = 1000.0
 #: The averaging time of the checked point, in time constants of the slowest closed-loop pole: the
 #: loop passes the torque noise unfiltered only well below its bandwidth (at 0.01 s the 25 Hz
 #: loop's output read 0.58 of the white level, at 0.02 s 0.78); 12 of them are 0.097 s for the
-#: 25 Hz loop, 0.049 s for the 50 Hz loop, and still 20 averages in a 2 s record.
+#: 25 Hz loop, 0.108 s for the 50 Hz loop (its slowest pole, 111 rad/s, is below the 25 Hz loop's
+#: 123), and still 18 averages in a 2 s record.
 CHECK_TIME_CONSTANTS = 12.0
 #: Two-sided confidence of the interval the closed form must lie in.
 CONFIDENCE = 0.95

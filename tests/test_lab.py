@@ -2,8 +2,6 @@
 compliance against the sprung rotor, the multi-position and rate-table coefficients."""
 
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -178,10 +176,18 @@ def test_sheet_writes_all_three(tmp_path):
     assert c[0].ratio() == pytest.approx(1 / 1.0001) and c[0].agrees()
 
 
-def test_cli_refuses_unknown_test():
-    res = subprocess.run([sys.executable, "-m", "tdfg.cli", "lab", "bogus"], capture_output=True, text=True)
-    assert res.returncode == 2
-    assert res.stderr.strip().count("\n") == 0 and "bogus" in res.stderr and "multiposition" in res.stderr
+def test_cli_refuses_unknown_test(capsys):
+    """In process (``python -m tdfg.cli`` itself runs in tests/test_runner.py): exit 2, one line
+    naming the test and the known ones."""
+    from tdfg import cli
+
+    try:
+        rc = cli.main(["lab", "bogus"])
+    except SystemExit as exc:  # argparse's own exit
+        rc = exc.code
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.strip().count("\n") == 0 and "bogus" in err and "multiposition" in err
 
 
 def test_noise_off_by_default_and_refused_when_bad(sdg1):

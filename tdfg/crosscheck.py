@@ -19,7 +19,7 @@ from tdfg import gyro as gyro_mod
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
 from tdfg.closedloop import ClosedLoop
-from tdfg.crossrun import COLUMNS, HEADER, Check, CheckResult, CrossCheckError, Setup, simulate_run, table
+from tdfg.crossrun import COLUMNS, HEADER, Check, CheckResult, CrossCheckError, Setup, difference, simulate_run, table
 from tdfg.environment.realisation import Realisation
 from tdfg.gyro import Gyro
 from tdfg.model import ModelOptions
@@ -191,7 +191,9 @@ def _detuning(base, level, sign, duration_s):
 
 def _asymmetry(base, level, sign, duration_s):
     g = base
-    return Setup(g, loop_mod.loop_preset("25hz", g, scale_factor_asymmetry=level), mo.AngularSine("x", 0.5, 4.0))
+    # the asymmetry rectifies the torque: every even harmonic of 4 Hz, eight of them fitted out
+    loop = loop_mod.loop_preset("25hz", g, scale_factor_asymmetry=level)
+    return Setup(g, loop, mo.AngularSine("x", 0.5, 4.0), harmonics=8)
 
 
 CHECKS = (
@@ -390,13 +392,15 @@ class Runs:
             self._runs[k] = value
 
     def get(self, check: Check, base: Gyro, level: float, sign: int, duration_s: float):
-        """(drift, standard error, analytic total, analytic term) on the check's axis."""
+        """(drift, standard error, analytic total, analytic term, tdfg.crossrun.Reading) on the
+        check's axis."""
         key = self.key(check, base, level, sign, duration_s)
         if key not in self._runs:
             self._runs[key] = self.task(key)()
         sim, terms = self._runs[key]
+        drift, err, reading = sim[check.axis]
         total = sum(tm.drift_rad_s for tm in terms.values())[check.axis]
-        return sim[check.axis][0], sim[check.axis][1], total, terms[check.mechanism].drift_rad_s[check.axis]
+        return drift, err, total, terms[check.mechanism].drift_rad_s[check.axis], reading
 
 
 class _KeysNeeded(Runs):
@@ -408,7 +412,17 @@ class _KeysNeeded(Runs):
 
     def get(self, check: Check, base: Gyro, level: float, sign: int, duration_s: float):
         self.keys.append(self.key(check, base, level, sign, duration_s))
-        return 1.0, 1.0, 1.0, 1.0
+        return 1.0, 1.0, 1.0, 1.0, None
+
+
+def _difference(a: tuple, b: tuple, scale: float) -> list:
+    """[drift, standard error, analytic total, analytic term] of scale (run a - run b): the drift and
+    its standard error from the difference series' own fit (tdfg.crossrun.difference), the analytic
+    values by the same difference."""
+    if a[4] is None or b[4] is None:  # placeholders (_KeysNeeded)
+        return [1.0, 1.0, 1.0, 1.0]
+    drift, err = difference(a[4], b[4], scale).drift_and_error()
+    return [drift, err, scale * (a[2] - b[2]), scale * (a[3] - b[3])]
 
 
 def run_check(check: Check, gyro: Gyro | None = None, quick: bool = False, runs: Runs | None = None) -> CheckResult:
@@ -422,13 +436,11 @@ def run_check(check: Check, gyro: Gyro | None = None, quick: bool = False, runs:
     for level in check.levels:
         p = runs.get(check, g, level, 1, dur)
         if check.paired:
-            n = runs.get(check, g, level, -1, dur)
-            vals = [(x - y) / 2 for x, y in zip(p, n)]
-            vals[1] = math.hypot(p[1], n[1]) / 2
+            vals = _difference(p, runs.get(check, g, level, -1, dur), 0.5)
         elif base is not None:
-            vals = [p[0] - base[0], math.hypot(p[1], base[1]), p[2] - base[2], p[3]]
+            vals = _difference(p, base, 1.0)
         else:
-            vals = list(p)
+            vals = list(p[:4])
         out.levels.append(level)
         out.simulated_rad_s.append(vals[0])
         out.std_error_rad_s.append(vals[1])

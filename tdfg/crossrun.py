@@ -6,7 +6,10 @@ measured remainder is documented with the check) plus three standard errors of t
 drift, the standard error taken from the spread, over five equal segments, of the
 residual of a least-squares fit (constant, ramp, the motion's and the spin's frequencies and second
 harmonics; for a rate ramp also its square, and the constant read at the ramp's zero crossing);
-for a run that is one whole period of a many-line realisation, rel_tol alone.
+for a run that is one whole period of a many-line realisation, rel_tol alone. A check that takes
+the difference of two runs (a pair, or a run less its baseline) fits the difference series, sample
+by sample on their shared time base (Reading, difference), as one reading: the two runs' residuals,
+nearly equal, cancel in it, and its standard error is the difference's own.
 The checks themselves, and the sessions that run them, are tdfg.crosscheck's.
 """
 
@@ -48,6 +51,7 @@ class Setup:
     spin_rate_rad_s: float | None = None
     density: Callable[[float], np.ndarray] | None = None
     grid_rad_s: np.ndarray | None = None
+    harmonics: int = 2  # of the motion's frequencies, that the fit removes (a rectifying mechanism makes all)
 
     def __post_init__(self) -> None:
         if (self.density is None) != (self.grid_rad_s is None):
@@ -234,13 +238,15 @@ def _simulate(st: Setup, duration_s: float):
     t = a["time_s"][keep] - dt / 2
     rate_err = (a["indicated_increment_rad"][keep] - a["true_increment_rad"][keep, :2]) / dt
     grav = st.options.gravity_m_s2
-    freqs = [c.frequency_rad_s for c in st.motion.components(grav) if c.frequency_rad_s > 0]
-    # and the spin frequency (with its second harmonic, the 2N wobble), where the output resolves it
+    motion = [c.frequency_rad_s for c in st.motion.components(grav) if c.frequency_rad_s > 0]
+    freqs = [k * w for w in motion for k in range(1, st.harmonics + 1)]
+    # and the spin frequency with its second harmonic (the 2N wobble), where the output resolves it
     spin = st.gyro.spin_rate(st.spin_rate_rad_s)
     if 2 * spin < math.pi / dt:
-        freqs.append(spin)
+        freqs += [spin, 2 * spin]
     t_ref = st.motion.ramp_centre_s()
-    sim = [_drift_and_error(t, rate_err[:, k], freqs, t_ref) for k in (0, 1)]
+    readings = [Reading(t, rate_err[:, k], tuple(freqs), t_ref) for k in (0, 1)]
+    sim = [(*r.drift_and_error(), r) for r in readings]  # (drift, standard error, the reading) per axis
     if st.density is not None and st.grid_rad_s is not None:  # predict from the spectrum, not the realisation
         terms = errormodel.error_terms(
             st.gyro,
@@ -257,8 +263,39 @@ def _simulate(st: Setup, duration_s: float):
     return sim, terms
 
 
+@dataclass(frozen=True)
+class Reading:
+    """One run's output error on one axis and what its fit needs: the sample times (s), the rate
+    error (rad/s), the frequencies the fit removes (rad/s, each harmonic listed) and the ramp's zero
+    crossing (s; None: no ramp, the window's mean time)."""
+
+    time_s: np.ndarray
+    error_rad_s: np.ndarray
+    freqs_rad_s: tuple
+    t_ref_s: float | None = None
+
+    def drift_and_error(self) -> tuple[float, float]:
+        """(drift, standard error), rad/s: _drift_and_error of the reading."""
+        return _drift_and_error(self.time_s, self.error_rad_s, list(self.freqs_rad_s), self.t_ref_s, harmonics=(1,))
+
+
+def difference(a: Reading, b: Reading, scale: float = 1.0) -> Reading:
+    """scale (a - b), sample by sample, as one reading: the fit removes both runs' frequencies. The
+    runs must share their time base and ramp centre (a CrossCheckError otherwise: no difference of
+    samples taken at different times)."""
+    if a.time_s.shape != b.time_s.shape or not np.array_equal(a.time_s, b.time_s):
+        raise CrossCheckError(
+            f"difference: the runs' time bases differ ({a.time_s.size} and {b.time_s.size} samples"
+            f" from {a.time_s[:1]} and {b.time_s[:1]} s); a sample-by-sample difference needs one"
+        )
+    if a.t_ref_s != b.t_ref_s:
+        raise CrossCheckError(f"difference: the runs' ramp centres differ ({a.t_ref_s} and {b.t_ref_s} s)")
+    freqs = tuple(dict.fromkeys(a.freqs_rad_s + b.freqs_rad_s))
+    return Reading(a.time_s, scale * (a.error_rad_s - b.error_rad_s), freqs, a.t_ref_s)
+
+
 def _drift_and_error(
-    t: np.ndarray, err: np.ndarray, freqs: list[float], t_ref: float | None = None
+    t: np.ndarray, err: np.ndarray, freqs: list[float], t_ref: float | None = None, harmonics: tuple = (1, 2)
 ) -> tuple[float, float]:
     """The drift as the constant of a least-squares fit err = c + d (t - t_ref) + cos and sin terms
     at the motion's and the spin's frequencies and their second harmonics (the mean for whole periods, and
@@ -274,7 +311,7 @@ def _drift_and_error(
     if t_ref is not None:  # and a quadratic one what it makes grow as its square (even in the ramp)
         cols.append((t - t0) ** 2)
     for w in freqs:
-        for k in (1, 2):
+        for k in harmonics:
             cols += [np.cos(k * w * t), np.sin(k * w * t)]
     basis = np.stack(cols, axis=1)
     coef, *_ = np.linalg.lstsq(basis, err, rcond=None)

@@ -244,6 +244,9 @@ def _simulate(st: Setup, duration_s: float):
     spin = st.gyro.spin_rate(st.spin_rate_rad_s)
     if 2 * spin < math.pi / dt:
         freqs += [spin, 2 * spin]
+        if st.density is None:  # and their sidebands m N +- k w, the spin's lines modulated by the motion
+            sidebands = (m * spin + s * k * w for m in (1, 2) for w in motion for k in (1, 2) for s in (1, -1))
+            freqs += [f for f in sidebands if 0 < f < math.pi / dt]
     t_ref = st.motion.ramp_centre_s()
     readings = [Reading(t, rate_err[:, k], tuple(freqs), t_ref) for k in (0, 1)]
     sim = [(*r.drift_and_error(), r) for r in readings]  # (drift, standard error, the reading) per axis

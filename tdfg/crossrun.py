@@ -5,11 +5,11 @@ Tolerance: Check.rel_tol of the analytic value (1 %, the first-order model's val
 measured remainder is documented with the check) plus three standard errors of the simulated
 drift, the standard error taken from the spread, over five equal segments, of the
 residual of a least-squares fit (constant, ramp, the motion's and the spin's frequencies and second
-harmonics; for a rate ramp also its square, and the constant read at the ramp's zero crossing);
-for a run that is one whole period of a many-line realisation, rel_tol alone. A check that takes
-the difference of two runs (a pair, or a run less its baseline) fits the difference series, sample
-by sample on their shared time base (Reading, difference), as one reading: the two runs' residuals,
-nearly equal, cancel in it, and its standard error is the difference's own.
+harmonics, the spin's sidebands m N +- k w; for a rate ramp also its square, and the constant
+read at the ramp's zero crossing); for a run that is one whole period of a many-line realisation,
+rel_tol alone. A check that takes the difference of two runs (a pair, or a run less its baseline)
+fits the difference series, sample by sample on their shared time base (Reading, difference), as
+one reading: what the runs share cancels in it, and its standard error is the difference's own.
 The checks themselves, and the sessions that run them, are tdfg.crosscheck's.
 """
 
@@ -301,7 +301,7 @@ def _drift_and_error(
     t: np.ndarray, err: np.ndarray, freqs: list[float], t_ref: float | None = None, harmonics: tuple = (1, 2)
 ) -> tuple[float, float]:
     """The drift as the constant of a least-squares fit err = c + d (t - t_ref) + cos and sin terms
-    at the motion's and the spin's frequencies and their second harmonics (the mean for whole periods, and
+    at `freqs` times each of `harmonics` (the mean for whole periods, and
     unbiased otherwise), and its standard error from the residual's spread over SEGMENTS segments.
     t_ref is the window's mean time, or for a rate ramp its zero crossing, where the closed form
     gives the drift: the recorded window starts at the first output sample after the settling, up

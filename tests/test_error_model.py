@@ -4,8 +4,9 @@ Each check (tdfg.crosscheck) runs at half duration (four of them at a coarser st
 effect added to the tolerance: COARSE_ALLOWANCE). Tolerance per check (Check.rel_tol, 1 % unless
 a measured remainder is documented beside the check) of the analytic value plus three standard
 errors of the simulated drift, the standard error from the spread of the residual of a
-least-squares fit (constant, ramp, motion harmonics) over five equal segments (rel_tol alone for a
-run that is one whole period of a many-line random realisation, where the window mean is exact).
+least-squares fit (constant, ramp, motion harmonics, spin sidebands) over five equal segments, of
+the difference series itself for a pair or a baseline (rel_tol alone for a run that is one whole
+period of a many-line random realisation, where the window mean is exact).
 The measured scaling exponent over a decade must match to 0.05, and the checked mechanism must be
 at least half of the analytic total on its axis, so that a wrong coefficient cannot hide.
 """
@@ -42,6 +43,12 @@ COARSE_ALLOWANCE = {
 }
 
 
+# The rows whose tolerance lets a closed form 1.5 % off pass: compliance along y, its measured
+# remainder +0.44 % against its 1 % (the pairs' and baselines' standard errors are the difference
+# series' own, so that elsewhere 3 SE is at most 0.2 % of the total at half duration).
+LOOSE = {"compliance-vibration along y "}
+
+
 @pytest.fixture(scope="module")
 def shared_runs():
     """The module's sessions of runs, by physics step (None: ModelOptions' default): checks of one
@@ -51,7 +58,7 @@ def shared_runs():
 
 
 def test_coarse_step_allowances_name_checks():
-    assert set(COARSE_ALLOWANCE) <= {_check_id(c) for c in terms_mod.CHECKS}
+    assert set(COARSE_ALLOWANCE) | LOOSE <= {_check_id(c) for c in terms_mod.CHECKS}
 
 
 @pytest.mark.parametrize("check", terms_mod.CHECKS, ids=_check_id)
@@ -65,6 +72,10 @@ def test_mechanism_cross_check(check, sdg1, shared_runs):
         assert abs(term) >= 0.5 * abs(th), ("share", check.mechanism, term, th)
     assert r.within_tolerance(), (check.mechanism, r.simulated_rad_s, r.analytic_rad_s, r.std_error_rad_s)
     assert r.exponent_simulated == pytest.approx(check.exponent, abs=0.05)
+    if _check_id(check) not in LOOSE:  # the tolerance is tight: a closed form 1.5 % off either way fails
+        for factor in (1.015, 1 / 1.015):
+            broken = dataclasses.replace(r, analytic_rad_s=[a * factor for a in r.analytic_rad_s])
+            assert not broken.within_tolerance(), ("a 1.5 % error passes", factor, r.std_error_rad_s)
 
 
 def test_spectral_form_equals_deterministic_for_a_line_spectrum(sdg1):

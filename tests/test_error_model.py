@@ -387,3 +387,25 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
         change = sim(g) - base
         assert np.all(np.abs(change - row.drift_rad_s) <= 0.03 * np.max(np.abs(row.drift_rad_s))), (dz, change, row)
         assert np.all(np.abs(row.approximation_rad_s) < 1e-3 * np.abs(row.drift_rad_s))
+
+
+def test_difference_of_readings_needs_one_time_base_and_is_stored_exactly(tmp_path):
+    """A paired difference subtracts sample by sample: runs on other time bases are refused, and
+    a run's Reading goes through the result store bit for bit (a resumed session reads it back)."""
+    from tdfg import store
+
+    t = np.arange(100) * 1e-3
+    a = crossrun.Reading(t, np.sin(t), (10.0, 20.0), None)
+    with pytest.raises(crossrun.CrossCheckError, match="time bases"):
+        crossrun.difference(a, crossrun.Reading(t[:-1], np.sin(t[:-1]), (10.0,), None))
+    with pytest.raises(crossrun.CrossCheckError, match="ramp centres"):
+        crossrun.difference(a, dataclasses.replace(a, t_ref_s=0.05))
+    d = crossrun.difference(a, dataclasses.replace(a, error_rad_s=np.cos(t), freqs_rad_s=(30.0,)), 0.5)
+    assert d.freqs_rad_s == (10.0, 20.0, 30.0)
+    np.testing.assert_array_equal(d.error_rad_s, 0.5 * (np.sin(t) - np.cos(t)))
+    path = tmp_path / "r.npz"
+    path.write_bytes(store.dumps(a))
+    back = store.load(path)
+    assert isinstance(back, crossrun.Reading) and back.freqs_rad_s == a.freqs_rad_s
+    np.testing.assert_array_equal(back.time_s, a.time_s)
+    np.testing.assert_array_equal(back.error_rad_s, a.error_rad_s)

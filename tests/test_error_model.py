@@ -4,8 +4,9 @@ Each check (tdfg.crosscheck) runs at half duration (four of them at a coarser st
 effect added to the tolerance: COARSE_ALLOWANCE). Tolerance per check (Check.rel_tol, 1 % unless
 a measured remainder is documented beside the check) of the analytic value plus three standard
 errors of the simulated drift, the standard error from the spread of the residual of a
-least-squares fit (constant, ramp, motion harmonics) over five equal segments (rel_tol alone for a
-run that is one whole period of a many-line random realisation, where the window mean is exact).
+least-squares fit (constant, ramp, motion harmonics, spin sidebands) over five equal segments, of
+the difference series itself for a pair or a baseline (rel_tol alone for a run that is one whole
+period of a many-line random realisation, where the window mean is exact).
 The measured scaling exponent over a decade must match to 0.05, and the checked mechanism must be
 at least half of the analytic total on its axis, so that a wrong coefficient cannot hide.
 """
@@ -42,6 +43,12 @@ COARSE_ALLOWANCE = {
 }
 
 
+# The rows whose tolerance lets a closed form 1.5 % off pass: compliance along y, its measured
+# remainder +0.44 % against its 1 % (the pairs' and baselines' standard errors are the difference
+# series' own, so that elsewhere 3 SE is at most 0.2 % of the total at half duration).
+LOOSE = {"compliance-vibration along y "}
+
+
 @pytest.fixture(scope="module")
 def shared_runs():
     """The module's sessions of runs, by physics step (None: ModelOptions' default): checks of one
@@ -51,7 +58,7 @@ def shared_runs():
 
 
 def test_coarse_step_allowances_name_checks():
-    assert set(COARSE_ALLOWANCE) <= {_check_id(c) for c in terms_mod.CHECKS}
+    assert set(COARSE_ALLOWANCE) | LOOSE <= {_check_id(c) for c in terms_mod.CHECKS}
 
 
 @pytest.mark.parametrize("check", terms_mod.CHECKS, ids=_check_id)
@@ -65,6 +72,10 @@ def test_mechanism_cross_check(check, sdg1, shared_runs):
         assert abs(term) >= 0.5 * abs(th), ("share", check.mechanism, term, th)
     assert r.within_tolerance(), (check.mechanism, r.simulated_rad_s, r.analytic_rad_s, r.std_error_rad_s)
     assert r.exponent_simulated == pytest.approx(check.exponent, abs=0.05)
+    if _check_id(check) not in LOOSE:  # the tolerance is tight: a closed form 1.5 % off either way fails
+        for factor in (1.015, 1 / 1.015):
+            broken = dataclasses.replace(r, analytic_rad_s=[a * factor for a in r.analytic_rad_s])
+            assert not broken.within_tolerance(), ("a 1.5 % error passes", factor, r.std_error_rad_s)
 
 
 def test_spectral_form_equals_deterministic_for_a_line_spectrum(sdg1):
@@ -376,3 +387,25 @@ def test_mass_unbalance_in_vibration_at_two_offsets(sdg1):
         change = sim(g) - base
         assert np.all(np.abs(change - row.drift_rad_s) <= 0.03 * np.max(np.abs(row.drift_rad_s))), (dz, change, row)
         assert np.all(np.abs(row.approximation_rad_s) < 1e-3 * np.abs(row.drift_rad_s))
+
+
+def test_difference_of_readings_needs_one_time_base_and_is_stored_exactly(tmp_path):
+    """A paired difference subtracts sample by sample: runs on other time bases are refused, and
+    a run's Reading goes through the result store bit for bit (a resumed session reads it back)."""
+    from tdfg import store
+
+    t = np.arange(100) * 1e-3
+    a = crossrun.Reading(t, np.sin(t), (10.0, 20.0), None)
+    with pytest.raises(crossrun.CrossCheckError, match="time bases"):
+        crossrun.difference(a, crossrun.Reading(t[:-1], np.sin(t[:-1]), (10.0,), None))
+    with pytest.raises(crossrun.CrossCheckError, match="ramp centres"):
+        crossrun.difference(a, dataclasses.replace(a, t_ref_s=0.05))
+    d = crossrun.difference(a, dataclasses.replace(a, error_rad_s=np.cos(t), freqs_rad_s=(30.0,)), 0.5)
+    assert d.freqs_rad_s == (10.0, 20.0, 30.0)
+    np.testing.assert_array_equal(d.error_rad_s, 0.5 * (np.sin(t) - np.cos(t)))
+    path = tmp_path / "r.npz"
+    path.write_bytes(store.dumps(a))
+    back = store.load(path)
+    assert isinstance(back, crossrun.Reading) and back.freqs_rad_s == a.freqs_rad_s
+    np.testing.assert_array_equal(back.time_s, a.time_s)
+    np.testing.assert_array_equal(back.error_rad_s, a.error_rad_s)

@@ -199,31 +199,109 @@ def test_noise_off_by_default_and_refused_when_bad(sdg1):
         sdg1.replace(noise={"torquer_psd_n2_m2_per_hz": -1.0})
 
 
+def _held_torque_drift_psd(gyro, loop, f_hz, s_n2m2_per_hz, output_rate_hz):
+    """(n, 2, 2) one-sided density matrix, (rad/s)^2/Hz, of the drift series (x, y) that a white
+    torque on the rotor about the case axes (one-sided density S on each axis, independent, held
+    over each loop sample, as tdfg.controlperiod.NoiseSources draws it) gives at the frequencies
+    f_hz, exact for the sampled-data loop (the model of tdfg.loop.sampled_increment_response).
+
+    Derivation. The held torque e[k] enters the rotor where the applied torque M[k] enters:
+    x[k+1] = Ad x[k] - Bd (M[k] + e[k]) with M = D(z) C x (controller and delay, z = e^{sT}), so
+    x = -(z - Ad + Bd D C)^-1 Bd e and the indicated increment per sample is
+    h(z) e = R D C x T / H_c. The drift over an output interval of L samples sums L increments,
+    b(z) = sum_{l<L} z^-l, and keeps every L-th: the decimated series' two-sided density is the sum
+    over the L images f + a / T_out of (S / 2) |b h|^2 (S / 2: e's two-sided density, its variance
+    S / (2T) per sample times T); over T_out^2 a rate, doubled one-sided. At low frequency
+    h -> T / H_c and b -> L: S / H_c^2, the closed form N = sqrt(S / 2) / H_c rests on."""
+    n = gyro.spin_rate(None)
+    ac, bc = loop_mod.plant_state_space(gyro, n)
+    t = loop.sample_period_s
+    ad, bd = loop_mod.zoh(ac, bc, t)
+    c = np.hstack([np.eye(2), np.zeros((2, 2))])
+    per = int(round(1.0 / (output_rate_hz * t)))
+    t_out = per * t
+    disc = loop_mod.discretise(loop)
+    hc = theory.scale_factor_n_m_s(gyro)
+    out = np.zeros((len(f_hz), 2, 2), complex)
+    for i, f in enumerate(f_hz):
+        for a in range(per):
+            z = np.exp(2j * math.pi * (f + a / t_out) * t)
+            dz = disc.transfer(z) * z ** (-loop.delay_samples)
+            h = -loop_mod.R2 @ dz @ c @ np.linalg.solve(z * np.eye(4) - ad + bd @ dz @ c, bd) * t / hc
+            hb = h * sum(z ** (-m) for m in range(per))
+            out[i] += 0.5 * s_n2m2_per_hz * hb @ hb.conj().T
+    return 2 * out / t_out**2
+
+
+def _spectral_ratio(y, gyro, loop, s_n2m2_per_hz, rate_hz):
+    """The drift series' periodogram over the model density (_held_torque_drift_psd), averaged
+    over both axes and every bin 0 < f < rate/2, and the equivalent degrees of freedom of that
+    mean. Each bin of each axis is exponential with mean 1 (two degrees of freedom); the axes of a
+    bin are correlated by their coherence g^2, which the variance 2 + 2 g^2 of their sum carries
+    (Satterthwaite: for K bins, nu = 4 K^2 / (K + sum g^2))."""
+    n = len(y)
+    f = np.fft.rfftfreq(n, 1.0 / rate_hz)
+    sel = (f > 0) & (f < 0.5 * rate_hz)
+    per = 2 * np.abs(np.fft.rfft(y - y.mean(axis=0), axis=0)[sel]) ** 2 / (n * rate_hz)
+    p = _held_torque_drift_psd(gyro, loop, f[sel], s_n2m2_per_hz, rate_hz)
+    px, py = p[:, 0, 0].real, p[:, 1, 1].real
+    coh = np.abs(p[:, 0, 1]) ** 2 / (px * py)
+    k = int(sel.sum())
+    ratio = float(np.mean(per / np.column_stack([px, py])))
+    return ratio, 4 * k * k / (k + float(np.sum(coh)))
+
+
+#: The spectral check's two-sided confidence: the periodogram's mean ratio to the model density must
+#: lie in this chi-squared interval of its degrees of freedom.
+SPECTRAL_CONFIDENCE = 0.999
+
+
 def test_random_drift_angle_random_walk(sdg1):
-    """A white torquer torque of density S reads as white rate noise S / H_c^2 below the loop's
-    bandwidth: the angle random walk sqrt(S/2)/H_c must lie in the 95 % interval of the Allan
-    deviation at 0.108 s (12 time constants of the 50 Hz loop's slowest pole; 2 s record: 26
-    degrees of freedom, the interval 0.79 ... 1.37 of the estimate; measured 1.055 and 0.835 of the
-    closed form, so that a factor sqrt 2 in the density, 1.19 in N, falls outside y's interval).
-    The rotor torque noise alone gives the same (1 s record: 0.864, 0.937). Same seed, same series,
-    bit for bit (0.01 s after the settling)."""
+    """A white torque on the rotor of density S (the torquer's error; the rotor torque noise alone)
+    against its closed forms, on 0.5 s records of the 50 Hz loop at 2e-5 s.
+
+    The spectral check, with the power: the drift series' periodogram over the exact sampled-loop
+    density (_held_torque_drift_psd: S / H_c^2 below the bandwidth) averaged over both axes and
+    every bin below the output's Nyquist frequency, within its 99.9 % chi-squared interval
+    (_spectral_ratio: 2 x 249 bins, 878 degrees of freedom, the interval 0.850 ... 1.165).
+    Measured 0.992 (torquer) and 1.005 (rotor); the density x sqrt 2 reads 1.40, x 1/sqrt 2 0.70.
+    The density holds across the band (five 1 s records pooled, per band 0-25 / 25-50 / 50-100 /
+    100-200 / 200-300 / 300-400 / 400-500 Hz: 0.91 / 0.88 / 1.05 / 0.97 / 0.98 / 1.00 / 0.99,
+    each within 1.5 of its standard deviation 0.065 ... 0.032), so the whole band carries power.
+    The product's closed form N = sqrt(S/2)/H_c against that white level (N^2 = S_y / 2 for white
+    rate noise of one-sided density S_y), within the square root of the same interval, and by
+    hand. The product's verdict: N inside the 95 % interval of the Allan deviation at 0.108 s (a
+    short record's wide interval: measured 1.28 / 1.26 and 0.81 / 1.12 of N on x / y), and that
+    interval's standard error. Same seed, same series, bit for bit (0.01 s after the settling)."""
+    from scipy import stats
+
     from tdfg.lab import noise
 
+    s = 2e-14
+    rate = noise.OUTPUT_RATE_HZ
+    q = ((1 - SPECTRAL_CONFIDENCE) / 2, (1 + SPECTRAL_CONFIDENCE) / 2)
     for key in ("torquer_psd_n2_m2_per_hz", "rotor_torque_psd_n2_m2_per_hz"):
-        g = sdg1.replace(noise={key: 2e-14, "seed": 5})
+        g = sdg1.replace(noise={key: s, "seed": 5})
         loop = loop_mod.loop_preset("50hz", g)
         station = st.Station()
-        y = noise.series(g, loop, station, 2.0 if key.startswith("torquer") else 1.0)
+        y = noise.series(g, loop, station, 0.5)
+        ratio, dof = _spectral_ratio(y, g, loop, s, rate)
+        lo, hi = (float(stats.chi2.ppf(p, dof) / dof) for p in q)
+        assert lo < ratio < hi, (key, ratio, dof, lo, hi)
+        assert (round(dof), round(lo, 3), round(hi, 3)) == (878, 0.850, 1.165)  # as docs/lab.md quotes
         coefs, _ = noise.analyse(g, loop, station, [y], True)
         checked = [c for c in coefs if c.tolerance is not None]  # N_x, N_y; the IEEE 952 rows: measured
         assert [c.symbol for c in checked] == ["N_x", "N_y"]
+        hc = theory.scale_factor_n_m_s(g)
         for c in checked:
             assert c.agrees(), (key, c.symbol, c.value, c.predicted, c.note)
-            assert c.predicted == pytest.approx(math.sqrt(2e-14 / 2) / theory.scale_factor_n_m_s(g), rel=1e-12)
+            # the product's closed form against the white level the periodogram measured
+            assert math.sqrt(lo) < math.sqrt(ratio * s / 2) / hc / c.predicted < math.sqrt(hi), (key, c.predicted)
+            assert c.predicted == pytest.approx(math.sqrt(s / 2) / hc, rel=1e-12)
             # the standard error is the 95 % interval's half-width over 1.96 (the note prints the
             # interval to 4 digits)
-            lo, hi = (float(v) for v in c.note.split("[", 1)[1].split("]", 1)[0].split(","))
-            assert c.std_error == pytest.approx((hi - lo) / (2 * 1.96), rel=2e-3), (c.std_error, lo, hi)
+            lo95, hi95 = (float(v) for v in c.note.split("[", 1)[1].split("]", 1)[0].split(","))
+            assert c.std_error == pytest.approx((hi95 - lo95) / (2 * 1.96), rel=2e-3), (c.std_error, lo95, hi95)
     np.testing.assert_array_equal(noise.series(g, loop, station, 0.01), noise.series(g, loop, station, 0.01))
 
 

@@ -7,11 +7,18 @@ sepp.predict_system_errors, compared entry by entry.
 Tolerances, per entry, from their sources:
 
 * system level (the strapdown computation's rectification, exact to second order in the motion):
-  four times the measured non-quadratic part |d(A) - 4 d(A/2)| of the simulated entry (a cubic
-  remainder is twice that), plus twice the time-step change |d(dt) - d(dt/2)| (a first-order
-  integrator's error at dt), plus the increment transfer's accuracy (TRANSFER_ACCURACY, 5.6e-4
-  of each line) carried through the entry's mean products (_system_tolerance). Measured: every
-  entry within 0.46 of its tolerance; the prediction with a loop gain 0.2 % off fails;
+  a priori, from the motion and the prediction alone (_system_tolerance): the remainder's bound
+  (_remainder_bound: the case angle's rms times the block's largest entry, the cubic term's
+  order, plus the static bias turned by the realisation's mean case angle, 4.1e-4 of the drift
+  block, 2.6e-4 of the specific force's) plus the increment transfer's accuracy
+  (TRANSFER_ACCURACY, 5.6e-4 of each line) carried through the entry's mean products
+  (_transfer_bound). The runs' own non-quadratic part |d(A) - 4 d(A/2)| and time-step change
+  |d(dt) - d(dt/2)| are not in it: they are asserted within those bounds
+  (test_dark_system_remainders_within_their_a_priori_bounds), so that an error in the runs fails
+  instead of widening its own tolerance. Measured: every entry within 0.34 of its tolerance (0.51
+  through the 1-sample computer); the prediction with both loops' gain 0.2 % high fails (the
+  specific force in x, 1.12 of its tolerance), and increments with a cubic term fail the
+  non-quadratic assertion;
 * sensor level (the first-order closed-form error model against the multibody gyro): the first
   two terms and a floor of 1e-3 of the block's largest entry (_tolerance)
   (the torquer asymmetry, first order in the level, taken out of the non-quadratic part), plus 5 %
@@ -26,9 +33,9 @@ carries the compliance under gravity (a rate error linear in the motion, E, that
 the compliant gyro's indicated rate: test_compliance_under_gravity_against_a_vibrated_gyro holds
 the product's E against a vibrated gyro, test_the_system_rows_carry_the_compliance_under_gravity
 its coning and sculling in the system rows). What is left (measured: 2.1e-4 of the system drift
-block in x, 1.7e-4 of the specific force's) scales with the level as a cubic remainder plus a
-part quadratic in the level of about 1e-4 of the block that the time step does not move: the size
-of the transfer's own accuracy, which the tolerance carries. Leaving out either term would stay
+block in x, 1.7e-4 of the specific force's; at half the level 2.0e-4 and 2.0e-4 of their
+quarter) is mostly quadratic in the level and not moved by the time step: the size of the
+transfer's own accuracy, which the tolerance carries. Leaving out either term would stay
 inside the entry tolerance (E's is 5.8e-4 of the drift block in z: without it the z residual is
 5.9e-4 of the block, with it 6e-6): their own tests hold them.
 """
@@ -136,27 +143,64 @@ def _tolerance(sim, block, linear=0.0):
 TRANSFER_ACCURACY = 1.3e-4 + 3.3e-4 + 1e-4
 
 
-def _system_tolerance(sim, system, real, block):
-    """The system rows' tolerance, per entry, from its sources: the cubic remainder and the time
-    step as in _tolerance (4 |non-quadratic part| + 2 |time-step change|), and the transfer's own
-    accuracy e: a relative error e of each indicated line moves a mean product (1/2) X_i X_j^* by
-    at most (e/2) (|X_i| |X_j| + |X_j| |X_i|), so a coning entry by e sum |X_i| |X_j| / w and a
-    sculling entry by (e/2) sum (|X_i| |f_j| + |X_j| |f_i|) / w (sums over the lines)."""
-    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
-    remainder = 4 * np.abs((a - z) - 4 * (h - z)) + 2 * np.abs(a - f)
+def _motion_lines(real):
     lines = [(w, u) for w, u in real.motion().lines() if w > 0]
-    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    return np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+
+
+def _transfer_bound(system, real, block):
+    """The transfer's own accuracy e carried through the block's mean products: a relative error e
+    of each indicated line moves a mean product (1/2) X_i X_j^* by at most (e/2) (|X_i| |X_j| +
+    |X_j| |X_i|), so a coning entry by e sum |X_i| |X_j| / w and a sculling entry by
+    (e/2) sum (|X_i| |f_j| + |X_j| |f_i|) / w (sums over the lines). A priori: from the motion and
+    the prediction's transfers; the time step's share of e bounds the change from dt to dt/2."""
+    w, u = _motion_lines(real)
     x = np.abs(np.einsum("lij,lj->li", sum(sepp.vehicle_transfers(system, w).values()), u))
     other = x if block == "system_drift" else np.abs(u[:, 3:])
     scale = 1.0 if block == "system_drift" else 0.5
     pairs = [scale * np.sum((x[:, i] * other[:, j] + x[:, j] * other[:, i]) / w) for i, j, _ in sepp.CYCLIC]
     if block == "system_drift":
         pairs = [0.5 * p for p in pairs]  # x_i x_j counted twice above
-    return remainder + TRANSFER_ACCURACY * np.array(pairs)
+    return TRANSFER_ACCURACY * np.array(pairs)
+
+
+def _remainder_bound(real, pred, block):
+    """An a-priori bound on what the second-order prediction leaves out of the block, from the
+    motion and the prediction alone (nothing from the runs under test).
+
+    The system rows are the quadratic term of an expansion in the motion. The next term is cubic:
+    each quadratic product with one more factor of the motion in angle form (the rotation
+    vector's next term phi x (phi x w) / 12 in the computer's kinematics; the rates and gravity
+    turned by the case angle in the gyro), of the order of the case angle's rms theta (the
+    realised lines' sqrt(sum |U / (i w)|^2 / 2), 2.6e-4 rad here) times the block's largest
+    entry. The drift block also carries a term first order in the motion: the static bias b (the
+    prediction at rest: gravity on the centre-of-mass offset, the compliance) turned by the
+    realisation's mean case angle <theta> = -Re sum U / (i w) (2.1e-4 rad): |<theta>| |b|. Both
+    are odd in the level, so the non-quadratic part d(A) - 4 d(A/2) is -L + c A^3 / 2 of a
+    remainder L A + c A^3: within the bound where the remainder is. Measured (the assertions of
+    test_dark_system_remainders_within_their_a_priori_bounds): the non-quadratic part 0.04 / 0.15 /
+    0.68 of the bound (drift x / y / z), 0.10 / 0.02 / 0.36 (specific force)."""
+    w, u = _motion_lines(real)
+    phi = u[:, :3] / (1j * w[:, None])
+    theta_rms = math.sqrt(0.5 * float(np.sum(np.abs(phi) ** 2)))
+    bound = theta_rms * np.max(np.abs(sy.totals(pred["A"])[block]))
+    if block == "system_drift":
+        bias = sy.totals(pred["rest"])["sensor_drift"]
+        bound += float(np.linalg.norm(np.real(phi.sum(axis=0)))) * float(np.linalg.norm(bias))
+    return bound
+
+
+def _system_tolerance(system, real, pred, block):
+    """The system rows' tolerance, per entry, a priori: the remainder's bound (_remainder_bound)
+    plus the transfer's accuracy (_transfer_bound). Nothing in it is measured from the runs it
+    judges: the runs' own non-quadratic part and time-step change are asserted within those
+    bounds (test_dark_system_remainders_within_their_a_priori_bounds), so that a simulation
+    error fails instead of widening the tolerance."""
+    return _remainder_bound(real, pred, block) + _transfer_bound(system, real, block)
 
 
 def test_dark_system_runs_clean(dark_runs, dark_system):
-    real, sim, _ = dark_runs
+    real, sim, pred = dark_runs
     assert all(not r.faults for r in sim.values())
     # one settle for both gyros, the longer of their loops' (so that the slower loop has settled):
     # here they differ, and the steps run are both gyros' settle + period at that settle
@@ -168,8 +212,25 @@ def test_dark_system_runs_clean(dark_runs, dark_system):
     assert sim["A"].steps == 2 * int(round((max(settles) + real.period_s) / dt)), (sim["A"].steps, settles)
     # the system level resolves its rows: each block far above its tolerance
     for block in ("system_drift", "system_accel"):
-        tol = _system_tolerance(sim, dark_system, real, block)
+        tol = _system_tolerance(dark_system, real, pred, block)
         assert np.max(np.abs(sim["A"].as_dict()[block])) > 300 * np.max(tol), (block, tol)
+
+
+@pytest.mark.parametrize("block", ["system_drift", "system_accel"])
+def test_dark_system_remainders_within_their_a_priori_bounds(dark_system, dark_runs, block):
+    """The runs' own non-quadratic part |d(A) - 4 d(A/2)| (the rest run's entry taken out) within
+    the remainder's bound, and their time-step change |d(dt) - d(dt/2)| within the transfer's
+    accuracy (a first-order integrator's error at dt is twice its change to dt/2, and the transfer's
+    accuracy at dt bounds the error): measured 0.01 / 0.08 / 0.06 of it (drift), 0.03 / 0.07 / 0.02
+    (specific force; x / y / z). A simulation error that is not quadratic in the level, or that moves with the
+    time step, fails here instead of widening the entry tolerance."""
+    real, sim, pred = dark_runs
+    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
+    nonquad = np.abs((a - z) - 4 * (h - z))
+    bound = _remainder_bound(real, pred, block)
+    assert np.all(nonquad <= bound), (block, nonquad / bound)
+    step = _transfer_bound(dark_system, real, block)
+    assert np.all(np.abs(a - f) <= step), (block, np.abs(a - f) / step)
 
 
 def _case_lines(run, real):
@@ -337,7 +398,7 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     want = sy.totals(pred["A"])[block]
     if block == "system_drift":  # the truth channel's own drift through the computer, taken out
         want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
-    tol = _system_tolerance(sim, dark_system, real, block)
+    tol = _system_tolerance(dark_system, real, pred, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
     if block == "system_drift":  # E resolved in z: the residual 6e-6 of the block, E's entry 5.8e-4
         lines = [(w, u) for w, u in real.motion().lines() if w > 0]
@@ -354,7 +415,7 @@ def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
     real, sim, pred = dark_runs
     got = sim["N1"].as_dict()[block]
     want = sy.totals(pred["N1"])[block]
-    tol = _system_tolerance(sim, dark_system, real, block)
+    tol = _system_tolerance(dark_system, real, pred, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 

@@ -19,13 +19,11 @@ Tolerances, per entry, from their sources:
   through the 1-sample computer); the prediction with both loops' gain 0.2 % high fails (the
   specific force in x, 1.12 of its tolerance), and increments with a cubic term fail the
   non-quadratic assertion;
-* sensor level (the first-order closed-form error model against the multibody gyro): the first
-  two terms and a floor of 1e-3 of the block's largest entry (_tolerance)
-  (the torquer asymmetry, first order in the level, taken out of the non-quadratic part), plus 5 %
-  of the sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones
-  (gravity on the centre-of-mass offset and the compliance): the products of mechanisms the model
-  leaves out. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z), the
-  static ones to 0.09 % of their rows.
+* sensor level (the first-order closed-form error model against the multibody gyro): 5 % of the
+  sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones (gravity
+  on the centre-of-mass offset and the compliance), the products of mechanisms the model leaves
+  out, plus a floor of 1e-3 of the block's largest entry; the runs' non-quadratic part asserted
+  within the first. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z).
 
 The system-level comparison takes out the truth channel's own drift through the computer (its
 sub-interval coning: test_the_truth_channel_through_the_computer), a closed form. The prediction
@@ -104,16 +102,17 @@ def _scaled(real, k):
 
 @pytest.fixture(scope="module")
 def dark_runs(dark_system):
-    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest and half the time step,
-    the full level's increments also through a 1-sample computer; predicted (lines) at full level,
-    at rest and with N = 1."""
+    """0.12 s of ch46c (seed 1): simulated at full level, half level and half the time step, the
+    full level's increments also through a 1-sample computer; predicted (lines) at full level, at
+    rest and with N = 1. (No run at rest: its system rows vanish, a case at rest has no coning or
+    sculling, measured 2e-17 rad/s and 0 m/s^2; its sensor rows are the static ones, which the
+    full level's comparison holds with the same tolerance.)"""
     env = environment.load_environment("ch46c")
     real = sy.realise(env, 0.12, 1, dark_system)
     dt = ModelOptions.timestep_s
     sim = {
         "A": sy.simulate_system(dark_system, real, progress=False),
         "half": sy.simulate_system(dark_system, _scaled(real, 0.5), progress=False),
-        "rest": sy.simulate_system(dark_system, _scaled(real, 0.0), progress=False),
         "fine": sy.simulate_system(dark_system, real, timestep_s=dt / 2, progress=False),
     }
     sim["N1"] = _through_computer(sim["A"], _one_sample(dark_system).computer)
@@ -127,14 +126,6 @@ def dark_runs(dark_system):
     att, acc = sepp.system_level(_one_sample(dark_system), environment.Spectrum.of_lines(w, u))
     pred["N1"] = sepp.Prediction(pred["A"].sensor_drift_rad_s, att, acc)
     return real, sim, pred
-
-
-def _tolerance(sim, block, linear=0.0):
-    """4 |non-quadratic part| + 2 |time-step change| + 1e-3 of the block's largest entry; `linear`,
-    a row first order in the level (the torquer asymmetry, <|M|>), is taken out of the first."""
-    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
-    nonquad = np.abs((a - z - linear) - 4 * (h - z - np.multiply(0.5, linear)))
-    return 4 * nonquad + 2 * np.abs(a - f) + 1e-3 * np.max(np.abs(a))
 
 
 # the increment transfer's accuracy, 1 to 100 Hz at 2e-5 s, as a fraction of the transfer: 1.3e-4
@@ -225,8 +216,8 @@ def test_dark_system_remainders_within_their_a_priori_bounds(dark_system, dark_r
     (specific force; x / y / z). A simulation error that is not quadratic in the level, or that moves with the
     time step, fails here instead of widening the entry tolerance."""
     real, sim, pred = dark_runs
-    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
-    nonquad = np.abs((a - z) - 4 * (h - z))
+    a, h, f = (sim[k].as_dict()[block] for k in ("A", "half", "fine"))
+    nonquad = np.abs(a - 4 * h)  # the rows at rest vanish
     bound = _remainder_bound(real, pred, block)
     assert np.all(nonquad <= bound), (block, nonquad / bound)
     step = _transfer_bound(dark_system, real, block)
@@ -420,14 +411,21 @@ def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
 
 
 def test_dark_sensor_level_entry_by_entry(dark_runs):
+    """The sensor rows against the error model, a priori: 5 % of the motion-induced rows' magnitudes
+    and 0.5 % of the static ones, plus 1e-3 of the block's largest entry (measured 0.14 / 0.03 /
+    0.006 of it, x / y / z). The products the model leaves out (5 % of the motion rows) bound the
+    runs' non-quadratic part too, the static rows (the prediction at rest) and the torquer
+    asymmetry (first order in the level, <|M|>) taken out: measured 0.03 / 0.01 / 0.001 of it."""
     _, sim, pred = dark_runs
     rows_a, rows_0 = pred["A"].sensor_drift_rad_s, pred["rest"].sensor_drift_rad_s
-    model = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a) + 0.005 * sum(np.abs(v) for v in rows_0.values())
-    tol = _tolerance(sim, "sensor_drift", linear=rows_a["torquer_asymmetry"]) + model
-    for level in ("A", "rest"):
-        got = sim[level].as_dict()["sensor_drift"]
-        want = sy.totals(pred[level])["sensor_drift"]
-        assert np.all(np.abs(got - want) <= tol), (level, got, want, tol)
+    motion = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a)
+    a, h = (sim[k].as_dict()["sensor_drift"] for k in ("A", "half"))
+    tol = motion + 0.005 * sum(np.abs(v) for v in rows_0.values()) + 1e-3 * np.max(np.abs(a))
+    want = sy.totals(pred["A"])["sensor_drift"]
+    assert np.all(np.abs(a - want) <= tol), (a, want, tol)
+    z, lin = sy.totals(pred["rest"])["sensor_drift"], rows_a["torquer_asymmetry"]
+    nonquad = np.abs((a - z - lin) - 4 * (h - z - 0.5 * lin))
+    assert np.all(nonquad <= motion), (nonquad, motion)
     # the static mass-unbalance bias (gravity in each case's axes) is resolved
     assert np.all(np.abs(rows_0["mass_unbalance"][:2]) > 5 * tol[:2])
 

@@ -9,8 +9,8 @@ Tolerances, per entry, from their sources:
 * system level (the strapdown computation's rectification, exact to second order in the motion):
   a priori, from the motion and the prediction alone (_system_tolerance): the remainder's bound
   (_remainder_bound: the case angle's rms times the block's largest entry, the cubic term's
-  order, plus the static bias turned by the realisation's mean case angle, 4.1e-4 of the drift
-  block, 2.6e-4 of the specific force's) plus the increment transfer's accuracy
+  order, plus the static bias turned by the case's mean angle: 5.2e-4 of the drift block, 2.6e-4
+  of the specific force's) plus the increment transfer's accuracy
   (TRANSFER_ACCURACY, 5.6e-4 of each line) carried through the entry's mean products
   (_transfer_bound). The runs' own non-quadratic part |d(A) - 4 d(A/2)| and time-step change
   |d(dt) - d(dt/2)| are not in it: they are asserted within those bounds
@@ -155,39 +155,46 @@ def _transfer_bound(system, real, block):
     return TRANSFER_ACCURACY * np.array(pairs)
 
 
-def _remainder_bound(real, pred, block):
+def _remainder_bound(run, pred, block):
     """An a-priori bound on what the second-order prediction leaves out of the block, from the
-    motion and the prediction alone (nothing from the runs under test).
+    motion and the prediction alone: the run's true increments (the platform's motion, which the
+    gyros do not move) and the predicted rows; nothing the gyros' simulation gives.
 
     The system rows are the quadratic term of an expansion in the motion. The next term is cubic:
     each quadratic product with one more factor of the motion in angle form (the rotation
     vector's next term phi x (phi x w) / 12 in the computer's kinematics; the rates and gravity
-    turned by the case angle in the gyro), of the order of the case angle's rms theta (the
-    realised lines' sqrt(sum |U / (i w)|^2 / 2), 2.6e-4 rad here) times the block's largest
-    entry. The drift block also carries a term first order in the motion: the static bias b (the
-    prediction at rest: gravity on the centre-of-mass offset, the compliance) turned by the
-    realisation's mean case angle <theta> = -Re sum U / (i w) (2.1e-4 rad): |<theta>| |b|. Both
-    are odd in the level, so the non-quadratic part d(A) - 4 d(A/2) is -L + c A^3 / 2 of a
-    remainder L A + c A^3: within the bound where the remainder is. Measured (the assertions of
-    test_dark_system_remainders_within_their_a_priori_bounds): the non-quadratic part 0.04 / 0.15 /
-    0.68 of the bound (drift x / y / z), 0.10 / 0.02 / 0.36 (specific force)."""
-    w, u = _motion_lines(real)
-    phi = u[:, :3] / (1j * w[:, None])
-    theta_rms = math.sqrt(0.5 * float(np.sum(np.abs(phi) ** 2)))
+    turned by the case angle in the gyro), of the order of the case angle's rms theta about its
+    mean (the realised angle, the sum of the true increments from the record's start: 2.6e-4 rad
+    here) times the block's largest entry. The drift block also carries a term first order in
+    the motion: the static bias b (the prediction at rest: gravity on the centre-of-mass offset,
+    the compliance) turned by the case's mean angle <theta> over the record (2.1e-4 rad):
+    |<theta>| |b|, 2.6e-4 of the block (the cross product <theta> x b reads (-0.56, -0.38, -1.8) x
+    1e-4 of it). Both
+    are odd in the level: a remainder L A + c A^3 has the non-quadratic part d(A) - 4 d(A/2) =
+    -L + c / 2, within the bound where |L| + |c| is. Measured (the assertions of
+    test_dark_system_remainders_within_their_a_priori_bounds): the non-quadratic part 0.03 / 0.12 /
+    0.54 of the bound (drift x / y / z), 0.10 / 0.02 / 0.36 (specific force); a run at -A (not
+    kept) splits it: c = (-1.1, 0.55, 1.2) x 1e-4 of the drift block (0.45 theta at most), L =
+    (-0.36, -0.34, -2.2) x 1e-4 (of the bias term's size and sign), |L| + |c| 0.27 / 0.17 / 0.66
+    of the bound; specific force 0.31 / 0.33 / 0.66.
+    """
+    angle = np.cumsum(run.increments["true_rad"], axis=0)
+    mean = angle.mean(axis=0)
+    theta_rms = math.sqrt(float(np.mean(np.sum((angle - mean) ** 2, axis=1))))
     bound = theta_rms * np.max(np.abs(sy.totals(pred["A"])[block]))
     if block == "system_drift":
         bias = sy.totals(pred["rest"])["sensor_drift"]
-        bound += float(np.linalg.norm(np.real(phi.sum(axis=0)))) * float(np.linalg.norm(bias))
+        bound += float(np.linalg.norm(mean)) * float(np.linalg.norm(bias))
     return bound
 
 
-def _system_tolerance(system, real, pred, block):
+def _system_tolerance(system, real, run, pred, block):
     """The system rows' tolerance, per entry, a priori: the remainder's bound (_remainder_bound)
     plus the transfer's accuracy (_transfer_bound). Nothing in it is measured from the runs it
     judges: the runs' own non-quadratic part and time-step change are asserted within those
     bounds (test_dark_system_remainders_within_their_a_priori_bounds), so that a simulation
     error fails instead of widening the tolerance."""
-    return _remainder_bound(real, pred, block) + _transfer_bound(system, real, block)
+    return _remainder_bound(run, pred, block) + _transfer_bound(system, real, block)
 
 
 def test_dark_system_runs_clean(dark_runs, dark_system):
@@ -203,7 +210,7 @@ def test_dark_system_runs_clean(dark_runs, dark_system):
     assert sim["A"].steps == 2 * int(round((max(settles) + real.period_s) / dt)), (sim["A"].steps, settles)
     # the system level resolves its rows: each block far above its tolerance
     for block in ("system_drift", "system_accel"):
-        tol = _system_tolerance(dark_system, real, pred, block)
+        tol = _system_tolerance(dark_system, real, sim["A"], pred, block)
         assert np.max(np.abs(sim["A"].as_dict()[block])) > 300 * np.max(tol), (block, tol)
 
 
@@ -218,7 +225,7 @@ def test_dark_system_remainders_within_their_a_priori_bounds(dark_system, dark_r
     real, sim, pred = dark_runs
     a, h, f = (sim[k].as_dict()[block] for k in ("A", "half", "fine"))
     nonquad = np.abs(a - 4 * h)  # the rows at rest vanish
-    bound = _remainder_bound(real, pred, block)
+    bound = _remainder_bound(sim["A"], pred, block)
     assert np.all(nonquad <= bound), (block, nonquad / bound)
     step = _transfer_bound(dark_system, real, block)
     assert np.all(np.abs(a - f) <= step), (block, np.abs(a - f) / step)
@@ -389,7 +396,7 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     want = sy.totals(pred["A"])[block]
     if block == "system_drift":  # the truth channel's own drift through the computer, taken out
         want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
-    tol = _system_tolerance(dark_system, real, pred, block)
+    tol = _system_tolerance(dark_system, real, sim["A"], pred, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
     if block == "system_drift":  # E resolved in z: the residual 6e-6 of the block, E's entry 5.8e-4
         lines = [(w, u) for w, u in real.motion().lines() if w > 0]
@@ -406,7 +413,7 @@ def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
     real, sim, pred = dark_runs
     got = sim["N1"].as_dict()[block]
     want = sy.totals(pred["N1"])[block]
-    tol = _system_tolerance(dark_system, real, pred, block)
+    tol = _system_tolerance(dark_system, real, sim["A"], pred, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 

@@ -288,7 +288,9 @@ def test_random_drift_angle_random_walk(sdg1):
         ratio, dof = _spectral_ratio(y, g, loop, s, rate)
         lo, hi = (float(stats.chi2.ppf(p, dof) / dof) for p in q)
         assert lo < ratio < hi, (key, ratio, dof, lo, hi)
-        assert (round(dof), round(lo, 3), round(hi, 3)) == (878, 0.850, 1.165)  # as docs/lab.md quotes
+        # as docs/lab.md quotes (seed 5; a density x sqrt 2 or x 1/sqrt 2 scales the ratio exactly so)
+        assert (round(dof), round(lo, 3), round(hi, 3)) == (878, 0.850, 1.165)
+        assert round(ratio, 3) == {"torquer_psd_n2_m2_per_hz": 0.992, "rotor_torque_psd_n2_m2_per_hz": 1.005}[key]
         coefs, _ = noise.analyse(g, loop, station, [y], True)
         checked = [c for c in coefs if c.tolerance is not None]  # N_x, N_y; the IEEE 952 rows: measured
         assert [c.symbol for c in checked] == ["N_x", "N_y"]

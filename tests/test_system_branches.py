@@ -7,18 +7,23 @@ sepp.predict_system_errors, compared entry by entry.
 Tolerances, per entry, from their sources:
 
 * system level (the strapdown computation's rectification, exact to second order in the motion):
-  four times the measured non-quadratic part |d(A) - 4 d(A/2)| of the simulated entry (a cubic
-  remainder is twice that), plus twice the time-step change |d(dt) - d(dt/2)| (a first-order
-  integrator's error at dt), plus the increment transfer's accuracy (TRANSFER_ACCURACY, 5.6e-4
-  of each line) carried through the entry's mean products (_system_tolerance). Measured: every
-  entry within 0.46 of its tolerance; the prediction with a loop gain 0.2 % off fails;
-* sensor level (the first-order closed-form error model against the multibody gyro): the first
-  two terms and a floor of 1e-3 of the block's largest entry (_tolerance)
-  (the torquer asymmetry, first order in the level, taken out of the non-quadratic part), plus 5 %
-  of the sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones
-  (gravity on the centre-of-mass offset and the compliance): the products of mechanisms the model
-  leaves out. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z), the
-  static ones to 0.09 % of their rows.
+  a priori, from the motion and the prediction alone (_system_tolerance): the remainder's bound
+  (_remainder_bound: the case angle's rms times the block's largest entry, the cubic term's
+  order, plus the static bias turned by the case's mean angle: 5.2e-4 of the drift block, 2.6e-4
+  of the specific force's) plus the increment transfer's accuracy
+  (TRANSFER_ACCURACY, 5.6e-4 of each line) carried through the entry's mean products
+  (_transfer_bound). The runs' own non-quadratic part |d(A) - 4 d(A/2)| and time-step change
+  |d(dt) - d(dt/2)| are not in it: they are asserted within those bounds
+  (test_dark_system_remainders_within_their_a_priori_bounds), so that an error in the runs fails
+  instead of widening its own tolerance. Measured: every entry within 0.34 of its tolerance (0.51
+  through the 1-sample computer); the prediction with both loops' gain 0.2 % high fails (the
+  specific force in x, 1.12 of its tolerance), and increments with a cubic term fail the
+  non-quadratic assertion;
+* sensor level (the first-order closed-form error model against the multibody gyro): 5 % of the
+  sum of the magnitudes of the motion-induced mechanism rows and 0.5 % of the static ones (gravity
+  on the centre-of-mass offset and the compliance), the products of mechanisms the model leaves
+  out, plus a floor of 1e-3 of the block's largest entry; the runs' non-quadratic part asserted
+  within the first. Measured: the motion-induced parts agree to 3.5 / 1.1 / 0.2 % (x / y / z).
 
 The system-level comparison takes out the truth channel's own drift through the computer (its
 sub-interval coning: test_the_truth_channel_through_the_computer), a closed form. The prediction
@@ -26,9 +31,9 @@ carries the compliance under gravity (a rate error linear in the motion, E, that
 the compliant gyro's indicated rate: test_compliance_under_gravity_against_a_vibrated_gyro holds
 the product's E against a vibrated gyro, test_the_system_rows_carry_the_compliance_under_gravity
 its coning and sculling in the system rows). What is left (measured: 2.1e-4 of the system drift
-block in x, 1.7e-4 of the specific force's) scales with the level as a cubic remainder plus a
-part quadratic in the level of about 1e-4 of the block that the time step does not move: the size
-of the transfer's own accuracy, which the tolerance carries. Leaving out either term would stay
+block in x, 1.7e-4 of the specific force's; at half the level 2.0e-4 and 2.0e-4 of their
+quarter) is mostly quadratic in the level and not moved by the time step: the size of the
+transfer's own accuracy, which the tolerance carries. Leaving out either term would stay
 inside the entry tolerance (E's is 5.8e-4 of the drift block in z: without it the z residual is
 5.9e-4 of the block, with it 6e-6): their own tests hold them.
 """
@@ -97,16 +102,17 @@ def _scaled(real, k):
 
 @pytest.fixture(scope="module")
 def dark_runs(dark_system):
-    """0.12 s of ch46c (seed 1): simulated at full level, half level, rest and half the time step,
-    the full level's increments also through a 1-sample computer; predicted (lines) at full level,
-    at rest and with N = 1."""
+    """0.12 s of ch46c (seed 1): simulated at full level, half level and half the time step, the
+    full level's increments also through a 1-sample computer; predicted (lines) at full level, at
+    rest and with N = 1. (No run at rest: its system rows vanish, a case at rest has no coning or
+    sculling, measured 2e-17 rad/s and 0 m/s^2; its sensor rows are the static ones, which the
+    full level's comparison holds with the same tolerance.)"""
     env = environment.load_environment("ch46c")
     real = sy.realise(env, 0.12, 1, dark_system)
     dt = ModelOptions.timestep_s
     sim = {
         "A": sy.simulate_system(dark_system, real, progress=False),
         "half": sy.simulate_system(dark_system, _scaled(real, 0.5), progress=False),
-        "rest": sy.simulate_system(dark_system, _scaled(real, 0.0), progress=False),
         "fine": sy.simulate_system(dark_system, real, timestep_s=dt / 2, progress=False),
     }
     sim["N1"] = _through_computer(sim["A"], _one_sample(dark_system).computer)
@@ -122,41 +128,77 @@ def dark_runs(dark_system):
     return real, sim, pred
 
 
-def _tolerance(sim, block, linear=0.0):
-    """4 |non-quadratic part| + 2 |time-step change| + 1e-3 of the block's largest entry; `linear`,
-    a row first order in the level (the torquer asymmetry, <|M|>), is taken out of the first."""
-    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
-    nonquad = np.abs((a - z - linear) - 4 * (h - z - np.multiply(0.5, linear)))
-    return 4 * nonquad + 2 * np.abs(a - f) + 1e-3 * np.max(np.abs(a))
-
-
 # the increment transfer's accuracy, 1 to 100 Hz at 2e-5 s, as a fraction of the transfer: 1.3e-4
 # in gain and 0.019 deg (3.3e-4 rad) in phase (benchmarks/loop_transfer.py), 1e-4 across the axes
 # (test_closed_loop's bound)
 TRANSFER_ACCURACY = 1.3e-4 + 3.3e-4 + 1e-4
 
 
-def _system_tolerance(sim, system, real, block):
-    """The system rows' tolerance, per entry, from its sources: the cubic remainder and the time
-    step as in _tolerance (4 |non-quadratic part| + 2 |time-step change|), and the transfer's own
-    accuracy e: a relative error e of each indicated line moves a mean product (1/2) X_i X_j^* by
-    at most (e/2) (|X_i| |X_j| + |X_j| |X_i|), so a coning entry by e sum |X_i| |X_j| / w and a
-    sculling entry by (e/2) sum (|X_i| |f_j| + |X_j| |f_i|) / w (sums over the lines)."""
-    a, h, z, f = (sim[k].as_dict()[block] for k in ("A", "half", "rest", "fine"))
-    remainder = 4 * np.abs((a - z) - 4 * (h - z)) + 2 * np.abs(a - f)
+def _motion_lines(real):
     lines = [(w, u) for w, u in real.motion().lines() if w > 0]
-    w, u = np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+    return np.array([w for w, _ in lines]), np.array([u for _, u in lines])
+
+
+def _transfer_bound(system, real, block):
+    """The transfer's own accuracy e carried through the block's mean products: a relative error e
+    of each indicated line moves a mean product (1/2) X_i X_j^* by at most (e/2) (|X_i| |X_j| +
+    |X_j| |X_i|), so a coning entry by e sum |X_i| |X_j| / w and a sculling entry by
+    (e/2) sum (|X_i| |f_j| + |X_j| |f_i|) / w (sums over the lines). A priori: from the motion and
+    the prediction's transfers; the time step's share of e bounds the change from dt to dt/2."""
+    w, u = _motion_lines(real)
     x = np.abs(np.einsum("lij,lj->li", sum(sepp.vehicle_transfers(system, w).values()), u))
     other = x if block == "system_drift" else np.abs(u[:, 3:])
     scale = 1.0 if block == "system_drift" else 0.5
     pairs = [scale * np.sum((x[:, i] * other[:, j] + x[:, j] * other[:, i]) / w) for i, j, _ in sepp.CYCLIC]
     if block == "system_drift":
         pairs = [0.5 * p for p in pairs]  # x_i x_j counted twice above
-    return remainder + TRANSFER_ACCURACY * np.array(pairs)
+    return TRANSFER_ACCURACY * np.array(pairs)
+
+
+def _remainder_bound(run, pred, block):
+    """An a-priori bound on what the second-order prediction leaves out of the block, from the
+    motion and the prediction alone: the run's true increments (the platform's motion, which the
+    gyros do not move) and the predicted rows; nothing the gyros' simulation gives.
+
+    The system rows are the quadratic term of an expansion in the motion. The next term is cubic:
+    each quadratic product with one more factor of the motion in angle form (the rotation
+    vector's next term phi x (phi x w) / 12 in the computer's kinematics; the rates and gravity
+    turned by the case angle in the gyro), of the order of the case angle's rms theta about its
+    mean (the realised angle, the sum of the true increments from the record's start: 2.6e-4 rad
+    here) times the block's largest entry. The drift block also carries a term first order in
+    the motion: the static bias b (the prediction at rest: gravity on the centre-of-mass offset,
+    the compliance) turned by the case's mean angle <theta> over the record (2.1e-4 rad):
+    |<theta>| |b|, 2.6e-4 of the block (the cross product <theta> x b reads (-0.56, -0.38, -1.8) x
+    1e-4 of it). Both
+    are odd in the level: a remainder L A + c A^3 has the non-quadratic part d(A) - 4 d(A/2) =
+    -L + c / 2, within the bound where |L| + |c| is. Measured (the assertions of
+    test_dark_system_remainders_within_their_a_priori_bounds): the non-quadratic part 0.03 / 0.12 /
+    0.54 of the bound (drift x / y / z), 0.10 / 0.02 / 0.36 (specific force); a run at -A (not
+    kept) splits it: c = (-1.1, 0.55, 1.2) x 1e-4 of the drift block (0.45 theta at most), L =
+    (-0.36, -0.34, -2.2) x 1e-4 (of the bias term's size and sign), |L| + |c| 0.27 / 0.17 / 0.66
+    of the bound; specific force 0.31 / 0.33 / 0.66.
+    """
+    angle = np.cumsum(run.increments["true_rad"], axis=0)
+    mean = angle.mean(axis=0)
+    theta_rms = math.sqrt(float(np.mean(np.sum((angle - mean) ** 2, axis=1))))
+    bound = theta_rms * np.max(np.abs(sy.totals(pred["A"])[block]))
+    if block == "system_drift":
+        bias = sy.totals(pred["rest"])["sensor_drift"]
+        bound += float(np.linalg.norm(mean)) * float(np.linalg.norm(bias))
+    return bound
+
+
+def _system_tolerance(system, real, run, pred, block):
+    """The system rows' tolerance, per entry, a priori: the remainder's bound (_remainder_bound)
+    plus the transfer's accuracy (_transfer_bound). Nothing in it is measured from the runs it
+    judges: the runs' own non-quadratic part and time-step change are asserted within those
+    bounds (test_dark_system_remainders_within_their_a_priori_bounds), so that a simulation
+    error fails instead of widening the tolerance."""
+    return _remainder_bound(run, pred, block) + _transfer_bound(system, real, block)
 
 
 def test_dark_system_runs_clean(dark_runs, dark_system):
-    real, sim, _ = dark_runs
+    real, sim, pred = dark_runs
     assert all(not r.faults for r in sim.values())
     # one settle for both gyros, the longer of their loops' (so that the slower loop has settled):
     # here they differ, and the steps run are both gyros' settle + period at that settle
@@ -168,8 +210,25 @@ def test_dark_system_runs_clean(dark_runs, dark_system):
     assert sim["A"].steps == 2 * int(round((max(settles) + real.period_s) / dt)), (sim["A"].steps, settles)
     # the system level resolves its rows: each block far above its tolerance
     for block in ("system_drift", "system_accel"):
-        tol = _system_tolerance(sim, dark_system, real, block)
+        tol = _system_tolerance(dark_system, real, sim["A"], pred, block)
         assert np.max(np.abs(sim["A"].as_dict()[block])) > 300 * np.max(tol), (block, tol)
+
+
+@pytest.mark.parametrize("block", ["system_drift", "system_accel"])
+def test_dark_system_remainders_within_their_a_priori_bounds(dark_system, dark_runs, block):
+    """The runs' own non-quadratic part |d(A) - 4 d(A/2)| (the rest run's entry taken out) within
+    the remainder's bound, and their time-step change |d(dt) - d(dt/2)| within the transfer's
+    accuracy (a first-order integrator's error at dt is twice its change to dt/2, and the transfer's
+    accuracy at dt bounds the error): measured 0.01 / 0.08 / 0.06 of it (drift), 0.03 / 0.07 / 0.02
+    (specific force; x / y / z). A simulation error that is not quadratic in the level, or that moves with the
+    time step, fails here instead of widening the entry tolerance."""
+    real, sim, pred = dark_runs
+    a, h, f = (sim[k].as_dict()[block] for k in ("A", "half", "fine"))
+    nonquad = np.abs(a - 4 * h)  # the rows at rest vanish
+    bound = _remainder_bound(sim["A"], pred, block)
+    assert np.all(nonquad <= bound), (block, nonquad / bound)
+    step = _transfer_bound(dark_system, real, block)
+    assert np.all(np.abs(a - f) <= step), (block, np.abs(a - f) / step)
 
 
 def _case_lines(run, real):
@@ -337,7 +396,7 @@ def test_dark_system_level_entry_by_entry(dark_system, dark_runs, block):
     want = sy.totals(pred["A"])[block]
     if block == "system_drift":  # the truth channel's own drift through the computer, taken out
         want = want - _truth_channel_error(dark_system, *_case_lines(sim["A"], real))
-    tol = _system_tolerance(sim, dark_system, real, block)
+    tol = _system_tolerance(dark_system, real, sim["A"], pred, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
     if block == "system_drift":  # E resolved in z: the residual 6e-6 of the block, E's entry 5.8e-4
         lines = [(w, u) for w, u in real.motion().lines() if w > 0]
@@ -354,19 +413,26 @@ def test_dark_system_with_a_one_sample_computer(dark_system, dark_runs, block):
     real, sim, pred = dark_runs
     got = sim["N1"].as_dict()[block]
     want = sy.totals(pred["N1"])[block]
-    tol = _system_tolerance(sim, dark_system, real, block)
+    tol = _system_tolerance(dark_system, real, sim["A"], pred, block)
     assert np.all(np.abs(got - want) <= tol), (block, got, want, tol)
 
 
 def test_dark_sensor_level_entry_by_entry(dark_runs):
+    """The sensor rows against the error model, a priori: 5 % of the motion-induced rows' magnitudes
+    and 0.5 % of the static ones, plus 1e-3 of the block's largest entry (measured 0.14 / 0.03 /
+    0.006 of it, x / y / z). The products the model leaves out (5 % of the motion rows) bound the
+    runs' non-quadratic part too, the static rows (the prediction at rest) and the torquer
+    asymmetry (first order in the level, <|M|>) taken out: measured 0.03 / 0.01 / 0.001 of it."""
     _, sim, pred = dark_runs
     rows_a, rows_0 = pred["A"].sensor_drift_rad_s, pred["rest"].sensor_drift_rad_s
-    model = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a) + 0.005 * sum(np.abs(v) for v in rows_0.values())
-    tol = _tolerance(sim, "sensor_drift", linear=rows_a["torquer_asymmetry"]) + model
-    for level in ("A", "rest"):
-        got = sim[level].as_dict()["sensor_drift"]
-        want = sy.totals(pred[level])["sensor_drift"]
-        assert np.all(np.abs(got - want) <= tol), (level, got, want, tol)
+    motion = 0.05 * sum(np.abs(rows_a[k] - rows_0[k]) for k in rows_a)
+    a, h = (sim[k].as_dict()["sensor_drift"] for k in ("A", "half"))
+    tol = motion + 0.005 * sum(np.abs(v) for v in rows_0.values()) + 1e-3 * np.max(np.abs(a))
+    want = sy.totals(pred["A"])["sensor_drift"]
+    assert np.all(np.abs(a - want) <= tol), (a, want, tol)
+    z, lin = sy.totals(pred["rest"])["sensor_drift"], rows_a["torquer_asymmetry"]
+    nonquad = np.abs((a - z - lin) - 4 * (h - z - 0.5 * lin))
+    assert np.all(nonquad <= motion), (nonquad, motion)
     # the static mass-unbalance bias (gravity in each case's axes) is resolved
     assert np.all(np.abs(rows_0["mass_unbalance"][:2]) > 5 * tol[:2])
 

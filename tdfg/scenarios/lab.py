@@ -35,8 +35,9 @@ def run(
     g = gyro_mod.load_gyro(gyro_spec)
     loop = loop_mod.loop_preset("25hz", g)
     station = st.Station(window_s=0.02 if quick else 0.1)
-    # quick: the short multi-position set alone (a smoke run of the lab's machinery)
-    which = ["multiposition"] if quick else None
+    # quick: the rate-table step alone (a smoke run of the lab's machinery: 1.2 s of CPU against
+    # 7.7 s for the short multi-position set, which tests/test_lab.py runs in full)
+    which = ["step"] if quick else None
     for ext in ("md", "json", "csv"):
         files.check_writable(out / f"sheet.{ext}")
     res = suite.run(g, loop, station, which, quick=quick, runner=runner or runner_mod.Runner(jobs=1, progress=progress))

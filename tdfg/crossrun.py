@@ -258,10 +258,16 @@ def _simulate(st: Setup, duration_s: float):
             spectrum=env_mod.Spectrum.tabulate(st.density, st.grid_rad_s),
             spin_rate_rad_s=st.spin_rate_rad_s,
             gravity_m_s2=grav,
+            compliance_model=st.options.compliance_model,
         )
     else:
         terms = errormodel.error_terms(
-            st.gyro, st.loop, st.motion, spin_rate_rad_s=st.spin_rate_rad_s, gravity_m_s2=grav
+            st.gyro,
+            st.loop,
+            st.motion,
+            spin_rate_rad_s=st.spin_rate_rad_s,
+            gravity_m_s2=grav,
+            compliance_model=st.options.compliance_model,  # the simulated rotor's, sprung or quasi-static
         )
     return sim, terms
 

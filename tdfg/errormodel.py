@@ -28,6 +28,7 @@ from tdfg import loop as loop_mod
 from tdfg import means, theory
 from tdfg import model as model_mod
 from tdfg import motion as mo
+from tdfg.compliancedyn import DisplacementRows, spin_averaged
 from tdfg.environment.spectrum import Spectrum, checked_spectrum
 from tdfg.errors import TdfgValueError
 from tdfg.gyro import Gyro
@@ -179,17 +180,6 @@ def _drift(ex: float, ey: float, hc: float) -> np.ndarray:
     return np.array([-ey / hc, ex / hc])
 
 
-def spin_averaged(k_rotor: np.ndarray) -> np.ndarray:
-    """Case-frame compliance seen by the spinning rotor: the mean of R K R^T over a turn (exact
-    with 8 equally spaced angles for a quadratic form)."""
-    out = np.zeros((3, 3))
-    for a in np.arange(8) * math.pi / 4:
-        c, s = math.cos(a), math.sin(a)
-        rz = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-        out += rz @ k_rotor @ rz.T
-    return out / 8
-
-
 class Context:
     """What every mechanism reads: the signals of one gyro and loop, the motion's components (and
     random part), and the mean products over them."""
@@ -202,8 +192,10 @@ class Context:
         spectrum: Spectrum | None,
         spin_rate_rad_s: float | None,
         gravity_m_s2,
+        compliance_model: str = "sprung",
     ) -> None:
         self.gyro, self.loop = gyro, loop
+        self.compliance_model = compliance_model  # tdfg.model.COMPLIANCE_MODELS: what the rotor's K is
         self.sg = sg = Signals(gyro, loop, spin_rate_rad_s)
         self.comps = components(motion if motion is not None else mo.Motion(), gravity_m_s2)
         self.spectrum = spectrum  # the random part, with its line parts
@@ -419,23 +411,23 @@ def mass_unbalance(c: Context) -> Term:
 
 @mechanism
 def compliance(c: Context) -> Term:
-    """The report's 4.2-5 ... 4.2-9, B-2: e = m^2 f x (K f), K spin-averaged into case axes."""
+    """The report's 4.2-5 ... 4.2-9, B-2: e = m^2 <f x (K f)>, K spin-averaged into case axes; for the
+    sprung rotor (compliance_model "sprung") K is its dynamic compliance K_d(w) at each frequency of
+    f (tdfg.compliancedyn, docs/error_model.md E-C1), for "quasi_static" the spin average."""
     kmat = c.gyro.rotor.compliance_matrix()
     if kmat is None:
         full = approx = np.zeros(2)
     else:
         kc, m2, f_ = spin_averaged(kmat), c.m * c.m, c.f
-
-        def kf(j):
-            return lambda w: sum(kc[j, q] * c.sg.force(q, w) for q in range(3))
-
+        kf = DisplacementRows(kmat, c.m, c.sg.n, c.compliance_model == "sprung").row
         full = _drift(
             m2 * (c.mean(f_(1), kf(2)) - c.mean(f_(2), kf(1))), m2 * (c.mean(f_(2), kf(0)) - c.mean(f_(0), kf(2))), c.hc
         )
         approx = _drift(
             m2 * (kc[2, 2] - kc[1, 1]) * c.mean(f_(1), f_(2)), m2 * (kc[0, 0] - kc[2, 2]) * c.mean(f_(2), f_(0)), c.hc
         )
-    return Term("compliance", full, approx, "full 3x3 (spin-averaged); approx: diagonal (4.2-9)")
+    note = "K_d(w) of the sprung rotor (E-C1)" if c.compliance_model == "sprung" else "quasi-static K"
+    return Term("compliance", full, approx, f"full 3x3 {note}; approx: diagonal, spin-averaged (4.2-9)")
 
 
 @mechanism
@@ -546,6 +538,7 @@ def error_terms(
     spin_rate_rad_s: float | None = None,
     gravity_m_s2=(0.0, 0.0, -9.81),
     only: tuple[str, ...] | None = None,
+    compliance_model: str = "sprung",
 ) -> dict[str, Term]:
     """Every mechanism's rectified drift, case x and y (the report's Table 4.4-1).
 
@@ -568,6 +561,10 @@ def error_terms(
         gravity in case axes, m/s^2.
     only : tuple of str or None, optional
         mechanism names to evaluate (default all of MECHANISMS, in their order).
+    compliance_model : {"sprung", "quasi_static"}, optional
+        the rotor compliance's model (tdfg.model.COMPLIANCE_MODELS, as ModelOptions): "sprung" (the
+        default, the physical rotor) with the suspension's dynamics, K_d(w) (docs/error_model.md,
+        E-C1); "quasi_static" the report's K f, the spin average at every frequency.
 
     Returns
     -------
@@ -578,7 +575,8 @@ def error_terms(
     ------
     ErrorModelError
         for a spin rate that is not a positive finite number, gravity that is not 3 finite
-        numbers, an unknown mechanism, or a spectrum that is not a Spectrum or not Hermitian
+        numbers, an unknown mechanism or compliance model, a specific force at a mode of the sprung
+        rotor's suspension, or a spectrum that is not a Spectrum or not Hermitian
         positive semidefinite, its line parts alike (Spectrum.check), or a gyro, loop or
         motion of another type (naming the argument).
     MotionError
@@ -612,7 +610,9 @@ def error_terms(
         raise ErrorModelError(f"only: unknown mechanism(s) {unknown}; known: {', '.join(MECHANISMS)}")
     if spectrum is not None:  # Hermitian positive semidefinite: a variance is never negative
         checked_spectrum(spectrum, "spectrum", ErrorModelError)
-    ctx = Context(gyro, loop, motion, spectrum, spin_rate_rad_s, gravity_m_s2)
+    if compliance_model not in model_mod.COMPLIANCE_MODELS:
+        raise ErrorModelError(f"compliance_model: {compliance_model!r} unknown (known: {model_mod.COMPLIANCE_MODELS})")
+    ctx = Context(gyro, loop, motion, spectrum, spin_rate_rad_s, gravity_m_s2, compliance_model)
     return {n: MECHANISMS[n](ctx) for n in names}
 
 

@@ -145,7 +145,14 @@ def multibody_check(
         measured = rd.indicated_rate_rad_s - rd.true_rate_rad_s[:2]
         fast = fast_drift(gyro, loop, pop, i, rd.true_rate_rad_s, rd.specific_force_m_s2)
         grav = tuple(-p.specific_force_case(station))
-        terms = errormodel.error_terms(g, lp, st.held(station, p), gravity_m_s2=grav, only=analysis.MECHANISMS)
+        terms = errormodel.error_terms(
+            g,
+            lp,
+            st.held(station, p),
+            gravity_m_s2=grav,
+            only=analysis.MECHANISMS,
+            compliance_model=station.compliance_model,
+        )
         full = sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
         left_out = sum((np.abs(t.drift_rad_s) for n, t in terms.items() if n not in FAST), start=np.zeros(2))
         allowed = 3 * rd.std_error_rad_s + left_out

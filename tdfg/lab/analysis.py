@@ -17,11 +17,18 @@ MECHANISMS = tuple(n for n in errormodel.MECHANISMS if n != "loop_lag")
 
 
 def predicted_drift(
-    gyro: Gyro, loop: LoopDesign, motion: mo.Motion, gravity_case_m_s2: tuple[float, float, float]
+    gyro: Gyro,
+    loop: LoopDesign,
+    motion: mo.Motion,
+    gravity_case_m_s2: tuple[float, float, float],
+    compliance_model: str = "sprung",
 ) -> np.ndarray:
     """The error model's total drift (2,) about case x and y, rad/s, under `motion` (case axes) with
-    gravity_case_m_s2 (case axes): errormodel.error_terms, every mechanism of MECHANISMS summed."""
-    terms = errormodel.error_terms(gyro, loop, motion, gravity_m_s2=gravity_case_m_s2, only=MECHANISMS)
+    gravity_case_m_s2 (case axes): errormodel.error_terms, every mechanism of MECHANISMS summed, the
+    compliance as the station simulates it (Station.compliance_model)."""
+    terms = errormodel.error_terms(
+        gyro, loop, motion, gravity_m_s2=gravity_case_m_s2, only=MECHANISMS, compliance_model=compliance_model
+    )
     return sum((t.drift_rad_s for t in terms.values()), start=np.zeros(2))
 
 

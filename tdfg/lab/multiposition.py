@@ -159,7 +159,8 @@ class MultiPositionResult:
 
 def predicted_drift(gyro: Gyro, loop: LoopDesign, station: st.Station, pos: st.Position) -> np.ndarray:
     """(2,) the error model's total drift in `pos` (every mechanism but the loop's lag), rad/s."""
-    return analysis.predicted_drift(gyro, loop, st.held(station, pos), tuple(-pos.specific_force_case(station)))
+    grav = tuple(-pos.specific_force_case(station))
+    return analysis.predicted_drift(gyro, loop, st.held(station, pos), grav, station.compliance_model)
 
 
 def explicit(gyro: Gyro, station: st.Station) -> dict[str, float]:

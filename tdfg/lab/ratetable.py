@@ -110,7 +110,7 @@ def _drift(gyro: Gyro, loop: LoopDesign, station: st.Station, rate: np.ndarray, 
     scale over 0.1 s), so that its products with the table rate (the cross coupling H W_z theta)
     take their value at the window's middle, not the zero mean of a whole turn."""
     gravity = tuple(pos.rotation.T @ station.gravity_local())
-    return predicted_drift(gyro, loop, mo.ConstantRate(tuple(rate)), gravity)
+    return predicted_drift(gyro, loop, mo.ConstantRate(tuple(rate)), gravity, station.compliance_model)
 
 
 def _fit(design: np.ndarray, y: np.ndarray, se: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:

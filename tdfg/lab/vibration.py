@@ -199,7 +199,7 @@ def analyse(
         # indicated - true (the case's rate, the Earth's with it), the constant of a fit with the
         # vibration's line and second harmonic: N and 2N are no whole number of loop samples a period
         drift = r.drift_fit_rad_s
-        pred = predicted_drift(gyro, loop, m, grav)
+        pred = predicted_drift(gyro, loop, m, grav, station.compliance_model)
         # checked below N/4, where the averaged model holds (with the zero-mean vibrator an angular
         # row's drift there is the model's, about 0: the mean tilt that read as the static
         # g-sensitivity times 0.5 mrad is gone, docs/lab.md); a linear vibration that reaches the

@@ -43,10 +43,10 @@ COARSE_ALLOWANCE = {
 }
 
 
-# The rows whose tolerance lets a closed form 1.5 % off pass: compliance along y, its measured
-# remainder +0.44 % against its 1 % (the pairs' and baselines' standard errors are the difference
-# series' own, so that elsewhere 3 SE is at most 0.2 % of the total at half duration).
-LOOSE = {"compliance-vibration along y "}
+# The rows whose tolerance lets a closed form 1.5 % off pass: none (the pairs' and baselines' standard
+# errors are the difference series' own, so that 3 SE is at most 0.2 % of the total at half duration;
+# compliance along y, +0.44 % with the quasi-static K f, is -0.04 % with the sprung rotor's K_d(w)).
+LOOSE: set[str] = set()
 
 
 @pytest.fixture(scope="module")

@@ -404,8 +404,11 @@ def test_vibration_compliance_at_n_and_2n(sdg1, of_n):
     r = st.read(g, loop, station, m, round(0.02 * f) / f, st.settle_time_s(g, loop))
     only = tuple(x for x in errormodel.MECHANISMS if x != "loop_lag")
     pred = sum(
-        t.drift_rad_s for t in errormodel.error_terms(g, loop, m, gravity_m_s2=(0, 0, -9.80665), only=only).values()
-    )
+        t.drift_rad_s
+        for t in errormodel.error_terms(
+            g, loop, m, gravity_m_s2=(0, 0, -9.80665), only=only, compliance_model=station.compliance_model
+        ).values()
+    )  # the station's quasi-static rotor (the sprung rotor's K_d(w) is 1 % above it at N: E-C2)
     assert pred[0] > 1e-6
     assert abs(r.drift_fit_rad_s[0] - pred[0]) <= 3 * r.std_error_rad_s[0] + 5e-4 * pred[0]
     assert abs(r.drift_fit_rad_s[1]) < 1e-4 * pred[0]

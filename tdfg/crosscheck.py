@@ -316,7 +316,7 @@ CHECKS = (
         exponent=2.0,
         setup=_compliance,
         duration_s=0.25,
-        note="m^2 (K_zz - K_yy) f_y f_z",
+        note="m^2 (K_zz - K_yy) f_y f_z, with the sprung rotor's K_d(w) (docs/error_model.md, E-C2)",
     ),
     Check(
         mechanism="compliance",

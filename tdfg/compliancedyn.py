@@ -85,12 +85,17 @@ def dynamic_compliance(k_rotor: np.ndarray, mass_kg: float, spin_rate_rad_s: flo
     return out if np.ndim(w_rad_s) else out[0]
 
 
+#: Refused: a dynamic compliance this many times the static one (within some 5e-7 of a mode's
+#: frequency, where the undamped response is rounding, not physics).
+RESONANCE_LIMIT = 1e6
+
+
 class DisplacementRows:
     """Transfer rows of the rotor's displacement per unit mass, K f along case axis j = 0, 1, 2 (rows
     as tdfg.errormodel.Signals gives them: (6,) at a scalar w, (k, 6) on an array): for the sprung
     rotor K = K_d(w) (dynamic_compliance, once per frequency array), else the spin average at every
-    w. A frequency at a mode of the suspension (K_d not finite) is refused: the undamped response
-    is unbounded there."""
+    w. A frequency at a mode of the suspension (K_d not finite, or above RESONANCE_LIMIT times K) is
+    refused: the undamped response is unbounded there."""
 
     def __init__(self, k_rotor: np.ndarray, mass_kg: float, spin_rate_rad_s: float, sprung: bool = True) -> None:
         self.k_rotor, self.mass_kg, self.spin_rate_rad_s, self.sprung = k_rotor, mass_kg, spin_rate_rad_s, sprung
@@ -107,7 +112,7 @@ class DisplacementRows:
                     kd = dynamic_compliance(self.k_rotor, self.mass_kg, self.spin_rate_rad_s, w)
                 except np.linalg.LinAlgError:
                     kd = np.full((3, 3), np.nan)
-            if not np.all(np.isfinite(kd)):
+            if not np.all(np.isfinite(kd)) or np.max(np.abs(kd)) > RESONANCE_LIMIT * np.max(np.abs(self.k_rotor)):
                 raise TdfgValueError(
                     "motion: a specific force at a mode of the sprung rotor's suspension (rotor.compliance_m_per_n,"
                     " compliance_model 'sprung'): its undamped response is unbounded there"

@@ -78,5 +78,10 @@ def test_refusals(sdg1):
     motion = LinearSine("z", 1e-6, f_mode) + LinearSine("x", 1e-6, f_mode)
     with pytest.raises(TdfgValueError, match="mode of the sprung rotor"):
         errormodel.error_terms(g, loop, motion, only=("compliance",))
+    near = LinearSine("z", 1e-6, f_mode * (1 + 1e-8)) + LinearSine("x", 1e-6, f_mode * (1 + 1e-8))
+    with pytest.raises(TdfgValueError, match="mode of the sprung rotor"):
+        errormodel.error_terms(g, loop, near, only=("compliance",))
+    off = LinearSine("z", 1e-6, f_mode * 1.01) + LinearSine("x", 1e-6, f_mode * 1.01)  # 1 % off: answered
+    assert np.all(np.isfinite(errormodel.error_terms(g, loop, off, only=("compliance",))["compliance"].drift_rad_s))
     # the quasi-static model has no mode
     errormodel.error_terms(g, loop, motion, only=("compliance",), compliance_model="quasi_static")

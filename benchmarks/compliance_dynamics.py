@@ -18,10 +18,13 @@ import dataclasses
 import functools
 import math
 
+import numpy as np
+
 from tdfg import crosscheck as cc
 from tdfg import errormodel
 from tdfg import loop as loop_mod
 from tdfg import motion as mo
+from tdfg.closedloop import ClosedLoop
 from tdfg.compliancedyn import spin_averaged
 from tdfg.crossrun import Setup, difference, simulate_run
 from tdfg.gyro import Gyro, load_gyro
@@ -72,6 +75,22 @@ def row(label: str, duration_s: float, **kw) -> None:
         )
 
 
+def case_deficit(f_hz: float, model: str, duration_s: float = 0.1) -> float:
+    """-2 eps: what the driven case's own shortfall eps of the commanded acceleration amplitude (the
+    case accelerometer's line at f_hz, y and z averaged) makes of a product f_y f_z."""
+    base = load_gyro("sdg1")
+    st = setup(base, 1e-3, 1, duration_s, f_hz=f_hz, model=model)
+    res = ClosedLoop(st.gyro, st.loop, st.options).run(st.motion, duration_s, record=True, progress=False)
+    a = res.arrays()
+    keep = a["time_s"] > res.settle_s
+    t, w = a["time_s"][keep], 2 * math.pi * f_hz
+    coef, *_ = np.linalg.lstsq(
+        np.column_stack([np.ones_like(t), np.cos(w * t), np.sin(w * t)]), a["specific_force_m_s2"][keep]
+    )
+    amp = np.hypot(coef[1], coef[2])[1:] / (1e-3 * (20.0 / f_hz) ** 2 * w * w)
+    return float(-2 * (1 - np.mean(amp)))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--full", action="store_true", help="the checks' 0.25 s runs (default half)")
@@ -84,6 +103,11 @@ def main() -> None:
         row(f"y row, {f:g} Hz, quasi-static", dur, f_hz=f, model="quasi_static")
     for f in (20.0, 40.0):
         row(f"full-K row, {f:g} Hz", dur, f_hz=f, full=True)
+    for f in (20.0, 80.0):
+        for model in MODELS:
+            print(
+                f"y row, {f:g} Hz, {model}: the case's acceleration shortfall, -2 eps = {case_deficit(f, model):+.6f}"
+            )
 
 
 if __name__ == "__main__":

@@ -295,10 +295,11 @@ def _compliance_gravity_transfer(gyro, loop, w, gravity_case):
 
 def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
     """A balanced, compliant gyro vibrated along x at 20 Hz (10 m/s^2) under gravity along its spin
-    axis: the indicated rate's line against the product's E (_compliance_gravity_transfer). E is
-    quasi-static: the rotor's suspension mode w_n = (m K_xx)^-1/2 (712 Hz) lifts the vibration's
-    part by (w / w_n)^2 = 7.9e-4 (measured 8.1e-4 in x); tolerance twice that plus the loop
-    transfer's 1e-4. (Without gravity the line vanishes: measured below 1e-6 of it.)"""
+    axis: the indicated rate's line against the product's E (_compliance_gravity_transfer), which
+    carries the sprung rotor's dynamic compliance (docs/error_model.md, E-C3): measured 1.1e-4 of
+    the line (8.0e-4 with the quasi-static E, the suspension mode's (w / w_n)^2 = 7.9e-4 at 712
+    Hz); tolerance the increment transfer's measured accuracy TRANSFER_ACCURACY, which the
+    quasi-static E exceeds. (Without gravity the line vanishes: measured below 1e-6 of it.)"""
     from tdfg.motion import LinearSine
 
     g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
@@ -314,8 +315,7 @@ def test_compliance_under_gravity_against_a_vibrated_gyro(sdg1):
     basis = np.column_stack([np.ones_like(t), np.cos(w * t), -np.sin(w * t)])
     c, *_ = np.linalg.lstsq(basis, a["indicated_increment_rad"][-n:], rcond=None)
     got = (c[1] + 1j * c[2]) / ((np.exp(1j * w * t_s) - 1) / (1j * w))  # the rate's phasor
-    w_n = 1 / math.sqrt(g.rotor.mass_kg * 2e-7)
-    tol = (2 * (w / w_n) ** 2 + 1e-4) * np.max(np.abs(want))
+    tol = TRANSFER_ACCURACY * np.max(np.abs(want))
     assert np.all(np.abs(got - want) <= tol), (got, want, tol)
 
 
@@ -324,8 +324,9 @@ def test_compliance_under_gravity_turned_by_an_angular_vibration(sdg1):
     at 20 Hz about case y; the indicated rate's line with gravity less the same without (a rigid
     rotor's lines are equal to the last bit) against E's W column. Gravity turns in the rotor's
     axes, which follow the case with the loop's lag (40 deg here): with the case's angle instead
-    the line is off by 0.59 of itself. Quasi-static: tolerance twice (w / w_n)^2 of the axial mode
-    (m K_zz)^-1/2 (3.9e-3) plus 1e-4; measured 3.1e-3."""
+    the line is off by 0.59 of itself. With the sprung rotor's dynamic compliance (E-C3, E-C4)
+    measured 4.1e-4 of the line (3.1e-3 with the quasi-static E, the axial mode's (w / w_n)^2 =
+    3.9e-3); tolerance TRANSFER_ACCURACY, as above."""
     from tdfg.motion import AngularSine
 
     g = sdg1.replace(rotor={"compliance_m_per_n": (2e-7, 2e-7, 1e-6)})
@@ -343,8 +344,7 @@ def test_compliance_under_gravity_turned_by_an_angular_vibration(sdg1):
 
     got = line((0.0, 0.0, -9.81)) - line((0.0, 0.0, 0.0))
     want = _compliance_gravity_transfer(g, lp, np.array([w]), (0.0, 0.0, -9.81))[0][:, 1] * (-1j * amp)
-    w_n = 1 / math.sqrt(g.rotor.mass_kg * 1e-6)
-    tol = (2 * (w / w_n) ** 2 + 1e-4) * np.max(np.abs(want))
+    tol = TRANSFER_ACCURACY * np.max(np.abs(want))
     assert np.all(np.abs(got - want) <= tol), (got, want, tol)
 
 

@@ -116,7 +116,8 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path):
     stored = len(runner.Cache(cache))
     assert proc.returncode == -signal.SIGKILL and 1 <= stored < 4, (proc.returncode, stored)
     assert not list(cache.glob(".*.tmp"))  # no torn file left behind
-    # resumed serially (workers' results equal the serial ones: test_a_closed_loop_run_on_workers_is_bit_for_bit_the_serial_one)
+    # resumed serially: a worker's results are the serial ones bit for bit
+    # (test_a_closed_loop_run_on_workers_is_bit_for_bit_the_serial_one)
     resume = _terms_command(cache, tmp_path / "resumed", jobs=1)
     done = subprocess.run(resume, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr

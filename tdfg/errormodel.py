@@ -457,15 +457,13 @@ def detuning(c: Context) -> Term:
 
 @mechanism
 def spin_load(c: Context) -> Term:
-    """The second-order scale factor: the torquer acts about the case x and y axes, and on a rotor
-    tilted by theta part of it lies along the spin axis, -M . z_r = M_y th_x - M_x th_y with
-    z_r = (th_y, -th_x, 1). Over a turn that torque does work on the spin, which the proportional
-    spin-motor loop (gain kv = w_s C_spin, C_spin the polar inertia of everything the spin hinge
-    turns) answers with a spin-rate change dN = <M_y th_x - M_x th_y> / kv. The rotor then needs
-    H_c(N + dN) W, read with H_c(N): a scale-factor error dN/N on the input axes (drift (dN/N) W),
-    and the spring changes by -2 J N dN (K theta on the cross axis). With theta = -(H_c/kd) W the
-    scale factor is -(H_c/kd)(H_c/N) |W|^2 / kv: second order in the deflection, -|W|^2/(w_b w_s)
-    for the preset loops (docs/error_model.md, "Second-order scale factor")."""
+    """The second-order scale factor (docs/error_model.md, "Second-order scale factor", SL-1 ... SL-4).
+    SL-1: the torquer's -M has the part M_y th_x - M_x th_y along the tilted spin axis; the speed loop
+    (kv = w_s C_spin, C_spin the polar inertia the spin hinge turns) answers with dN = <that> / kv, and
+    the output errs by (dN/N) W, the spring by -2 J N dN (K theta on the cross axis). SL-3: the hinge's
+    Hooke-joint twist ripples its rate at 2N; the speed loop damps the ripple, and that torque
+    rectifies into e = r (th_y, -th_x), r = kv (C_r/C_spin)^2 N |th|^2 / (8 (1 + (w_s/2N)^2)), on the
+    mean deflection. Approx (SL-2): th = -(H_c/kd) W, -|W|^2/(w_b w_s) for the preset loops."""
     sg, th = c.sg, c.th
     kv = c.spin_gain
 
@@ -474,15 +472,17 @@ def spin_load(c: Context) -> Term:
 
     load = c.mean(tq(1), th(0)) - c.mean(tq(0), th(1))
     dn = load / kv
-    w_dc = np.real(c.dc[:2])
+    w_dc, t = np.real(c.dc[:2]), c.th_dc
     dk = -2 * c.j * sg.n * dn
-    full = (dn / sg.n) * w_dc + _drift(dk * c.th_dc[0], dk * c.th_dc[1], c.hc)
+    # SL-3: the hinge's 2N rate ripple damped by the speed loop, rectified (C_r/C_spin = C_r w_s / kv)
+    r = kv * (c.cr * sg.speed_bw / kv) ** 2 * sg.n * float(t @ t) / (8 * (1 + (sg.speed_bw / (2 * sg.n)) ** 2))
+    full = (dn / sg.n) * w_dc + _drift(dk * t[0] + r * t[1], dk * t[1] - r * t[0], c.hc)
     approx = -(c.hc / c.kd) * (c.hc / sg.n) * float(w_dc @ w_dc) / kv * w_dc
     return Term(
         "spin_load",
         full,
         approx,
-        "full: dN/N = <M_y th_x - M_x th_y>/(kv N) on the mean rate, and the spring change; approx: th = -(H_c/kd) W",
+        "full: dN/N = <M_y th_x - M_x th_y>/(kv N), the spring change, the 2N ripple (SL-3); approx: th = -(H_c/kd) W",
     )
 
 

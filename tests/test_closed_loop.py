@@ -43,26 +43,37 @@ def test_constant_rate_scale_factor(driven, rate):
 def test_second_order_scale_factor(sdg1, loop_name):
     """Under a constant rate W the torque about case y has the part M_y th_x along the tilted spin
     axis; the proportional speed loop answers with dN = M_y th_x / kv and the output errs by dN/N,
-    -|W|^2/(w_b w_s) (errormodel.spin_load): -2.5e-5 at 0.5 rad/s in the 25 Hz loop, half that in
-    the 50 Hz loop. The runs settle for twice the default: at the default the tail of the slowest
-    pole (e^-12 of it) still leaves -1.9e-7 of scale factor over 0.1 s in the 50 Hz loop, -1.5e-9
-    after twice that (-3e-9 over the 0.05 s measured here). Each rate within 10 % of the term plus
-    3e-8 (measured at every rate: +1.9 ... +2.0 % in the 25 Hz loop, +0.35 ... +0.49 % in the 50 Hz
-    loop, within 3e-12 of the figures over 0.1 s), and the W^2 coefficient within 10 %."""
+    -|W|^2/(w_b w_s); the speed loop also damps the hinge's 2N rate ripple, whose rectified torque
+    adds (1/8)(w_s/w_b)^2 of that, 2.0 % in the 25 Hz loop, 0.49 % in the 50 Hz loop
+    (errormodel.spin_load, docs/error_model.md SL-1 ... SL-4): -2.53e-5 at 0.5 rad/s in the 25 Hz
+    loop. The runs settle for twice the default (the slowest pole's tail then leaves ~1e-9). Over
+    0.05 s at 2e-5 s the simulation exceeds the closed form by +7.0 ... +7.8e-10 at every rate in both
+    loops (the time step's: +2.2e-10 at 1e-5 s) and, in the 25 Hz loop, by a part of higher order
+    (~W^4, 2.0e-9 at 0.5 rad/s at either time step, 8e-5 of the term): each rate is held to 1e-9
+    plus 1.5e-4 of the term. Without SL-3 the 25 Hz loop misses by 1.9e-8 at 0.1 rad/s, and SL-3 x 1.01
+    by 4.9e-9 more at 0.5 rad/s: both fail. The W^2 coefficient within the two rates' allowances."""
     lp = loop_mod.loop_preset(loop_name, sdg1)
     cl = ClosedLoop(sdg1, lp, output_rate_hz=1000.0)
-    sim, model = {}, {}
-    for w_ in (0.1, 0.3, 0.5):
+    # docs/error_model.md SL-4's last column: (sim - SL-2)/SL-2, SL-2 the term's approximation
+    without_sl3 = {"25hz": (0.0190, 0.0196, 0.0196), "50hz": (0.0035, 0.0048, 0.0049)}[loop_name]
+    sim, model, tol = {}, {}, {}
+    for w_, quoted in zip((0.1, 0.3, 0.5), without_sl3):
         motion = ConstantRate((w_, 0.0, 0.0))
         sim[w_] = cl.run(motion, duration_s=0.05, settle_s=2 * cl.default_settle_s).stats.scale_factor_error[0]
-        model[w_] = errormodel.error_terms(sdg1, lp, motion, only=("spin_load",))["spin_load"].drift_rad_s[0] / w_
-        assert abs(sim[w_] - model[w_]) <= 0.1 * abs(model[w_]) + 3e-8, (w_, sim[w_], model[w_])
+        term = errormodel.error_terms(sdg1, lp, motion, only=("spin_load",))["spin_load"]
+        model[w_], sl2 = term.drift_rad_s[0] / w_, term.approximation_rad_s[0] / w_
+        tol[w_] = 1e-9 + 1.5e-4 * abs(model[w_])
+        assert abs(sim[w_] - model[w_]) <= tol[w_], (w_, sim[w_], model[w_], sim[w_] - model[w_])
+        assert abs((sim[w_] - sl2) / sl2 - quoted) <= 5e-5, (w_, (sim[w_] - sl2) / sl2)
+        if loop_name == "25hz":  # the closed form without SL-3 fails here
+            assert abs(sim[w_] - sl2) > 1e-9 + 1.5e-4 * abs(sl2)
     b_sim = (sim[0.5] - sim[0.3]) / (0.5**2 - 0.3**2)
     b_model = (model[0.5] - model[0.3]) / (0.5**2 - 0.3**2)
-    assert b_sim == pytest.approx(b_model, rel=0.1)
+    assert abs(b_sim - b_model) <= (tol[0.5] + tol[0.3]) / (0.5**2 - 0.3**2)
     bw = 2 * math.pi * loop_mod.PRESET_BANDWIDTH_HZ[loop_name]
     ws = 2 * math.pi * sdg1.motor.speed_loop_bandwidth_hz
-    assert b_model == pytest.approx(-1 / (bw * ws), rel=0.03)  # (H_c/N)/C_spin = 0.981 for the SDG-1
+    # SL-2: (H_c/N)/C_spin = 0.9808 for the SDG-1; SL-3: (C_r/C_spin)(C_r N/H_c)/(8 (1 + (w_s/2N)^2)) = 0.1210
+    assert b_model == pytest.approx(-(0.9808 + 0.1210 * (ws / bw) ** 2) / (bw * ws), rel=2e-4)
 
 
 def test_spin_axis_rate_gives_no_output(driven):

@@ -133,8 +133,9 @@ def _gimbal_anisoinertia_share(scale: float) -> float:
 
 
 @functools.cache
-def _spin_load_scale_factor(loop: str, rate_rad_s: float) -> float:
-    """errormodel.spin_load's scale-factor error under a constant rate about x, SDG-1."""
+def _spin_load_scale_factor(loop: str, rate_rad_s: float, approximation: bool = False) -> float:
+    """errormodel.spin_load's scale-factor error under a constant rate about x, SDG-1 (its
+    approximation: SL-2's dN/N alone, docs/error_model.md)."""
     from tdfg import errormodel
     from tdfg import loop as loop_mod
     from tdfg.motion import ConstantRate
@@ -142,7 +143,7 @@ def _spin_load_scale_factor(loop: str, rate_rad_s: float) -> float:
     g = gyro_mod.load_gyro("sdg1")
     motion = ConstantRate((rate_rad_s, 0.0, 0.0))
     term = errormodel.error_terms(g, loop_mod.loop_preset(loop, g), motion, only=("spin_load",))["spin_load"]
-    return float(term.drift_rad_s[0]) / rate_rad_s
+    return float((term.approximation_rad_s if approximation else term.drift_rad_s)[0]) / rate_rad_s
 
 
 def _tilt_precession() -> tuple[str, str]:
@@ -186,7 +187,7 @@ FIGURES = (
     Figure(
         "docs/error_model.md",
         "against −3.975e-6 predicted",
-        lambda: f"against {_spin_load_scale_factor('25hz', 0.2) * 1e6:.3f}".replace("-", "−") + "e-6 predicted",
+        lambda: f"against {_spin_load_scale_factor('25hz', 0.2, True) * 1e6:.3f}".replace("-", "−") + "e-6 predicted",
     ),
     Figure(
         "docs/error_model.md",
@@ -472,7 +473,7 @@ def test_lab_md_closed_form_column_is_current():
         assert quoted.strip().replace("−", "-") == f"{c[i, j]:.{digits}f}", symbol
 
 
-_SPIN_LOAD_ROW = re.compile(r"^\| (25|50) Hz \| (0\.\d) \| [^|]* \| (−\d\.\d{4})e-(\d) \| [^|]* \|$")
+_SPIN_LOAD_ROW = re.compile(r"^\| (25|50) Hz \| (0\.\d) \| [^|]* \| (−\d\.\d{4})e-(\d) \| [^|]* \| [^|]* \|$")
 
 
 def test_error_model_md_spin_load_model_column_is_current():

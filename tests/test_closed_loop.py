@@ -76,6 +76,23 @@ def test_second_order_scale_factor(sdg1, loop_name):
     assert b_model == pytest.approx(-(0.9808 + 0.1210 * (ws / bw) ** 2) / (bw * ws), rel=2e-4)
 
 
+def test_second_order_scale_factor_fast_speed_loop(sdg1):
+    """SL-3 off the preset: a 40 Hz speed loop (SL-3 30 % of SL-2, its 1/(1 + (w_s/2N)^2) 4 % of
+    SL-3), the rate about y and negative, -0.5 rad/s in the 25 Hz loop, 0.05 s after twice the
+    default settling. The y axis reads +2.45e-9 above the model (3.0e-4 of the term; about x +8.0e-10,
+    either sign of the rate the same; with the 10 Hz speed loop y +3.9e-9, x +2.7e-9): held to 1e-9 plus
+    3.5e-4 of the term. Without the 1/(1 + (w_s/2N)^2) the model misses by 7.8e-8."""
+    g = sdg1.replace(motor={"speed_loop_bandwidth_hz": 40.0})
+    lp = loop_mod.loop_preset("25hz", g)
+    cl = ClosedLoop(g, lp, output_rate_hz=1000.0)
+    motion = ConstantRate((0.0, -0.5, 0.0))
+    sim = cl.run(motion, duration_s=0.05, settle_s=2 * cl.default_settle_s).stats.scale_factor_error[1]
+    term = errormodel.error_terms(g, lp, motion, only=("spin_load",))["spin_load"]
+    model, sl2 = term.drift_rad_s[1] / -0.5, term.approximation_rad_s[1] / -0.5
+    assert abs(sim - model) <= 1e-9 + 3.5e-4 * abs(model), (sim, model, sim - model)
+    assert (sim - sl2) / sl2 == pytest.approx(0.304, abs=1e-3)
+
+
 def test_spin_axis_rate_gives_no_output(driven):
     res = driven.run(ConstantRate((0.0, 0.0, 0.1)), duration_s=0.1)
     assert np.all(np.abs(res.stats.mean_indicated_rate_rad_s) < 1e-9)

@@ -9,16 +9,23 @@ SL-3's b part (the along-tilt cubic spring the model leaves out) and the gimbals
 energy's (C_g - B_g) N^2 |th|^2 th / 4 each (not derived in full, docs/error_model.md SL-4).
 
     PYTHONPATH=. python benchmarks/spin_load_ripple.py    # about 1 min on one core
+
+With --rate-table: the rate table's cubic L_x, L_y against its closed form (which carries SL-3) as
+tests/test_lab.py's fixture runs it (1 % above tune, torquer asymmetry 1e-4, 50 Hz loop, 0.02 s
+windows, 0.3 and 1.0 of full scale), with the 10 Hz and a 40 Hz speed loop (about 40 s).
 """
 
 from __future__ import annotations
 
 import math
+import sys
 
 import tdfg
 from tdfg import errormodel, model
 from tdfg import loop as loop_mod
 from tdfg.closedloop import ClosedLoop
+from tdfg.lab import ratetable as rt
+from tdfg.lab import station as st
 from tdfg.model import ModelOptions
 from tdfg.motion import ConstantRate
 
@@ -84,5 +91,22 @@ def main() -> None:
             )
 
 
+def rate_table() -> None:
+    g0 = tdfg.load_gyro("sdg1")
+    g0 = g0.replace(motor={"spin_rate_rad_s": 1.01 * g0.motor.spin_rate_rad_s})
+    print("speed loop Hz  row  measured ppm  std err ppm  closed form ppm  ratio")
+    for hz in (10.0, 40.0):
+        g = g0.replace(motor={"speed_loop_bandwidth_hz": hz})
+        loop = loop_mod.loop_preset("50hz", g, scale_factor_asymmetry=1e-4)
+        res = rt.run(g, loop, st.Station(window_s=0.02), fractions=(0.3, 1.0), progress=False)
+        for c in res.coefficients:
+            if c.symbol in ("L_x", "L_y"):
+                print(
+                    f"{hz:13.0f}  {c.symbol}  {c.value * 1e6:12.3f}  {c.std_error * 1e6:11.3f}  "
+                    f"{c.predicted * 1e6:15.3f}  {c.value / c.predicted:.4f}",
+                    flush=True,
+                )
+
+
 if __name__ == "__main__":
-    main()
+    rate_table() if "--rate-table" in sys.argv[1:] else main()

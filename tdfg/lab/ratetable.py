@@ -134,15 +134,13 @@ def _cross_design(w: np.ndarray) -> np.ndarray:
 #: the table, the mass unbalance's, read 1 + 3e-5 of its closed form on docs/lab_gyros/lab_a.toml,
 #: within its standard error of 2e-3; it was 1e-3).
 RELATIVE_TOLERANCE = 1e-4
-#: The cubic nonlinearity's closed form (the spin load, tdfg.errormodel.spin_load) leaves a
-#: remainder proportional to the speed loop's gain kv, second order in the rate: settled, -0.116 to
-#: -0.120 ppm per Hz of speed loop at full scale in the 25 Hz loop (5 ... 40 Hz), -0.058 in the 50 Hz
-#: loop, about -74 s^-1 kv theta^2 / kd: the spin motor (a velocity actuator) damps the hinge's 2N
-#: rate ripple 0.974 N theta^2 / 2 under the tilt, and that torque, tipped by the tilt, rectifies;
-#: its coefficient is not derived (docs/lab.md, "Rate table"). Its share grows
-#: as kv^2, so it is checked where it was measured, at the SDG-1's 10 Hz speed loop, within this
-#: share of the closed form (measured 1.9 % in the 25 Hz loop, 0.5 % in the 50 Hz one); at another
-#: bandwidth the closed form is shown, not checked.
+#: The cubic nonlinearity's closed form is the spin load's (tdfg.errormodel.spin_load), which now
+#: carries the speed loop's damping of the hinge's 2N rate ripple (docs/error_model.md SL-3, a share
+#: growing as kv^2: 0.5 % of the cubic in the 50 Hz loop at the SDG-1's 10 Hz speed loop, 7.6 % at a
+#: 40 Hz one). Before it did, the rate table read 1.0049 and 1.0038 of the cubic at 10 Hz,
+#: so the row was checked only there, within this share; with SL-3 it reads 0.9999 and 0.9989
+#: (standard error 1.5 %; 1.0039 and 0.9955 at 40 Hz, 6 %; benchmarks/spin_load_ripple.py
+#: --rate-table). The restriction and the share are kept as they were.
 NONLINEARITY_REMAINDER = 0.022
 #: The speed-loop bandwidth at which the remainder above is bounded, Hz (within 1 %).
 NONLINEARITY_CHECKED_SPEED_LOOP_HZ = 10.0

@@ -247,11 +247,11 @@ def _axis_coefficients(
         float(e[3] * full * full),
         float(cp[3] * full * full),
         float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9) if bounded else None,
-        "closed form: the spin load alone; its remainder depends on the speed loop's bandwidth "
+        "closed form: the spin load alone, its hinge ripple included; checked at the speed loop's 10 Hz "
         + (
-            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it at 10 Hz, docs/lab.md)"
+            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it, docs/lab.md)"
             if bounded
-            else "and is bounded only at 10 Hz: shown, not checked (docs/lab.md)"
+            else "only: shown, not checked here (docs/lab.md)"
         ),
     )
     return [

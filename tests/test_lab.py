@@ -161,7 +161,7 @@ def test_rate_table_asymmetry_and_misalignment(table):
         assert c.ratio() == pytest.approx(1.0, abs=0.02) and c.agrees(), (c.symbol, c.value, c.predicted)
     assert mx.value * my.value < 0
     assert abs(_coef(res, "M_xz").value) < 1e-3 * abs(mx.value)
-    for sym in ("L_x", "L_y"):  # the spin load's cubic, 10 Hz speed loop: 1.0049, 1.0038 (se 1.5 %)
+    for sym in ("L_x", "L_y"):  # the spin load's cubic with SL-3: 0.9999, 0.9989 (se 1.5 %; 1.0049, 1.0038 without)
         c = _coef(res, sym)
         assert c.tolerance is not None and c.agrees(), (sym, c.value, c.predicted)
     bad = [c.symbol for c in res.coefficients if c.agrees() is False]

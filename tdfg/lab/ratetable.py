@@ -134,16 +134,17 @@ def _cross_design(w: np.ndarray) -> np.ndarray:
 #: the table, the mass unbalance's, read 1 + 3e-5 of its closed form on docs/lab_gyros/lab_a.toml,
 #: within its standard error of 2e-3; it was 1e-3).
 RELATIVE_TOLERANCE = 1e-4
-#: The cubic nonlinearity's closed form is the spin load's (tdfg.errormodel.spin_load), which now
+#: The cubic nonlinearity's closed form is the spin load's (tdfg.errormodel.spin_load), which
 #: carries the speed loop's damping of the hinge's 2N rate ripple (docs/error_model.md SL-3, a share
 #: growing as kv^2: 0.5 % of the cubic in the 50 Hz loop at the SDG-1's 10 Hz speed loop, 7.6 % at a
-#: 40 Hz one). Before it did, the rate table read 1.0049 and 1.0038 of the cubic at 10 Hz,
-#: so the row was checked only there, within this share; with SL-3 it reads 0.9999 and 0.9989
-#: (standard error 1.5 %; 1.0039 and 0.9955 at 40 Hz, 6 %; benchmarks/spin_load_ripple.py
-#: --rate-table). The restriction and the share are kept as they were.
-NONLINEARITY_REMAINDER = 0.022
-#: The speed-loop bandwidth at which the remainder above is bounded, Hz (within 1 %).
-NONLINEARITY_CHECKED_SPEED_LOOP_HZ = 10.0
+#: 40 Hz one). Beyond three standard errors, the relative agreement asked of it at any speed loop:
+#: what the closed form leaves of single-rate runs, -0.8 ... -1.1e-4 of the term at 0.5 rad/s in
+#: the 25 Hz loop with 5 to 40 Hz speed loops and growing as the squared deflection (SL-4), 2.7e-4 at
+#: the table's full-scale deflection, about four times over. With SL-3 the rate table reads 0.9999
+#: and 0.9989 of the cubic at 10 Hz (standard error 1.5 %), 1.0039 and 0.9955 at 40 Hz (6 %;
+#: benchmarks/spin_load_ripple.py --rate-table); before SL-3 it read 1.0049 and 1.0038 at 10 Hz and
+#: the row was checked there alone, within 2.2 %.
+NONLINEARITY_REMAINDER = 1e-3
 #: Beyond three standard errors, the cross-axis slope's allowance, rad. The tuned preset's slope
 #: read -4.2e-7 rad (-0.086 arcsec) while the runs settled for the loop's time constants only; with
 #: the speed loop settled too (settle_s) it reads +0.0018 +- 0.025 arcsec against zero at tune
@@ -189,7 +190,7 @@ def analyse(
     coefs: list[Coefficient] = []
     for a, axis in enumerate("xy"):
         sl = slice(a * n, (a + 1) * n)
-        coefs += _axis_coefficients(gyro, axis, known[sl, a], ind[sl, a], se[sl, a], pred[sl, a], full)
+        coefs += _axis_coefficients(axis, known[sl, a], ind[sl, a], se[sl, a], pred[sl, a], full)
     # cross-axis: output b against the rate about axis a (a = x, y, z)
     for a, axis in enumerate("xyz"):
         sl = slice(a * n, (a + 1) * n)
@@ -232,12 +233,11 @@ def _coef(quantity, symbol, kind, value, err, p, tol, note="") -> Coefficient:
 
 
 def _axis_coefficients(
-    gyro: Gyro, axis: str, w: np.ndarray, y: np.ndarray, se: np.ndarray, y_pred: np.ndarray, full: float
+    axis: str, w: np.ndarray, y: np.ndarray, se: np.ndarray, y_pred: np.ndarray, full: float
 ) -> list[Coefficient]:
     """Scale-factor error, asymmetry, nonlinearity at full scale and bias of one input axis."""
     c, e = _fit(_axis_design(w), y, se)
     cp, _ = _fit(_axis_design(w), y_pred, None)
-    bounded = abs(gyro.motor.speed_loop_bandwidth_hz / NONLINEARITY_CHECKED_SPEED_LOOP_HZ - 1.0) <= 0.01
     nonlinearity = Coefficient(
         TEST,
         f"scale-factor nonlinearity at full scale ({full:.3g} rad/s), {axis} axis",
@@ -246,13 +246,9 @@ def _axis_coefficients(
         float(c[3] * full * full),
         float(e[3] * full * full),
         float(cp[3] * full * full),
-        float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9) if bounded else None,
-        "closed form: the spin load alone, its hinge ripple included; checked at the speed loop's 10 Hz "
-        + (
-            f"(tolerance {NONLINEARITY_REMAINDER:.1%} of it, docs/lab.md)"
-            if bounded
-            else "only: shown, not checked here (docs/lab.md)"
-        ),
+        float(3 * e[3] * full * full + NONLINEARITY_REMAINDER * abs(cp[3]) * full * full + 1e-9),
+        f"closed form: the spin load alone, its hinge ripple included (tolerance 3 sigma + {NONLINEARITY_REMAINDER:.1%}"
+        " of it, docs/lab.md)",
     )
     return [
         _coef(

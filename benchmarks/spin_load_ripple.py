@@ -12,7 +12,8 @@ energy's (C_g - B_g) N^2 |th|^2 th / 4 each (not derived in full, docs/error_mod
 
 With --rate-table: the rate table's cubic L_x, L_y against its closed form (which carries SL-3) as
 tests/test_lab.py's fixture runs it (1 % above tune, torquer asymmetry 1e-4, 50 Hz loop, 0.02 s
-windows, 0.3 and 1.0 of full scale), with the 10 Hz and a 40 Hz speed loop (about 40 s).
+windows, 0.3 and 1.0 of full scale), with 5, 10, 20 and 40 Hz speed loops (about 90 s), and the
+lab's verdict on each row (3 sigma + 0.1 % of the closed form at every bandwidth).
 """
 
 from __future__ import annotations
@@ -94,8 +95,8 @@ def main() -> None:
 def rate_table() -> None:
     g0 = tdfg.load_gyro("sdg1")
     g0 = g0.replace(motor={"spin_rate_rad_s": 1.01 * g0.motor.spin_rate_rad_s})
-    print("speed loop Hz  row  measured ppm  std err ppm  closed form ppm  ratio")
-    for hz in (10.0, 40.0):
+    print("speed loop Hz  row  measured ppm  std err ppm  closed form ppm  ratio   agrees")
+    for hz in (5.0, 10.0, 20.0, 40.0):
         g = g0.replace(motor={"speed_loop_bandwidth_hz": hz})
         loop = loop_mod.loop_preset("50hz", g, scale_factor_asymmetry=1e-4)
         res = rt.run(g, loop, st.Station(window_s=0.02), fractions=(0.3, 1.0), progress=False)
@@ -103,7 +104,7 @@ def rate_table() -> None:
             if c.symbol in ("L_x", "L_y"):
                 print(
                     f"{hz:13.0f}  {c.symbol}  {c.value * 1e6:12.3f}  {c.std_error * 1e6:11.3f}  "
-                    f"{c.predicted * 1e6:15.3f}  {c.value / c.predicted:.4f}",
+                    f"{c.predicted * 1e6:15.3f}  {c.value / c.predicted:.4f}  {c.agrees()}",
                     flush=True,
                 )
 

@@ -32,14 +32,16 @@ def _check_id(c) -> str:
 # allowance added to the check's rel_tol for it: twice the largest change of the simulated drift
 # from 2e-5 to 4e-5 s at half duration, relative to the analytic total, measured at both levels
 # (cross coupling at 10 Hz +1.5e-5, mass unbalance +3.9e-7, detuning +4.9e-5, torquer asymmetry
-# +1.0e-6). The others move by more (anisoinertia -0.2 %, the random cross coupling +2.1e-4 against
-# its 3e-4; benchmarks/README.md, "The coarsest converged time step") and keep 2e-5 s.
+# +1.0e-6, the random cross coupling +2.08e-4 at both levels, its 3e-4 + 4.2e-4 still failing a
+# closed form 1.5 % off). The others move by more (anisoinertia -0.2 %; benchmarks/README.md, "The
+# coarsest converged time step") and keep 2e-5 s.
 COARSE_STEP_S = 4e-5
 COARSE_ALLOWANCE = {
     "cross_coupling-W_y, +-W_z: W rad/": 3e-5,
     "mass_unbalance-specific force 9.8": 1e-6,
     "detuning-W_x = 0.1 rad/s, s": 1e-4,
     "torquer_asymmetry-W_x = 0.5 rad/s si": 2e-6,
+    "cross_coupling-random 2-40 Hz ban": 4.2e-4,
 }
 
 

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
 
 import numpy as np
 
@@ -30,10 +29,6 @@ from tdfg.system import RotatedMotion
 
 PERIOD_S, RATE_HZ = 0.1, 5000.0
 LINES = ((5, 1), (6, 0), (10, 1), (11, 0), (17, 1), (20, 0))  # (harmonic of 10 Hz, structure axis)
-
-
-def phasors(x, t, k):
-    return 2 * (np.exp(-2j * math.pi * k / PERIOD_S * t) @ x) / len(t)
 
 
 def main() -> None:
@@ -71,18 +66,7 @@ def main() -> None:
     motion = RotatedMotion(real.motion(), tuple(tuple(float(v) for v in row) for row in r.T))
     settle = max(cl.default_settle_s, mountmodel.settle_time_s(m))
     res = cl.run(motion, PERIOD_S, settle_s=settle, spin_rate_rad_s=a.spin, record=True, progress=False)
-    arr = res.arrays()
-    t = arr["time_s"][-n:]
-    w = 2 * math.pi * ks / PERIOD_S
-    half = w / (2 * RATE_HZ)  # the recorded rate is each output interval's mean, stamped at its end
-    rate = np.array([phasors(arr["true_rate_rad_s"][-n:] @ r.T, t, k) for k in ks])
-    rate *= (np.exp(1j * half) * half / np.sin(half))[:, None]
-    mdl, qp = cl.sim.model, arr["qpos"][-n:]
-    slides = [int(mdl.jnt_qposadr[mdl.joint(f"platform_{c}").id]) for c in "xyz"]
-    ball = int(mdl.jnt_qposadr[mdl.joint("platform_ball").id])
-    wb = 1j * w[:, None] * np.array([phasors(2 * qp[:, ball + 1 : ball + 4] @ r.T, t, k) for k in ks])
-    fb = -(w**2)[:, None] * np.array([phasors(qp[:, slides] @ r.T, t, k) for k in ks])
-    structure = np.concatenate([wb, fb - 1j * w[:, None] * np.cross(wb, m.case_m)], axis=1)
+    rate, structure = mountmodel.riding_phasors(cl.sim.model, res.arrays(), m, r, ks, PERIOD_S, RATE_HZ)
     f = ks / PERIOD_S
     load = r @ mr.case_reaction(g, lp, f, a.spin) @ r.T
     print(

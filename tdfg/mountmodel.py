@@ -431,3 +431,58 @@ def case_mount(mount: Mount, case_to_vehicle=None, gyro=None):
         inertia_kg_m2=(j[0, 0], j[1, 1], j[2, 2], j[0, 1], j[0, 2], j[1, 2]),
         centre_of_mass_m=(float(com[0]), float(com[1]), float(com[2])),
     )
+
+
+def riding_phasors(
+    model: mujoco.MjModel,
+    arrays: dict,
+    mount: Mount,
+    case_to_vehicle,
+    harmonics,
+    period_s: float,
+    output_rate_hz: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The phasors, at harmonics k / period_s, of a gyro's case riding on the block and of the driven
+    structure under it, from the last period of a recorded closed-loop run (ClosedLoop.run(...,
+    record=True).arrays() on a model with a case_mount); vehicle axes.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        the run's model (its platform slides and ball joint carry the structure).
+    arrays : dict
+        the recorded arrays (time_s, true_rate_rad_s, qpos) at output_rate_hz.
+    mount : Mount
+        the mount (its case point case_m).
+    case_to_vehicle : (3, 3) array_like of float
+        the case's rotation into vehicle axes.
+    harmonics : (k,) array_like of int
+        the harmonics of 1 / period_s.
+    period_s : float
+        the period, s: the last period_s of the record is read.
+    output_rate_hz : float
+        the record's rate, Hz.
+
+    Returns
+    -------
+    rate : (k, 3) ndarray of complex
+        the case's rate phasors, rad/s (each output interval's mean corrected to its instant).
+    structure : (k, 6) ndarray of complex
+        the structure's (W, f) phasors at the block's origin O, rad/s and m/s^2.
+    """
+    r, ks = np.asarray(case_to_vehicle, float), np.asarray(harmonics)
+    n = int(round(period_s * output_rate_hz))
+    t = arrays["time_s"][-n:]
+    w = 2 * math.pi * ks / period_s
+
+    def ph(x):
+        return np.array([2 * (np.exp(-1j * wk * t) @ x) / n for wk in w])
+
+    half = w / (2 * output_rate_hz)  # the recorded rate is each output interval's mean, stamped at its end
+    rate = ph(arrays["true_rate_rad_s"][-n:] @ r.T) * (np.exp(1j * half) * half / np.sin(half))[:, None]
+    qp = arrays["qpos"][-n:]
+    slides = [int(model.jnt_qposadr[model.joint(f"platform_{c}").id]) for c in "xyz"]
+    ball = int(model.jnt_qposadr[model.joint("platform_ball").id])
+    wb = 1j * w[:, None] * ph(2 * qp[:, ball + 1 : ball + 4] @ r.T)
+    fb = -(w**2)[:, None] * ph(qp[:, slides] @ r.T) - 1j * w[:, None] * np.cross(wb, mount.case_m)  # at O
+    return rate, np.concatenate([wb, fb], axis=1)

@@ -34,11 +34,6 @@ def mount_():
     )
 
 
-def _phasors(x, t, k):
-    e = np.exp(-2j * math.pi * k / PERIOD_S * t)
-    return 2 * (e @ x) / len(t)
-
-
 @pytest.fixture(scope="module", params=[np.eye(3), GYRO2], ids=["spin on z", "spin on y"])
 def riding(request):
     """One SDG-1 (25 Hz loop) riding on the block, the structure driven by three lines of 1 m/s^2:
@@ -60,21 +55,8 @@ def riding(request):
     cl = ClosedLoop(g, lp, opts, output_rate_hz=RATE_HZ)
     motion = RotatedMotion(real.motion(), tuple(tuple(float(v) for v in row) for row in r.T))
     res = cl.run(motion, PERIOD_S, settle_s=max(cl.default_settle_s, mm.settle_time_s(m)), record=True, progress=False)
-    a = res.arrays()
-    t = a["time_s"][-n:]
-    w = 2 * math.pi * ks / PERIOD_S
-    half = w / (2 * RATE_HZ)  # the recorded rate is each output interval's mean, stamped at its end
-    rate = np.array([_phasors(a["true_rate_rad_s"][-n:] @ r.T, t, k) for k in ks])
-    rate *= (np.exp(1j * half) * half / np.sin(half))[:, None]
-    model = cl.sim.model
-    qp = a["qpos"][-n:]
-    slides = [int(model.jnt_qposadr[model.joint(f"platform_{c}").id]) for c in "xyz"]
-    ball = int(model.jnt_qposadr[model.joint("platform_ball").id])
-    pos = np.array([_phasors(qp[:, slides] @ r.T, t, k) for k in ks])
-    ang = np.array([_phasors(2 * qp[:, ball + 1 : ball + 4] @ r.T, t, k) for k in ks])
-    wb = 1j * w[:, None] * ang
-    fb = -(w**2)[:, None] * pos - 1j * w[:, None] * np.cross(wb, m.case_m)  # at O, from the case point
-    return r, m, ks / PERIOD_S, rate, np.concatenate([wb, fb], axis=1)
+    rate, structure = mm.riding_phasors(cl.sim.model, res.arrays(), m, r, ks, PERIOD_S, RATE_HZ)
+    return r, m, ks / PERIOD_S, rate, structure
 
 
 def _miss(riding, sign):
